@@ -1,0 +1,120 @@
+// The paper's elasto-plastic contact law (model.md §2-3, paper eqs. 1-7).
+//
+// Three independent 1-D branches share one contact: normal tension (T), normal
+// compression (C) and shear (S). Each has a plastic function
+//     H(α) = b1 (α + b5)^b4 + b2 α + b3
+// and a yield strength floored at zero. The law is a pure function: it reads the
+// parameters, the previous state and a strain increment, and returns the new state,
+// the stresses, the algorithmic tangent and the state events of the step.
+#pragma once
+
+#include <cstdint>
+
+namespace rockdem::sim {
+
+// One branch's yield limit and plastic function. Stresses in Pa, α dimensionless.
+struct PlasticFunction {
+    double b1 = 0.0;  // Pa
+    double b2 = 0.0;  // Pa per unit plastic strain
+    double b3 = 0.0;  // Pa
+    double b4 = 1.0;  // dimensionless exponent
+    double b5 = 0.0;  // dimensionless shift of α
+};
+
+double plastic_function(const PlasticFunction& h, double alpha);             // H(α), Pa
+double plastic_function_slope(const PlasticFunction& h, double alpha);       // H'(α), Pa
+
+struct ContactParams {
+    double normal_modulus = 0.0;       // E_n, Pa
+    double tangential_modulus = 0.0;   // E_t, Pa
+    double tension_strength = 0.0;     // σ_T, Pa
+    double compression_strength = 0.0; // σ_C, Pa
+    PlasticFunction tension;
+    PlasticFunction compression;
+    PlasticFunction shear;
+    double cohesion = 0.0;             // c in ñ(p) = η (c + p), Pa
+    double friction = 0.0;             // η, dimensionless; also the Coulomb coefficient once broken
+    double normal_cutoff = 0.0;        // g_n,crit, m (traction cut-off)
+    double tangential_cutoff = 0.0;    // g_t,crit, m (tangential critical displacement)
+};
+
+// Yield strengths (model.md §3), floored at zero.
+double tension_yield(const ContactParams& p, double alpha_t);
+double compression_yield(const ContactParams& p, double alpha_c);
+double shear_limit(const ContactParams& p, double normal_pressure);          // ñ(p), not floored
+double shear_yield(const ContactParams& p, double alpha_s, double normal_pressure);
+
+enum class ContactMode : std::uint8_t {
+    bonded,           // cohesive elasto-plastic element
+    broken_tension,   // broke by the traction cut-off; now unilateral frictional
+    broken_shear,     // broke by the tangential cut-off; now unilateral frictional
+    frictional,       // created touching, never bonded; unilateral frictional
+};
+
+bool is_bonded(ContactMode mode);
+
+// Events of one update, as bit flags.
+enum ContactEvent : std::uint32_t {
+    event_none = 0,
+    event_yield_tension = 1u << 0,      // first plastic step in tension
+    event_yield_compression = 1u << 1,  // first plastic step in compression
+    event_yield_shear = 1u << 2,        // first plastic step in shear
+    event_softened_tension = 1u << 3,   // tension strength reached zero
+    event_softened_compression = 1u << 4,
+    event_softened_shear = 1u << 5,
+    event_broken_tension = 1u << 6,     // g_n > g_n,crit
+    event_broken_shear = 1u << 7,       // |g_t| > g_t,crit
+    event_reclosed = 1u << 8,           // a broken contact came back into compression
+    event_sudden_drop = 1u << 9,        // a plastic step taken where E + H' < 0 (snap to the far root)
+};
+
+struct ContactState {
+    ContactMode mode = ContactMode::bonded;
+    double normal_strain = 0.0;          // ε_n = g_n / ℓ, from the creation state (opening positive)
+    double tangential_strain = 0.0;      // ε_t = g_t / ℓ
+    double normal_plastic_strain = 0.0;  // ε_n^p (shared by tension and compression)
+    double tangential_plastic_strain = 0.0;  // ε_t^p
+    double alpha_tension = 0.0;
+    double alpha_compression = 0.0;
+    double alpha_shear = 0.0;
+    double initial_gap_strain = 0.0;     // (d0 − R_i − R_j)/ℓ: geometric gap at creation, for frictional contact
+    double normal_stress = 0.0;          // σ_n, Pa, tension positive
+    double tangential_stress = 0.0;      // σ_t, Pa
+    bool in_touch = true;                // a frictional contact is carrying compression
+    std::uint32_t history = event_none;  // every event this contact has had (for "first yield" and views)
+};
+
+// Algorithmic (consistent) tangent d(σ_n, σ_t)/d(ε_n, ε_t) of the converged step.
+struct ContactTangent {
+    double nn = 0.0, nt = 0.0, tn = 0.0, tt = 0.0;  // Pa
+};
+
+struct ContactUpdate {
+    ContactState state;
+    ContactTangent tangent;
+    // A plastic step that started where E + H' < 0: no continuous equilibrium path exists under
+    // the prescribed strain, and the step snapped to the far root (the sudden drop). The
+    // tangent is then that of the converged state, which is stable on the far side.
+    bool unstable = false;
+    std::uint32_t events = event_none;
+};
+
+// One step of the law. `length` is the normalization length ℓ (m): strains are g/ℓ and
+// the cut-offs are compared with g = ε ℓ.
+ContactUpdate update_contact(const ContactParams& params, double length, const ContactState& previous,
+                             double normal_strain_increment, double tangential_strain_increment);
+
+// Backward-Euler return mapping of one 1-D branch (Simo & Hughes ch. 1):
+// the smallest Δγ > 0 with |σ_tr| − E Δγ − Y(α + Δγ) = 0, where Y = max(0, limit + H).
+struct ReturnMapping {
+    double plastic_multiplier = 0.0;  // Δγ
+    double yield_strength = 0.0;      // Y(α + Δγ)
+    double hardening_slope = 0.0;     // dY/dα at the converged state (0 where floored)
+    bool floored = false;             // Y hit its zero floor
+    bool unstable = false;            // E + dY/dα < 0 at the converged state (only at a non-simple root)
+};
+
+ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit, double trial_stress_magnitude,
+                         double alpha);
+
+}  // namespace rockdem::sim

@@ -1,0 +1,18 @@
+# The rockdem program: presets, runs, outputs. Split into a library so tests call it directly.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
+
+add_library(rockdem_workbench
+  commands.cpp
+  micro_run.cpp
+  output_files.cpp
+  preset_reader.cpp
+  scenario.cpp
+)
+add_library(rockdem::workbench ALIAS rockdem_workbench)
+target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(rockdem_workbench PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
+target_link_libraries(rockdem_workbench PUBLIC rockdem::sim nlohmann_json::nlohmann_json PRIVATE rockdem_options)
+
+add_executable(rockdem main.cpp)
+target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)
+set_target_properties(rockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

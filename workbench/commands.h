@@ -1,0 +1,40 @@
+// The subcommands of `rockdem`, callable from tests as well as from main().
+#pragma once
+
+#include <string>
+#include <vector>
+
+#ifndef ROCKDEM_PRESET_DIR
+#define ROCKDEM_PRESET_DIR "presets"
+#endif
+
+namespace rockdem::workbench {
+
+struct RunOptions {
+    std::string preset, out;
+    std::vector<std::string> overrides;
+    bool force = false, quiet = false;
+};
+
+struct ValidateOptions {
+    std::string preset;
+    std::vector<std::string> overrides;
+};
+
+struct PresetsOptions {
+    std::string dir = ROCKDEM_PRESET_DIR;
+};
+
+struct BenchOptions {
+    bool json = false;
+    int repeat = 21;
+    std::string dir = ROCKDEM_PRESET_DIR;
+};
+
+// Each returns the process exit status; bad input throws (main prints it on one line).
+int run_command(const RunOptions& options);
+int validate_command(const ValidateOptions& options);
+int presets_command(const PresetsOptions& options);
+int bench_command(const BenchOptions& options);
+
+}  // namespace rockdem::workbench

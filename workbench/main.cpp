@@ -1,0 +1,48 @@
+// rockdem: the command-line workbench (architecture.md, "Contracts").
+#include "commands.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+    using namespace rockdem::workbench;
+    CLI::App app{"rockdem: rock as rigid disks bonded by elasto-plastic contact elements"};
+    app.require_subcommand(1);
+
+    RunOptions run;
+    CLI::App* run_cmd = app.add_subcommand("run", "Run one preset and write curve.csv, result.json and preset.json");
+    run_cmd->add_option("preset", run.preset, "Preset JSON file")->required();
+    run_cmd->add_option("--out", run.out, "Output folder (default out/<preset name>)");
+    run_cmd->add_option("--set", run.overrides, "Override a preset field: path.to.field=value (repeatable)");
+    run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
+    run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
+
+    ValidateOptions validate;
+    CLI::App* validate_cmd = app.add_subcommand("validate", "Check a preset without running it");
+    validate_cmd->add_option("preset", validate.preset, "Preset JSON file")->required();
+    validate_cmd->add_option("--set", validate.overrides, "Override a preset field: path.to.field=value");
+
+    PresetsOptions presets;
+    CLI::App* presets_cmd = app.add_subcommand("presets", "List the bundled presets");
+    presets_cmd->add_option("--dir", presets.dir, "Folder of presets")->capture_default_str();
+
+    BenchOptions bench;
+    CLI::App* bench_cmd = app.add_subcommand("bench", "Measure speed: micromodel curves per second");
+    bench_cmd->add_flag("--json", bench.json, "One JSON object per line, one per case");
+    bench_cmd->add_option("--repeat", bench.repeat, "Repetitions per case (the median is reported)")
+        ->check(CLI::Range(1, 100000))->capture_default_str();
+    bench_cmd->add_option("--dir", bench.dir, "Folder of presets")->capture_default_str();
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*run_cmd) return run_command(run);
+        if (*validate_cmd) return validate_command(validate);
+        if (*presets_cmd) return presets_command(presets);
+        if (*bench_cmd) return bench_command(bench);
+    } catch (const std::exception& e) {
+        std::cerr << "rockdem: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,316 @@
+#include "micro_run.h"
+
+#include "output_files.h"
+#include "version.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <unistd.h>
+
+namespace rockdem::workbench {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// +1 when the test loads in tension or positive shear, −1 in compression.
+double loading_sign(const Scenario& s) { return s.test.protocol.kind == sim::MicroTestKind::compression ? -1.0 : 1.0; }
+
+sim::CurveMetrics measure(const std::vector<sim::MicroRow>& rows, double sign) {
+    std::vector<double> strain, stress;
+    strain.reserve(rows.size());
+    stress.reserve(rows.size());
+    for (const sim::MicroRow& r : rows) {
+        strain.push_back(sign * r.strain);
+        stress.push_back(sign * r.stress);
+    }
+    return sim::measure_curve(strain, stress);
+}
+
+std::string format(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.12g", v);
+    return buffer;
+}
+
+const char* mode_name(sim::ContactMode mode) {
+    switch (mode) {
+    case sim::ContactMode::bonded: return "bonded";
+    case sim::ContactMode::broken_tension: return "broken_tension";
+    case sim::ContactMode::broken_shear: return "broken_shear";
+    case sim::ContactMode::frictional: return "frictional";
+    }
+    return "?";
+}
+
+std::string event_names(std::uint32_t events) {
+    static const std::pair<std::uint32_t, const char*> names[] = {
+        {sim::event_yield_tension, "yield_tension"},         {sim::event_yield_compression, "yield_compression"},
+        {sim::event_yield_shear, "yield_shear"},             {sim::event_softened_tension, "softened_tension"},
+        {sim::event_softened_compression, "softened_compression"}, {sim::event_softened_shear, "softened_shear"},
+        {sim::event_broken_tension, "broken_tension"},       {sim::event_broken_shear, "broken_shear"},
+        {sim::event_reclosed, "reclosed"},                   {sim::event_sudden_drop, "sudden_drop"},
+    };
+    std::string out;
+    for (const auto& [bit, name] : names)
+        if (events & bit) {
+            if (!out.empty()) out += '|';
+            out += name;
+        }
+    return out;
+}
+
+// FNV-1a: a stable fingerprint of the preset text for the provenance record.
+std::string preset_hash(const std::string& text) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    char buffer[17];
+    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+    return buffer;
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json metrics_json(const sim::CurveMetrics& m) {
+    return {
+        {"young_modulus_pa", optional_number(m.young_modulus)},
+        {"peak_stress_pa", m.peak_stress},
+        {"strain_at_peak", m.strain_at_peak},
+        {"post_peak_drop_fraction", optional_number(m.drop_fraction)},
+        {"strain_after_drop", optional_number(m.strain_after_drop)},
+        {"post_peak_slope_pa", optional_number(m.post_peak_slope)},
+        {"final_stress_fraction", m.final_fraction},
+    };
+}
+
+// The first row that has the event, if any.
+const sim::MicroRow* first_with(const std::vector<sim::MicroRow>& rows, std::uint32_t event) {
+    for (const sim::MicroRow& r : rows)
+        if (r.events & event) return &r;
+    return nullptr;
+}
+
+json curve_json(const Scenario& s, const MicroCurve& c) {
+    json j = metrics_json(c.metrics);
+    const std::uint32_t yield_events = sim::event_yield_tension | sim::event_yield_compression | sim::event_yield_shear;
+    const std::uint32_t break_events = sim::event_broken_tension | sim::event_broken_shear;
+    const sim::MicroRow* yield = first_with(c.rows, yield_events);
+    const sim::MicroRow* broken = first_with(c.rows, break_events);
+    // The elastic limit is the row before the first plastic step (steps are cut to land on it).
+    const sim::MicroRow* limit = yield && yield != &c.rows.front() ? yield - 1 : nullptr;
+    j["yield_strain"] = limit ? json(std::abs(limit->strain)) : json(nullptr);
+    j["yield_stress_pa"] = limit ? json(std::abs(limit->stress)) : json(nullptr);
+    j["broken"] = broken ? json(mode_name(broken->mode)) : json(nullptr);
+    j["broken_at_strain"] = broken ? json(broken->strain) : json(nullptr);
+    j["residual_fraction_before_break"] =
+        broken && broken != &c.rows.front() && c.metrics.peak_stress > 0.0
+            ? json(std::abs((broken - 1)->stress) / c.metrics.peak_stress) : json(nullptr);
+    if (s.test.protocol.kind == sim::MicroTestKind::shear) {
+        const sim::ContactParams& p = s.material.contact;
+        j["normal_stress_pa"] = c.normal_stress;
+        j["shear_limit_pa"] = sim::shear_limit(p, c.normal_stress);  // ñ(p)
+        j["coulomb_sliding_pa"] = p.friction * c.normal_stress;       // η p
+        j["final_shear_stress_pa"] = std::abs(c.rows.back().stress);
+    }
+    return j;
+}
+
+}  // namespace
+
+MicroRun run_micro(const Scenario& scenario) {
+    const auto start = std::chrono::steady_clock::now();
+    MicroRun run;
+    sim::MicroSpecimen specimen;
+    specimen.radius_i = specimen.radius_j = scenario.specimen.radius;
+    specimen.thickness = scenario.specimen.thickness;
+    const bool shear = scenario.test.protocol.kind == sim::MicroTestKind::shear;
+    const std::vector<double> pressures = shear ? scenario.test.normal_stresses : std::vector<double>{0.0};
+    for (double p : pressures) {
+        sim::MicroProtocol protocol = scenario.test.protocol;
+        protocol.normal_stress = p;
+        MicroCurve curve;
+        curve.normal_stress = p;
+        curve.rows = sim::run_micromodel(scenario.material.contact, specimen, protocol);
+        curve.metrics = measure(curve.rows, loading_sign(scenario));
+        run.steps += curve.rows.back().step;
+        run.curves.push_back(std::move(curve));
+    }
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return run;
+}
+
+std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run) {
+    std::string csv =
+        "step,time_s,strain,stress_pa,normal_strain,normal_stress_pa,tangential_strain,tangential_stress_pa,"
+        "normal_plastic_strain,tangential_plastic_strain,alpha_tension,alpha_compression,alpha_shear,tangent_pa,"
+        "unstable,mode,events,curve\n";
+    const long long every = scenario.output.record_every;
+    for (std::size_t c = 0; c < run.curves.size(); ++c) {
+        const MicroCurve& curve = run.curves[c];
+        double path = 0.0;  // accumulated strain path: time = path / strain rate
+        for (std::size_t i = 0; i < curve.rows.size(); ++i) {
+            const sim::MicroRow& r = curve.rows[i];
+            if (i > 0) {
+                const sim::MicroRow& q = curve.rows[i - 1];
+                path += std::abs(r.normal_strain - q.normal_strain) + std::abs(r.tangential_strain - q.tangential_strain);
+            }
+            const bool keep = r.step % every == 0 || i == curve.metrics.peak_index || r.events != 0 ||
+                              i + 1 == curve.rows.size();
+            if (!keep) continue;
+            csv += std::to_string(r.step) + ',' + format(path / scenario.test.strain_rate) + ',' + format(r.strain) +
+                   ',' + format(r.stress) + ',' + format(r.normal_strain) + ',' + format(r.normal_stress) + ',' +
+                   format(r.tangential_strain) + ',' + format(r.tangential_stress) + ',' +
+                   format(r.normal_plastic_strain) + ',' + format(r.tangential_plastic_strain) + ',' +
+                   format(r.alpha_tension) + ',' + format(r.alpha_compression) + ',' + format(r.alpha_shear) + ',' +
+                   format(r.tangent) + ',' + (r.unstable ? "1" : "0") + ',' + mode_name(r.mode) + ',' +
+                   event_names(r.events) + ',' + std::to_string(c) + '\n';
+        }
+    }
+    return csv;
+}
+
+std::string micro_result_json(const Scenario& scenario, const MicroRun& run) {
+    const MicroCurve& first = run.curves.front();
+    json result = curve_json(scenario, first);
+    result["name"] = scenario.name;
+    result["rock"] = scenario.material.rock;
+    result["test"] = scenario.test.kind;
+    result["specimen"] = scenario.specimen.kind;
+    result["disks"] = 2;
+    result["contacts"] = 1;
+    result["steps"] = run.steps;
+    result["wall_time_s"] = run.wall_time_s;
+    if (run.curves.size() > 1) {
+        json curves = json::array();
+        for (const MicroCurve& c : run.curves) curves.push_back(curve_json(scenario, c));
+        result["curves"] = curves;
+    }
+    json targets = json::object();
+    for (const auto& [key, target] : scenario.targets) {
+        const json& measured = result[key];
+        json t = {{"target", target}, {"measured", measured}};
+        t["error_pct"] = measured.is_number() && target != 0.0
+                             ? json((measured.get<double>() - target) / std::abs(target) * 100.0) : json(nullptr);
+        targets[key] = t;
+    }
+    result["targets"] = targets;
+    result["targets_source"] = scenario.targets_source;
+    char host[256] = "unknown";
+    gethostname(host, sizeof host - 1);
+    result["provenance"] = {
+        {"rockdem_version", ROCKDEM_VERSION}, {"git_commit", ROCKDEM_GIT_COMMIT},
+        {"preset_file", scenario.file},       {"preset_hash", preset_hash(scenario.document)},
+        {"threads", 1},                       {"machine", host},
+    };
+    result["preset"] = json::parse(scenario.document);
+    return result.dump(2) + "\n";
+}
+
+namespace {
+
+const sim::PlasticFunction& loading_branch(const Scenario& s) {
+    const sim::ContactParams& p = s.material.contact;
+    switch (s.test.protocol.kind) {
+    case sim::MicroTestKind::compression: return p.compression;
+    case sim::MicroTestKind::shear: return p.shear;
+    default: return p.tension;
+    }
+}
+
+double loading_alpha(const Scenario& s, const sim::MicroRow& r) {
+    switch (s.test.protocol.kind) {
+    case sim::MicroTestKind::compression: return r.alpha_compression;
+    case sim::MicroTestKind::shear: return r.alpha_shear;
+    default: return r.alpha_tension;
+    }
+}
+
+std::string file_safe(const std::string& name) {
+    std::string out;
+    for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    return out;
+}
+
+constexpr int surface_parameter_points = 41;
+constexpr int surface_alpha_points = 101;
+
+// The members' σ–ε curves side by side (all members share the base's strain steps).
+std::string family_csv(const Family& family, const std::vector<MicroRun>& runs, double sign) {
+    std::string csv = "strain";
+    for (const FamilyMember& m : family.members) csv += ",\"" + m.label + "\"";
+    csv += '\n';
+    std::size_t longest = 0;
+    for (std::size_t k = 1; k < runs.size(); ++k)
+        if (runs[k].curves.front().rows.size() > runs[longest].curves.front().rows.size()) longest = k;
+    const auto& grid = runs[longest].curves.front().rows;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+        csv += format(sign * grid[i].strain);
+        for (const MicroRun& run : runs) {
+            const auto& rows = run.curves.front().rows;
+            csv += ',' + (i < rows.size() ? format(sign * rows[i].stress) : std::string());
+        }
+        csv += '\n';
+    }
+    return csv;
+}
+
+// H(α) over a grid between the family's first and last member (each overridden value
+// linearly interpolated), α from 0 to the largest α the members reached.
+std::string surface_csv(const Scenario& base, const Family& family, const std::vector<MicroRun>& runs) {
+    double alpha_max = 0.0;
+    for (const MicroRun& run : runs) alpha_max = std::max(alpha_max, loading_alpha(base, run.curves.front().rows.back()));
+    if (alpha_max <= 0.0) alpha_max = 1e-3;
+    const FamilyMember& first = family.members.front();
+    const FamilyMember& last = family.members.back();
+    std::string csv;
+    for (const auto& [path, value] : first.overrides) csv += path + ',';
+    csv += "alpha,H_pa\n";
+    for (int k = 0; k < surface_parameter_points; ++k) {
+        const double t = double(k) / (surface_parameter_points - 1);
+        FamilyMember point;
+        std::string prefix;
+        for (const auto& [path, value] : first.overrides) {
+            const double a = json::parse(value).get<double>();
+            const auto other = last.overrides.find(path);
+            const double b = other == last.overrides.end() ? a : json::parse(other->second).get<double>();
+            const double v = a + t * (b - a);
+            point.overrides[path] = json(v).dump();
+            prefix += format(v) + ',';
+        }
+        const Scenario at = member_scenario(base, family, point);
+        const sim::PlasticFunction& h = loading_branch(at);
+        for (int i = 0; i < surface_alpha_points; ++i) {
+            const double alpha = alpha_max * i / (surface_alpha_points - 1);
+            csv += prefix + format(alpha) + ',' + format(sim::plastic_function(h, alpha)) + '\n';
+        }
+    }
+    return csv;
+}
+
+}  // namespace
+
+std::vector<fs::path> write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
+    std::vector<fs::path> written;
+    const auto write = [&](const std::string& name, const std::string& content) {
+        write_file_atomically(folder / name, content);
+        written.push_back(folder / name);
+    };
+    // Families first: result.json appears last, when everything else is complete.
+    for (const Family& family : scenario.test.families) {
+        std::vector<MicroRun> runs;
+        for (const FamilyMember& member : family.members) runs.push_back(run_micro(member_scenario(scenario, family, member)));
+        write("family_" + file_safe(family.name) + ".csv", family_csv(family, runs, loading_sign(scenario)));
+        write("surface_" + file_safe(family.name) + ".csv", surface_csv(scenario, family, runs));
+    }
+    write("preset.json", scenario.document + "\n");
+    write("curve.csv", micro_curve_csv(scenario, run));
+    write("result.json", micro_result_json(scenario, run));
+    return written;
+}
+
+}  // namespace rockdem::workbench

@@ -1,0 +1,41 @@
+// Running a micromodel scenario and writing its outputs (architecture.md, "Contracts").
+#pragma once
+
+#include "scenario.h"
+#include "sim/curve_metrics.h"
+#include "sim/micromodel.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+struct MicroCurve {
+    double normal_stress = 0.0;  // p of a shear curve, Pa
+    std::vector<sim::MicroRow> rows;
+    sim::CurveMetrics metrics;   // in the loading sense (magnitudes)
+};
+
+struct MicroRun {
+    std::vector<MicroCurve> curves;  // one, or one per p for a shear test
+    double wall_time_s = 0.0;
+    std::int64_t steps = 0;
+};
+
+MicroRun run_micro(const Scenario& scenario);
+
+// Curve rows as CSV (the `curve.csv` contract), keeping every `record_every`-th row plus
+// the peak, every row with an event and the last row of each curve.
+std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run);
+
+// result.json: metrics, targets with errors, provenance and the preset that ran.
+std::string micro_result_json(const Scenario& scenario, const MicroRun& run);
+
+// Writes curve.csv, result.json, preset.json and, for sensitivity families, one
+// family_<name>.csv (a stress column per member) and surface_<name>.csv (H over α and the
+// family's parameter) each. Returns the files written.
+std::vector<std::filesystem::path> write_micro_outputs(const Scenario& scenario, const MicroRun& run,
+                                                       const std::filesystem::path& folder);
+
+}  // namespace rockdem::workbench

@@ -1,0 +1,283 @@
+#include "scenario.h"
+
+#include "preset_reader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace rockdem::workbench {
+
+using nlohmann::json;
+
+const std::vector<std::string>& target_keys() {
+    static const std::vector<std::string> keys = {
+        "young_modulus_pa", "peak_stress_pa", "strain_at_peak", "post_peak_drop_fraction",
+        "post_peak_slope_pa", "final_stress_fraction",
+    };
+    return keys;
+}
+
+namespace {
+
+constexpr int max_nesting = 64;
+constexpr double max_steps = 5e7;
+
+// nlohmann-json has no depth limit: a deeply nested file could exhaust the stack.
+void check_nesting(const std::string& file, const std::string& text) {
+    int depth = 0, line = 1, column = 0;
+    bool in_string = false, escaped = false;
+    for (char c : text) {
+        ++column;
+        if (c == '\n') { ++line; column = 0; }
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+            continue;
+        }
+        if (c == '"') in_string = true;
+        else if (c == '{' || c == '[') {
+            if (++depth > max_nesting)
+                throw PresetError(file, "", "line " + std::to_string(line) + ", column " + std::to_string(column) +
+                                                ": nested deeper than " + std::to_string(max_nesting) + " levels");
+        } else if (c == '}' || c == ']') --depth;
+    }
+}
+
+json parse_json(const std::string& file, const std::string& text) {
+    check_nesting(file, text);
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: …".
+        std::string what = e.what();
+        const std::size_t at = what.find("at line");
+        throw PresetError(file, "", "not valid JSON: " + (at == std::string::npos ? what : what.substr(at)));
+    }
+}
+
+struct Override {
+    std::string path;
+    std::string value;
+    std::string origin;  // "--set PATH=VALUE" or the family member that set it
+};
+
+Override parse_override(const std::string& text) {
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw PresetError("--set " + text, "", "expected PATH=VALUE, e.g. material.normal_modulus=4.9e9");
+    return {text.substr(0, eq), text.substr(eq + 1), "--set " + text};
+}
+
+void apply_override(json& document, const Override& o) {
+    json* node = &document;
+    std::string walked;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t dot = o.path.find('.', start);
+        const std::string key = o.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (key.empty()) throw PresetError(o.origin, o.path, "empty name in the path");
+        if (!node->is_object())
+            throw PresetError(o.origin, o.path, "'" + walked + "' is " + describe_json(*node) + ", not an object");
+        walked += (walked.empty() ? "" : ".") + key;
+        if (dot == std::string::npos) {
+            // A value that is not JSON (e.g. a bare word) is taken as a string.
+            json value = json::parse(o.value, nullptr, false);
+            (*node)[key] = value.is_discarded() ? json(o.value) : value;
+            return;
+        }
+        node = &(*node)[key];
+        start = dot + 1;
+    }
+}
+
+sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
+    sim::PlasticFunction h;
+    h.b1 = r.number("b1", Range::any("Pa"));
+    h.b2 = r.number("b2", Range::any("Pa"));
+    h.b3 = r.number("b3", Range::any("Pa"));
+    h.b4 = r.number("b4", Range::any(""));
+    h.b5 = r.number("b5", Range::any(""));
+    // (α + b5)^b4 must stay finite with a finite slope from α = 0 on.
+    if (h.b1 != 0.0 && h.b4 != 0.0 && h.b4 != 1.0) {
+        if (h.b4 < 1.0 && h.b5 <= 0.0) r.fail("b5", "expected a number > 0 when b1 ≠ 0 and b4 < 1 (H(0) = b1 b5^b4 and H' must be finite), found " + r.raw("b5").dump());
+        if (h.b5 < 0.0) r.fail("b5", "expected a number >= 0 when b1 ≠ 0 (the power of a negative base), found " + r.raw("b5").dump());
+    }
+    r.finish();
+    return h;
+}
+
+Material read_material(const ObjectReader& r) {
+    Material m;
+    m.rock = r.text("rock");
+    m.density = r.number("density", Range::positive("kg/m³"));
+    sim::ContactParams& c = m.contact;
+    c.normal_modulus = r.number("normal_modulus", Range::positive("Pa"));
+    c.tangential_modulus = r.number("tangential_modulus", Range::positive("Pa"));
+    const ObjectReader tension = r.object("tension");
+    c.tension_strength = tension.number("strength", Range::non_negative("Pa"));
+    c.tension = read_plastic_function(tension);
+    const ObjectReader compression = r.object("compression");
+    c.compression_strength = compression.number("strength", Range::non_negative("Pa"));
+    c.compression = read_plastic_function(compression);
+    c.shear = read_plastic_function(r.object("shear"));
+    c.cohesion = r.number("cohesion", Range::non_negative("Pa"));
+    c.friction = r.number("friction", Range::between(0.0, 10.0, ""));
+    c.normal_cutoff = r.number("normal_cutoff", Range::positive("m"));
+    c.tangential_cutoff = r.number("tangential_cutoff", Range::positive("m"));
+    r.finish();
+    return m;
+}
+
+Specimen read_specimen(const ObjectReader& r) {
+    Specimen s;
+    s.kind = r.choice("kind", {"micromodel"});
+    s.radius = r.number_or("radius", s.radius, Range::positive("m"));
+    s.thickness = r.number_or("thickness", s.thickness, Range::positive("m"));
+    r.finish();
+    return s;
+}
+
+std::vector<Family> read_families(const ObjectReader& test) {
+    std::vector<Family> families;
+    if (!test.has("families")) return families;
+    for (const ObjectReader& f : test.objects("families")) {
+        Family family;
+        family.name = f.text("name");
+        for (const ObjectReader& m : f.objects("members")) {
+            FamilyMember member;
+            member.label = m.text("label");
+            const ObjectReader set = m.object("set");
+            for (const auto& [path, value] : set.raw_object().items()) {
+                set.has(path);
+                // Members share the base's loading steps, so their curves line up column by column.
+                if (path.rfind("test.", 0) == 0) set.fail(path, "a family varies the material or specimen, not the test");
+                if (!value.is_number()) set.fail(path, "expected a number, found " + describe_json(value));
+                member.overrides[path] = value.dump();
+            }
+            if (member.overrides.empty()) m.fail("set", "expected at least one PATH: VALUE override");
+            set.finish();
+            m.finish();
+            family.members.push_back(std::move(member));
+        }
+        if (family.members.empty()) f.fail("members", "expected at least one member");
+        f.finish();
+        families.push_back(std::move(family));
+    }
+    return families;
+}
+
+Test read_test(const ObjectReader& r, const Material& material) {
+    Test t;
+    t.kind = r.choice("kind", {"traction", "compression", "cyclic_traction", "shear"});
+    sim::MicroProtocol& p = t.protocol;
+    p.kind = t.kind == "traction"      ? sim::MicroTestKind::traction
+             : t.kind == "compression" ? sim::MicroTestKind::compression
+             : t.kind == "shear"       ? sim::MicroTestKind::shear
+                                       : sim::MicroTestKind::cyclic_traction;
+    p.strain_increment = r.number("strain_increment", {0.0, 1e-2, true, false, ""});
+    p.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
+    if (p.max_strain / p.strain_increment > max_steps)
+        r.fail("strain_increment", "expected at most " + std::to_string(long(max_steps)) +
+                                       " steps up to max_strain, found " + r.raw("strain_increment").dump() +
+                                       " (that is " + std::to_string(p.max_strain / p.strain_increment) + " steps)");
+    t.strain_rate = r.number_or("strain_rate", t.strain_rate, Range::positive("1/s"));
+    p.stop_fraction = r.number_or("stop_fraction", 0.0, {0.0, 1.0, false, true, ""});
+    if (t.kind == "cyclic_traction") {
+        p.unload_at_strains = r.numbers_or("unload_at_strains", {0.0, p.max_strain, true, true, ""});
+        if (p.unload_at_strains.empty()) r.fail("unload_at_strains", "expected at least one strain at which to unload");
+        for (std::size_t i = 1; i < p.unload_at_strains.size(); ++i)
+            if (p.unload_at_strains[i] <= p.unload_at_strains[i - 1])
+                r.fail("unload_at_strains", "expected increasing strains, found " + r.raw("unload_at_strains").dump());
+    }
+    if (t.kind == "shear") {
+        const double crushing = sim::compression_yield(material.contact, 0.0);
+        t.normal_stresses = r.numbers_or("normal_stresses", {0.0, crushing, false, true, "Pa (below the compression strength)"});
+        if (t.normal_stresses.empty()) r.fail("normal_stresses", "expected at least one normal stress p (Pa)");
+    }
+    t.families = read_families(r);
+    r.finish();
+    return t;
+}
+
+Output read_output(const ObjectReader& r) {
+    Output o;
+    o.record_every = r.integer_or("record_every", o.record_every, 1, 1000000000);
+    o.frames = r.integer_or("frames", o.frames, 0, 1000000000);
+    r.finish();
+    return o;
+}
+
+void read_targets(const ObjectReader& r, Scenario& s) {
+    s.targets_source = r.text_or("source", "");
+    for (const auto& [key, value] : r.raw_object().items()) {
+        if (key == "source") continue;
+        const auto& keys = target_keys();
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) continue;  // finish() names it
+        s.targets[key] = r.number(key, Range::any(""));
+    }
+    r.finish();
+}
+
+Scenario read_scenario(const std::string& file, const json& document) {
+    const ObjectReader top(file, document, "");
+    Scenario s;
+    s.file = file;
+    s.name = top.text("name");
+    s.description = top.text_or("description", "");
+    s.source = top.text_or("source", "");
+    s.material = read_material(top.object("material"));
+    s.specimen = read_specimen(top.object("specimen"));
+    s.test = read_test(top.object("test"), s.material);
+    if (top.has("solver"))
+        top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
+                           "found " + describe_json(top.raw("solver")));
+    s.output = top.has("output") ? read_output(top.object("output")) : Output{};
+    if (top.has("targets")) read_targets(top.object("targets"), s);
+    top.finish();
+    s.document = document.dump(2);
+    return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<std::string>& overrides) {
+    json document = parse_json(name, text);
+    std::vector<Override> parsed;
+    for (const std::string& o : overrides) parsed.push_back(parse_override(o));
+    for (const Override& o : parsed) apply_override(document, o);
+    try {
+        Scenario s = read_scenario(name, document);
+        // Every family member must be a valid preset too, before any work starts.
+        for (const Family& family : s.test.families)
+            for (const FamilyMember& member : family.members) member_scenario(s, family, member);
+        return s;
+    } catch (const PresetError& e) {
+        // A bad value that came from the command line is reported as such.
+        for (const Override& o : parsed)
+            if (e.path() == o.path) throw PresetError(o.origin, o.path, e.message());
+        throw;
+    }
+}
+
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw PresetError(file, "", "cannot open the preset file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_scenario(file, text.str(), overrides);
+}
+
+Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member) {
+    const std::string origin = base.file + " (family \"" + family.name + "\", member \"" + member.label + "\")";
+    json variant = json::parse(base.document);
+    variant["test"].erase("families");
+    for (const auto& [path, value] : member.overrides) apply_override(variant, {path, value, origin});
+    return read_scenario(origin, variant);
+}
+
+}  // namespace rockdem::workbench

@@ -1,0 +1,74 @@
+// A validated preset: material, specimen, test, output and targets (architecture.md,
+// "Data flow"). Built only through load_scenario/parse_scenario, which refuse bad input.
+#pragma once
+
+#include "sim/contact_law.h"
+#include "sim/micromodel.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+struct Material {
+    std::string rock;
+    double density = 2500.0;  // kg/m³
+    sim::ContactParams contact;
+};
+
+struct Specimen {
+    std::string kind;         // "micromodel" (assemblies come with the packing generators)
+    double radius = 0.5e-3;   // m
+    double thickness = 1.0;   // m
+};
+
+// One member of a sensitivity family: overrides applied to the preset, with a label.
+struct FamilyMember {
+    std::string label;
+    std::map<std::string, std::string> overrides;  // JSON path -> JSON value text
+};
+
+struct Family {
+    std::string name;
+    std::vector<FamilyMember> members;
+};
+
+struct Test {
+    std::string kind;                        // traction | compression | cyclic_traction | shear
+    sim::MicroProtocol protocol;             // the loading path (normal_stress set per entry below)
+    std::vector<double> normal_stresses;     // shear: the family of p values, Pa
+    double strain_rate = 1e-5;               // 1/s; sets the pseudo-time of a quasi-static test
+    std::vector<Family> families;            // sensitivity analysis (paper §3)
+};
+
+struct Output {
+    long long record_every = 1;  // keep every n-th step in curve.csv (always the peak and the last)
+    long long frames = 0;        // a frame every n steps (0: none)
+};
+
+struct Scenario {
+    std::string file;            // where it came from, for messages
+    std::string name, description, source;
+    Material material;
+    Specimen specimen;
+    Test test;
+    Output output;
+    std::map<std::string, double> targets;  // result.json key -> laboratory value
+    std::string targets_source;
+    std::string document;        // the preset as it ran (after overrides), JSON text
+};
+
+// Reads and validates a preset file, applying `overrides` ("path.to.field=value").
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+
+// The same from JSON text already in memory (the name is used in messages only).
+Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<std::string>& overrides = {});
+
+// One member of a family of `base`: its overrides applied, the families removed.
+Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member);
+
+// The keys a preset's `targets` may use (those result.json reports).
+const std::vector<std::string>& target_keys();
+
+}  // namespace rockdem::workbench

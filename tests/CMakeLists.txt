@@ -8,3 +8,26 @@ add_executable(rockdem_tests
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(rockdem_tests)
+
+# The program as a user runs it.
+set(test_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+foreach(preset kimachi-sandstone-micro-traction akiyoshi-marble-micro-compression kimachi-sandstone-micro-shear)
+  add_test(NAME cli_run_${preset}
+           COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/${preset}.json
+                   -DOUT=${test_out}/${preset} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
+endforeach()
+add_test(NAME cli_refuses_bad_set
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-micro-traction.json;--out;${test_out}/refused;--set;material.tension.b4=x"
+                 "-DEXPECT=--set material.tension.b4=x: material.tension.b4: expected a finite number, found the string \"x\""
+                 -DOUT=${test_out}/refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_refuses_missing_file
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=run;no-such.json;--out;${test_out}/missing"
+                 "-DEXPECT=rockdem: no-such.json: cannot open the preset file" -DOUT=${test_out}/missing
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_validate COMMAND rockdem validate ${PROJECT_SOURCE_DIR}/presets/ideal-material-micro-sensitivity.json)
+set_tests_properties(cli_validate PROPERTIES PASS_REGULAR_EXPRESSION "valid \\(ideal-material-micro-sensitivity\\)")
+add_test(NAME cli_presets COMMAND rockdem presets)
+set_tests_properties(cli_presets PROPERTIES PASS_REGULAR_EXPRESSION "kimachi-sandstone-micro-traction +Kimachi sandstone")
+add_test(NAME cli_bench COMMAND rockdem bench --json --repeat 1)
+set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\"")

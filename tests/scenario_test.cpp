@@ -6,6 +6,8 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace rockdem;
 
@@ -18,4 +20,79 @@ TEST_CASE("every bundled preset validates") {
         ++count;
     }
     CHECK(count >= 5);
+}
+
+namespace {
+
+// The message a bad preset gets, or "" if it was accepted.
+std::string refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        workbench::parse_scenario("bad.json", text, overrides);
+    } catch (const workbench::PresetError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string kimachi_text() {
+    std::ifstream in(test::preset_path("kimachi-sandstone-micro-traction"));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+struct BadInput {
+    std::vector<std::string> overrides;
+    const char* expected;
+};
+
+}  // namespace
+
+TEST_CASE("bad presets are refused with the file, the JSON path, what was expected and what was found") {
+    const std::string good = kimachi_text();
+    REQUIRE(refusal(good).empty());
+    const BadInput cases[] = {
+        {{"material.normal_modulus=-4.9e9"}, "--set material.normal_modulus=-4.9e9: material.normal_modulus: expected a number > 0 Pa, found -4.9e+09"},
+        {{"material.normal_modulus=\"stiff\""}, "material.normal_modulus: expected a number > 0 Pa, found the string \"stiff\""},
+        {{"material.tension.b4=null"}, "material.tension.b4: expected a finite number, found null"},
+        {{"material.tension.b5=0"}, "material.tension.b5: expected a number > 0 when b1 ≠ 0 and b4 < 1"},
+        {{"material.friction=12"}, "material.friction: expected a number in [0, 10], found 12"},
+        {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number > 0 m, found 0"},
+        {{"material.tension.strenght=3e6"}, "material.tension.strenght: unknown field (did you mean \"material.tension.strength\"?)"},
+        {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", found \"sqare\""},
+        {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", found \"tracton\" (did you mean \"traction\"?)"},
+        {{"test.strain_increment=0"}, "test.strain_increment: expected a number in (0, 0.01], found 0"},
+        {{"test.strain_increment=1e-12"}, "test.strain_increment: expected at most 50000000 steps up to max_strain"},
+        {{"test.max_strain=2"}, "test.max_strain: expected a number in (0, 1], found 2"},
+        {{"test.stop_fraction=1"}, "test.stop_fraction: expected a number in [0, 1), found 1"},
+        {{"test.kind=shear"}, "test.normal_stresses: expected at least one normal stress p (Pa)"},
+        {{"test.kind=shear", "test.normal_stresses=[1e6, 4e7]"}, "test.normal_stresses[1]: expected a number in [0, 3.2e+07) Pa (below the compression strength), found 4e+07"},
+        {{"test.kind=cyclic_traction", "test.unload_at_strains=[1e-3, 5e-4]"}, "test.unload_at_strains: expected increasing strains"},
+        {{"output.record_every=0"}, "output.record_every: expected an integer in [1, 1000000000], found 0"},
+        {{"output.record_every=2.5"}, "output.record_every: expected an integer in [1, 1000000000], found the number 2.5"},
+        {{"targets.peak_stres_pa=3e6"}, "targets.peak_stres_pa: unknown field (did you mean \"targets.peak_stress_pa\"?)"},
+        {{"solver.kind=explicit"}, "solver: the micromodel is solved exactly by the contact law and takes no solver block"},
+        {{"material.rock.name=x"}, "--set material.rock.name=x: material.rock.name: 'material.rock' is the string \"Kimachi sandstone\", not an object"},
+        {{"material.tension"}, "--set material.tension: expected PATH=VALUE"},
+        {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"test.max_strain\":0.1}}]}]"}, "test.families[0].members[0].set.test.max_strain: a family varies the material or specimen, not the test"},
+        {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"material.normal_modulus\":-1}}]}]"}, "bad.json (family \"b2\", member \"x\"): material.normal_modulus: expected a number > 0 Pa, found -1"},
+    };
+    for (const BadInput& c : cases) {
+        CAPTURE(c.expected);
+        const std::string message = refusal(good, c.overrides);
+        CHECK(message.find(c.expected) != std::string::npos);
+        if (message.find(c.expected) == std::string::npos) MESSAGE("got: " << message);
+    }
+}
+
+TEST_CASE("malformed JSON, missing fields and deep nesting are refused with their place") {
+    const std::string malformed = refusal("{\"name\": \"x\",\n \"material\": {,}}");
+    CHECK(malformed.find("bad.json: not valid JSON: at line 2, column 15") != std::string::npos);
+    CHECK(refusal("{\"name\": \"x\"}").find("bad.json: material: missing") != std::string::npos);
+    CHECK(refusal("[1, 2]").find("bad.json: (top level): expected an object, found an array of 2") != std::string::npos);
+    CHECK(refusal(std::string(100, '[') + std::string(100, ']')).find("nested deeper than 64 levels") != std::string::npos);
+    const std::string huge = kimachi_text();
+    std::string infinite = huge;
+    infinite.replace(infinite.find("4900000000.0"), 12, "1e999");
+    CHECK(refusal(infinite).find("bad.json: not valid JSON: number overflow parsing '1e999'") != std::string::npos);
 }

@@ -34,7 +34,7 @@ sim::CurveMetrics measure(const std::vector<sim::MicroRow>& rows, double sign) {
 
 std::string format(double v) {
     char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.12g", v);
+    std::snprintf(buffer, sizeof buffer, "%.12g", v + 0.0);  // + 0.0 writes −0 as 0
     return buffer;
 }
 
@@ -239,8 +239,8 @@ std::string file_safe(const std::string& name) {
 constexpr int surface_parameter_points = 41;
 constexpr int surface_alpha_points = 101;
 
-// The members' σ–ε curves side by side (all members share the base's strain steps).
-std::string family_csv(const Family& family, const std::vector<MicroRun>& runs, double sign) {
+// The members' σ–ε curves side by side, tension positive (members share the base's strain steps).
+std::string family_csv(const Family& family, const std::vector<MicroRun>& runs) {
     std::string csv = "strain";
     for (const FamilyMember& m : family.members) csv += ",\"" + m.label + "\"";
     csv += '\n';
@@ -249,10 +249,10 @@ std::string family_csv(const Family& family, const std::vector<MicroRun>& runs, 
         if (runs[k].curves.front().rows.size() > runs[longest].curves.front().rows.size()) longest = k;
     const auto& grid = runs[longest].curves.front().rows;
     for (std::size_t i = 0; i < grid.size(); ++i) {
-        csv += format(sign * grid[i].strain);
+        csv += format(grid[i].strain);
         for (const MicroRun& run : runs) {
             const auto& rows = run.curves.front().rows;
-            csv += ',' + (i < rows.size() ? format(sign * rows[i].stress) : std::string());
+            csv += ',' + (i < rows.size() ? format(rows[i].stress) : std::string());
         }
         csv += '\n';
     }
@@ -304,7 +304,7 @@ std::vector<fs::path> write_micro_outputs(const Scenario& scenario, const MicroR
     for (const Family& family : scenario.test.families) {
         std::vector<MicroRun> runs;
         for (const FamilyMember& member : family.members) runs.push_back(run_micro(member_scenario(scenario, family, member)));
-        write("family_" + file_safe(family.name) + ".csv", family_csv(family, runs, loading_sign(scenario)));
+        write("family_" + file_safe(family.name) + ".csv", family_csv(family, runs));
         write("surface_" + file_safe(family.name) + ".csv", surface_csv(scenario, family, runs));
     }
     write("preset.json", scenario.document + "\n");

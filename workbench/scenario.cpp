@@ -57,6 +57,10 @@ json parse_json(const std::string& file, const std::string& text) {
         std::string what = e.what();
         const std::size_t at = what.find("at line");
         throw PresetError(file, "", "not valid JSON: " + (at == std::string::npos ? what : what.substr(at)));
+    } catch (const json::exception& e) {
+        // e.g. "[json.exception.out_of_range.406] number overflow parsing '1e999'"
+        const std::string what = e.what();
+        throw PresetError(file, "", "not valid JSON: " + what.substr(what.find(']') + 2));
     }
 }
 
@@ -81,6 +85,7 @@ void apply_override(json& document, const Override& o) {
         const std::size_t dot = o.path.find('.', start);
         const std::string key = o.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
         if (key.empty()) throw PresetError(o.origin, o.path, "empty name in the path");
+        if (node->is_null()) *node = json::object();  // a block the preset left out
         if (!node->is_object())
             throw PresetError(o.origin, o.path, "'" + walked + "' is " + describe_json(*node) + ", not an object");
         walked += (walked.empty() ? "" : ".") + key;

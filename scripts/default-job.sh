@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The default job: builds rockdem (installing what is missing) and runs the four
+# micromodel presets of the paper's rocks, printing where the results are.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh
+for preset in akiyoshi-marble-micro-traction akiyoshi-marble-micro-compression \
+              kimachi-sandstone-micro-traction tako-sandstone-micro-traction; do
+  build/rockdem run "presets/$preset.json" --out "out/$preset"
+done
+echo
+echo "The results (curve.csv, result.json, preset.json) are in the folders printed above, under $(pwd)/out/"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs the Debian packages rockdem builds with, when any is missing (Debian 12, root).
+set -euo pipefail
+packages=(cmake g++ make pkg-config git libeigen3-dev libbox2d-dev libimgui-dev libosmesa6-dev libstb-dev
+          nlohmann-json3-dev doctest-dev libcli11-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "rockdem: installing Debian packages needs root: apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+apt-get update -q
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds rockdem and runs the whole test suite with ctest. With --sanitize the build uses
+# AddressSanitizer and UndefinedBehaviorSanitizer and any report fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh "$@"
+build=build
+[ "${1:-}" = "--sanitize" ] && build=build-sanitize
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

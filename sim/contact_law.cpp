@@ -87,7 +87,7 @@ ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit,
         if (r > 0.0) lo = x; else hi = x;
         const double derivative = -modulus - y.slope;
         const double newton = derivative != 0.0 ? x - r / derivative : hi + 1.0;
-        const bool newton_inside = newton > lo && newton < hi;
+        const bool newton_inside = newton > lo && newton <= hi;  // hi itself is the root on the zero floor
         const bool newton_converging = std::abs(2.0 * r / derivative) < std::abs(step_before_last);
         step_before_last = last_step;
         if (newton_inside && newton_converging) {

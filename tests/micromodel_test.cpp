@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace rockdem;
 using rockdem::test::preset;
@@ -135,4 +137,38 @@ TEST_CASE("curves do not depend on the strain step beyond 0.5 % of peak") {
     CHECK(step_dependence("tako-sandstone-micro-traction", 1.0) < 0.005);
     CHECK(step_dependence("akiyoshi-marble-micro-traction", 1.0) < 0.005);
     CHECK(step_dependence("akiyoshi-marble-micro-compression", -1.0) < 0.005);
+}
+
+TEST_CASE("sensitivity families behave as paper §3 says, and are written one CSV per family") {
+    const workbench::Scenario base = preset("ideal-material-micro-sensitivity");
+    REQUIRE(base.test.families.size() == 3);
+    const auto final_stress = [&](const workbench::Family& f, std::size_t m) {
+        return -workbench::run_micro(workbench::member_scenario(base, f, f.members[m])).curves.front().rows.back().stress;
+    };
+    const workbench::Family& b1 = base.test.families[1];
+    const workbench::Family& b4 = base.test.families[2];
+    // b4 = 0: elastic–perfectly plastic at the strength; b1 = |b3| up: lower residual strength.
+    CHECK(final_stress(b4, 0) == doctest::Approx(base.material.contact.compression_strength).epsilon(1e-9));
+    for (std::size_t m = 1; m < b1.members.size(); ++m) CHECK(final_stress(b1, m) < final_stress(b1, m - 1));
+    // b4 = −9000 is more brittle than b4 = −500: its first post-peak step falls further.
+    const auto drop = [&](std::size_t m) {
+        return *workbench::run_micro(workbench::member_scenario(base, b4, b4.members[m])).curves.front().metrics.drop_fraction;
+    };
+    CHECK(drop(4) < drop(1));
+
+    const std::filesystem::path folder = std::filesystem::temp_directory_path() / "rockdem-sensitivity-test";
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+    workbench::write_micro_outputs(base, workbench::run_micro(base), folder);
+    for (const char* name : {"b2", "b1", "b4"}) {
+        std::ifstream family(folder / (std::string("family_") + name + ".csv"));
+        std::string header;
+        std::getline(family, header);
+        CHECK(std::count(header.begin(), header.end(), ',') == 5);  // strain + 5 members
+        std::ifstream surface(folder / (std::string("surface_") + name + ".csv"));
+        std::size_t lines = 0;
+        for (std::string line; std::getline(surface, line);) ++lines;
+        CHECK(lines == 1 + 41 * 101);
+    }
+    std::filesystem::remove_all(folder);
 }

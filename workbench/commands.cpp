@@ -35,6 +35,12 @@ void print_summary(const Scenario& s, const MicroRun& run) {
         if (m.drop_fraction) std::cout << ", sudden drop to " << *m.drop_fraction * 100.0 << " % of peak";
         std::cout << "\n";
     }
+    const nlohmann::json result = nlohmann::json::parse(micro_result_json(s, run));
+    for (const auto& [key, t] : result["targets"].items()) {
+        if (!t["error_pct"].is_number()) continue;
+        std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), t["measured"].get<double>(),
+                    t["target"].get<double>(), t["error_pct"].get<double>());
+    }
 }
 
 std::vector<fs::path> preset_files(const std::string& dir) {

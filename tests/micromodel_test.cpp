@@ -150,11 +150,18 @@ TEST_CASE("sensitivity families behave as paper §3 says, and are written one CS
     // b4 = 0: elastic–perfectly plastic at the strength; b1 = |b3| up: lower residual strength.
     CHECK(final_stress(b4, 0) == doctest::Approx(base.material.contact.compression_strength).epsilon(1e-9));
     for (std::size_t m = 1; m < b1.members.size(); ++m) CHECK(final_stress(b1, m) < final_stress(b1, m - 1));
-    // b4 = −9000 is more brittle than b4 = −500: its first post-peak step falls further.
-    const auto drop = [&](std::size_t m) {
-        return *workbench::run_micro(workbench::member_scenario(base, b4, b4.members[m])).curves.front().metrics.drop_fraction;
+    // b4 = −9000 is more brittle than b4 = −500: 0.5 ‰ past the peak it has lost more strength,
+    // and only it drops suddenly (E + H'(0) = E + b1 b4 < 0).
+    const auto curve = [&](std::size_t m) {
+        return workbench::run_micro(workbench::member_scenario(base, b4, b4.members[m])).curves.front();
     };
-    CHECK(drop(4) < drop(1));
+    const auto ductile = curve(1), brittle = curve(4);
+    const auto after_peak = [](const workbench::MicroCurve& c) {
+        return stress_at(c.rows, c.metrics.strain_at_peak + 5e-4, -1.0) / c.metrics.peak_stress;
+    };
+    CHECK(after_peak(brittle) < after_peak(ductile));
+    CHECK(brittle.metrics.drop_fraction.has_value());
+    CHECK_FALSE(ductile.metrics.drop_fraction.has_value());
 
     const std::filesystem::path folder = std::filesystem::temp_directory_path() / "rockdem-sensitivity-test";
     std::filesystem::remove_all(folder);

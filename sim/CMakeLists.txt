@@ -1,9 +1,14 @@
 # The DEM core: no rendering, no JSON, no files.
 add_library(rockdem_sim
+  assembly.cpp
   contact_law.cpp
   curve_metrics.cpp
+  explicit_solver.cpp
   micromodel.cpp
+  packing.cpp
+  uniaxial_test.cpp
 )
 add_library(rockdem::sim ALIAS rockdem_sim)
 target_include_directories(rockdem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(rockdem_sim PRIVATE rockdem_options)
+find_package(OpenMP REQUIRED)
+target_link_libraries(rockdem_sim PUBLIC OpenMP::OpenMP_CXX PRIVATE box2d::box2d rockdem_options)

@@ -1,0 +1,60 @@
+// Disks and contact elements as flat arrays (architecture.md, "Performance design").
+#pragma once
+
+#include "contact_law.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rockdem::sim {
+
+enum class DiskRole : std::uint8_t { free, bottom_grip, top_grip };
+
+// Per disk, index i. Positions m, angles rad, velocities m/s and rad/s, forces N, moments N m.
+struct Disks {
+    std::vector<double> x, y, theta;
+    std::vector<double> vx, vy, omega;
+    std::vector<double> fx, fy, moment;         // resultant of this step's contact forces
+    std::vector<double> radius, mass, inertia;  // m, kg, kg m²
+    std::vector<double> x0, y0;                 // initial positions, for displacement fields
+    std::vector<DiskRole> role;
+
+    std::size_t size() const { return x.size(); }
+    void add(double px, double py, double r, DiskRole disk_role = DiskRole::free);
+    void set_mass(double density, double thickness);  // plane strain: m = ρ π R² t, I = ½ m R²
+};
+
+// Per contact element, index c, between disks i < j.
+struct Contacts {
+    std::vector<std::int32_t> i, j;
+    std::vector<double> length;         // ℓ = w = R̄ = 2 R_i R_j/(R_i + R_j), m
+    std::vector<double> rest_distance;  // d0, centre distance at creation, m
+    std::vector<ContactState> state;
+    std::vector<double> fx, fy;         // force on disk i this step (disk j gets the opposite), N
+    std::vector<double> moment_i, moment_j;  // N m
+
+    std::size_t size() const { return i.size(); }
+    // A contact between i and j at their current positions; bonded or (touching) frictional.
+    void add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode);
+};
+
+// Each disk's contacts in ascending contact order (CSR): the fixed gather order that makes
+// sums identical on any number of threads.
+struct Adjacency {
+    std::vector<std::int32_t> offset;   // size disks + 1
+    std::vector<std::int32_t> contact;  // contact index
+    std::vector<std::int8_t> side;      // +1: the disk is the contact's i, −1: its j
+
+    void build(std::size_t disk_count, const Contacts& contacts);
+};
+
+struct Assembly {
+    Disks disks;
+    Contacts contacts;
+    double thickness = 1.0;  // t, m
+};
+
+// Coordination number: 2 × bonded-or-touching contacts / disks.
+double coordination_number(const Assembly& a);
+
+}  // namespace rockdem::sim

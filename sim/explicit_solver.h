@@ -1,0 +1,84 @@
+// The explicit DEM solver: central differences (leapfrog) on translations and rotations,
+// Cundall's local non-viscous damping, optional viscous contact damping, the critical time
+// step from the stiffest contact and lightest disk (architecture.md, "Performance design").
+//
+// A step is four stages:
+//   contact_forces  reads positions and half-step velocities, updates each contact's law
+//                   state and writes its force and moments (parallel over contacts);
+//   gather          sums each disk's contact forces in its fixed CSR order (parallel over disks);
+//   integrate       damped leapfrog update of velocities and positions; grips prescribed;
+//   detect          every so often, new touching pairs become frictional contacts.
+// Every sum has a fixed order, so results are bitwise identical on any number of threads.
+#pragma once
+
+#include "assembly.h"
+#include "contact_law.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rockdem::sim {
+
+struct ExplicitSettings {
+    // Cundall's coefficient a in F − a |F| sign(v − v_ref), [0, 1). v_ref is the grips' affine
+    // velocity field (v_bottom at the bottom grip, v_top at the top one, linear in the initial
+    // height): damping acts on departures from the imposed homogeneous motion, so it neither
+    // drags the imposed motion nor the fragments' rigid motion with it (plain sign(v) would put
+    // a steady force on a fragment that moves with a grip).
+    double local_damping = 0.7;
+    double viscous_damping = 0.0;   // contact dashpots, fraction of critical damping
+    double safety = 0.8;            // Δt = safety × Δt_crit
+    double density_scaling = 1.0;   // mass and inertia multiplied by this (Δt grows with its root)
+    int threads = 1;
+    bool lateral_grips_fixed = false;  // grips free to move sideways (lubricated ends) by default
+};
+
+// Counts of this step's contact events, and where the first break was.
+struct StepReport {
+    std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0, unstable = 0;
+    std::int32_t first_broken_contact = -1;  // the lowest index that broke this step
+    std::int32_t new_contacts = 0;
+};
+
+class ExplicitSolver {
+public:
+    ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings);
+
+    double time_step() const { return dt_; }
+
+    // One step with the grips' prescribed vertical velocities (m/s).
+    StepReport step(double top_velocity, double bottom_velocity);
+
+    // Σ ½ m v² + ½ I ω² (J) and the elastic energy stored in the contacts (J).
+    double kinetic_energy() const;
+    double strain_energy() const;
+    // Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
+    double unbalanced_force_ratio() const;
+
+    // The first non-finite disk state, or −1 (a run stops with this as its diagnosis).
+    std::int32_t first_non_finite_disk() const;
+
+private:
+    void contact_forces(StepReport& report);
+    void gather();
+    void integrate(double top_velocity, double bottom_velocity);
+    void detect_new_contacts(StepReport& report);
+    void set_dashpots(std::size_t from_contact);
+
+    Assembly& a_;
+    const ContactParams params_;
+    const ExplicitSettings settings_;
+    Adjacency adjacency_;
+    double dt_ = 0.0;
+    std::vector<double> inverse_mass_, inverse_inertia_;   // with density scaling
+    std::vector<double> reference_height_;                  // (y0 − y0_bottom grip)/H, or 0 without grips
+    std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m
+    // New contacts: every pair closer than 2 × margin is a contact element (inactive until it
+    // touches); the search is repeated once some disk has moved `margin` since the last one.
+    double detection_margin_ = 0.0;  // m
+    double moved_since_search_ = 0.0;  // m, the largest displacement since the last search
+    std::vector<double> x_searched_, y_searched_;
+    std::vector<std::uint64_t> pair_keys_;  // sorted i × disks + j of every contact
+};
+
+}  // namespace rockdem::sim

@@ -1,0 +1,70 @@
+// Uniaxial traction and compression of an assembly between grips, under displacement
+// control, with the macro measures of model.md §5 recorded as the run goes.
+#pragma once
+
+#include "assembly.h"
+#include "explicit_solver.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rockdem::sim {
+
+struct UniaxialProtocol {
+    bool tension = true;
+    double strain_rate = 1.0;          // 1/s, of the grip separation over H
+    double max_strain = 0.01;          // magnitude at which the test ends
+    double stop_fraction = 0.05;       // end once past the peak and |σ| < this × peak (0: never) …
+    std::int64_t stop_hold_steps = 200;  // … for this many consecutive steps (not a passing transient)
+    // Start from the affine velocity field of the imposed strain rate (v ∝ height), so the
+    // specimen is in its quasi-static steady state from the first step; otherwise the grip
+    // velocity ramps up linearly over ramp_steps.
+    bool affine_start = true;
+    std::int64_t ramp_steps = 200;
+    std::int64_t record_every = 20;    // a curve row every n steps (and at every break)
+    std::int64_t max_steps = 20'000'000;
+};
+
+// One recorded state (SI, tension positive).
+struct MacroRow {
+    std::int64_t step = 0;
+    double time = 0.0;               // s
+    double strain = 0.0;             // δ/H
+    double stress = 0.0;             // Pa, mean of the two grips' reactions over L t
+    double lateral_strain = 0.0;     // change of the mean distance between the side disks
+    double kinetic_ratio = 0.0;      // kinetic energy / strain energy in the contacts
+    double unbalanced_ratio = 0.0;   // mean unbalanced force / mean contact force
+    std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0;  // cumulative
+};
+
+struct FirstCrack {
+    std::int64_t step = -1;
+    std::int32_t contact = -1;
+    double x = 0.0, y = 0.0;         // contact point at creation, m
+    double strain = 0.0;
+    bool tension = true;             // broken in tension (else in shear)
+};
+
+struct UniaxialResult {
+    std::vector<MacroRow> rows;
+    MacroRow peak;                   // the step of largest |σ| (every step is checked)
+    FirstCrack first_crack;
+    std::int64_t steps = 0;
+    double time_step = 0.0;          // s
+    std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", …
+    std::int32_t non_finite_disk = -1;
+};
+
+struct SpecimenFrame {
+    double width = 0.0;   // L, m
+    double height = 0.0;  // H, m
+};
+
+// Runs the test on `assembly` (changed in place). `on_record` sees every recorded row.
+UniaxialResult run_uniaxial(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                            const UniaxialProtocol& protocol, const SpecimenFrame& frame,
+                            const std::function<void(const MacroRow&, const Assembly&)>& on_record = {});
+
+}  // namespace rockdem::sim

@@ -65,6 +65,13 @@ CurveMetrics measure_curve(const std::vector<double>& strain, const std::vector<
     std::size_t branch_start = m.peak_index;
     if (largest > options.sudden_drop * peak) {
         m.drop_fraction = stress[after] / peak;
+        if (options.drop_settle > 0.0) {
+            std::vector<double> window;
+            const double end = strain[after] + options.drop_settle * m.strain_at_peak;
+            for (std::size_t i = after; i < stress.size() && strain[i] <= end; ++i) window.push_back(stress[i]);
+            std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+            m.drop_fraction = window[window.size() / 2] / peak;
+        }
         m.strain_after_drop = strain[after];
         branch_start = after;
     }

@@ -22,6 +22,10 @@ struct CurveMetrics {
 struct MetricsOptions {
     double fit_low = 0.10, fit_high = 0.40;     // modulus window, fractions of peak
     double sudden_drop = 0.05;                  // a one-step fall of this fraction of peak is "sudden"
+    // 0: the drop level is the first point after the fall (exact quasi-static curves). > 0: the
+    // median over the strain window of this × strain at peak after the fall, so the ringing of a
+    // dynamic run after the snap is not taken for the level it settles to.
+    double drop_settle = 0.0;
     double slope_high = 0.80, slope_low = 0.30; // post-peak slope window, fractions of peak
 };
 

@@ -1,6 +1,7 @@
 #include "explicit_solver.h"
 
 #include "packing.h"
+#include "random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,17 +44,7 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
         for (std::size_t k = 0; k < n; ++k) reference_height_[k] = (d.y0[k] - bottom) / (top - bottom);
     }
 
-    // Critical step of each disk's translation and rotation, with every contact at its elastic
-    // stiffness k = E w t/ℓ = E t (w = ℓ), and one contact more than it has now (new contacts).
-    const double kn = params_.normal_modulus * a_.thickness, kt = params_.tangential_modulus * a_.thickness;
-    double critical = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < n; ++k) {
-        const double count = double(adjacency_.offset[k + 1] - adjacency_.offset[k] + 1);
-        const double m = 1.0 / inverse_mass_[k], inertia = 1.0 / inverse_inertia_[k], r = d.radius[k];
-        critical = std::min(critical, 2.0 * std::sqrt(m / (count * (kn + kt))));
-        critical = std::min(critical, 2.0 * std::sqrt(inertia / (count * kt * r * r)));
-    }
-    dt_ = settings_.safety * critical;
+    dt_ = settings_.safety * critical_time_step();
 
     double radius_sum = 0.0;
     for (double r : d.radius) radius_sum += r;
@@ -63,6 +54,55 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
     for (std::size_t c = 0; c < a_.contacts.size(); ++c) pair_keys_.push_back(pair_key(a_.contacts.i[c], a_.contacts.j[c], n));
     std::sort(pair_keys_.begin(), pair_keys_.end());
     set_dashpots(0);
+}
+
+// The critical step of central differences, 2/√λ_max of M⁻¹K, with K the elastic stiffness
+// of every contact (k_n = E_n t, k_t = E_t t, rotations included). λ_max comes from power
+// iteration on the mass-normalized K (a Rayleigh quotient, which approaches λ_max from
+// below), raised by 10 % to cover the iteration's shortfall and contacts made later.
+double ExplicitSolver::critical_time_step() const {
+    const Disks& d = a_.disks;
+    const Contacts& c = a_.contacts;
+    const std::size_t n = d.size();
+    const double kn = params_.normal_modulus * a_.thickness, kt = params_.tangential_modulus * a_.thickness;
+    std::vector<double> v(3 * n), w(3 * n);
+    Random random(0x5eed);
+    for (double& x : v) x = random.uniform(-1.0, 1.0);
+    double lambda = 0.0;
+    for (int iteration = 0; iteration < 64; ++iteration) {
+        double norm = 0.0;
+        for (double x : v) norm += x * x;
+        norm = std::sqrt(norm);
+        if (norm == 0.0) break;
+        for (double& x : v) x /= norm;
+        std::fill(w.begin(), w.end(), 0.0);
+        // w = M^-1/2 K M^-1/2 v, contact by contact.
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
+            const double distance = std::sqrt(dx * dx + dy * dy);
+            const double nx = dx / distance, ny = dy / distance, sx = -ny, sy = nx;
+            const double si = std::sqrt(inverse_mass_[i]), sj = std::sqrt(inverse_mass_[j]);
+            const double ri = std::sqrt(inverse_inertia_[i]), rj = std::sqrt(inverse_inertia_[j]);
+            const double ux = v[3 * j] * sj - v[3 * i] * si, uy = v[3 * j + 1] * sj - v[3 * i + 1] * si;
+            const double normal = kn * (ux * nx + uy * ny);
+            const double slip = ux * sx + uy * sy - d.radius[i] * v[3 * i + 2] * ri - d.radius[j] * v[3 * j + 2] * rj;
+            const double tangential = kt * slip;
+            const double fx = normal * nx + tangential * sx, fy = normal * ny + tangential * sy;
+            w[3 * i] -= fx * si;
+            w[3 * i + 1] -= fy * si;
+            w[3 * j] += fx * sj;
+            w[3 * j + 1] += fy * sj;
+            w[3 * i + 2] -= d.radius[i] * tangential * ri;
+            w[3 * j + 2] -= d.radius[j] * tangential * rj;
+        }
+        double quotient = 0.0;
+        for (std::size_t k = 0; k < v.size(); ++k) quotient += v[k] * w[k];
+        lambda = std::max(lambda, quotient);
+        v.swap(w);
+    }
+    if (lambda <= 0.0) lambda = 2.0 * (kn + kt) * *std::max_element(inverse_mass_.begin(), inverse_mass_.end());
+    return 2.0 / std::sqrt(1.1 * lambda);
 }
 
 void ExplicitSolver::set_dashpots(std::size_t from) {
@@ -80,6 +120,8 @@ void ExplicitSolver::set_dashpots(std::size_t from) {
 
 StepReport ExplicitSolver::step(double top_velocity, double bottom_velocity) {
     StepReport report;
+    top_velocity_ = top_velocity;
+    bottom_velocity_ = bottom_velocity;
     contact_forces(report);
     gather();
     integrate(top_velocity, bottom_velocity);
@@ -224,8 +266,10 @@ void ExplicitSolver::detect_new_contacts(StepReport& report) {
 double ExplicitSolver::kinetic_energy() const {
     const Disks& d = a_.disks;
     double e = 0.0;
-    for (std::size_t k = 0; k < d.size(); ++k)
-        e += 0.5 * (d.vx[k] * d.vx[k] + d.vy[k] * d.vy[k]) / inverse_mass_[k] + 0.5 * d.omega[k] * d.omega[k] / inverse_inertia_[k];
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const double vy = d.vy[k] - (bottom_velocity_ + (top_velocity_ - bottom_velocity_) * reference_height_[k]);
+        e += 0.5 * (d.vx[k] * d.vx[k] + vy * vy) / inverse_mass_[k] + 0.5 * d.omega[k] * d.omega[k] / inverse_inertia_[k];
+    }
     return e;
 }
 

@@ -49,7 +49,9 @@ public:
     // One step with the grips' prescribed vertical velocities (m/s).
     StepReport step(double top_velocity, double bottom_velocity);
 
-    // Σ ½ m v² + ½ I ω² (J) and the elastic energy stored in the contacts (J).
+    // Σ ½ m |v − v_ref|² + ½ I ω² (J): the kinetic energy of the departure from the grips'
+    // affine velocity field (the imposed quasi-static motion), and the elastic energy stored
+    // in the contacts (J). Their ratio shows whether a run is quasi-static.
     double kinetic_energy() const;
     double strain_energy() const;
     // Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
@@ -64,6 +66,7 @@ private:
     void integrate(double top_velocity, double bottom_velocity);
     void detect_new_contacts(StepReport& report);
     void set_dashpots(std::size_t from_contact);
+    double critical_time_step() const;
 
     Assembly& a_;
     const ContactParams params_;
@@ -72,6 +75,7 @@ private:
     double dt_ = 0.0;
     std::vector<double> inverse_mass_, inverse_inertia_;   // with density scaling
     std::vector<double> reference_height_;                  // (y0 − y0_bottom grip)/H, or 0 without grips
+    double top_velocity_ = 0.0, bottom_velocity_ = 0.0;     // the grips' velocities of the last step
     std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m
     // New contacts: every pair closer than 2 × margin is a contact element (inactive until it
     // touches); the search is repeated once some disk has moved `margin` since the last one.

@@ -125,12 +125,13 @@ UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const Expl
             break;
         }
     }
-    // The peak row gets its energy measures from the nearest recorded row.
-    for (const MacroRow& row : result.rows)
-        if (row.step <= result.peak.step) {
-            result.peak.kinetic_ratio = row.kinetic_ratio;
-            result.peak.unbalanced_ratio = row.unbalanced_ratio;
-        }
+    // The peak joins the recorded rows, with the energy measures of the last row before it.
+    auto after = std::find_if(result.rows.begin(), result.rows.end(), [&](const MacroRow& r) { return r.step >= result.peak.step; });
+    if (after != result.rows.begin()) {
+        result.peak.kinetic_ratio = (after - 1)->kinetic_ratio;
+        result.peak.unbalanced_ratio = (after - 1)->unbalanced_ratio;
+    }
+    if (after == result.rows.end() || after->step != result.peak.step) result.rows.insert(after, result.peak);
     return result;
 }
 

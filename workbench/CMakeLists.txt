@@ -2,10 +2,12 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 add_library(rockdem_workbench
+  assembly_run.cpp
   commands.cpp
   micro_run.cpp
   output_files.cpp
   preset_reader.cpp
+  report_common.cpp
   scenario.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)

@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include "assembly_run.h"
 #include "micro_run.h"
 #include "output_files.h"
 #include "scenario.h"
@@ -25,18 +26,36 @@ std::string mpa(double pa) {
     return b;
 }
 
-void print_summary(const Scenario& s, const MicroRun& run) {
-    for (const MicroCurve& c : run.curves) {
-        const sim::CurveMetrics& m = c.metrics;
-        std::cout << "  ";
-        if (s.test.protocol.kind == sim::MicroTestKind::shear) std::cout << "p = " << mpa(c.normal_stress) << ": ";
-        std::cout << "peak " << mpa(m.peak_stress) << " at strain " << m.strain_at_peak;
-        if (m.young_modulus) std::cout << ", modulus " << *m.young_modulus / 1e9 << " GPa";
-        if (m.drop_fraction) std::cout << ", sudden drop to " << *m.drop_fraction * 100.0 << " % of peak";
-        std::cout << "\n";
+void print_measures(const nlohmann::json& r, const std::string& indent) {
+    std::cout << indent << "peak " << mpa(r["peak_stress_pa"].get<double>()) << " at strain " << r["strain_at_peak"].get<double>();
+    if (r["young_modulus_pa"].is_number()) std::cout << ", modulus " << r["young_modulus_pa"].get<double>() / 1e9 << " GPa";
+    if (r.contains("poisson_ratio") && r["poisson_ratio"].is_number()) std::cout << ", Poisson " << r["poisson_ratio"].get<double>();
+    if (r["post_peak_drop_fraction"].is_number())
+        std::cout << ", sudden drop to " << r["post_peak_drop_fraction"].get<double>() * 100.0 << " % of peak";
+    std::cout << "\n";
+}
+
+// A few lines from result.json: the measures, the first crack, the targets.
+void print_summary(const std::string& result_text) {
+    const nlohmann::json r = nlohmann::json::parse(result_text);
+    if (r.contains("curves")) {
+        for (const auto& c : r["curves"]) {
+            std::cout << "  p = " << mpa(c["normal_stress_pa"].get<double>()) << ": ";
+            print_measures(c, "");
+        }
+    } else {
+        print_measures(r, "  ");
     }
-    const nlohmann::json result = nlohmann::json::parse(micro_result_json(s, run));
-    for (const auto& [key, t] : result["targets"].items()) {
+    if (r.contains("first_crack") && r["first_crack"].is_object()) {
+        const auto& c = r["first_crack"];
+        std::printf("  first crack: in %s between rows %d and %d at strain %.4g; %lld contacts broken in tension, %lld in shear\n",
+                    c["mode"].get<std::string>().c_str(), c["between_rows"][0].get<int>(), c["between_rows"][1].get<int>(),
+                    c["strain"].get<double>(), r["broken_tension"].get<long long>(), r["broken_shear"].get<long long>());
+    }
+    if (r.contains("disks") && r["disks"].get<long long>() > 2)
+        std::printf("  %lld disks, %lld contacts, %lld steps, %.3g s\n", r["disks"].get<long long>(),
+                    r["contacts"].get<long long>(), r["steps"].get<long long>(), r["wall_time_s"].get<double>());
+    for (const auto& [key, t] : r["targets"].items()) {
         if (!t["error_pct"].is_number()) continue;
         std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), t["measured"].get<double>(),
                     t["target"].get<double>(), t["error_pct"].get<double>());
@@ -65,9 +84,17 @@ int run_command(const RunOptions& options) {
     const fs::path folder = prepare_output_folder(requested, options.force);
     if (folder != requested) std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
     if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
-    const MicroRun run = run_micro(scenario);
-    write_micro_outputs(scenario, run, folder);
-    if (!options.quiet) print_summary(scenario, run);
+    std::string result;
+    if (scenario.specimen.is_assembly()) {
+        const AssemblyRun run = run_assembly(scenario);
+        write_assembly_outputs(scenario, run, folder);
+        result = assembly_result_json(scenario, run);
+    } else {
+        const MicroRun run = run_micro(scenario);
+        write_micro_outputs(scenario, run, folder);
+        result = micro_result_json(scenario, run);
+    }
+    if (!options.quiet) print_summary(result);
     std::cout << (options.quiet ? "" : "results: ") << folder.string() << "\n";
     return 0;
 }

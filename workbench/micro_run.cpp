@@ -1,7 +1,7 @@
 #include "micro_run.h"
 
 #include "output_files.h"
-#include "version.h"
+#include "report_common.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 
 namespace rockdem::workbench {
 
@@ -30,12 +29,6 @@ sim::CurveMetrics measure(const std::vector<sim::MicroRow>& rows, double sign) {
         stress.push_back(sign * r.stress);
     }
     return sim::measure_curve(strain, stress);
-}
-
-std::string format(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.12g", v + 0.0);  // + 0.0 writes −0 as 0
-    return buffer;
 }
 
 const char* mode_name(sim::ContactMode mode) {
@@ -64,17 +57,6 @@ std::string event_names(std::uint32_t events) {
         }
     return out;
 }
-
-// FNV-1a: a stable fingerprint of the preset text for the provenance record.
-std::string preset_hash(const std::string& text) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-    char buffer[17];
-    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-    return buffer;
-}
-
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 json metrics_json(const sim::CurveMetrics& m) {
     return {
@@ -162,12 +144,12 @@ std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run) {
             const bool keep = r.step % every == 0 || i == curve.metrics.peak_index || r.events != 0 ||
                               i + 1 == curve.rows.size();
             if (!keep) continue;
-            csv += std::to_string(r.step) + ',' + format(path / scenario.test.strain_rate) + ',' + format(r.strain) +
-                   ',' + format(r.stress) + ',' + format(r.normal_strain) + ',' + format(r.normal_stress) + ',' +
-                   format(r.tangential_strain) + ',' + format(r.tangential_stress) + ',' +
-                   format(r.normal_plastic_strain) + ',' + format(r.tangential_plastic_strain) + ',' +
-                   format(r.alpha_tension) + ',' + format(r.alpha_compression) + ',' + format(r.alpha_shear) + ',' +
-                   format(r.tangent) + ',' + (r.unstable ? "1" : "0") + ',' + mode_name(r.mode) + ',' +
+            csv += std::to_string(r.step) + ',' + format_number(path / scenario.test.strain_rate) + ',' + format_number(r.strain) +
+                   ',' + format_number(r.stress) + ',' + format_number(r.normal_strain) + ',' + format_number(r.normal_stress) + ',' +
+                   format_number(r.tangential_strain) + ',' + format_number(r.tangential_stress) + ',' +
+                   format_number(r.normal_plastic_strain) + ',' + format_number(r.tangential_plastic_strain) + ',' +
+                   format_number(r.alpha_tension) + ',' + format_number(r.alpha_compression) + ',' + format_number(r.alpha_shear) + ',' +
+                   format_number(r.tangent) + ',' + (r.unstable ? "1" : "0") + ',' + mode_name(r.mode) + ',' +
                    event_names(r.events) + ',' + std::to_string(c) + '\n';
         }
     }
@@ -190,24 +172,7 @@ std::string micro_result_json(const Scenario& scenario, const MicroRun& run) {
         for (const MicroCurve& c : run.curves) curves.push_back(curve_json(scenario, c));
         result["curves"] = curves;
     }
-    json targets = json::object();
-    for (const auto& [key, target] : scenario.targets) {
-        const json& measured = result[key];
-        json t = {{"target", target}, {"measured", measured}};
-        t["error_pct"] = measured.is_number() && target != 0.0
-                             ? json((measured.get<double>() - target) / std::abs(target) * 100.0) : json(nullptr);
-        targets[key] = t;
-    }
-    result["targets"] = targets;
-    result["targets_source"] = scenario.targets_source;
-    char host[256] = "unknown";
-    gethostname(host, sizeof host - 1);
-    result["provenance"] = {
-        {"rockdem_version", ROCKDEM_VERSION}, {"git_commit", ROCKDEM_GIT_COMMIT},
-        {"preset_file", scenario.file},       {"preset_hash", preset_hash(scenario.document)},
-        {"threads", 1},                       {"machine", host},
-    };
-    result["preset"] = json::parse(scenario.document);
+    add_targets_and_provenance(result, scenario, 1);
     return result.dump(2) + "\n";
 }
 
@@ -249,10 +214,10 @@ std::string family_csv(const Family& family, const std::vector<MicroRun>& runs) 
         if (runs[k].curves.front().rows.size() > runs[longest].curves.front().rows.size()) longest = k;
     const auto& grid = runs[longest].curves.front().rows;
     for (std::size_t i = 0; i < grid.size(); ++i) {
-        csv += format(grid[i].strain);
+        csv += format_number(grid[i].strain);
         for (const MicroRun& run : runs) {
             const auto& rows = run.curves.front().rows;
-            csv += ',' + (i < rows.size() ? format(rows[i].stress) : std::string());
+            csv += ',' + (i < rows.size() ? format_number(rows[i].stress) : std::string());
         }
         csv += '\n';
     }
@@ -280,13 +245,13 @@ std::string surface_csv(const Scenario& base, const Family& family, const std::v
             const double b = other == last.overrides.end() ? a : json::parse(other->second).get<double>();
             const double v = a + t * (b - a);
             point.overrides[path] = json(v).dump();
-            prefix += format(v) + ',';
+            prefix += format_number(v) + ',';
         }
         const Scenario at = member_scenario(base, family, point);
         const sim::PlasticFunction& h = loading_branch(at);
         for (int i = 0; i < surface_alpha_points; ++i) {
             const double alpha = alpha_max * i / (surface_alpha_points - 1);
-            csv += prefix + format(alpha) + ',' + format(sim::plastic_function(h, alpha)) + '\n';
+            csv += prefix + format_number(alpha) + ',' + format_number(sim::plastic_function(h, alpha)) + '\n';
         }
     }
     return csv;

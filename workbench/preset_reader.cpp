@@ -128,6 +128,13 @@ long long ObjectReader::integer_or(const std::string& key, long long fallback, l
     return n;
 }
 
+bool ObjectReader::boolean_or(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    const nlohmann::json& v = field(key);
+    if (!v.is_boolean()) fail(key, "expected true or false, found " + describe_json(v));
+    return v.get<bool>();
+}
+
 std::string ObjectReader::text(const std::string& key) const {
     const nlohmann::json& v = field(key);
     if (!v.is_string()) fail(key, "expected a string, found " + describe_json(v));

@@ -47,6 +47,7 @@ public:
     double number(const std::string& key, const Range& range) const;
     double number_or(const std::string& key, double fallback, const Range& range) const;
     long long integer_or(const std::string& key, long long fallback, long long min, long long max) const;
+    bool boolean_or(const std::string& key, bool fallback) const;
     std::string text(const std::string& key) const;
     std::string text_or(const std::string& key, const std::string& fallback) const;
     std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;

@@ -140,9 +140,37 @@ Material read_material(const ObjectReader& r) {
 
 Specimen read_specimen(const ObjectReader& r) {
     Specimen s;
-    s.kind = r.choice("kind", {"micromodel"});
+    s.kind = r.choice("kind", {"micromodel", "square", "hexagonal", "irregular"});
     s.radius = r.number_or("radius", s.radius, Range::positive("m"));
     s.thickness = r.number_or("thickness", s.thickness, Range::positive("m"));
+    if (s.is_assembly()) {
+        s.columns = int(r.integer_or("columns", s.columns, 2, 2000));
+        s.rows = int(r.integer_or("rows", s.rows, 3, 2000));
+        s.bond_tolerance = r.number_or("bond_tolerance", s.bond_tolerance, Range::between(0.0, 1.0, "× R̄"));
+    }
+    if (s.kind == "irregular") {
+        s.lattice = r.choice("lattice", {"square", "hexagonal"});
+        s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
+        s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 0.5, "× R"));
+        s.perturbation.fraction = r.number_or("fraction", 1.0, Range::between(0.0, 1.0, ""));
+        s.perturbation.radius_scatter = r.number_or("radius_scatter", 0.0, Range::between(0.0, 0.5, "× R"));
+        s.configurations = int(r.integer_or("configurations", 1, 1, 100));
+    } else {
+        s.lattice = s.kind == "hexagonal" ? "hexagonal" : "square";
+    }
+    r.finish();
+    return s;
+}
+
+Solver read_solver(const ObjectReader& r) {
+    Solver s;
+    s.kind = r.choice("kind", {"explicit"});
+    sim::ExplicitSettings& e = s.explicit_settings;
+    e.threads = int(r.integer_or("threads", e.threads, 1, 256));
+    e.local_damping = r.number_or("local_damping", e.local_damping, {0.0, 1.0, false, true, ""});
+    e.viscous_damping = r.number_or("viscous_damping", e.viscous_damping, Range::between(0.0, 1.0, "of critical"));
+    e.safety = r.number_or("safety", e.safety, {0.0, 1.0, true, false, "of the critical time step"});
+    e.density_scaling = r.number_or("density_scaling", e.density_scaling, Range::between(1.0, 1e12, ""));
     r.finish();
     return s;
 }
@@ -176,8 +204,23 @@ std::vector<Family> read_families(const ObjectReader& test) {
     return families;
 }
 
-Test read_test(const ObjectReader& r, const Material& material) {
+Test read_test(const ObjectReader& r, const Material& material, const Specimen& specimen) {
     Test t;
+    if (specimen.is_assembly()) {
+        t.kind = r.choice("kind", {"traction", "compression"});
+        sim::UniaxialProtocol& u = t.uniaxial;
+        u.tension = t.kind == "traction";
+        u.strain_rate = r.number("strain_rate", Range::positive("1/s"));
+        u.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
+        u.stop_fraction = r.number_or("stop_fraction", 0.02, {0.0, 1.0, false, true, ""});
+        u.stop_hold_steps = r.integer_or("stop_hold_steps", u.stop_hold_steps, 1, 1000000000);
+        u.max_steps = r.integer_or("max_steps", u.max_steps, 1, 1000000000000LL);
+        u.affine_start = r.boolean_or("affine_start", u.affine_start);
+        u.ramp_steps = r.integer_or("ramp_steps", u.ramp_steps, 0, 1000000000);
+        t.strain_rate = u.strain_rate;
+        r.finish();
+        return t;
+    }
     t.kind = r.choice("kind", {"traction", "compression", "cyclic_traction", "shear"});
     sim::MicroProtocol& p = t.protocol;
     p.kind = t.kind == "traction"      ? sim::MicroTestKind::traction
@@ -237,11 +280,15 @@ Scenario read_scenario(const std::string& file, const json& document) {
     s.source = top.text_or("source", "");
     s.material = read_material(top.object("material"));
     s.specimen = read_specimen(top.object("specimen"));
-    s.test = read_test(top.object("test"), s.material);
-    if (top.has("solver"))
+    s.test = read_test(top.object("test"), s.material, s.specimen);
+    if (s.specimen.is_assembly()) {
+        s.solver = read_solver(top.object("solver"));
+    } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
                            "found " + describe_json(top.raw("solver")));
+    }
     s.output = top.has("output") ? read_output(top.object("output")) : Output{};
+    s.test.uniaxial.record_every = s.output.record_every;
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document.dump(2);

@@ -3,7 +3,10 @@
 #pragma once
 
 #include "sim/contact_law.h"
+#include "sim/explicit_solver.h"
 #include "sim/micromodel.h"
+#include "sim/packing.h"
+#include "sim/uniaxial_test.h"
 
 #include <map>
 #include <string>
@@ -18,9 +21,22 @@ struct Material {
 };
 
 struct Specimen {
-    std::string kind;         // "micromodel" (assemblies come with the packing generators)
+    std::string kind;         // micromodel | square | hexagonal | irregular
     double radius = 0.5e-3;   // m
     double thickness = 1.0;   // m
+    // Assemblies:
+    int columns = 25, rows = 50;
+    std::string lattice = "square";   // the regular packing an irregular one perturbs
+    double bond_tolerance = 0.1;      // bond pairs whose gap is below this × R̄
+    sim::Perturbation perturbation;   // irregular: amplitude, fraction, radius scatter, seed
+    int configurations = 1;           // irregular: seeds seed, seed + 1, … (paper §7 uses five)
+
+    bool is_assembly() const { return kind != "micromodel"; }
+};
+
+struct Solver {
+    std::string kind;              // "explicit" (assemblies); absent for the micromodel
+    sim::ExplicitSettings explicit_settings;
 };
 
 // One member of a sensitivity family: overrides applied to the preset, with a label.
@@ -40,6 +56,7 @@ struct Test {
     std::vector<double> normal_stresses;     // shear: the family of p values, Pa
     double strain_rate = 1e-5;               // 1/s; sets the pseudo-time of a quasi-static test
     std::vector<Family> families;            // sensitivity analysis (paper §3)
+    sim::UniaxialProtocol uniaxial;          // assemblies: grips, displacement control
 };
 
 struct Output {
@@ -53,6 +70,7 @@ struct Scenario {
     Material material;
     Specimen specimen;
     Test test;
+    Solver solver;
     Output output;
     std::map<std::string, double> targets;  // result.json key -> laboratory value
     std::string targets_source;

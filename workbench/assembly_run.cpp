@@ -1,0 +1,206 @@
+#include "assembly_run.h"
+
+#include "output_files.h"
+#include "report_common.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace rockdem::workbench {
+
+using nlohmann::json;
+
+BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
+    const Specimen& spec = scenario.specimen;
+    sim::LatticeSpec lattice;
+    lattice.lattice = spec.lattice == "hexagonal" ? sim::Lattice::hexagonal : sim::Lattice::square;
+    lattice.columns = spec.columns;
+    lattice.rows = spec.rows;
+    lattice.radius = spec.radius;
+    sim::Specimen specimen = sim::lattice_specimen(lattice);
+    if (spec.kind == "irregular") {
+        sim::Perturbation p = spec.perturbation;
+        p.seed += std::uint64_t(index);
+        sim::perturb(specimen, p);
+    }
+    BuiltSpecimen built;
+    built.porosity = sim::porosity(specimen);
+    built.frame = {specimen.width, specimen.height};
+    built.row = specimen.row;
+    built.assembly.disks = std::move(specimen.disks);
+    built.assembly.thickness = spec.thickness;
+    built.assembly.disks.set_mass(scenario.material.density, spec.thickness);
+    for (const auto& [i, j] : sim::find_bond_pairs(built.assembly.disks, spec.bond_tolerance))
+        built.assembly.contacts.add(built.assembly.disks, i, j, sim::ContactMode::bonded);
+    return built;
+}
+
+namespace {
+
+AssemblyCurve run_configuration(const Scenario& scenario, int index) {
+    BuiltSpecimen built = build_specimen(scenario, index);
+    AssemblyCurve curve;
+    curve.porosity = built.porosity;
+    curve.disks = built.assembly.disks.size();
+    curve.coordination = sim::coordination_number(built.assembly);
+    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, scenario.solver.explicit_settings,
+                                     scenario.test.uniaxial, built.frame);
+    const sim::Contacts& contacts = built.assembly.contacts;
+    curve.contacts = contacts.size();
+    for (const sim::ContactState& s : contacts.state) (s.mode == sim::ContactMode::frictional ? curve.frictional : curve.bonded)++;
+    if (curve.result.first_crack.contact >= 0) {
+        const std::int32_t c = curve.result.first_crack.contact;
+        curve.first_crack_row = std::min(built.row[contacts.i[c]], built.row[contacts.j[c]]);
+    }
+
+    const double sign = scenario.test.uniaxial.tension ? 1.0 : -1.0;
+    std::vector<double> strain, stress;
+    for (const sim::MacroRow& r : curve.result.rows) {
+        strain.push_back(sign * r.strain);
+        stress.push_back(sign * r.stress);
+    }
+    sim::MetricsOptions options;
+    options.drop_settle = 0.25;
+    curve.metrics = sim::measure_curve(strain, stress, options);
+    // Poisson's ratio over the modulus window: −dε_lat/dε_axial.
+    const double peak = curve.metrics.peak_stress;
+    std::vector<double> axial, lateral;
+    for (std::size_t k = 0; k <= curve.metrics.peak_index && k < stress.size(); ++k) {
+        if (stress[k] >= 0.1 * peak && stress[k] <= 0.4 * peak) {
+            axial.push_back(strain[k]);
+            lateral.push_back(-sign * curve.result.rows[k].lateral_strain);
+        }
+        if (stress[k] >= 0.1 * peak) curve.max_kinetic_ratio_to_peak = std::max(curve.max_kinetic_ratio_to_peak, curve.result.rows[k].kinetic_ratio);
+    }
+    curve.poisson_ratio = sim::least_squares_slope(axial, lateral);
+    return curve;
+}
+
+struct Statistics {
+    double mean = 0, deviation = 0, min = 0, max = 0;
+};
+
+Statistics statistics(const std::vector<double>& v) {
+    Statistics s;
+    if (v.empty()) return s;
+    s.min = *std::min_element(v.begin(), v.end());
+    s.max = *std::max_element(v.begin(), v.end());
+    for (double x : v) s.mean += x;
+    s.mean /= double(v.size());
+    for (double x : v) s.deviation += (x - s.mean) * (x - s.mean);
+    s.deviation = v.size() > 1 ? std::sqrt(s.deviation / double(v.size() - 1)) : 0.0;
+    return s;
+}
+
+json configuration_json(const AssemblyCurve& c, double sign) {
+    const sim::CurveMetrics& m = c.metrics;
+    const sim::FirstCrack& crack = c.result.first_crack;
+    const sim::MacroRow& last = c.result.rows.back();
+    json first_crack = nullptr;
+    if (crack.step >= 0)
+        first_crack = {{"step", crack.step}, {"strain", sign * crack.strain}, {"x_m", crack.x}, {"y_m", crack.y},
+                       {"between_rows", {c.first_crack_row, c.first_crack_row + 1}},
+                       {"mode", crack.tension ? "tension" : "shear"}};
+    return {
+        {"young_modulus_pa", optional_number(m.young_modulus)},
+        {"poisson_ratio", optional_number(c.poisson_ratio)},
+        {"peak_stress_pa", m.peak_stress},
+        {"strain_at_peak", m.strain_at_peak},
+        {"post_peak_drop_fraction", optional_number(m.drop_fraction)},
+        {"post_peak_slope_pa", optional_number(m.post_peak_slope)},
+        {"final_stress_fraction", m.final_fraction},
+        {"broken_tension", last.broken_tension},
+        {"broken_shear", last.broken_shear},
+        {"yielded", last.yielded},
+        {"first_crack", first_crack},
+        {"max_kinetic_ratio_to_peak", c.max_kinetic_ratio_to_peak},
+        {"disks", c.disks},
+        {"contacts", c.contacts},
+        {"contacts_by_kind", {{"bonded", c.bonded}, {"frictional", c.frictional}}},
+        {"coordination_number", c.coordination},
+        {"porosity", c.porosity},
+        {"time_step_s", c.result.time_step},
+        {"steps", c.result.steps},
+        {"stopped_because", c.result.stopped_because},
+    };
+}
+
+}  // namespace
+
+AssemblyRun run_assembly(const Scenario& scenario) {
+    const auto start = std::chrono::steady_clock::now();
+    AssemblyRun run;
+    for (int k = 0; k < scenario.specimen.configurations; ++k) run.configurations.push_back(run_configuration(scenario, k));
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return run;
+}
+
+std::string assembly_curve_csv(const AssemblyRun& run) {
+    std::string csv =
+        "step,time_s,strain,stress_pa,lateral_strain,kinetic_energy_ratio,unbalanced_force_ratio,yielded,softened,"
+        "broken_tension,broken_shear,reclosed,configuration\n";
+    for (std::size_t c = 0; c < run.configurations.size(); ++c) {
+        for (const sim::MacroRow& r : run.configurations[c].result.rows) {
+            csv += std::to_string(r.step) + ',' + format_number(r.time) + ',' + format_number(r.strain) + ',' +
+                   format_number(r.stress) + ',' + format_number(r.lateral_strain) + ',' + format_number(r.kinetic_ratio) + ',' +
+                   format_number(r.unbalanced_ratio) + ',' + std::to_string(r.yielded) + ',' + std::to_string(r.softened) + ',' +
+                   std::to_string(r.broken_tension) + ',' + std::to_string(r.broken_shear) + ',' + std::to_string(r.reclosed) +
+                   ',' + std::to_string(c) + '\n';
+        }
+    }
+    return csv;
+}
+
+std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run) {
+    const double sign = scenario.test.uniaxial.tension ? 1.0 : -1.0;
+    // One configuration: its measures at the top level. Several: their means, with the
+    // statistics and each configuration listed.
+    json result = configuration_json(run.configurations.front(), sign);
+    if (run.configurations.size() > 1) {
+        json list = json::array();
+        json stats = json::object();
+        for (const char* key : {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "poisson_ratio"}) {
+            std::vector<double> values;
+            for (const AssemblyCurve& c : run.configurations) {
+                const json v = configuration_json(c, sign)[key];
+                if (v.is_number()) values.push_back(v.get<double>());
+            }
+            const Statistics s = statistics(values);
+            stats[key] = {{"mean", s.mean}, {"standard_deviation", s.deviation}, {"min", s.min}, {"max", s.max}, {"count", values.size()}};
+            result[key] = values.empty() ? json(nullptr) : json(s.mean);
+        }
+        for (const AssemblyCurve& c : run.configurations) list.push_back(configuration_json(c, sign));
+        result["configurations"] = list;
+        result["statistics"] = stats;
+    }
+    std::int64_t steps = 0;
+    for (const AssemblyCurve& c : run.configurations) steps += c.result.steps;
+    result["steps"] = steps;
+    result["name"] = scenario.name;
+    result["rock"] = scenario.material.rock;
+    result["test"] = scenario.test.kind;
+    result["specimen"] = scenario.specimen.kind;
+    result["solver"] = scenario.solver.kind;
+    result["wall_time_s"] = run.wall_time_s;
+    add_targets_and_provenance(result, scenario, scenario.solver.explicit_settings.threads);
+    return result.dump(2) + "\n";
+}
+
+void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
+    write_file_atomically(folder / "preset.json", scenario.document + "\n");
+    write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
+    write_file_atomically(folder / "result.json", assembly_result_json(scenario, run));
+    for (const AssemblyCurve& c : run.configurations) {
+        if (c.result.non_finite_disk < 0) continue;
+        throw std::runtime_error("the run went non-finite at step " + std::to_string(c.result.steps) + " (disk " +
+                                 std::to_string(c.result.non_finite_disk) +
+                                 "): the time step is too large for the contact stiffness (lower solver.safety) "
+                                 "or a parameter is extreme; what was recorded is in " + folder.string());
+    }
+}
+
+}  // namespace rockdem::workbench

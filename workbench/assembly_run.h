@@ -1,0 +1,47 @@
+// Running a disk-assembly scenario (regular or irregular packing between grips) with the
+// explicit solver, and writing its outputs (architecture.md, "Contracts").
+#pragma once
+
+#include "scenario.h"
+#include "sim/curve_metrics.h"
+#include "sim/uniaxial_test.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+struct BuiltSpecimen {
+    sim::Assembly assembly;
+    sim::SpecimenFrame frame;
+    std::vector<std::int32_t> row;  // lattice row of each disk
+    double porosity = 0.0;
+};
+
+// The packing of `scenario` for configuration `index` (seed + index), bonded.
+BuiltSpecimen build_specimen(const Scenario& scenario, int index);
+
+struct AssemblyCurve {
+    sim::UniaxialResult result;
+    sim::CurveMetrics metrics;             // loading sense
+    std::optional<double> poisson_ratio;   // −ε_lat/ε_axial over the modulus window
+    double max_kinetic_ratio_to_peak = 0;  // from 10 % of peak up to the peak
+    std::size_t disks = 0, contacts = 0, bonded = 0, frictional = 0;
+    double coordination = 0.0, porosity = 0.0;
+    std::int32_t first_crack_row = -1;     // the lower row of the first broken contact
+};
+
+struct AssemblyRun {
+    std::vector<AssemblyCurve> configurations;
+    double wall_time_s = 0.0;
+};
+
+AssemblyRun run_assembly(const Scenario& scenario);
+
+std::string assembly_curve_csv(const AssemblyRun& run);
+std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);
+void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+
+}  // namespace rockdem::workbench

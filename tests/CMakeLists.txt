@@ -4,6 +4,7 @@ add_executable(rockdem_tests
   contact_law_test.cpp
   micromodel_test.cpp
   scenario_test.cpp
+  assembly_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -126,8 +126,14 @@ struct NormalBranch {
     const PlasticFunction& h;
     double strength;
     double& alpha;
+    double& h_value;  // cached H(α)
     std::uint32_t yield_event, softened_event;
 };
+
+double cached(double& h_value, const PlasticFunction& h, double alpha) {
+    if (std::isnan(h_value)) h_value = plastic_function(h, alpha);
+    return h_value;
+}
 
 void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
     ContactState& s = u.state;
@@ -135,18 +141,19 @@ void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
     const double trial_n = en * (s.normal_strain - s.normal_plastic_strain);
     const bool tensile = trial_n > 0.0;
     NormalBranch branch = tensile
-        ? NormalBranch{p.tension, p.tension_strength, s.alpha_tension, event_yield_tension, event_softened_tension}
-        : NormalBranch{p.compression, p.compression_strength, s.alpha_compression, event_yield_compression,
-                       event_softened_compression};
+        ? NormalBranch{p.tension, p.tension_strength, s.alpha_tension, s.h_tension, event_yield_tension, event_softened_tension}
+        : NormalBranch{p.compression, p.compression_strength, s.alpha_compression, s.h_compression,
+                       event_yield_compression, event_softened_compression};
     const double sign_n = tensile ? 1.0 : -1.0;
-    const YieldPoint start_n = yield_point(branch.h, branch.strength, branch.alpha);
 
     s.normal_stress = trial_n;
     u.tangent.nn = en;
-    if (std::abs(trial_n) > start_n.strength) {
+    if (std::abs(trial_n) > std::max(0.0, branch.strength + cached(branch.h_value, branch.h, branch.alpha))) {
+        const YieldPoint start_n = yield_point(branch.h, branch.strength, branch.alpha);
         const ReturnMapping rm = return_map(en, branch.h, branch.strength, std::abs(trial_n), branch.alpha);
         s.normal_plastic_strain += sign_n * rm.plastic_multiplier;
         branch.alpha += rm.plastic_multiplier;
+        branch.h_value = plastic_function(branch.h, branch.alpha);
         // On the zero floor the root is Δγ = |σ_tr|/E exactly: keep σ exactly zero.
         s.normal_stress = rm.floored ? 0.0 : sign_n * (std::abs(trial_n) - en * rm.plastic_multiplier);
         u.events |= first_time(s.history, branch.yield_event);
@@ -168,14 +175,15 @@ void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
     const double limit = shear_limit(p, pressure);
     const double trial_t = et * (s.tangential_strain - s.tangential_plastic_strain);
     const double sign_t = trial_t >= 0.0 ? 1.0 : -1.0;
-    const YieldPoint start_t = yield_point(p.shear, limit, s.alpha_shear);
     s.tangential_stress = trial_t;
     u.tangent.tt = et;
     u.tangent.tn = 0.0;
-    if (std::abs(trial_t) > start_t.strength) {
+    if (std::abs(trial_t) > std::max(0.0, limit + cached(s.h_shear, p.shear, s.alpha_shear))) {
+        const YieldPoint start_t = yield_point(p.shear, limit, s.alpha_shear);
         const ReturnMapping rm = return_map(et, p.shear, limit, std::abs(trial_t), s.alpha_shear);
         s.tangential_plastic_strain += sign_t * rm.plastic_multiplier;
         s.alpha_shear += rm.plastic_multiplier;
+        s.h_shear = plastic_function(p.shear, s.alpha_shear);
         s.tangential_stress = rm.floored ? 0.0 : sign_t * (std::abs(trial_t) - et * rm.plastic_multiplier);
         u.events |= first_time(s.history, event_yield_shear);
         const bool snapped = et + start_t.slope < 0.0;

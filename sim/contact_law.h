@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 namespace rockdem::sim {
 
@@ -80,6 +81,11 @@ struct ContactState {
     double initial_gap_strain = 0.0;     // (d0 − R_i − R_j)/ℓ: geometric gap at creation, for frictional contact
     double normal_stress = 0.0;          // σ_n, Pa, tension positive
     double tangential_stress = 0.0;      // σ_t, Pa
+    // H(α) of each branch at its current α, kept so that an elastic step evaluates no power
+    // function (NaN: not computed yet).
+    double h_tension = std::numeric_limits<double>::quiet_NaN();
+    double h_compression = std::numeric_limits<double>::quiet_NaN();
+    double h_shear = std::numeric_limits<double>::quiet_NaN();
     bool in_touch = true;                // a frictional contact is carrying compression
     std::uint32_t history = event_none;  // every event this contact has had (for "first yield" and views)
 };

@@ -30,5 +30,5 @@ add_test(NAME cli_validate COMMAND rockdem validate ${PROJECT_SOURCE_DIR}/preset
 set_tests_properties(cli_validate PROPERTIES PASS_REGULAR_EXPRESSION "valid \\(ideal-material-micro-sensitivity\\)")
 add_test(NAME cli_presets COMMAND rockdem presets)
 set_tests_properties(cli_presets PROPERTIES PASS_REGULAR_EXPRESSION "kimachi-sandstone-micro-traction +Kimachi sandstone")
-add_test(NAME cli_bench COMMAND rockdem bench --json --repeat 1)
+add_test(NAME cli_bench COMMAND rockdem bench --json --quick --repeat 1)
 set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\"")

@@ -34,8 +34,8 @@ std::string refusal(const std::string& text, const std::vector<std::string>& ove
     return "";
 }
 
-std::string kimachi_text() {
-    std::ifstream in(test::preset_path("kimachi-sandstone-micro-traction"));
+std::string preset_text(const std::string& name) {
+    std::ifstream in(test::preset_path(name));
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
@@ -49,7 +49,7 @@ struct BadInput {
 }  // namespace
 
 TEST_CASE("bad presets are refused with the file, the JSON path, what was expected and what was found") {
-    const std::string good = kimachi_text();
+    const std::string good = preset_text("kimachi-sandstone-micro-traction");
     REQUIRE(refusal(good).empty());
     const BadInput cases[] = {
         {{"material.normal_modulus=-4.9e9"}, "--set material.normal_modulus=-4.9e9: material.normal_modulus: expected a number > 0 Pa, found -4.9e+09"},
@@ -59,7 +59,8 @@ TEST_CASE("bad presets are refused with the file, the JSON path, what was expect
         {{"material.friction=12"}, "material.friction: expected a number in [0, 10], found 12"},
         {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number > 0 m, found 0"},
         {{"material.tension.strenght=3e6"}, "material.tension.strenght: unknown field (did you mean \"material.tension.strength\"?)"},
-        {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", found \"sqare\""},
+        {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", found \"sqare\" (did you mean \"square\"?)"},
+        {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
         {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", found \"tracton\" (did you mean \"traction\"?)"},
         {{"test.strain_increment=0"}, "test.strain_increment: expected a number in (0, 0.01], found 0"},
         {{"test.strain_increment=1e-12"}, "test.strain_increment: expected at most 50000000 steps up to max_strain"},
@@ -85,13 +86,38 @@ TEST_CASE("bad presets are refused with the file, the JSON path, what was expect
     }
 }
 
+TEST_CASE("bad assembly presets are refused the same way") {
+    const std::string good = preset_text("kimachi-sandstone-regular-traction");
+    REQUIRE(refusal(good).empty());
+    const BadInput cases[] = {
+        {{"solver.kind=implicit"}, "solver.kind: expected one of \"explicit\", found \"implicit\""},
+        {{"solver.threads=0"}, "solver.threads: expected an integer in [1, 256], found 0"},
+        {{"solver.local_damping=1"}, "solver.local_damping: expected a number in [0, 1), found 1"},
+        {{"solver.safety=1.5"}, "solver.safety: expected a number in (0, 1] of the critical time step, found 1.5"},
+        {{"specimen.columns=1"}, "specimen.columns: expected an integer in [2, 2000], found 1"},
+        {{"specimen.kind=irregular"}, "specimen.lattice: missing; expected a value here"},
+        {{"specimen.kind=irregular", "specimen.lattice=square"}, "specimen.amplitude: missing; expected a value here"},
+        {{"specimen.kind=irregular", "specimen.lattice=square", "specimen.amplitude=0.9"}, "specimen.amplitude: expected a number in [0, 0.5] × R, found 0.9"},
+        {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", found \"shear\""},
+        {{"test.strain_rate=-1"}, "test.strain_rate: expected a number > 0 1/s, found -1"},
+        {{"test.affine_start=1"}, "test.affine_start: expected true or false, found the number 1"},
+        {{"specimen.seed=3"}, "specimen.seed: unknown field"},
+    };
+    for (const BadInput& c : cases) {
+        CAPTURE(c.expected);
+        const std::string message = refusal(good, c.overrides);
+        CHECK(message.find(c.expected) != std::string::npos);
+        if (message.find(c.expected) == std::string::npos) MESSAGE("got: " << message);
+    }
+}
+
 TEST_CASE("malformed JSON, missing fields and deep nesting are refused with their place") {
     const std::string malformed = refusal("{\"name\": \"x\",\n \"material\": {,}}");
     CHECK(malformed.find("bad.json: not valid JSON: at line 2, column 15") != std::string::npos);
     CHECK(refusal("{\"name\": \"x\"}").find("bad.json: material: missing") != std::string::npos);
     CHECK(refusal("[1, 2]").find("bad.json: (top level): expected an object, found an array of 2") != std::string::npos);
     CHECK(refusal(std::string(100, '[') + std::string(100, ']')).find("nested deeper than 64 levels") != std::string::npos);
-    const std::string huge = kimachi_text();
+    const std::string huge = preset_text("kimachi-sandstone-micro-traction");
     std::string infinite = huge;
     infinite.replace(infinite.find("4900000000.0"), 12, "1e999");
     CHECK(refusal(infinite).find("bad.json: not valid JSON: number overflow parsing '1e999'") != std::string::npos);

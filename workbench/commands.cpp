@@ -113,7 +113,28 @@ int presets_command(const PresetsOptions& options) {
     return 0;
 }
 
-int bench_command(const BenchOptions& options) {
+namespace {
+
+void print_bench(const BenchOptions& options, const nlohmann::json& line) {
+    if (options.json) {
+        std::cout << line.dump() << "\n";
+        return;
+    }
+    std::printf("%-44s %7lld disks %8lld contacts %2d thr %7lld steps  %9.3g steps/s  %9.3g contact-updates/s  %7.1f MB",
+                line["case"].get<std::string>().c_str(), line["disks"].get<long long>(), line["contacts"].get<long long>(),
+                line["threads"].get<int>(), line["steps"].get<long long>(), line["steps_per_s"].get<double>(),
+                line["contact_updates_per_s"].get<double>(), line["peak_rss_mb"].get<double>());
+    if (line.contains("us_per_curve")) std::printf("  %.1f us/curve", line["us_per_curve"].get<double>());
+    if (line.contains("end_to_end_s")) std::printf("  end to end %.3g s", line["end_to_end_s"].get<double>());
+    std::printf("\n");
+}
+
+double median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+void bench_micromodels(const BenchOptions& options) {
     for (const fs::path& file : preset_files(options.dir)) {
         const Scenario s = load_scenario(file.string());
         if (s.specimen.kind != "micromodel" || !s.test.families.empty()) continue;
@@ -123,23 +144,71 @@ int bench_command(const BenchOptions& options) {
             run = run_micro(s);
             times.push_back(run.wall_time_s);
         }
-        std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
-        const double median = times[times.size() / 2];
-        const double per_curve_us = median / double(run.curves.size()) * 1e6;
-        const double rate = double(run.steps) / median;
-        if (options.json) {
-            const nlohmann::json line = {
-                {"case", s.name}, {"disks", 2}, {"contacts", 1}, {"threads", 1}, {"steps", run.steps},
-                {"curves", run.curves.size()}, {"repeat", options.repeat}, {"median_wall_s", median},
-                {"us_per_curve", per_curve_us}, {"steps_per_s", rate}, {"contact_updates_per_s", rate},
-                {"peak_rss_mb", peak_rss_mb()},
-            };
-            std::cout << line.dump() << "\n";
-        } else {
-            std::printf("%-40s %8lld steps  %9.1f us/curve  %.3g contact-updates/s (median of %d)\n", s.name.c_str(),
-                        static_cast<long long>(run.steps), per_curve_us, rate, options.repeat);
+        const double t = median(times);
+        const double rate = double(run.steps) / t;
+        print_bench(options, {{"case", s.name}, {"disks", 2}, {"contacts", 1}, {"threads", 1}, {"steps", run.steps},
+                              {"curves", run.curves.size()}, {"repeat", options.repeat}, {"median_wall_s", t},
+                              {"us_per_curve", t / double(run.curves.size()) * 1e6}, {"steps_per_s", rate},
+                              {"disk_steps_per_s", 2.0 * rate}, {"contact_updates_per_s", rate}, {"peak_rss_mb", peak_rss_mb()}});
+    }
+}
+
+// Bonded square packings with the full elasto-plastic law (Kimachi, table 5), loaded in
+// traction in the elastic range: the steady cost of a step.
+void bench_assemblies(const BenchOptions& options) {
+    const Scenario base = load_scenario((fs::path(options.dir) / "kimachi-sandstone-regular-traction.json").string());
+    struct Case { int columns, rows; std::int64_t steps; };
+    std::vector<Case> cases = {{25, 50, 2000}, {100, 200, 300}, {316, 633, 100}};
+    if (options.quick) cases = {{25, 50, 200}, {100, 200, 20}};
+    for (const Case& c : cases) {
+        for (int threads : {1, 2}) {
+            Scenario s = base;
+            s.specimen.columns = c.columns;
+            s.specimen.rows = c.rows;
+            s.solver.explicit_settings.threads = threads;
+            const BuiltSpecimen built = build_specimen(s, 0);
+            // The solver's steps alone: set-up (adjacency, critical time step) is not timed.
+            const double speed = s.test.uniaxial.strain_rate * built.frame.height;
+            std::vector<double> times;
+            for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
+                sim::Assembly assembly = built.assembly;
+                sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
+                const auto start = std::chrono::steady_clock::now();
+                for (std::int64_t step = 0; step < c.steps; ++step) solver.step(speed, 0.0);
+                times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            }
+            const double t = median(times);
+            const double rate = double(c.steps) / t;
+            print_bench(options, {{"case", "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction"},
+                                  {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
+                                  {"threads", threads}, {"steps", c.steps}, {"median_wall_s", t}, {"steps_per_s", rate},
+                                  {"disk_steps_per_s", rate * double(built.assembly.disks.size())},
+                                  {"contact_updates_per_s", rate * double(built.assembly.contacts.size())},
+                                  {"peak_rss_mb", peak_rss_mb()}});
         }
     }
+    // The 1250-disk Kimachi traction test end to end, as `rockdem run` does it.
+    std::vector<double> times;
+    AssemblyRun run;
+    for (int k = 0; k < (options.quick ? 1 : 3); ++k) {
+        run = run_assembly(base);
+        times.push_back(run.wall_time_s);
+    }
+    const AssemblyCurve& c = run.configurations.front();
+    const double t = median(times);
+    print_bench(options, {{"case", base.name + " (end to end)"}, {"disks", c.disks}, {"contacts", c.contacts},
+                          {"threads", base.solver.explicit_settings.threads}, {"steps", c.result.steps},
+                          {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", double(c.result.steps) / t},
+                          {"disk_steps_per_s", double(c.result.steps * std::int64_t(c.disks)) / t},
+                          {"contact_updates_per_s", double(c.result.steps * std::int64_t(c.contacts)) / t},
+                          {"peak_rss_mb", peak_rss_mb()}});
+}
+
+}  // namespace
+
+int bench_command(const BenchOptions& options) {
+    bench_micromodels(options);
+    bench_assemblies(options);
     return 0;
 }
 

@@ -27,6 +27,7 @@ struct PresetsOptions {
 
 struct BenchOptions {
     bool json = false;
+    bool quick = false;  // small cases only (for the test suite)
     int repeat = 21;
     std::string dir = ROCKDEM_PRESET_DIR;
 };

@@ -156,6 +156,11 @@ std::string ObjectReader::choice(const std::string& key, const std::vector<std::
     fail(key, "expected one of " + list + ", found \"" + s + "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
 }
 
+std::string ObjectReader::choice_or(const std::string& key, const std::vector<std::string>& allowed,
+                                    const std::string& fallback) const {
+    return has(key) ? choice(key, allowed) : fallback;
+}
+
 std::vector<double> ObjectReader::numbers_or(const std::string& key, const Range& range) const {
     std::vector<double> out;
     if (!has(key)) return out;

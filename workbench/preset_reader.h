@@ -51,6 +51,7 @@ public:
     std::string text(const std::string& key) const;
     std::string text_or(const std::string& key, const std::string& fallback) const;
     std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
+    std::string choice_or(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback) const;
     std::vector<double> numbers_or(const std::string& key, const Range& range) const;
     ObjectReader object(const std::string& key) const;
     // The objects of an array field, each with its own path ("key[i]").

@@ -57,6 +57,7 @@ struct Test {
     double strain_rate = 1e-5;               // 1/s; sets the pseudo-time of a quasi-static test
     std::vector<Family> families;            // sensitivity analysis (paper §3)
     sim::UniaxialProtocol uniaxial;          // assemblies: grips, displacement control
+    std::string lateral = "free";            // grips free to move sideways (lubricated) or fixed
 };
 
 struct Output {

@@ -49,6 +49,26 @@ void Contacts::add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMo
     moment_j.push_back(0.0);
 }
 
+double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d) {
+    return (disks.y[d] - wall.y) * wall.facing - disks.radius[d];
+}
+
+void WallContacts::add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w) {
+    const double gap = wall_gap(disks, walls[w], d);
+    disk.push_back(d);
+    wall.push_back(w);
+    length.push_back(disks.radius[d]);
+    rest_gap.push_back(gap);
+    ContactState s;
+    s.mode = ContactMode::frictional;
+    s.initial_gap_strain = gap / disks.radius[d];
+    s.in_touch = gap < 0.0;
+    state.push_back(s);
+    fx.push_back(0.0);
+    fy.push_back(0.0);
+    moment.push_back(0.0);
+}
+
 void Adjacency::build(std::size_t disk_count, const Contacts& contacts) {
     offset.assign(disk_count + 1, 0);
     for (std::size_t c = 0; c < contacts.size(); ++c) {

@@ -48,9 +48,32 @@ struct Adjacency {
     void build(std::size_t disk_count, const Contacts& contacts);
 };
 
+// A rigid platen: the horizontal line y, moving with a prescribed velocity; `facing` is +1
+// for the bottom platen (its contacts push disks up) and −1 for the top one.
+struct Wall {
+    double y = 0.0, y0 = 0.0;  // m
+    double facing = 1.0;
+};
+
+// Frictional disk–wall contacts (unilateral, Coulomb; model.md §2 with R̄ = R_i).
+struct WallContacts {
+    std::vector<std::int32_t> disk, wall;
+    std::vector<double> length;     // ℓ = w = R_i, m
+    std::vector<double> rest_gap;   // gap at creation (y − y_wall) facing − R_i, m
+    std::vector<ContactState> state;
+    std::vector<double> fx, fy, moment;  // on the disk, N and N m
+
+    std::size_t size() const { return disk.size(); }
+    void add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w);
+};
+
+double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d);  // m, negative when overlapping
+
 struct Assembly {
     Disks disks;
     Contacts contacts;
+    std::vector<Wall> walls;         // platens: [0] bottom, [1] top (none for grip tests)
+    WallContacts wall_contacts;
     double thickness = 1.0;  // t, m
 };
 

@@ -38,11 +38,15 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
         if (d.role[k] == DiskRole::bottom_grip) { bottom += d.y0[k]; ++bottoms; }
     }
     reference_height_.assign(n, 0.0);
-    if (tops > 0 && bottoms > 0) {
+    if (a_.walls.size() == 2) {
+        bottom = a_.walls[0].y0;
+        top = a_.walls[1].y0;
+    } else if (tops > 0 && bottoms > 0) {
         top /= double(tops);
         bottom /= double(bottoms);
-        for (std::size_t k = 0; k < n; ++k) reference_height_[k] = (d.y0[k] - bottom) / (top - bottom);
     }
+    if (top > bottom)
+        for (std::size_t k = 0; k < n; ++k) reference_height_[k] = (d.y0[k] - bottom) / (top - bottom);
 
     dt_ = settings_.safety * critical_time_step();
 
@@ -54,6 +58,54 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
     for (std::size_t c = 0; c < a_.contacts.size(); ++c) pair_keys_.push_back(pair_key(a_.contacts.i[c], a_.contacts.j[c], n));
     std::sort(pair_keys_.begin(), pair_keys_.end());
     set_dashpots(0);
+    wall_contact_of_.assign(a_.walls.size() * n, -1);
+    for (std::size_t c = 0; c < a_.wall_contacts.size(); ++c)
+        wall_contact_of_[a_.wall_contacts.wall[c] * n + a_.wall_contacts.disk[c]] = std::int32_t(c);
+    add_wall_contacts();
+    wall_params_ = params_;
+    wall_params_.friction = settings_.wall_friction;
+}
+
+void ExplicitSolver::add_wall_contacts() {
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    for (std::size_t w = 0; w < a_.walls.size(); ++w)
+        for (std::size_t k = 0; k < n; ++k)
+            if (wall_contact_of_[w * n + k] < 0 && wall_gap(d, a_.walls[w], std::int32_t(k)) < 2.0 * detection_margin_) {
+                wall_contact_of_[w * n + k] = std::int32_t(a_.wall_contacts.size());
+                a_.wall_contacts.add(d, a_.walls, std::int32_t(k), std::int32_t(w));
+            }
+}
+
+// Disk–wall contacts, in contact order: few (one row per platen), so not worth threads.
+void ExplicitSolver::wall_forces() {
+    const Disks& d = a_.disks;
+    WallContacts& c = a_.wall_contacts;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::int32_t i = c.disk[k];
+        const Wall& wall = a_.walls[c.wall[k]];
+        const double length = c.length[k];
+        // The normal points from the disk to the wall; the wall's material point does not spin.
+        const double nx = 0.0, ny = -wall.facing, sx = -ny, sy = nx;
+        const double wall_velocity = c.wall[k] == 0 ? bottom_velocity_ : top_velocity_;
+        const double normal_strain = (wall_gap(d, wall, i) - c.rest_gap[k]) / length;
+        const double slip_rate = (0.0 - d.vx[i]) * sx + (wall_velocity - d.vy[i]) * sy - d.radius[i] * d.omega[i];
+        ContactState& state = c.state[k];
+        state = update_contact(wall_params_, length, state, normal_strain - state.normal_strain, slip_rate * dt_ / length).state;
+        const double area = length * a_.thickness;
+        const double fn = state.normal_stress * area, ft = state.tangential_stress * area;
+        c.fx[k] = fn * nx + ft * sx;
+        c.fy[k] = fn * ny + ft * sy;
+        c.moment[k] = d.radius[i] * ft;
+    }
+}
+
+double ExplicitSolver::wall_force(std::size_t wall) const {
+    const WallContacts& c = a_.wall_contacts;
+    double f = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (std::size_t(c.wall[k]) == wall) f -= c.fy[k];
+    return f;
 }
 
 // The critical step of central differences, 2/√λ_max of M⁻¹K, with K the elastic stiffness
@@ -123,6 +175,7 @@ StepReport ExplicitSolver::step(double top_velocity, double bottom_velocity) {
     top_velocity_ = top_velocity;
     bottom_velocity_ = bottom_velocity;
     contact_forces(report);
+    wall_forces();
     gather();
     integrate(top_velocity, bottom_velocity);
     if (moved_since_search_ > detection_margin_) detect_new_contacts(report);
@@ -203,6 +256,12 @@ void ExplicitSolver::gather() {
         d.fy[k] = fy;
         d.moment[k] = m;
     }
+    const WallContacts& w = a_.wall_contacts;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        d.fx[w.disk[k]] += w.fx[k];
+        d.fy[w.disk[k]] += w.fy[k];
+        d.moment[w.disk[k]] += w.moment[k];
+    }
 }
 
 void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
@@ -234,6 +293,11 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
         moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched_[k]), std::abs(d.y[k] - y_searched_[k])));
     }
     moved_since_search_ = moved;
+    if (a_.walls.size() == 2) {
+        a_.walls[0].y += bottom_velocity * dt;
+        a_.walls[1].y += top_velocity * dt;
+        moved_since_search_ = std::max(moved_since_search_, std::abs(a_.walls[1].y - top_wall_searched_));
+    }
 }
 
 void ExplicitSolver::detect_new_contacts(StepReport& report) {
@@ -258,6 +322,8 @@ void ExplicitSolver::detect_new_contacts(StepReport& report) {
         set_dashpots(before);
     }
     report.new_contacts = std::int32_t(c.size() - before);
+    add_wall_contacts();
+    if (a_.walls.size() == 2) top_wall_searched_ = a_.walls[1].y;
     x_searched_ = d.x;
     y_searched_ = d.y;
     moved_since_search_ = 0.0;

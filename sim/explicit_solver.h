@@ -31,6 +31,7 @@ struct ExplicitSettings {
     double density_scaling = 1.0;   // mass and inertia multiplied by this (Δt grows with its root)
     int threads = 1;
     bool lateral_grips_fixed = false;  // grips free to move sideways (lubricated ends) by default
+    double wall_friction = 0.5;        // Coulomb coefficient of disk–platen contacts
 };
 
 // Counts of this step's contact events, and where the first break was.
@@ -57,6 +58,9 @@ public:
     // Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
     double unbalanced_force_ratio() const;
 
+    // The y force the specimen exerts on platen `wall` (N): compression pushes the top one up.
+    double wall_force(std::size_t wall) const;
+
     // The first non-finite disk state, or −1 (a run stops with this as its diagnosis).
     std::int32_t first_non_finite_disk() const;
 
@@ -66,6 +70,8 @@ private:
     void integrate(double top_velocity, double bottom_velocity);
     void detect_new_contacts(StepReport& report);
     void set_dashpots(std::size_t from_contact);
+    void wall_forces();
+    void add_wall_contacts();
     double critical_time_step() const;
 
     Assembly& a_;
@@ -83,6 +89,9 @@ private:
     double moved_since_search_ = 0.0;  // m, the largest displacement since the last search
     std::vector<double> x_searched_, y_searched_;
     std::vector<std::uint64_t> pair_keys_;  // sorted i × disks + j of every contact
+    std::vector<std::int32_t> wall_contact_of_;  // [wall × disks + disk]: its wall contact, or −1
+    ContactParams wall_params_;                   // the law with the platens' friction
+    double top_wall_searched_ = 0.0;
 };
 
 }  // namespace rockdem::sim

@@ -52,7 +52,9 @@ UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const Expl
     const double dt = solver.time_step();
     const double direction = protocol.tension ? 1.0 : -1.0;
     const double full_speed = direction * protocol.strain_rate * frame.height;  // m/s of the top grip
-    const double top0 = mean_of(d.y0, g.top), bottom0 = mean_of(d.y0, g.bottom);
+    const bool platens = a.walls.size() == 2;
+    const double top0 = platens ? a.walls[1].y0 : mean_of(d.y0, g.top);
+    const double bottom0 = platens ? a.walls[0].y0 : mean_of(d.y0, g.bottom);
     const double width0 = mean_of(d.x0, g.right) - mean_of(d.x0, g.left);
     const double section = frame.width * a.thickness;
 
@@ -66,8 +68,13 @@ UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const Expl
     result.time_step = dt;
     MacroRow running;  // cumulative event counts and the light measures of every step
     const auto measure = [&](MacroRow& row) {
-        row.strain = (mean_of(d.y, g.top) - top0 - (mean_of(d.y, g.bottom) - bottom0)) / frame.height;
-        row.stress = 0.5 * (sum_of(d.fy, g.bottom) - sum_of(d.fy, g.top)) / section;
+        if (platens) {
+            row.strain = (a.walls[1].y - top0 - (a.walls[0].y - bottom0)) / frame.height;
+            row.stress = 0.5 * (solver.wall_force(0) - solver.wall_force(1)) / section;
+        } else {
+            row.strain = (mean_of(d.y, g.top) - top0 - (mean_of(d.y, g.bottom) - bottom0)) / frame.height;
+            row.stress = 0.5 * (sum_of(d.fy, g.bottom) - sum_of(d.fy, g.top)) / section;
+        }
         row.lateral_strain = width0 > 0.0 ? (mean_of(d.x, g.right) - mean_of(d.x, g.left) - width0) / width0 : 0.0;
     };
     const auto record = [&](MacroRow row) {

@@ -135,3 +135,12 @@ TEST_CASE("irregular packings: five seeded configurations, their scatter reporte
     CHECK(result["statistics"]["young_modulus_pa"]["min"].get<double>() == doctest::Approx(lowest));
     CHECK(result["young_modulus_pa"].get<double>() == doctest::Approx(result["statistics"]["young_modulus_pa"]["mean"].get<double>()));
 }
+
+TEST_CASE("platens: compression between rigid frictional walls; two disk-wall springs in the chain") {
+    const workbench::Scenario s = preset("akiyoshi-marble-regular-compression-platens");
+    const auto c = only(workbench::run_assembly(s));
+    // 49 disk–disk and 2 disk–wall springs of stiffness E_n t over 50 rows of 2R: E = E_n × 50/51.
+    CHECK(*c.metrics.young_modulus == doctest::Approx(s.material.contact.normal_modulus * 50.0 / 51.0).epsilon(0.01));
+    CHECK(c.metrics.peak_stress == doctest::Approx(s.material.contact.compression_strength / 2).epsilon(0.02));
+    CHECK(c.max_kinetic_ratio_to_peak < 1e-3);
+}

@@ -30,6 +30,18 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     BuiltSpecimen built;
     built.porosity = sim::porosity(specimen);
     built.frame = {specimen.width, specimen.height};
+    if (scenario.test.loading == "platens") {
+        // Every row is free; the platens touch the lowest and highest disk surfaces.
+        sim::Disks& d = specimen.disks;
+        double low = 1e300, high = -1e300;
+        for (std::size_t k = 0; k < d.size(); ++k) {
+            d.role[k] = sim::DiskRole::free;
+            low = std::min(low, d.y[k] - d.radius[k]);
+            high = std::max(high, d.y[k] + d.radius[k]);
+        }
+        built.assembly.walls = {{low, low, 1.0}, {high, high, -1.0}};
+        built.frame.height = high - low;
+    }
     built.row = specimen.row;
     built.assembly.disks = std::move(specimen.disks);
     built.assembly.thickness = spec.thickness;

@@ -217,6 +217,10 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
         u.max_steps = r.integer_or("max_steps", u.max_steps, 1, 1000000000000LL);
         u.affine_start = r.boolean_or("affine_start", u.affine_start);
         u.ramp_steps = r.integer_or("ramp_steps", u.ramp_steps, 0, 1000000000);
+        t.loading = r.choice_or("loading", {"grips", "platens"}, "grips");
+        if (t.loading == "platens" && t.kind != "compression")
+            r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
+        t.platen_friction = r.number_or("platen_friction", material.contact.friction, Range::between(0.0, 10.0, ""));
         t.lateral = r.choice_or("lateral", {"free", "fixed"}, "free");
         t.strain_rate = u.strain_rate;
         r.finish();
@@ -285,6 +289,7 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (s.specimen.is_assembly()) {
         s.solver = read_solver(top.object("solver"));
         s.solver.explicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
+        s.solver.explicit_settings.wall_friction = s.test.platen_friction;
     } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
                            "found " + describe_json(top.raw("solver")));

@@ -58,6 +58,8 @@ struct Test {
     std::vector<Family> families;            // sensitivity analysis (paper §3)
     sim::UniaxialProtocol uniaxial;          // assemblies: grips, displacement control
     std::string lateral = "free";            // grips free to move sideways (lubricated) or fixed
+    std::string loading = "grips";           // grips (gripped end rows) | platens (rigid frictional walls)
+    double platen_friction = 0.7;            // Coulomb coefficient disk–platen (default: material.friction)
 };
 
 struct Output {

@@ -3,6 +3,7 @@ add_library(rockdem_sim
   assembly.cpp
   contact_law.cpp
   curve_metrics.cpp
+  deposition.cpp
   explicit_solver.cpp
   micromodel.cpp
   packing.cpp

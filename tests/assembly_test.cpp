@@ -144,3 +144,28 @@ TEST_CASE("platens: compression between rigid frictional walls; two disk-wall sp
     CHECK(c.metrics.peak_stress == doctest::Approx(s.material.contact.compression_strength / 2).epsilon(0.02));
     CHECK(c.max_kinetic_ratio_to_peak < 1e-3);
 }
+
+TEST_CASE("random dense packing by deposition: no overlaps, every disk supported, measured porosity and coordination") {
+    const workbench::Scenario s = preset("kimachi-sandstone-random-traction");
+    const workbench::BuiltSpecimen b = workbench::build_specimen(s, 0);
+    const sim::Disks& d = b.assembly.disks;
+    CHECK(d.size() > 1100);
+    double worst = 0.0;
+    for (const auto& [i, j] : sim::find_bond_pairs(d, 0.0))
+        worst = std::min(worst, std::hypot(d.x[i] - d.x[j], d.y[i] - d.y[j]) - d.radius[i] - d.radius[j]);
+    CHECK(worst > -1e-12);
+    CHECK(b.porosity > 0.15);
+    CHECK(b.porosity < 0.25);
+    CHECK(sim::coordination_number(b.assembly) > 3.5);
+    double smallest = 1.0, largest = 0.0;
+    for (double r : d.radius) {
+        smallest = std::min(smallest, r);
+        largest = std::max(largest, r);
+    }
+    CHECK(smallest >= 0.35e-3);
+    CHECK(largest <= 0.65e-3);
+    CHECK(largest / smallest > 1.5);  // polydisperse
+    // A different seed, a different packing; the same seed, the same one.
+    CHECK(workbench::build_specimen(s, 1).assembly.disks.x != d.x);
+    CHECK(workbench::build_specimen(s, 0).assembly.disks.x == d.x);
+}

@@ -21,7 +21,19 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     lattice.columns = spec.columns;
     lattice.rows = spec.rows;
     lattice.radius = spec.radius;
-    sim::Specimen specimen = sim::lattice_specimen(lattice);
+    sim::Specimen specimen;
+    if (spec.kind == "random") {
+        // The footprint of the lattice of the same columns × rows.
+        sim::DepositionSpec deposition;
+        deposition.width = 2.0 * spec.radius * spec.columns;
+        deposition.height = 2.0 * spec.radius * spec.rows;
+        deposition.mean_radius = spec.radius;
+        deposition.radius_spread = spec.radius_spread;
+        deposition.seed = spec.perturbation.seed + std::uint64_t(index);
+        specimen = sim::deposit_packing(deposition);
+    } else {
+        specimen = sim::lattice_specimen(lattice);
+    }
     if (spec.kind == "irregular") {
         sim::Perturbation p = spec.perturbation;
         p.seed += std::uint64_t(index);

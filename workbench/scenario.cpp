@@ -140,7 +140,7 @@ Material read_material(const ObjectReader& r) {
 
 Specimen read_specimen(const ObjectReader& r) {
     Specimen s;
-    s.kind = r.choice("kind", {"micromodel", "square", "hexagonal", "irregular"});
+    s.kind = r.choice("kind", {"micromodel", "square", "hexagonal", "irregular", "random"});
     s.radius = r.number_or("radius", s.radius, Range::positive("m"));
     s.thickness = r.number_or("thickness", s.thickness, Range::positive("m"));
     if (s.is_assembly()) {
@@ -154,6 +154,10 @@ Specimen read_specimen(const ObjectReader& r) {
         s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 0.5, "× R"));
         s.perturbation.fraction = r.number_or("fraction", 1.0, Range::between(0.0, 1.0, ""));
         s.perturbation.radius_scatter = r.number_or("radius_scatter", 0.0, Range::between(0.0, 0.5, "× R"));
+        s.configurations = int(r.integer_or("configurations", 1, 1, 100));
+    } else if (s.kind == "random") {
+        s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
+        s.radius_spread = r.number_or("radius_spread", s.radius_spread, {0.0, 1.0, false, true, "× R"});
         s.configurations = int(r.integer_or("configurations", 1, 1, 100));
     } else {
         s.lattice = s.kind == "hexagonal" ? "hexagonal" : "square";

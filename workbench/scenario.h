@@ -3,6 +3,7 @@
 #pragma once
 
 #include "sim/contact_law.h"
+#include "sim/deposition.h"
 #include "sim/explicit_solver.h"
 #include "sim/micromodel.h"
 #include "sim/packing.h"
@@ -21,7 +22,7 @@ struct Material {
 };
 
 struct Specimen {
-    std::string kind;         // micromodel | square | hexagonal | irregular
+    std::string kind;         // micromodel | square | hexagonal | irregular | random
     double radius = 0.5e-3;   // m
     double thickness = 1.0;   // m
     // Assemblies:
@@ -29,7 +30,8 @@ struct Specimen {
     std::string lattice = "square";   // the regular packing an irregular one perturbs
     double bond_tolerance = 0.1;      // bond pairs whose gap is below this × R̄
     sim::Perturbation perturbation;   // irregular: amplitude, fraction, radius scatter, seed
-    int configurations = 1;           // irregular: seeds seed, seed + 1, … (paper §7 uses five)
+    int configurations = 1;           // irregular, random: seeds seed, seed + 1, … (paper §7 uses five)
+    double radius_spread = 0.3;       // random: radii uniform in R × [1 − spread, 1 + spread]
 
     bool is_assembly() const { return kind != "micromodel"; }
 };

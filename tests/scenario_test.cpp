@@ -59,7 +59,7 @@ TEST_CASE("bad presets are refused with the file, the JSON path, what was expect
         {{"material.friction=12"}, "material.friction: expected a number in [0, 10], found 12"},
         {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number > 0 m, found 0"},
         {{"material.tension.strenght=3e6"}, "material.tension.strenght: unknown field (did you mean \"material.tension.strength\"?)"},
-        {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", found \"sqare\" (did you mean \"square\"?)"},
+        {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", \"random\", found \"sqare\" (did you mean \"square\"?)"},
         {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
         {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", found \"tracton\" (did you mean \"traction\"?)"},
         {{"test.strain_increment=0"}, "test.strain_increment: expected a number in (0, 0.01], found 0"},

@@ -1,0 +1,63 @@
+#include "canvas.h"
+
+#include "gl.h"
+
+#include <imgui_impl_opengl3.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace rockdem::render {
+
+std::string font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
+
+Canvas::Canvas(int width, int height) : context_(width, height) {
+    // AddFontFromFileTTF aborts on a missing file: check first.
+    if (!std::filesystem::exists(font_path()))
+        throw std::runtime_error("font " + font_path() + " not found: apt-get install -y fonts-dejavu-core");
+    IMGUI_CHECKVERSION();
+    imgui_ = ImGui::CreateContext();
+    ImGui::SetCurrentContext(imgui_);
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.LogFilename = nullptr;
+    io.DisplaySize = ImVec2(float(width), float(height));
+    io.DeltaTime = 1.0f / 60.0f;
+    const float scale = float(height) / 960.0f;  // labels keep their size relative to the frame
+    fonts_.body = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 17.0f * scale);
+    fonts_.title = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 23.0f * scale);
+    if (!fonts_.body || !fonts_.title) throw std::runtime_error("cannot load " + font_path());
+    io.FontDefault = fonts_.body;
+    if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui's OpenGL3 backend failed to start");
+    primitives_ = std::make_unique<PrimitiveRenderer>();
+}
+
+Canvas::~Canvas() {
+    primitives_.reset();
+    ImGui::SetCurrentContext(imgui_);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext(imgui_);
+}
+
+ImDrawList* Canvas::begin() {
+    context_.make_current();
+    ImGui::SetCurrentContext(imgui_);
+    disks.clear();
+    segments.clear();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui::NewFrame();
+    return ImGui::GetForegroundDrawList();
+}
+
+Image Canvas::finish(std::uint32_t background) {
+    ImGui::Render();
+    glViewport(0, 0, width(), height());
+    const ImVec4 c = ImGui::ColorConvertU32ToFloat4(background);
+    glClearColor(c.x, c.y, c.z, c.w);
+    glClear(GL_COLOR_BUFFER_BIT);
+    primitives_->draw(disks, segments, width(), height());
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    return context_.read_pixels();
+}
+
+}  // namespace rockdem::render

@@ -1,0 +1,50 @@
+// One render job: an offscreen context, an ImGui context with a TrueType font, ImGui's
+// OpenGL3 backend and the instanced disk/segment layer. A frame is: begin(), fill `disks`,
+// `segments` and the draw list, finish() -> pixels. Same inputs, same pixels.
+#pragma once
+
+#include "offscreen.h"
+#include "primitives.h"
+
+#include <imgui.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rockdem::render {
+
+struct Fonts {
+    ImFont* body = nullptr;   // labels, ticks
+    ImFont* title = nullptr;  // titles
+};
+
+class Canvas {
+public:
+    Canvas(int width, int height);  // throws std::runtime_error (no context, no font)
+    ~Canvas();
+    Canvas(const Canvas&) = delete;
+    Canvas& operator=(const Canvas&) = delete;
+
+    int width() const { return context_.width(); }
+    int height() const { return context_.height(); }
+    const Fonts& fonts() const { return fonts_; }
+
+    // Starts a frame; the returned list draws over the disk/segment layer.
+    ImDrawList* begin();
+    Image finish(std::uint32_t background = 0xffffffff);
+
+    std::vector<DiskInstance> disks;
+    std::vector<SegmentInstance> segments;
+
+private:
+    OffscreenContext context_;
+    ImGuiContext* imgui_ = nullptr;
+    Fonts fonts_;
+    std::unique_ptr<PrimitiveRenderer> primitives_;
+};
+
+// The DejaVu font rockdem draws its labels with (Debian fonts-dejavu-core).
+std::string font_path();
+
+}  // namespace rockdem::render

@@ -4,8 +4,10 @@
 # of the OSMesa context (stack-notes.md). OpenGL::GL is deliberately not linked.
 set(imgui_backends /usr/share/doc/libimgui-dev/examples/backends)
 add_library(rockdem_render
+  animation.cpp
   canvas.cpp
   offscreen.cpp
+  packing_view.cpp
   plot.cpp
   png.cpp
   primitives.cpp
@@ -17,4 +19,5 @@ set_source_files_properties(${imgui_backends}/imgui_impl_opengl3.cpp PROPERTIES
   COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/gl.h;-w")
 find_package(ZLIB REQUIRED)
-target_link_libraries(rockdem_render PUBLIC rockdem::sim PkgConfig::IMGUI PkgConfig::STB PRIVATE PkgConfig::OSMESA ZLIB::ZLIB rockdem_options)
+find_package(GIF REQUIRED)
+target_link_libraries(rockdem_render PUBLIC rockdem::sim PkgConfig::IMGUI PkgConfig::STB PRIVATE PkgConfig::OSMESA ZLIB::ZLIB GIF::GIF rockdem_options)

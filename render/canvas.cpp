@@ -24,8 +24,14 @@ Canvas::Canvas(int width, int height) : context_(width, height) {
     io.DisplaySize = ImVec2(float(width), float(height));
     io.DeltaTime = 1.0f / 60.0f;
     const float scale = float(height) / 960.0f;  // labels keep their size relative to the frame
-    fonts_.body = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 17.0f * scale);
-    fonts_.title = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 23.0f * scale);
+    // Latin-1 plus the Greek letters, punctuation (‰, –, ·) and mathematical signs labels use.
+    ImFontGlyphRangesBuilder builder;
+    builder.AddRanges(io.Fonts->GetGlyphRangesDefault());
+    static const ImWchar extra[] = {0x0370, 0x03FF, 0x2000, 0x206F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+    builder.AddRanges(extra);
+    builder.BuildRanges(&glyph_ranges_);
+    fonts_.body = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 17.0f * scale, nullptr, glyph_ranges_.Data);
+    fonts_.title = io.Fonts->AddFontFromFileTTF(font_path().c_str(), 23.0f * scale, nullptr, glyph_ranges_.Data);
     if (!fonts_.body || !fonts_.title) throw std::runtime_error("cannot load " + font_path());
     io.FontDefault = fonts_.body;
     if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui's OpenGL3 backend failed to start");

@@ -40,6 +40,7 @@ public:
 private:
     OffscreenContext context_;
     ImGuiContext* imgui_ = nullptr;
+    ImVector<ImWchar> glyph_ranges_;  // must outlive the font atlas
     Fonts fonts_;
     std::unique_ptr<PrimitiveRenderer> primitives_;
 };

@@ -190,7 +190,7 @@ void draw_color_bar(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max
         list->AddLine(ImVec2(max.x, y), ImVec2(max.x + 5, y), ink);
         list->AddText(fonts.body, fonts.body->FontSize, ImVec2(max.x + 8, y - 0.5f * fonts.body->FontSize), ink, tick_label(t, step).c_str());
     }
-    text_centered(list, fonts.body, ImVec2(0.5f * (min.x + max.x) + 20.0f, min.y - 1.6f * fonts.body->FontSize), ink, label);
+    list->AddText(fonts.body, fonts.body->FontSize, ImVec2(min.x, min.y - 1.6f * fonts.body->FontSize), ink, label.c_str());
 }
 
 void draw_map(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, const MapSpec& map) {

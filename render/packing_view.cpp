@@ -1,0 +1,220 @@
+#include "packing_view.h"
+
+#include "plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace rockdem::render {
+
+const char* field_name(DiskField field) {
+    switch (field) {
+    case DiskField::axial_stress: return "axial stress σyy (MPa)";
+    case DiskField::displacement: return "displacement (µm)";
+    case DiskField::rotation: return "rotation (mrad)";
+    case DiskField::damage: return "damage: mean α of its contacts";
+    case DiskField::none: break;
+    }
+    return "";
+}
+
+namespace {
+
+const ImU32 ink = IM_COL32(30, 30, 30, 255);
+
+// Contact states as the open-contact views need them.
+enum class Shown { elastic, yielding, softened, broken_tension, broken_shear, reclosed, touching, open };
+
+Shown shown_state(const sim::ContactState& s) {
+    using namespace sim;
+    if (s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear) {
+        if (s.in_touch) return Shown::reclosed;
+        return s.mode == ContactMode::broken_tension ? Shown::broken_tension : Shown::broken_shear;
+    }
+    if (s.mode == ContactMode::frictional) return s.in_touch ? Shown::touching : Shown::open;
+    if (s.history & (event_softened_tension | event_softened_compression | event_softened_shear)) return Shown::softened;
+    if (s.history & (event_yield_tension | event_yield_compression | event_yield_shear)) return Shown::yielding;
+    return Shown::elastic;
+}
+
+ImU32 state_color(Shown s) {
+    switch (s) {
+    case Shown::elastic: return IM_COL32(70, 70, 70, 200);
+    case Shown::yielding: return IM_COL32(255, 150, 0, 255);
+    case Shown::softened: return IM_COL32(160, 60, 200, 255);
+    case Shown::broken_tension: return IM_COL32(220, 20, 30, 255);
+    case Shown::broken_shear: return IM_COL32(20, 90, 230, 255);
+    case Shown::reclosed: return IM_COL32(20, 170, 60, 255);
+    case Shown::touching: return IM_COL32(130, 130, 130, 200);
+    case Shown::open: return 0;
+    }
+    return 0;
+}
+
+const char* state_label(Shown s) {
+    switch (s) {
+    case Shown::elastic: return "elastic";
+    case Shown::yielding: return "yielding";
+    case Shown::softened: return "softened to zero";
+    case Shown::broken_tension: return "broken in tension";
+    case Shown::broken_shear: return "broken in shear";
+    case Shown::reclosed: return "re-closed";
+    case Shown::touching: return "frictional";
+    case Shown::open: return "";
+    }
+    return "";
+}
+
+// Per-disk values of the field (Love–Weber stress for σyy: Σ f_y l_y / (π R² t)).
+std::vector<double> field_values(const sim::Assembly& a, DiskField field) {
+    const sim::Disks& d = a.disks;
+    const sim::Contacts& c = a.contacts;
+    std::vector<double> v(d.size(), 0.0), count(d.size(), 0.0);
+    switch (field) {
+    case DiskField::displacement:
+        for (std::size_t k = 0; k < d.size(); ++k) v[k] = std::hypot(d.x[k] - d.x0[k], d.y[k] - d.y0[k]) * 1e6;
+        break;
+    case DiskField::rotation:
+        for (std::size_t k = 0; k < d.size(); ++k) v[k] = d.theta[k] * 1e3;
+        break;
+    case DiskField::axial_stress:
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i], dist = std::hypot(dx, dy);
+            // Force on i is (fx, fy) at its branch R_i n; on j the opposite at −R_j n.
+            v[i] += c.fy[k] * d.radius[i] * dy / dist;
+            v[j] += c.fy[k] * d.radius[j] * dy / dist;
+        }
+        for (std::size_t k = 0; k < d.size(); ++k) v[k] = v[k] / (M_PI * d.radius[k] * d.radius[k] * a.thickness) / 1e6;
+        break;
+    case DiskField::damage:
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const sim::ContactState& s = c.state[k];
+            const double alpha = s.alpha_tension + s.alpha_compression + s.alpha_shear;
+            v[c.i[k]] += alpha;
+            v[c.j[k]] += alpha;
+            count[c.i[k]] += 1.0;
+            count[c.j[k]] += 1.0;
+        }
+        for (std::size_t k = 0; k < d.size(); ++k) v[k] = count[k] > 0 ? v[k] / count[k] : 0.0;
+        break;
+    case DiskField::none: break;
+    }
+    return v;
+}
+
+}  // namespace
+
+void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::Assembly& a,
+                  const PackingStyle& style) {
+    const sim::Disks& d = a.disks;
+    const Fonts& fonts = canvas.fonts();
+    const float body = fonts.body->FontSize;
+    const bool colored = style.field != DiskField::none;
+    // The drawing area: title above, legend and colour bar to the right, scale bar below.
+    const ImVec2 a0(region_min.x + body, region_min.y + 2.2f * body);
+    const ImVec2 a1(region_max.x - 12.5f * body, region_max.y - 2.6f * body);
+
+    const auto drawn_x = [&](std::size_t k) { return d.x0[k] + style.magnification * (d.x[k] - d.x0[k]); };
+    const auto drawn_y = [&](std::size_t k) { return d.y0[k] + style.magnification * (d.y[k] - d.y0[k]); };
+    double x0 = style.view_x0, y0 = style.view_y0, x1 = style.view_x1, y1 = style.view_y1;
+    if (!(x1 > x0 && y1 > y0)) {
+        x0 = y0 = 1e300;
+        x1 = y1 = -1e300;
+        for (std::size_t k = 0; k < d.size(); ++k) {
+            x0 = std::min(x0, drawn_x(k) - d.radius[k]);
+            x1 = std::max(x1, drawn_x(k) + d.radius[k]);
+            y0 = std::min(y0, drawn_y(k) - d.radius[k]);
+            y1 = std::max(y1, drawn_y(k) + d.radius[k]);
+        }
+        for (const sim::Wall& w : a.walls) { y0 = std::min(y0, w.y); y1 = std::max(y1, w.y); }
+    }
+    const double scale = std::min((a1.x - a0.x) / (x1 - x0), (a1.y - a0.y) / (y1 - y0));  // px per m
+    const float ox = a0.x + float(0.5 * ((a1.x - a0.x) - scale * (x1 - x0)));
+    const float oy = a1.y - float(0.5 * ((a1.y - a0.y) - scale * (y1 - y0)));
+    const auto to_px = [&](double x, double y) { return ImVec2(ox + float((x - x0) * scale), oy - float((y - y0) * scale)); };
+
+    const std::vector<double> values = field_values(a, style.field);
+    double low = 0.0, high = 0.0;
+    if (colored && !values.empty()) {
+        low = *std::min_element(values.begin(), values.end());
+        high = *std::max_element(values.begin(), values.end());
+    }
+    const bool signed_map = style.field == DiskField::axial_stress || style.field == DiskField::rotation;
+    if (signed_map) high = low = std::max(std::abs(low), std::abs(high)), low = -high;
+    if (!(high > low)) high = low + 1.0;
+
+    canvas.disks.reserve(d.size());
+    double mean_radius_px = 0.0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const ImVec2 p = to_px(drawn_x(k), drawn_y(k));
+        const float r = float(d.radius[k] * scale);
+        mean_radius_px += r;
+        ImU32 fill = IM_COL32(205, 200, 190, 255);
+        if (colored) {
+            const double t = (values[k] - low) / (high - low);
+            fill = signed_map ? diverging(t) : viridis(t);
+        }
+        if (d.role[k] != sim::DiskRole::free) fill = IM_COL32(120, 120, 130, 255);  // grips
+        canvas.disks.push_back({p.x, p.y, r, fill});
+    }
+    mean_radius_px /= double(std::max<std::size_t>(d.size(), 1));
+
+    // Contacts: at a few pixels per disk the elastic network is a grey fog, so only the
+    // contacts that changed state are drawn then.
+    std::vector<int> counts(8, 0);
+    if (style.contacts) {
+        const sim::Contacts& c = a.contacts;
+        double largest = 0.0;
+        for (const sim::ContactState& s : c.state) largest = std::max(largest, std::abs(s.normal_stress));
+        const bool dense = mean_radius_px < 4.0;
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const Shown s = shown_state(c.state[k]);
+            ++counts[int(s)];
+            if (s == Shown::open || (dense && (s == Shown::elastic || s == Shown::touching))) continue;
+            const ImVec2 p = to_px(drawn_x(c.i[k]), drawn_y(c.i[k])), q = to_px(drawn_x(c.j[k]), drawn_y(c.j[k]));
+            const double force = largest > 0.0 ? std::abs(c.state[k].normal_stress) / largest : 0.0;
+            const bool broken = s == Shown::broken_tension || s == Shown::broken_shear;
+            const float width = broken ? std::max(1.5f, float(0.35 * mean_radius_px)) : float(0.6 + 0.45 * mean_radius_px * force);
+            canvas.segments.push_back({p.x, p.y, q.x, q.y, std::min(width, float(mean_radius_px)), state_color(s)});
+        }
+    }
+    for (const sim::Wall& w : a.walls) {
+        const ImVec2 p = to_px(x0, w.y), q = to_px(x1, w.y);
+        const float thick = std::max(3.0f, 0.4f * float(mean_radius_px));
+        list->AddRectFilled(ImVec2(p.x, p.y - (w.facing > 0 ? 0 : thick)), ImVec2(q.x, q.y + (w.facing > 0 ? thick : 0)), IM_COL32(60, 60, 70, 255));
+    }
+
+    // Title, scale bar, legend, colour bar.
+    list->AddText(fonts.title, fonts.title->FontSize, ImVec2(region_min.x + body, region_min.y + 0.4f * body), ink, style.title.c_str());
+    const double span_mm = (x1 - x0) * 1e3;
+    const std::vector<double> ticks = nice_ticks(0.0, span_mm * 0.3, 1);
+    const double bar_mm = ticks.size() > 1 ? ticks[1] : span_mm * 0.2;
+    const ImVec2 s0(a0.x, region_max.y - 1.2f * body);
+    const float bar_px = float(bar_mm * 1e-3 * scale);
+    list->AddRectFilled(ImVec2(s0.x, s0.y - 4), ImVec2(s0.x + bar_px, s0.y), ink);
+    char text[64];
+    std::snprintf(text, sizeof text, "%g mm", bar_mm);
+    list->AddText(fonts.body, body, ImVec2(s0.x + bar_px + 8, s0.y - 0.75f * body), ink, text);
+    if (style.magnification != 1.0) {
+        std::snprintf(text, sizeof text, "displacements × %g", style.magnification);
+        list->AddText(fonts.body, body, ImVec2(s0.x + bar_px + 6.0f * body, s0.y - 0.75f * body), ink, text);
+    }
+    float ly = a0.y + (colored ? 14.0f : 0.5f) * body;
+    const float lx = region_max.x - 11.5f * body;
+    if (style.contacts) {
+        for (int s = 0; s < 7; ++s) {
+            if (counts[s] == 0) continue;
+            list->AddLine(ImVec2(lx, ly + 0.55f * body), ImVec2(lx + 1.4f * body, ly + 0.55f * body), state_color(Shown(s)), 4.0f);
+            std::snprintf(text, sizeof text, "%s %d", state_label(Shown(s)), counts[s]);
+            list->AddText(fonts.body, body * 0.85f, ImVec2(lx + 1.8f * body, ly + 0.1f * body), ink, text);
+            ly += 1.25f * body;
+        }
+    }
+    if (colored)
+        draw_color_bar(list, fonts, ImVec2(region_max.x - 11.5f * body, a0.y + 2.0f * body),
+                       ImVec2(region_max.x - 10.5f * body, a0.y + 12.0f * body), low, high, field_name(style.field), signed_map);
+}
+
+}  // namespace rockdem::render

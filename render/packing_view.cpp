@@ -187,7 +187,11 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     }
 
     // Title, scale bar, legend, colour bar.
-    list->AddText(fonts.title, fonts.title->FontSize, ImVec2(region_min.x + body, region_min.y + 0.4f * body), ink, style.title.c_str());
+    // The title in the title font if it fits the region, else in the body font.
+    ImFont* title_font = fonts.title;
+    if (title_font->CalcTextSizeA(title_font->FontSize, 1e9f, 0.0f, style.title.c_str()).x > region_max.x - region_min.x - 2.0f * body)
+        title_font = fonts.body;
+    list->AddText(title_font, title_font->FontSize, ImVec2(region_min.x + body, region_min.y + 0.4f * body), ink, style.title.c_str());
     const double span_mm = (x1 - x0) * 1e3;
     const std::vector<double> ticks = nice_ticks(0.0, span_mm * 0.3, 1);
     const double bar_mm = ticks.size() > 1 ? ticks[1] : span_mm * 0.2;

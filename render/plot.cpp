@@ -35,11 +35,13 @@ void text_right(ImDrawList* list, ImFont* font, ImVec2 at, ImU32 color, const st
 // Rotated text for the y-axis title: draw, then rotate the new vertices by −90°.
 void text_vertical(ImDrawList* list, ImFont* font, ImVec2 centre, ImU32 color, const std::string& text) {
     const ImVec2 size = font->CalcTextSizeA(font->FontSize, 1e9f, 0.0f, text.c_str());
+    // Lay the text out horizontally where ImGui's clipping keeps every glyph, then turn it.
+    const ImVec2 laid(std::max(centre.x, 0.5f * size.x + 1.0f), centre.y);
     const int first = list->VtxBuffer.Size;
-    list->AddText(font, font->FontSize, ImVec2(centre.x - size.x * 0.5f, centre.y - size.y * 0.5f), color, text.c_str());
+    list->AddText(font, font->FontSize, ImVec2(laid.x - size.x * 0.5f, laid.y - size.y * 0.5f), color, text.c_str());
     for (int k = first; k < list->VtxBuffer.Size; ++k) {
         ImVec2& p = list->VtxBuffer[k].pos;
-        const float dx = p.x - centre.x, dy = p.y - centre.y;
+        const float dx = p.x - laid.x, dy = p.y - laid.y;
         p = ImVec2(centre.x + dy, centre.y - dx);
     }
 }
@@ -113,7 +115,6 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
     const auto px = [&](double x) { return a.x + float((x - x_lo) / (x_hi - x_lo)) * (b.x - a.x); };
     const auto py = [&](double y) { return b.y - float((y - y_lo) / (y_hi - y_lo)) * (b.y - a.y); };
 
-    list->AddRectFilled(min, max, IM_COL32_WHITE);
     const std::vector<double> xt = nice_ticks(x_lo, x_hi), yt = nice_ticks(y_lo, y_hi);
     const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1.0, ys = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
     for (double t : xt) {
@@ -196,7 +197,6 @@ void draw_color_bar(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max
 void draw_map(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, const MapSpec& map) {
     const float body = fonts.body->FontSize;
     const ImVec2 a(min.x + 4.5f * body, min.y + 2.8f * body), b(max.x - 7.5f * body, max.y - 3.2f * body);
-    list->AddRectFilled(min, max, IM_COL32_WHITE);
     double lo = 1e300, hi = -1e300;
     for (double v : map.values) { lo = std::min(lo, v); hi = std::max(hi, v); }
     if (!(hi > lo)) hi = lo + 1.0;

@@ -4,6 +4,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 add_library(rockdem_workbench
   assembly_run.cpp
   commands.cpp
+  figures.cpp
   micro_run.cpp
   output_files.cpp
   preset_reader.cpp
@@ -13,7 +14,7 @@ add_library(rockdem_workbench
 add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(rockdem_workbench PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
-target_link_libraries(rockdem_workbench PUBLIC rockdem::sim nlohmann_json::nlohmann_json PRIVATE rockdem_options)
+target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json PRIVATE rockdem_options)
 
 add_executable(rockdem main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)

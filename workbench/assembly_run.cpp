@@ -1,5 +1,6 @@
 #include "assembly_run.h"
 
+#include "figures.h"
 #include "output_files.h"
 #include "report_common.h"
 
@@ -7,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,14 +67,17 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
 
 namespace {
 
-AssemblyCurve run_configuration(const Scenario& scenario, int index) {
+AssemblyCurve run_configuration(const Scenario& scenario, int index, FrameRecorder* frames) {
     BuiltSpecimen built = build_specimen(scenario, index);
     AssemblyCurve curve;
     curve.porosity = built.porosity;
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
+    std::function<void(const sim::MacroRow&, const sim::Assembly&)> on_record;
+    if (frames) on_record = [frames](const sim::MacroRow& row, const sim::Assembly& a) { frames->record(row, a); };
     curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, scenario.solver.explicit_settings,
-                                     scenario.test.uniaxial, built.frame);
+                                     scenario.test.uniaxial, built.frame, on_record);
+    if (frames) frames->finish(built.assembly);
     const sim::Contacts& contacts = built.assembly.contacts;
     curve.contacts = contacts.size();
     for (const sim::ContactState& s : contacts.state) (s.mode == sim::ContactMode::frictional ? curve.frictional : curve.bonded)++;
@@ -155,10 +160,11 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 
 }  // namespace
 
-AssemblyRun run_assembly(const Scenario& scenario) {
+AssemblyRun run_assembly(const Scenario& scenario, FrameRecorder* frames) {
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
-    for (int k = 0; k < scenario.specimen.configurations; ++k) run.configurations.push_back(run_configuration(scenario, k));
+    for (int k = 0; k < scenario.specimen.configurations; ++k)
+        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? frames : nullptr));
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return run;
 }
@@ -215,6 +221,7 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
 }
 
 void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
+    write_assembly_plot(scenario, run, folder);
     write_file_atomically(folder / "preset.json", scenario.document + "\n");
     write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
     write_file_atomically(folder / "result.json", assembly_result_json(scenario, run));

@@ -38,7 +38,10 @@ struct AssemblyRun {
     double wall_time_s = 0.0;
 };
 
-AssemblyRun run_assembly(const Scenario& scenario);
+class FrameRecorder;
+
+// Runs every configuration; `frames`, if given, sees configuration 0 as it goes.
+AssemblyRun run_assembly(const Scenario& scenario, FrameRecorder* frames = nullptr);
 
 std::string assembly_curve_csv(const AssemblyRun& run);
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);

@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include "assembly_run.h"
+#include "figures.h"
 #include "micro_run.h"
 #include "output_files.h"
 #include "scenario.h"
@@ -86,7 +87,8 @@ int run_command(const RunOptions& options) {
     if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
     std::string result;
     if (scenario.specimen.is_assembly()) {
-        const AssemblyRun run = run_assembly(scenario);
+        FrameRecorder frames(scenario, folder);
+        const AssemblyRun run = run_assembly(scenario, &frames);
         write_assembly_outputs(scenario, run, folder);
         result = assembly_result_json(scenario, run);
     } else {

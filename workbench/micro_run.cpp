@@ -1,5 +1,6 @@
 #include "micro_run.h"
 
+#include "figures.h"
 #include "output_files.h"
 #include "report_common.h"
 
@@ -224,40 +225,47 @@ std::string family_csv(const Family& family, const std::vector<MicroRun>& runs) 
     return csv;
 }
 
-// H(α) over a grid between the family's first and last member (each overridden value
-// linearly interpolated), α from 0 to the largest α the members reached.
-std::string surface_csv(const Scenario& base, const Family& family, const std::vector<MicroRun>& runs) {
-    double alpha_max = 0.0;
-    for (const MicroRun& run : runs) alpha_max = std::max(alpha_max, loading_alpha(base, run.curves.front().rows.back()));
-    if (alpha_max <= 0.0) alpha_max = 1e-3;
-    const FamilyMember& first = family.members.front();
-    const FamilyMember& last = family.members.back();
+std::string surface_csv(const SurfaceGrid& g) {
     std::string csv;
-    for (const auto& [path, value] : first.overrides) csv += path + ',';
+    for (const std::string& path : g.paths) csv += path + ',';
     csv += "alpha,H_pa\n";
-    for (int k = 0; k < surface_parameter_points; ++k) {
-        const double t = double(k) / (surface_parameter_points - 1);
-        FamilyMember point;
+    for (std::size_t k = 0; k < g.parameters.size(); ++k) {
         std::string prefix;
-        for (const auto& [path, value] : first.overrides) {
-            const double a = json::parse(value).get<double>();
-            const auto other = last.overrides.find(path);
-            const double b = other == last.overrides.end() ? a : json::parse(other->second).get<double>();
-            const double v = a + t * (b - a);
-            point.overrides[path] = json(v).dump();
-            prefix += format_number(v) + ',';
-        }
-        const Scenario at = member_scenario(base, family, point);
-        const sim::PlasticFunction& h = loading_branch(at);
-        for (int i = 0; i < surface_alpha_points; ++i) {
-            const double alpha = alpha_max * i / (surface_alpha_points - 1);
-            csv += prefix + format_number(alpha) + ',' + format_number(sim::plastic_function(h, alpha)) + '\n';
-        }
+        for (double v : g.parameters[k]) prefix += format_number(v) + ',';
+        for (std::size_t i = 0; i < g.alpha.size(); ++i)
+            csv += prefix + format_number(g.alpha[i]) + ',' + format_number(g.h[k * g.alpha.size() + i]) + '\n';
     }
     return csv;
 }
 
 }  // namespace
+
+SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::vector<MicroRun>& runs) {
+    SurfaceGrid g;
+    double alpha_max = 0.0;
+    for (const MicroRun& run : runs) alpha_max = std::max(alpha_max, loading_alpha(base, run.curves.front().rows.back()));
+    if (alpha_max <= 0.0) alpha_max = 1e-3;
+    for (int i = 0; i < surface_alpha_points; ++i) g.alpha.push_back(alpha_max * i / (surface_alpha_points - 1));
+    const FamilyMember& first = family.members.front();
+    const FamilyMember& last = family.members.back();
+    for (const auto& [path, value] : first.overrides) g.paths.push_back(path);
+    for (int k = 0; k < surface_parameter_points; ++k) {
+        const double t = double(k) / (surface_parameter_points - 1);
+        FamilyMember point;
+        std::vector<double> values;
+        for (const auto& [path, value] : first.overrides) {
+            const double a = json::parse(value).get<double>();
+            const auto other = last.overrides.find(path);
+            const double b = other == last.overrides.end() ? a : json::parse(other->second).get<double>();
+            values.push_back(a + t * (b - a));
+            point.overrides[path] = json(values.back()).dump();
+        }
+        g.parameters.push_back(values);
+        const sim::PlasticFunction& h = loading_branch(member_scenario(base, family, point));
+        for (double alpha : g.alpha) g.h.push_back(sim::plastic_function(h, alpha));
+    }
+    return g;
+}
 
 std::vector<fs::path> write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
     std::vector<fs::path> written;
@@ -270,8 +278,14 @@ std::vector<fs::path> write_micro_outputs(const Scenario& scenario, const MicroR
         std::vector<MicroRun> runs;
         for (const FamilyMember& member : family.members) runs.push_back(run_micro(member_scenario(scenario, family, member)));
         write("family_" + file_safe(family.name) + ".csv", family_csv(family, runs));
-        write("surface_" + file_safe(family.name) + ".csv", surface_csv(scenario, family, runs));
+        const SurfaceGrid grid = surface_grid(scenario, family, runs);
+        write("surface_" + file_safe(family.name) + ".csv", surface_csv(grid));
+        write_family_plots(scenario, family, runs, grid, folder, file_safe(family.name));
+        written.push_back(folder / ("family_" + file_safe(family.name) + ".png"));
+        written.push_back(folder / ("surface_" + file_safe(family.name) + ".png"));
     }
+    write_micro_plots(scenario, run, folder);
+    written.push_back(folder / "curve.png");
     write("preset.json", scenario.document + "\n");
     write("curve.csv", micro_curve_csv(scenario, run));
     write("result.json", micro_result_json(scenario, run));

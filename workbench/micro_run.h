@@ -32,6 +32,16 @@ std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run);
 // result.json: metrics, targets with errors, provenance and the preset that ran.
 std::string micro_result_json(const Scenario& scenario, const MicroRun& run);
 
+// H(α) of the loading branch over α and the family's parameters, interpolated linearly
+// between its first and last member (41 parameter points × 101 α points).
+struct SurfaceGrid {
+    std::vector<std::string> paths;                // the overridden preset paths
+    std::vector<std::vector<double>> parameters;   // per parameter point, one value per path
+    std::vector<double> alpha;
+    std::vector<double> h;                         // [parameter point × alpha.size() + alpha index], Pa
+};
+SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::vector<MicroRun>& runs);
+
 // Writes curve.csv, result.json, preset.json and, for sensitivity families, one
 // family_<name>.csv (a stress column per member) and surface_<name>.csv (H over α and the
 // family's parameter) each. Returns the files written.

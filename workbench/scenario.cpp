@@ -265,6 +265,7 @@ Output read_output(const ObjectReader& r) {
     Output o;
     o.record_every = r.integer_or("record_every", o.record_every, 1, 1000000000);
     o.frames = r.integer_or("frames", o.frames, 0, 1000000000);
+    o.magnification = r.number_or("magnification", o.magnification, Range::between(1.0, 1e6, ""));
     r.finish();
     return o;
 }
@@ -300,6 +301,9 @@ Scenario read_scenario(const std::string& file, const json& document) {
     }
     s.output = top.has("output") ? read_output(top.object("output")) : Output{};
     s.test.uniaxial.record_every = s.output.record_every;
+    if (s.output.frames % s.output.record_every != 0)
+        throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +
+                                                     ": frames are drawn at recorded steps), found " + std::to_string(s.output.frames));
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document.dump(2);

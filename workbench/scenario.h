@@ -67,6 +67,7 @@ struct Test {
 struct Output {
     long long record_every = 1;  // keep every n-th step in curve.csv (always the peak and the last)
     long long frames = 0;        // a frame every n steps (0: none)
+    double magnification = 1.0;  // displacements drawn × this in frames
 };
 
 struct Scenario {

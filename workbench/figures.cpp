@@ -1,0 +1,244 @@
+#include "figures.h"
+
+#include "output_files.h"
+#include "render/animation.h"
+#include "render/png.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int frame_width = 1280, frame_height = 960;
+constexpr int gif_width = 640, gif_height = 480;
+
+std::string printf_string(const char* format, double a, double b) {
+    char text[128];
+    std::snprintf(text, sizeof text, format, a, b);
+    return text;
+}
+
+double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
+
+// Stress (MPa) against strain (‰), in the loading sense.
+render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color) {
+    render::Series s;
+    s.label = label;
+    s.color = color;
+    for (const sim::MacroRow& r : rows) {
+        s.x.push_back(sign * r.strain * 1e3);
+        s.y.push_back(sign * r.stress / 1e6);
+    }
+    return s;
+}
+
+void add_target(render::PlotSpec& plot, const Scenario& s) {
+    const auto t = s.targets.find("peak_stress_pa");
+    if (t != s.targets.end()) plot.levels.push_back({t->second / 1e6, printf_string("laboratory %.3g MPa", t->second / 1e6, 0)});
+}
+
+render::Series fit_line(double modulus, double peak) {
+    render::Series fit;
+    fit.label = printf_string("E = %.3g GPa (fit 10–40 %% of peak)", modulus / 1e9, 0);
+    fit.color = IM_COL32(120, 120, 120, 255);
+    fit.dashed = true;
+    fit.thickness = 1.5f;
+    const double end = peak / modulus * 1.05;  // strain at 105 % of the peak stress
+    for (int k = 0; k <= 40; ++k) {
+        fit.x.push_back(end * k / 40 * 1e3);
+        fit.y.push_back(modulus * end * k / 40 / 1e6);
+    }
+    return fit;
+}
+
+void write_png(const fs::path& path, const render::Image& image) { write_file_atomically(path, render::encode_png(image)); }
+
+}  // namespace
+
+render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::Assembly& assembly,
+                           const std::vector<sim::MacroRow>& rows, const sim::MacroRow& now,
+                           const render::PackingStyle& style) {
+    ImDrawList* list = canvas.begin();
+    const float w = float(canvas.width()), h = float(canvas.height());
+    render::PackingStyle titled = style;
+    if (titled.title.empty())
+        titled.title = scenario.name + "  ·  step " + std::to_string(now.step) +
+                       printf_string("  ·  ε %.3f ‰  ·  σ %.3f MPa", now.strain * 1e3, now.stress / 1e6);
+    render::draw_packing(canvas, list, ImVec2(0, 0), ImVec2(0.56f * w, h), assembly, titled);
+    render::PlotSpec plot;
+    plot.title = "stress–strain";
+    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    const double sign = loading_sign(scenario);
+    plot.series.push_back(curve_series(rows, sign, std::to_string(assembly.disks.size()) + " disks", render::series_color(0)));
+    plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
+    add_target(plot, scenario);
+    render::draw_plot(list, canvas.fonts(), ImVec2(0.56f * w, 0), ImVec2(w, 0.62f * h), plot);
+    // The state in numbers.
+    const float body = canvas.fonts().body->FontSize;
+    float y = 0.65f * h;
+    const auto line = [&](const std::string& text) {
+        list->AddText(canvas.fonts().body, body, ImVec2(0.58f * w, y), IM_COL32(30, 30, 30, 255), text.c_str());
+        y += 1.4f * body;
+    };
+    line(scenario.material.rock + ", " + scenario.specimen.kind + " packing, " + scenario.test.kind);
+    line(printf_string("time %.4g ms,  kinetic-energy ratio %.2g", now.time * 1e3, now.kinetic_ratio));
+    line("contacts yielded " + std::to_string(now.yielded) + ", softened " + std::to_string(now.softened));
+    line("broken in tension " + std::to_string(now.broken_tension) + ", in shear " + std::to_string(now.broken_shear) +
+         ", re-closed " + std::to_string(now.reclosed));
+    return canvas.finish();
+}
+
+struct FrameRecorder::Gif {
+    render::GifAnimation animation{gif_width, gif_height, 8};
+};
+
+FrameRecorder::FrameRecorder(const Scenario& scenario, const fs::path& folder)
+    : scenario_(scenario), folder_(folder), canvas_(std::make_unique<render::Canvas>(frame_width, frame_height)),
+      gif_(std::make_unique<Gif>()) {
+    if (scenario.output.frames > 0) fs::create_directories(folder / "frames");
+}
+
+FrameRecorder::~FrameRecorder() = default;
+
+render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::MacroRow& row) {
+    render::PackingStyle style;
+    style.magnification = scenario_.output.magnification;
+    return render_frame(*canvas_, scenario_, assembly, rows_, row, style);
+}
+
+void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assembly) {
+    rows_.push_back(row);
+    if (!initial_) initial_ = std::make_unique<sim::Assembly>(assembly);
+    if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
+        peak_ = std::make_unique<sim::Assembly>(assembly);
+        peak_row_ = row;
+    }
+    const long long every = scenario_.output.frames;
+    if (every <= 0 || row.step % every != 0) return;
+    const render::Image image = frame(assembly, row);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", written_++);
+    write_png(folder_ / "frames" / name, image);
+    gif_->animation.add(image);
+}
+
+void FrameRecorder::finish(const sim::Assembly& final_state) {
+    const sim::MacroRow last = rows_.empty() ? sim::MacroRow{} : rows_.back();
+    write_png(folder_ / "key_initial.png", frame(*initial_, rows_.front()));
+    write_png(folder_ / "key_peak.png", frame(*peak_, peak_row_));
+    const render::Image final_image = frame(final_state, last);
+    write_png(folder_ / "key_final.png", final_image);
+    if (written_ > 0) {
+        gif_->animation.add(final_image);
+        write_file_atomically(folder_ / "animation.gif", gif_->animation.finish());
+    }
+}
+
+void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const fs::path& folder) {
+    render::Canvas canvas(frame_width, frame_height);
+    ImDrawList* list = canvas.begin();
+    render::PlotSpec plot;
+    plot.title = scenario.name;
+    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    const double sign = loading_sign(scenario);
+    for (std::size_t k = 0; k < run.configurations.size(); ++k) {
+        const AssemblyCurve& c = run.configurations[k];
+        const std::string label = run.configurations.size() > 1 ? "configuration " + std::to_string(k) : std::to_string(c.disks) + " disks";
+        plot.series.push_back(curve_series(c.result.rows, sign, label, render::series_color(k)));
+    }
+    const AssemblyCurve& first = run.configurations.front();
+    if (first.metrics.young_modulus) plot.series.push_back(fit_line(*first.metrics.young_modulus, first.metrics.peak_stress));
+    plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,
+                            printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
+    add_target(plot, scenario);
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+    write_png(folder / "curve.png", canvas.finish());
+}
+
+void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
+    render::Canvas canvas(frame_width, frame_height);
+    ImDrawList* list = canvas.begin();
+    render::PlotSpec plot;
+    const bool shear = scenario.test.kind == "shear";
+    const double sign = loading_sign(scenario);
+    plot.title = scenario.name + " (two-disk micromodel)";
+    plot.x_label = shear ? "shear strain (‰)" : scenario.test.kind == "compression" ? "strain, shortening (‰)" : "strain (‰)";
+    plot.y_label = shear ? "shear stress (MPa)" : scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    for (std::size_t k = 0; k < run.curves.size(); ++k) {
+        const MicroCurve& c = run.curves[k];
+        render::Series s;
+        s.label = shear ? printf_string("p = %.3g MPa", c.normal_stress / 1e6, 0) : "micromodel";
+        s.color = render::series_color(k);
+        for (const sim::MicroRow& r : c.rows) {
+            s.x.push_back(sign * r.strain * 1e3);
+            s.y.push_back(sign * r.stress / 1e6);
+        }
+        plot.series.push_back(s);
+    }
+    const MicroCurve& first = run.curves.front();
+    if (!shear) {
+        if (first.metrics.young_modulus) plot.series.push_back(fit_line(*first.metrics.young_modulus, first.metrics.peak_stress));
+        plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,
+                                printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
+        add_target(plot, scenario);
+    }
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+    write_png(folder / "curve.png", canvas.finish());
+}
+
+void write_family_plots(const Scenario& scenario, const Family& family, const std::vector<MicroRun>& runs,
+                        const SurfaceGrid& grid, const fs::path& folder, const std::string& name) {
+    const double sign = loading_sign(scenario);
+    render::Canvas canvas(frame_width, frame_height);
+    {
+        ImDrawList* list = canvas.begin();
+        render::PlotSpec plot;
+        plot.title = "sensitivity to " + family.name + " (" + scenario.test.kind + ", micromodel)";
+        plot.x_label = "strain (‰)";
+        plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "stress (MPa)";
+        for (std::size_t m = 0; m < runs.size(); ++m) {
+            render::Series s;
+            s.label = family.members[m].label;
+            s.color = render::series_color(m);
+            for (const sim::MicroRow& r : runs[m].curves.front().rows) {
+                s.x.push_back(sign * r.strain * 1e3);
+                s.y.push_back(sign * r.stress / 1e6);
+            }
+            plot.series.push_back(s);
+        }
+        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+        write_png(folder / ("family_" + name + ".png"), canvas.finish());
+    }
+    ImDrawList* list = canvas.begin();
+    render::MapSpec map;
+    map.title = "plastic function H(α, " + family.name + ")";
+    map.x_label = "α (‰)";
+    map.y_label = grid.paths.front().substr(grid.paths.front().rfind('.') + 1) +
+                  (std::abs(grid.parameters.back().front()) >= 1e5 ? " (MPa)" : "");
+    map.value_label = "H (MPa)";
+    map.nx = int(grid.alpha.size());
+    map.ny = int(grid.parameters.size());
+    map.x_min = grid.alpha.front() * 1e3;
+    map.x_max = grid.alpha.back() * 1e3;
+    const double unit = std::abs(grid.parameters.back().front()) >= 1e5 ? 1e-6 : 1.0;
+    map.y_min = grid.parameters.front().front() * unit;
+    map.y_max = grid.parameters.back().front() * unit;
+    if (map.y_min > map.y_max) {
+        // Rows run from the first member to the last: flip so the axis increases upward.
+        std::swap(map.y_min, map.y_max);
+        for (int j = 0; j < map.ny; ++j)
+            for (int i = 0; i < map.nx; ++i) map.values.push_back(grid.h[std::size_t(map.ny - 1 - j) * map.nx + i] / 1e6);
+    } else {
+        for (double h : grid.h) map.values.push_back(h / 1e6);
+    }
+    render::draw_map(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), map);
+    write_png(folder / ("surface_" + name + ".png"), canvas.finish());
+}
+
+}  // namespace rockdem::workbench

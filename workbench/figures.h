@@ -1,0 +1,58 @@
+// The pictures of a run: frames of the packing beside the live curve, key frames (initial,
+// peak, final), the stress–strain plot, family plots and H(α, b) maps, the animation.
+#pragma once
+
+#include "assembly_run.h"
+#include "micro_run.h"
+#include "render/canvas.h"
+#include "render/packing_view.h"
+#include "render/plot.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+// Frames of an assembly run as it goes: every `every` steps a frame into folder/frames/,
+// a copy of the state at the peak, and the animation at the end.
+class FrameRecorder {
+public:
+    FrameRecorder(const Scenario& scenario, const std::filesystem::path& folder);
+    ~FrameRecorder();
+
+    // Called with every recorded row: renders when the row's step is a multiple of `every`.
+    void record(const sim::MacroRow& row, const sim::Assembly& assembly);
+    // Writes key_initial.png, key_peak.png, key_final.png and animation.gif.
+    void finish(const sim::Assembly& final_state);
+
+private:
+    render::Image frame(const sim::Assembly& assembly, const sim::MacroRow& row);
+
+    const Scenario& scenario_;
+    std::filesystem::path folder_;
+    std::unique_ptr<render::Canvas> canvas_;
+    std::vector<sim::MacroRow> rows_;
+    std::unique_ptr<sim::Assembly> initial_, peak_;
+    sim::MacroRow peak_row_;
+    int written_ = 0;
+    struct Gif;
+    std::unique_ptr<Gif> gif_;
+};
+
+// A frame: the packing (left) beside the stress–strain curve so far and the state (right).
+render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::Assembly& assembly,
+                           const std::vector<sim::MacroRow>& rows, const sim::MacroRow& now,
+                           const render::PackingStyle& style);
+
+// curve.png of an assembly run (all configurations, the peak, the E fit, the target).
+void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+// curve.png of a micromodel run.
+void write_micro_plots(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
+// family_<name>.png (the members' curves, paper figs. 5, 7, 8) and surface_<name>.png
+// (H over α and the parameter, figs. 4, 6).
+void write_family_plots(const Scenario& scenario, const Family& family, const std::vector<MicroRun>& runs,
+                        const SurfaceGrid& grid, const std::filesystem::path& folder, const std::string& name);
+
+}  // namespace rockdem::workbench

@@ -8,14 +8,24 @@
 
 namespace {
 
+// Level 1 with run-length matching only: rendered frames are mostly flat colour, where
+// Z_RLE compresses nearly as well as full matching at a fraction of the time.
 unsigned char* zlib_compress(unsigned char* data, int length, int* out_length, int /*quality*/) {
-    uLongf size = compressBound(uLong(length));
-    auto* out = static_cast<unsigned char*>(std::malloc(size));
-    if (!out || compress2(out, &size, data, uLong(length), 1) != Z_OK) {
+    z_stream stream{};
+    if (deflateInit2(&stream, 1, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK) return nullptr;
+    const uLong bound = deflateBound(&stream, uLong(length));
+    auto* out = static_cast<unsigned char*>(std::malloc(bound));
+    stream.next_in = data;
+    stream.avail_in = uInt(length);
+    stream.next_out = out;
+    stream.avail_out = uInt(bound);
+    const int status = out ? deflate(&stream, Z_FINISH) : Z_MEM_ERROR;
+    deflateEnd(&stream);
+    if (status != Z_STREAM_END) {
         std::free(out);
         return nullptr;
     }
-    *out_length = int(size);
+    *out_length = int(stream.total_out);
     return out;
 }
 
@@ -33,10 +43,18 @@ namespace rockdem::render {
 
 std::string encode_png(const Image& image) {
     std::string bytes;
+    stbi_write_force_png_filter = 2;  // "up": cheap, and suits frames of flat colour
     const auto append = [](void* context, void* data, int size) {
         static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
     };
-    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 4, image.rgba.data(), image.width * 4))
+    // Frames are opaque: RGB, a quarter less to filter and deflate than RGBA.
+    std::vector<std::uint8_t> rgb(std::size_t(image.width) * std::size_t(image.height) * 3);
+    for (std::size_t p = 0, n = rgb.size() / 3; p < n; ++p) {
+        rgb[3 * p] = image.rgba[4 * p];
+        rgb[3 * p + 1] = image.rgba[4 * p + 1];
+        rgb[3 * p + 2] = image.rgba[4 * p + 2];
+    }
+    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, rgb.data(), image.width * 3))
         throw std::runtime_error("PNG encoding failed");
     return bytes;
 }

@@ -2,6 +2,7 @@
 
 #include "assembly_run.h"
 #include "figures.h"
+#include "render/png.h"
 #include "micro_run.h"
 #include "output_files.h"
 #include "scenario.h"
@@ -206,11 +207,52 @@ void bench_assemblies(const BenchOptions& options) {
                           {"peak_rss_mb", peak_rss_mb()}});
 }
 
+// Milliseconds per frame, render and PNG encoding, of the run frame (packing view beside
+// the curve) at 1920 × 1080, after a short traction run so contacts have states.
+void bench_rendering(const BenchOptions& options) {
+    const Scenario base = load_scenario((fs::path(options.dir) / "kimachi-sandstone-regular-traction.json").string());
+    struct Case { int columns, rows; };
+    std::vector<Case> cases = {{25, 50}, {316, 316}};
+    if (options.quick) cases = {{25, 50}};
+    for (const Case& c : cases) {
+        Scenario s = base;
+        s.specimen.columns = c.columns;
+        s.specimen.rows = c.rows;
+        BuiltSpecimen built = build_specimen(s, 0);
+        sim::ExplicitSolver solver(built.assembly, s.material.contact, s.solver.explicit_settings);
+        for (int step = 0; step < 20; ++step) solver.step(s.test.uniaxial.strain_rate * built.frame.height, 0.0);
+        std::vector<sim::MacroRow> rows(50);
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            rows[k].strain = 1e-5 * double(k);
+            rows[k].stress = 4.8e9 * rows[k].strain;
+        }
+        render::Canvas canvas(1920, 1080);
+        std::vector<double> times;
+        std::size_t bytes = 0;
+        for (int k = 0; k < std::max(3, options.repeat / 3) + 1; ++k) {
+            const auto start = std::chrono::steady_clock::now();
+            const render::Image image = render_frame(canvas, s, built.assembly, rows, rows.back(), {});
+            bytes = render::encode_png(image).size();
+            if (k > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());  // k = 0 compiles shaders
+        }
+        const double t = median(times);
+        const nlohmann::json line = {{"case", "frame-1920x1080-" + std::to_string(built.assembly.disks.size()) + "-disks"},
+                                     {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
+                                     {"threads", 1}, {"steps", int(times.size())}, {"steps_per_s", 1.0 / t},
+                                     {"contact_updates_per_s", 0.0}, {"ms_per_frame", t * 1e3}, {"png_bytes", bytes},
+                                     {"peak_rss_mb", peak_rss_mb()}};
+        if (options.json) std::cout << line.dump() << "\n";
+        else std::printf("%-44s %7zu disks  %8.1f ms per frame (render + PNG, median of %zu)\n", line["case"].get<std::string>().c_str(),
+                         built.assembly.disks.size(), t * 1e3, times.size());
+    }
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& options) {
     bench_micromodels(options);
     bench_assemblies(options);
+    bench_rendering(options);
     return 0;
 }
 

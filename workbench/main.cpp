@@ -4,8 +4,13 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <malloc.h>
 
 int main(int argc, char** argv) {
+    // Frame-sized buffers (8 MB at 1920 × 1080) would otherwise be mmapped and returned on
+    // every frame: ≈2,000 page faults each, doubling the PNG time (stack-notes.md).
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     using namespace rockdem::workbench;
     CLI::App app{"rockdem: rock as rigid disks bonded by elasto-plastic contact elements"};
     app.require_subcommand(1);

@@ -142,7 +142,11 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
         high = *std::max_element(values.begin(), values.end());
     }
     const bool signed_map = style.field == DiskField::axial_stress || style.field == DiskField::rotation;
-    if (signed_map) high = low = std::max(std::abs(low), std::abs(high)), low = -high;
+    if (signed_map) {
+        high = std::max(std::abs(low), std::abs(high));
+        if (high == 0.0) high = 1.0;  // a field of zeros: white, on a ±1 bar
+        low = -high;
+    }
     if (!(high > low)) high = low + 1.0;
 
     canvas.disks.reserve(d.size());
@@ -192,9 +196,10 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     if (title_font->CalcTextSizeA(title_font->FontSize, 1e9f, 0.0f, style.title.c_str()).x > region_max.x - region_min.x - 2.0f * body)
         title_font = fonts.body;
     list->AddText(title_font, title_font->FontSize, ImVec2(region_min.x + body, region_min.y + 0.4f * body), ink, style.title.c_str());
-    const double span_mm = (x1 - x0) * 1e3;
-    const std::vector<double> ticks = nice_ticks(0.0, span_mm * 0.3, 1);
-    const double bar_mm = ticks.size() > 1 ? ticks[1] : span_mm * 0.2;
+    // The scale bar: the largest 1, 2 or 5 × 10^k mm within a quarter of the view.
+    const double quarter_mm = 0.25 * (x1 - x0) * 1e3;
+    const double decade = std::pow(10.0, std::floor(std::log10(quarter_mm)));
+    const double bar_mm = quarter_mm >= 5 * decade ? 5 * decade : quarter_mm >= 2 * decade ? 2 * decade : decade;
     const ImVec2 s0(a0.x, region_max.y - 1.2f * body);
     const float bar_px = float(bar_mm * 1e-3 * scale);
     list->AddRectFilled(ImVec2(s0.x, s0.y - 4), ImVec2(s0.x + bar_px, s0.y), ink);

@@ -161,9 +161,67 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     write_png(folder / "curve.png", canvas.finish());
 }
 
+namespace {
+
+// The two disks of the micromodel in the state of `row`, stacked vertically (the loading
+// axis is y), the relative displacement drawn magnified.
+sim::Assembly two_disks(const Scenario& s, const sim::MicroRow& row) {
+    const double r = s.specimen.radius, length = 2.0 * r;
+    sim::Assembly a;
+    a.thickness = s.specimen.thickness;
+    a.disks.add(r, r, r);
+    a.disks.add(r, 3.0 * r, r);
+    a.disks.set_mass(s.material.density, a.thickness);
+    a.contacts.add(a.disks, 0, 1, sim::ContactMode::bonded);
+    a.disks.x[1] += row.tangential_strain * length;
+    a.disks.y[1] += row.normal_strain * length;
+    sim::ContactState& c = a.contacts.state[0];
+    c.mode = row.mode;
+    c.normal_stress = row.normal_stress;
+    c.tangential_stress = row.tangential_stress;
+    c.alpha_tension = row.alpha_tension;
+    c.alpha_compression = row.alpha_compression;
+    c.alpha_shear = row.alpha_shear;
+    c.in_touch = row.normal_strain < 0.0 || sim::is_bonded(row.mode);
+    if (row.alpha_tension + row.alpha_compression + row.alpha_shear > 0.0) c.history |= sim::event_yield_tension;
+    // Force on the lower disk: F_n along n = +y, F_t along s = (−1, 0); w t = L0 t.
+    const double area = length * a.thickness;
+    a.contacts.fx[0] = -row.tangential_stress * area;
+    a.contacts.fy[0] = row.normal_stress * area;
+    return a;
+}
+
+}  // namespace
+
 void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
     render::Canvas canvas(frame_width, frame_height);
-    ImDrawList* list = canvas.begin();
+    {
+        // Key frames of the two disks (the first curve of a shear family).
+        const std::vector<sim::MicroRow>& micro = run.curves.front().rows;
+        std::vector<sim::MacroRow> rows;
+        double largest = 0.0;
+        for (const sim::MicroRow& r : micro) {
+            sim::MacroRow m;
+            m.step = r.step;
+            m.strain = r.strain;
+            m.stress = r.stress;
+            m.yielded = r.alpha_tension + r.alpha_compression + r.alpha_shear > 0.0;
+            m.broken_tension = r.mode == sim::ContactMode::broken_tension;
+            m.broken_shear = r.mode == sim::ContactMode::broken_shear;
+            rows.push_back(m);
+            largest = std::max({largest, std::abs(r.normal_strain), std::abs(r.tangential_strain)});
+        }
+        render::PackingStyle style;
+        // Enough magnification to see the relative displacement: about a fifth of a radius.
+        style.magnification = scenario.output.magnification > 1.0 ? scenario.output.magnification
+                                                                   : std::max(1.0, std::pow(10.0, std::floor(std::log10(0.1 / std::max(largest, 1e-12)))));
+        const std::size_t peak = run.curves.front().metrics.peak_index;
+        const std::pair<const char*, std::size_t> keys[] = {{"key_initial.png", 0}, {"key_peak.png", peak}, {"key_final.png", micro.size() - 1}};
+        for (const auto& [name, index] : keys) {
+            const std::vector<sim::MacroRow> so_far(rows.begin(), rows.begin() + std::ptrdiff_t(index) + 1);
+            write_png(folder / name, render_frame(canvas, scenario, two_disks(scenario, micro[index]), so_far, rows[index], style));
+        }
+    }
     render::PlotSpec plot;
     const bool shear = scenario.test.kind == "shear";
     const double sign = loading_sign(scenario);
@@ -182,6 +240,7 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
         plot.series.push_back(s);
     }
     const MicroCurve& first = run.curves.front();
+    ImDrawList* list = canvas.begin();
     if (!shear) {
         if (first.metrics.young_modulus) plot.series.push_back(fit_line(*first.metrics.young_modulus, first.metrics.peak_stress));
         plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,

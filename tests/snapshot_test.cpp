@@ -1,0 +1,165 @@
+// Snapshot tests: pictures and curves against golden files in tests/golden/.
+//
+// Images: decoded and compared pixel by pixel; a pixel differs when any channel differs by
+// more than 16 (of 255), and at most 0.5 % of the pixels may differ. llvmpipe renders the
+// same bits run after run, but another Mesa build may move anti-aliased edges by a level or
+// two. Curves: every value within 1e-9 relative (micromodel: exact arithmetic) or 1e-6 of the
+// peak (assembly). Refresh the goldens after an intended change with
+//     scripts/refresh-golden.sh
+// (it runs these tests with ROCKDEM_UPDATE_GOLDEN=1, which writes instead of comparing).
+#include "paper_sets.h"
+#include "render/png.h"
+#include "workbench/assembly_run.h"
+#include "workbench/figures.h"
+#include "workbench/micro_run.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace rockdem;
+
+namespace {
+
+const std::string golden_dir = std::string(ROCKDEM_SOURCE_DIR) + "/tests/golden/";
+
+bool updating() { return std::getenv("ROCKDEM_UPDATE_GOLDEN") != nullptr; }
+
+std::string read(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void check_image(const std::string& name, const std::string& png) {
+    const std::string path = golden_dir + name;
+    if (updating()) {
+        std::ofstream(path, std::ios::binary) << png;
+        MESSAGE("wrote " << path);
+        return;
+    }
+    const std::string golden = read(path);
+    REQUIRE_MESSAGE(!golden.empty(), "no golden " << path << ": run scripts/refresh-golden.sh");
+    const render::Image want = render::decode_png(golden), got = render::decode_png(png);
+    REQUIRE(got.width == want.width);
+    REQUIRE(got.height == want.height);
+    std::size_t differing = 0;
+    for (std::size_t p = 0; p < want.rgba.size(); p += 4) {
+        int worst = 0;
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(want.rgba[p + c]) - int(got.rgba[p + c])));
+        differing += worst > 16;
+    }
+    const double fraction = double(differing) / double(want.rgba.size() / 4);
+    CAPTURE(name);
+    CHECK(fraction <= 0.005);
+}
+
+// Columns of numbers, compared within `tolerance` (absolute).
+void check_csv(const std::string& name, const std::string& csv, double tolerance) {
+    const std::string path = golden_dir + name;
+    if (updating()) {
+        std::ofstream(path, std::ios::binary) << csv;
+        return;
+    }
+    std::istringstream want(read(path)), got(csv);
+    std::string a, b;
+    std::size_t lines = 0;
+    while (std::getline(want, a)) {
+        REQUIRE(std::getline(got, b));
+        ++lines;
+        std::istringstream fa(a), fb(b);
+        std::string x, y;
+        while (std::getline(fa, x, ',')) {
+            REQUIRE(std::getline(fb, y, ','));
+            char* end_x = nullptr;
+            char* end_y = nullptr;
+            const double vx = std::strtod(x.c_str(), &end_x), vy = std::strtod(y.c_str(), &end_y);
+            if (end_x == x.c_str() || *end_x != '\0') {
+                CHECK(x == y);  // a text field (header, mode, events)
+            } else {
+                CAPTURE(lines);
+                CHECK(std::abs(vx - vy) <= tolerance * std::max(1.0, std::abs(vx)));
+            }
+        }
+    }
+    CHECK_FALSE(std::getline(got, b));
+    CHECK(lines > 10);
+}
+
+workbench::Scenario small_lattice() {
+    return test::preset("kimachi-sandstone-regular-traction",
+                        {"specimen.columns=10", "specimen.rows=20", "output.record_every=20", "test.max_strain=2.5e-3"});
+}
+
+render::PlotSpec sample_plot() {
+    render::PlotSpec plot;
+    plot.title = "snapshot: σ–ε with legend, marker and level";
+    plot.x_label = "strain (‰)";
+    plot.y_label = "stress (MPa)";
+    for (int s = 0; s < 3; ++s) {
+        render::Series series;
+        series.label = "curve " + std::to_string(s);
+        series.color = render::series_color(std::size_t(s));
+        for (int k = 0; k <= 100; ++k) {
+            const double x = 0.02 * k;
+            series.x.push_back(x);
+            series.y.push_back((1.0 + 0.5 * s) * std::min(x, 1.0) * (x > 1.0 ? std::exp(-(x - 1.0) * (2 + s)) : 1.0));
+        }
+        plot.series.push_back(series);
+    }
+    plot.markers.push_back({1.0, 2.0, "peak"});
+    plot.levels.push_back({1.5, "laboratory"});
+    return plot;
+}
+
+}  // namespace
+
+TEST_CASE("snapshot: a run frame of a 10 x 20 lattice after its crack, 640 x 480") {
+    const workbench::Scenario s = small_lattice();
+    workbench::BuiltSpecimen b = workbench::build_specimen(s, 0);
+    const sim::UniaxialResult r = sim::run_uniaxial(b.assembly, s.material.contact, s.solver.explicit_settings, s.test.uniaxial, b.frame);
+    REQUIRE(r.rows.back().broken_tension > 0);
+    render::Canvas canvas(640, 480);
+    render::PackingStyle style;
+    style.magnification = 20;
+    const std::string png = render::encode_png(workbench::render_frame(canvas, s, b.assembly, r.rows, r.rows.back(), style));
+    check_image("frame_lattice_10x20.png", png);
+    // The same render twice is byte-identical.
+    CHECK(render::encode_png(workbench::render_frame(canvas, s, b.assembly, r.rows, r.rows.back(), style)) == png);
+}
+
+TEST_CASE("snapshot: a curve plot and a shaded map, 640 x 480") {
+    render::Canvas canvas(640, 480);
+    ImDrawList* list = canvas.begin();
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(640, 480), sample_plot());
+    check_image("plot.png", render::encode_png(canvas.finish()));
+
+    render::MapSpec map;
+    map.title = "snapshot: H(α, b)";
+    map.x_label = "α (‰)";
+    map.y_label = "b (MPa)";
+    map.value_label = "H (MPa)";
+    map.nx = 40;
+    map.ny = 30;
+    map.x_min = 0;
+    map.x_max = 4;
+    map.y_min = 1;
+    map.y_max = 4;
+    for (int j = 0; j < map.ny; ++j)
+        for (int i = 0; i < map.nx; ++i) map.values.push_back(-(1.0 + j / 10.0) * (1.0 - std::exp(-i / 8.0)));
+    list = canvas.begin();
+    render::draw_map(list, canvas.fonts(), ImVec2(0, 0), ImVec2(640, 480), map);
+    check_image("map.png", render::encode_png(canvas.finish()));
+}
+
+TEST_CASE("snapshot: curves as CSV, the micromodel exactly and a lattice run within 1e-6") {
+    workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", {"output.record_every=50"});
+    check_csv("curve_kimachi_micro.csv", workbench::micro_curve_csv(micro, workbench::run_micro(micro)), 1e-9);
+    const workbench::Scenario lattice = small_lattice();
+    const workbench::AssemblyRun run = workbench::run_assembly(lattice);
+    check_csv("curve_lattice_10x20.csv", workbench::assembly_curve_csv(run), 1e-6);
+}

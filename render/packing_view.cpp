@@ -180,8 +180,8 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
             const ImVec2 p = to_px(drawn_x(c.i[k]), drawn_y(c.i[k])), q = to_px(drawn_x(c.j[k]), drawn_y(c.j[k]));
             const double force = largest > 0.0 ? std::abs(c.state[k].normal_stress) / largest : 0.0;
             const bool broken = s == Shown::broken_tension || s == Shown::broken_shear;
-            const float width = broken ? std::max(1.5f, float(0.35 * mean_radius_px)) : float(0.6 + 0.45 * mean_radius_px * force);
-            canvas.segments.push_back({p.x, p.y, q.x, q.y, std::min(width, float(mean_radius_px)), state_color(s)});
+            const float width = broken ? std::max(1.5f, float(0.2 * mean_radius_px)) : float(0.6 + 0.25 * mean_radius_px * force);
+            canvas.segments.push_back({p.x, p.y, q.x, q.y, std::min(width, std::max(1.0f, float(0.3 * mean_radius_px))), state_color(s)});
         }
     }
     for (const sim::Wall& w : a.walls) {

@@ -34,3 +34,14 @@ add_test(NAME cli_presets COMMAND rockdem presets)
 set_tests_properties(cli_presets PROPERTIES PASS_REGULAR_EXPRESSION "kimachi-sandstone-micro-traction +Kimachi sandstone")
 add_test(NAME cli_bench COMMAND rockdem bench --json --quick --repeat 1)
 set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\"")
+
+# A run with frames, key frames, the animation and a laboratory curve overlay, as a user runs it.
+add_test(NAME cli_run_with_frames
+         COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json --out ${test_out}/frames --force --quiet
+                 --set specimen.columns=10 --set specimen.rows=20 --set output.frames=400 --set output.frame_width=640
+                 --set output.frame_height=480 --set output.laboratory_curve=${PROJECT_SOURCE_DIR}/tests/data/test-laboratory-curve.csv)
+add_test(NAME cli_run_with_frames_files
+         COMMAND ${CMAKE_COMMAND} -E sha256sum ${test_out}/frames/animation.gif ${test_out}/frames/key_initial.png
+                 ${test_out}/frames/key_peak.png ${test_out}/frames/key_final.png ${test_out}/frames/curve.png
+                 ${test_out}/frames/frames/frame_00000.png)
+set_tests_properties(cli_run_with_frames_files PROPERTIES DEPENDS cli_run_with_frames)

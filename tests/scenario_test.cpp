@@ -102,6 +102,10 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"test.strain_rate=-1"}, "test.strain_rate: expected a number > 0 1/s, found -1"},
         {{"test.affine_start=1"}, "test.affine_start: expected true or false, found the number 1"},
         {{"specimen.seed=3"}, "specimen.seed: unknown field"},
+        {{"output.frames=30"}, "output.frames: expected a multiple of output.record_every (20: frames are drawn at recorded steps), found 30"},
+        {{"output.field=strain"}, "output.field: expected one of \"none\", \"axial_stress\", \"displacement\", \"rotation\", \"damage\", found \"strain\""},
+        {{"output.frame_width=100"}, "output.frame_width: expected an integer in [320, 7680], found 100"},
+        {{"output.laboratory_curve=no-such.csv"}, "output.laboratory_curve: expected a CSV file (strain,stress_pa), found no file at"},
     };
     for (const BadInput& c : cases) {
         CAPTURE(c.expected);

@@ -5,6 +5,7 @@
 #include "render/png.h"
 
 #include <cmath>
+#include <fstream>
 #include <cstdio>
 
 namespace rockdem::workbench {
@@ -13,8 +14,35 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int frame_width = 1280, frame_height = 960;
 constexpr int gif_width = 640, gif_height = 480;
+
+render::DiskField disk_field(const std::string& name) {
+    if (name == "none") return render::DiskField::none;
+    if (name == "displacement") return render::DiskField::displacement;
+    if (name == "rotation") return render::DiskField::rotation;
+    if (name == "damage") return render::DiskField::damage;
+    return render::DiskField::axial_stress;
+}
+
+// The laboratory curve of output.laboratory_curve, in the loading sense (MPa against ‰).
+void add_laboratory_curve(render::PlotSpec& plot, const Scenario& s, double sign) {
+    if (s.output.laboratory_curve.empty()) return;
+    std::ifstream in(s.output.laboratory_curve);
+    render::Series lab;
+    lab.label = "laboratory curve";
+    lab.color = IM_COL32(40, 40, 40, 255);
+    lab.thickness = 2.5f;
+    std::string line;
+    while (std::getline(in, line)) {
+        double strain = 0, stress = 0;
+        if (std::sscanf(line.c_str(), "%lf,%lf", &strain, &stress) != 2) continue;  // the header
+        lab.x.push_back(sign * strain * 1e3);
+        lab.y.push_back(sign * stress / 1e6);
+    }
+    if (!lab.x.empty()) plot.series.push_back(lab);
+}
+
+double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
 
 std::string printf_string(const char* format, double a, double b) {
     char text[128];
@@ -22,7 +50,6 @@ std::string printf_string(const char* format, double a, double b) {
     return text;
 }
 
-double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
 
 // Stress (MPa) against strain (‰), in the loading sense.
 render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color) {
@@ -37,6 +64,7 @@ render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign,
 }
 
 void add_target(render::PlotSpec& plot, const Scenario& s) {
+    add_laboratory_curve(plot, s, loading_sign(s));
     const auto t = s.targets.find("peak_stress_pa");
     if (t != s.targets.end()) plot.levels.push_back({t->second / 1e6, printf_string("laboratory %.3g MPa", t->second / 1e6, 0)});
 }
@@ -98,7 +126,8 @@ struct FrameRecorder::Gif {
 };
 
 FrameRecorder::FrameRecorder(const Scenario& scenario, const fs::path& folder)
-    : scenario_(scenario), folder_(folder), canvas_(std::make_unique<render::Canvas>(frame_width, frame_height)),
+    : scenario_(scenario), folder_(folder),
+      canvas_(std::make_unique<render::Canvas>(scenario.output.frame_width, scenario.output.frame_height)),
       gif_(std::make_unique<Gif>()) {
     if (scenario.output.frames > 0) fs::create_directories(folder / "frames");
 }
@@ -108,6 +137,7 @@ FrameRecorder::~FrameRecorder() = default;
 render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::MacroRow& row) {
     render::PackingStyle style;
     style.magnification = scenario_.output.magnification;
+    style.field = disk_field(scenario_.output.field);
     return render_frame(*canvas_, scenario_, assembly, rows_, row, style);
 }
 
@@ -140,7 +170,7 @@ void FrameRecorder::finish(const sim::Assembly& final_state) {
 }
 
 void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const fs::path& folder) {
-    render::Canvas canvas(frame_width, frame_height);
+    render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
     ImDrawList* list = canvas.begin();
     render::PlotSpec plot;
     plot.title = scenario.name;
@@ -157,7 +187,7 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,
                             printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
     add_target(plot, scenario);
-    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
     write_png(folder / "curve.png", canvas.finish());
 }
 
@@ -194,7 +224,7 @@ sim::Assembly two_disks(const Scenario& s, const sim::MicroRow& row) {
 }  // namespace
 
 void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
-    render::Canvas canvas(frame_width, frame_height);
+    render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
     {
         // Key frames of the two disks (the first curve of a shear family).
         const std::vector<sim::MicroRow>& micro = run.curves.front().rows;
@@ -212,6 +242,7 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
             largest = std::max({largest, std::abs(r.normal_strain), std::abs(r.tangential_strain)});
         }
         render::PackingStyle style;
+        style.field = disk_field(scenario.output.field);
         // Enough magnification to see the relative displacement: about a fifth of a radius.
         style.magnification = scenario.output.magnification > 1.0 ? scenario.output.magnification
                                                                    : std::max(1.0, std::pow(10.0, std::floor(std::log10(0.1 / std::max(largest, 1e-12)))));
@@ -247,14 +278,14 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
                                 printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
         add_target(plot, scenario);
     }
-    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
     write_png(folder / "curve.png", canvas.finish());
 }
 
 void write_family_plots(const Scenario& scenario, const Family& family, const std::vector<MicroRun>& runs,
                         const SurfaceGrid& grid, const fs::path& folder, const std::string& name) {
     const double sign = loading_sign(scenario);
-    render::Canvas canvas(frame_width, frame_height);
+    render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
     {
         ImDrawList* list = canvas.begin();
         render::PlotSpec plot;
@@ -271,7 +302,7 @@ void write_family_plots(const Scenario& scenario, const Family& family, const st
             }
             plot.series.push_back(s);
         }
-        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), plot);
+        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
         write_png(folder / ("family_" + name + ".png"), canvas.finish());
     }
     ImDrawList* list = canvas.begin();
@@ -296,7 +327,7 @@ void write_family_plots(const Scenario& scenario, const Family& family, const st
     } else {
         for (double h : grid.h) map.values.push_back(h / 1e6);
     }
-    render::draw_map(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(frame_width), float(frame_height)), map);
+    render::draw_map(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), map);
     write_png(folder / ("surface_" + name + ".png"), canvas.finish());
 }
 

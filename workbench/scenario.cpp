@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -266,6 +267,10 @@ Output read_output(const ObjectReader& r) {
     o.record_every = r.integer_or("record_every", o.record_every, 1, 1000000000);
     o.frames = r.integer_or("frames", o.frames, 0, 1000000000);
     o.magnification = r.number_or("magnification", o.magnification, Range::between(1.0, 1e6, ""));
+    o.field = r.choice_or("field", {"none", "axial_stress", "displacement", "rotation", "damage"}, o.field);
+    o.frame_width = int(r.integer_or("frame_width", o.frame_width, 320, 7680));
+    o.frame_height = int(r.integer_or("frame_height", o.frame_height, 240, 4320));
+    o.laboratory_curve = r.text_or("laboratory_curve", "");
     r.finish();
     return o;
 }
@@ -301,6 +306,13 @@ Scenario read_scenario(const std::string& file, const json& document) {
     }
     s.output = top.has("output") ? read_output(top.object("output")) : Output{};
     s.test.uniaxial.record_every = s.output.record_every;
+    if (!s.output.laboratory_curve.empty()) {
+        std::filesystem::path curve = s.output.laboratory_curve;
+        if (curve.is_relative()) curve = std::filesystem::path(file).parent_path() / curve;
+        if (!std::filesystem::is_regular_file(curve))
+            throw PresetError(file, "output.laboratory_curve", "expected a CSV file (strain,stress_pa), found no file at " + curve.string());
+        s.output.laboratory_curve = curve.string();
+    }
     if (s.output.frames % s.output.record_every != 0)
         throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +
                                                      ": frames are drawn at recorded steps), found " + std::to_string(s.output.frames));

@@ -68,6 +68,9 @@ struct Output {
     long long record_every = 1;  // keep every n-th step in curve.csv (always the peak and the last)
     long long frames = 0;        // a frame every n steps (0: none)
     double magnification = 1.0;  // displacements drawn × this in frames
+    std::string field = "axial_stress";  // disk colour: none | axial_stress | displacement | rotation | damage
+    int frame_width = 1280, frame_height = 960;  // pixels of frames, key frames and plots
+    std::string laboratory_curve;  // CSV (strain,stress_pa; tension positive) drawn over the curve plots
 };
 
 struct Scenario {

@@ -169,3 +169,15 @@ TEST_CASE("random dense packing by deposition: no overlaps, every disk supported
     CHECK(workbench::build_specimen(s, 1).assembly.disks.x != d.x);
     CHECK(workbench::build_specimen(s, 0).assembly.disks.x == d.x);
 }
+
+TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1 %") {
+    for (const char* name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression-platens"}) {
+        CAPTURE(name);
+        const workbench::Scenario s = preset(name);
+        const std::string half = "test.strain_rate=" + nlohmann::json(s.test.uniaxial.strain_rate / 2).dump();
+        const auto fast = only(workbench::run_assembly(s));
+        const auto slow = only(workbench::run_assembly(preset(name, {half})));
+        CHECK(slow.metrics.peak_stress == doctest::Approx(fast.metrics.peak_stress).epsilon(0.01));
+        CHECK(fast.max_kinetic_ratio_to_peak < 1e-3);
+    }
+}

@@ -46,6 +46,16 @@ struct BadInput {
     const char* expected;
 };
 
+template <std::size_t N>
+void check_refusals(const std::string& good, const BadInput (&cases)[N]) {
+    for (const BadInput& c : cases) {
+        CAPTURE(c.expected);
+        const std::string message = refusal(good, c.overrides);
+        CHECK(message.find(c.expected) != std::string::npos);
+        if (message.find(c.expected) == std::string::npos) MESSAGE("got: " << message);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("bad presets are refused with the file, the JSON path, what was expected and what was found") {
@@ -78,12 +88,7 @@ TEST_CASE("bad presets are refused with the file, the JSON path, what was expect
         {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"test.max_strain\":0.1}}]}]"}, "test.families[0].members[0].set.test.max_strain: a family varies the material or specimen, not the test"},
         {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"material.normal_modulus\":-1}}]}]"}, "bad.json (family \"b2\", member \"x\"): material.normal_modulus: expected a number > 0 Pa, found -1"},
     };
-    for (const BadInput& c : cases) {
-        CAPTURE(c.expected);
-        const std::string message = refusal(good, c.overrides);
-        CHECK(message.find(c.expected) != std::string::npos);
-        if (message.find(c.expected) == std::string::npos) MESSAGE("got: " << message);
-    }
+    check_refusals(good, cases);
 }
 
 TEST_CASE("bad assembly presets are refused the same way") {
@@ -107,12 +112,7 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"output.frame_width=100"}, "output.frame_width: expected an integer in [320, 7680], found 100"},
         {{"output.laboratory_curve=no-such.csv"}, "output.laboratory_curve: expected a CSV file (strain,stress_pa), found no file at"},
     };
-    for (const BadInput& c : cases) {
-        CAPTURE(c.expected);
-        const std::string message = refusal(good, c.overrides);
-        CHECK(message.find(c.expected) != std::string::npos);
-        if (message.find(c.expected) == std::string::npos) MESSAGE("got: " << message);
-    }
+    check_refusals(good, cases);
 }
 
 TEST_CASE("malformed JSON, missing fields and deep nesting are refused with their place") {

@@ -83,6 +83,13 @@ render::Series fit_line(double modulus, double peak) {
     return fit;
 }
 
+// The E fit line, the peak marker and the laboratory value(s) of a curve plot.
+void add_peak_fit_and_target(render::PlotSpec& plot, const Scenario& scenario, const sim::CurveMetrics& m) {
+    if (m.young_modulus) plot.series.push_back(fit_line(*m.young_modulus, m.peak_stress));
+    plot.markers.push_back({m.strain_at_peak * 1e3, m.peak_stress / 1e6, printf_string("peak %.3g MPa", m.peak_stress / 1e6, 0)});
+    add_target(plot, scenario);
+}
+
 void write_png(const fs::path& path, const render::Image& image) { write_file_atomically(path, render::encode_png(image)); }
 
 }  // namespace
@@ -182,11 +189,7 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
         const std::string label = run.configurations.size() > 1 ? "configuration " + std::to_string(k) : std::to_string(c.disks) + " disks";
         plot.series.push_back(curve_series(c.result.rows, sign, label, render::series_color(k)));
     }
-    const AssemblyCurve& first = run.configurations.front();
-    if (first.metrics.young_modulus) plot.series.push_back(fit_line(*first.metrics.young_modulus, first.metrics.peak_stress));
-    plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,
-                            printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
-    add_target(plot, scenario);
+    add_peak_fit_and_target(plot, scenario, run.configurations.front().metrics);
     render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
     write_png(folder / "curve.png", canvas.finish());
 }
@@ -272,12 +275,7 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
     }
     const MicroCurve& first = run.curves.front();
     ImDrawList* list = canvas.begin();
-    if (!shear) {
-        if (first.metrics.young_modulus) plot.series.push_back(fit_line(*first.metrics.young_modulus, first.metrics.peak_stress));
-        plot.markers.push_back({first.metrics.strain_at_peak * 1e3, first.metrics.peak_stress / 1e6,
-                                printf_string("peak %.3g MPa", first.metrics.peak_stress / 1e6, 0)});
-        add_target(plot, scenario);
-    }
+    if (!shear) add_peak_fit_and_target(plot, scenario, first.metrics);
     render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
     write_png(folder / "curve.png", canvas.finish());
 }

@@ -7,5 +7,6 @@ scripts/build.sh "$@"
 build=build
 [ "${1:-}" = "--sanitize" ] && build=build-sanitize
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export LSAN_OPTIONS=suppressions="$(pwd)/tests/lsan.supp":print_suppressions=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

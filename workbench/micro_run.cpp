@@ -261,7 +261,8 @@ SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::
             point.overrides[path] = json(values.back()).dump();
         }
         g.parameters.push_back(values);
-        const sim::PlasticFunction& h = loading_branch(member_scenario(base, family, point));
+        const Scenario at = member_scenario(base, family, point);
+        const sim::PlasticFunction& h = loading_branch(at);
         for (double alpha : g.alpha) g.h.push_back(sim::plastic_function(h, alpha));
     }
     return g;

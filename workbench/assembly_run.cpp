@@ -220,11 +220,12 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     return result.dump(2) + "\n";
 }
 
-void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
+std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
     write_assembly_plot(scenario, run, folder);
     write_file_atomically(folder / "preset.json", scenario.document + "\n");
     write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
-    write_file_atomically(folder / "result.json", assembly_result_json(scenario, run));
+    std::string result = assembly_result_json(scenario, run);
+    write_file_atomically(folder / "result.json", result);
     for (const AssemblyCurve& c : run.configurations) {
         if (c.result.non_finite_disk < 0) continue;
         throw std::runtime_error("the run went non-finite at step " + std::to_string(c.result.steps) + " (disk " +
@@ -232,6 +233,7 @@ void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, co
                                  "): the time step is too large for the contact stiffness (lower solver.safety) "
                                  "or a parameter is extreme; what was recorded is in " + folder.string());
     }
+    return result;
 }
 
 }  // namespace rockdem::workbench

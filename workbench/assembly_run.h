@@ -45,6 +45,8 @@ AssemblyRun run_assembly(const Scenario& scenario, FrameRecorder* frames = nullp
 
 std::string assembly_curve_csv(const AssemblyRun& run);
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);
-void write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+// Writes curve.csv, curve.png, preset.json and result.json; returns the text of result.json.
+// A run that went non-finite is reported (throws) after what it recorded is written.
+std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
 
 }  // namespace rockdem::workbench

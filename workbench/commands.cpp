@@ -90,12 +90,10 @@ int run_command(const RunOptions& options) {
     if (scenario.specimen.is_assembly()) {
         FrameRecorder frames(scenario, folder);
         const AssemblyRun run = run_assembly(scenario, &frames);
-        write_assembly_outputs(scenario, run, folder);
-        result = assembly_result_json(scenario, run);
+        result = write_assembly_outputs(scenario, run, folder);
     } else {
         const MicroRun run = run_micro(scenario);
-        write_micro_outputs(scenario, run, folder);
-        result = micro_result_json(scenario, run);
+        result = write_micro_outputs(scenario, run, folder);
     }
     if (!options.quiet) print_summary(result);
     std::cout << (options.quiet ? "" : "results: ") << folder.string() << "\n";

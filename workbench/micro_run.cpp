@@ -268,29 +268,23 @@ SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::
     return g;
 }
 
-std::vector<fs::path> write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
-    std::vector<fs::path> written;
-    const auto write = [&](const std::string& name, const std::string& content) {
-        write_file_atomically(folder / name, content);
-        written.push_back(folder / name);
-    };
+std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
     // Families first: result.json appears last, when everything else is complete.
     for (const Family& family : scenario.test.families) {
         std::vector<MicroRun> runs;
         for (const FamilyMember& member : family.members) runs.push_back(run_micro(member_scenario(scenario, family, member)));
-        write("family_" + file_safe(family.name) + ".csv", family_csv(family, runs));
+        const std::string name = file_safe(family.name);
+        write_file_atomically(folder / ("family_" + name + ".csv"), family_csv(family, runs));
         const SurfaceGrid grid = surface_grid(scenario, family, runs);
-        write("surface_" + file_safe(family.name) + ".csv", surface_csv(grid));
-        write_family_plots(scenario, family, runs, grid, folder, file_safe(family.name));
-        written.push_back(folder / ("family_" + file_safe(family.name) + ".png"));
-        written.push_back(folder / ("surface_" + file_safe(family.name) + ".png"));
+        write_file_atomically(folder / ("surface_" + name + ".csv"), surface_csv(grid));
+        write_family_plots(scenario, family, runs, grid, folder, name);
     }
     write_micro_plots(scenario, run, folder);
-    written.push_back(folder / "curve.png");
-    write("preset.json", scenario.document + "\n");
-    write("curve.csv", micro_curve_csv(scenario, run));
-    write("result.json", micro_result_json(scenario, run));
-    return written;
+    write_file_atomically(folder / "preset.json", scenario.document + "\n");
+    write_file_atomically(folder / "curve.csv", micro_curve_csv(scenario, run));
+    std::string result = micro_result_json(scenario, run);
+    write_file_atomically(folder / "result.json", result);
+    return result;
 }
 
 }  // namespace rockdem::workbench

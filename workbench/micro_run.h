@@ -42,10 +42,9 @@ struct SurfaceGrid {
 };
 SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::vector<MicroRun>& runs);
 
-// Writes curve.csv, result.json, preset.json and, for sensitivity families, one
-// family_<name>.csv (a stress column per member) and surface_<name>.csv (H over α and the
-// family's parameter) each. Returns the files written.
-std::vector<std::filesystem::path> write_micro_outputs(const Scenario& scenario, const MicroRun& run,
-                                                       const std::filesystem::path& folder);
+// Writes curve.csv, result.json, preset.json, the plots and key frames and, for sensitivity
+// families, family_<name>.{csv,png} (a stress column per member) and surface_<name>.{csv,png}
+// (H over α and the family's parameter) each. Returns the text of result.json.
+std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
 
 }  // namespace rockdem::workbench

@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# The default job: builds rockdem (installing what is missing) and runs the default preset
+# The default job: builds rockdem (installing what is missing), runs the default preset
 # (Kimachi sandstone, Configuration O, traction) and the micromodel presets of the paper's
-# four rock tests, printing where the results are.
+# four rock tests, and ends by telling where the default preset's report is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-for preset in kimachi-sandstone-regular-traction akiyoshi-marble-micro-traction akiyoshi-marble-micro-compression \
-              kimachi-sandstone-micro-traction tako-sandstone-micro-traction; do
-  build/rockdem run "presets/$preset.json" --out "out/$preset"
+main=""
+for preset in kimachi-sandstone-regular-traction kimachi-sandstone-micro-traction akiyoshi-marble-micro-traction \
+              akiyoshi-marble-micro-compression tako-sandstone-micro-traction; do
+  # rockdem prints "report: PATH" last (a new suffixed folder if out/<preset> is taken).
+  report=$(build/rockdem run "presets/$preset.json" --out "out/$preset" | tee /dev/stderr | sed -n 's/^report: //p')
+  [ -z "$main" ] && main=$report
+  echo >&2
 done
-echo
-echo "The results (curve.csv, result.json, preset.json) are in the folders printed above, under $(pwd)/out/"
+echo "Each run above wrote report.html, curve.csv, result.json, its plots and key frames into its folder."
+echo "The default preset's report (Kimachi sandstone, 1250 disks, uniaxial traction): $(pwd)/$main"

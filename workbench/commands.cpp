@@ -4,6 +4,7 @@
 #include "figures.h"
 #include "render/png.h"
 #include "micro_run.h"
+#include "report.h"
 #include "output_files.h"
 #include "scenario.h"
 
@@ -95,8 +96,13 @@ int run_command(const RunOptions& options) {
         const MicroRun run = run_micro(scenario);
         result = write_micro_outputs(scenario, run, folder);
     }
+    // The report last: it shows the pictures that are there.
+    std::vector<std::string> images;
+    for (const char* name : {"curve.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
+        if (fs::exists(folder / name)) images.push_back(name);
+    write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(result), images));
     if (!options.quiet) print_summary(result);
-    std::cout << (options.quiet ? "" : "results: ") << folder.string() << "\n";
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }
 

@@ -1,0 +1,157 @@
+#include "report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace rockdem::workbench {
+
+using nlohmann::json;
+
+namespace {
+
+std::string escape(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        switch (c) {
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '&': out += "&amp;"; break;
+        case '"': out += "&quot;"; break;
+        default: out += c;
+        }
+    }
+    return out;
+}
+
+std::string number(double v, const char* format = "%.4g") {
+    char b[64];
+    std::snprintf(b, sizeof b, format, v);
+    return b;
+}
+
+struct Measure {
+    const char* key;
+    const char* label;
+};
+
+const Measure measures[] = {
+    {"young_modulus_pa", "Young's modulus E (fit 10–40 % of peak)"},
+    {"peak_stress_pa", "peak stress"},
+    {"strain_at_peak", "strain at peak"},
+    {"post_peak_drop_fraction", "stress after the sudden post-peak drop"},
+    {"post_peak_slope_pa", "post-peak slope"},
+    {"final_stress_fraction", "stress at the end of the test"},
+    {"poisson_ratio", "Poisson's ratio"},
+    {"broken_tension", "contacts broken in tension"},
+    {"broken_shear", "contacts broken in shear"},
+};
+
+std::string row(const std::vector<std::string>& cells, bool header = false) {
+    std::string html = "<tr>";
+    for (const std::string& c : cells) html += (header ? "<th>" : "<td>") + c + (header ? "</th>" : "</td>");
+    return html + "</tr>\n";
+}
+
+}  // namespace
+
+std::string format_measure(const std::string& key, double value) {
+    if (key == "young_modulus_pa" || key == "post_peak_slope_pa") return number(value / 1e9) + " GPa";
+    if (key == "peak_stress_pa") return number(value / 1e6) + " MPa";
+    if (key == "strain_at_peak") return number(value * 1e3) + " ‰";
+    if (key == "post_peak_drop_fraction" || key == "final_stress_fraction") return number(value * 100.0, "%.3g") + " % of peak";
+    if (key == "broken_tension" || key == "broken_shear") return number(value, "%.0f");
+    return number(value);
+}
+
+std::string report_html(const Scenario& s, const json& r, const std::vector<std::string>& images) {
+    std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escape(s.name) +
+                       "</title>\n<style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto;"
+                       "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
+                       "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
+                       ".bad{color:#b00}.ok{color:#070}</style></head><body>\n";
+    html += "<h1>" + escape(s.material.rock) + ": " + escape(s.test.kind) + " (" + escape(s.specimen.kind) + ")</h1>\n";
+    html += "<p><b>" + escape(s.name) + "</b> — " + escape(s.description) + "<br>Parameters: " + escape(s.source) + "</p>\n";
+
+    html += "<h2>Measures against the laboratory</h2>\n<table>\n" + row({"measure", "rockdem", "target", "error"}, true);
+    const json& targets = r.contains("targets") ? r["targets"] : json::object();
+    for (const Measure& m : measures) {
+        if (!r.contains(m.key) || !r[m.key].is_number()) continue;
+        std::vector<std::string> cells = {m.label, format_measure(m.key, r[m.key].get<double>()), "", ""};
+        if (targets.contains(m.key)) {
+            const json& t = targets[m.key];
+            cells[2] = format_measure(m.key, t["target"].get<double>());
+            if (t["error_pct"].is_number()) {
+                const double e = t["error_pct"].get<double>();
+                cells[3] = std::string("<span class=\"") + (std::abs(e) <= 5.0 ? "ok" : "bad") + "\">" + number(e, "%+.2f") + " %</span>";
+            }
+        }
+        html += row(cells);
+    }
+    if (r.contains("first_crack") && r["first_crack"].is_object()) {
+        const json& c = r["first_crack"];
+        html += row({"first crack", "in " + c["mode"].get<std::string>() + " between rows " + std::to_string(c["between_rows"][0].get<int>()) +
+                                        " and " + std::to_string(c["between_rows"][1].get<int>()) + " at strain " +
+                                        number(c["strain"].get<double>() * 1e3) + " ‰",
+                     "", ""});
+    }
+    html += "</table>\n<p>Targets: " + escape(s.targets_source.empty() ? "none" : s.targets_source) + "</p>\n";
+    if (r.contains("statistics")) {
+        html += "<h3>Scatter over " + std::to_string(r["configurations"].size()) + " configurations</h3>\n<table>\n" +
+                row({"measure", "mean", "standard deviation", "min", "max"}, true);
+        for (const auto& [key, st] : r["statistics"].items())
+            html += row({escape(key), format_measure(key, st["mean"].get<double>()), format_measure(key, st["standard_deviation"].get<double>()),
+                         format_measure(key, st["min"].get<double>()), format_measure(key, st["max"].get<double>())});
+        html += "</table>\n";
+    }
+
+    for (const std::string& image : images) {
+        const std::string caption = image == "curve.png"         ? "Stress–strain curve with the peak, the modulus fit and the laboratory value"
+                                    : image == "key_initial.png" ? "At the start"
+                                    : image == "key_peak.png"    ? "At the peak"
+                                    : image == "key_final.png"   ? "At the end: open and broken contacts"
+                                    : image == "animation.gif"   ? "The run"
+                                                                 : image;
+        html += "<h2>" + escape(caption) + "</h2>\n<img src=\"" + escape(image) + "\" alt=\"" + escape(caption) + "\">\n";
+    }
+
+    const sim::ContactParams& p = s.material.contact;
+    const auto mpa = [](double v) { return number(v / 1e6) + " MPa"; };
+    const auto branch = [&](const sim::PlasticFunction& h) {
+        return "b1 " + mpa(h.b1) + ", b2 " + number(h.b2 / 1e6) + " MPa, b3 " + mpa(h.b3) + ", b4 " + number(h.b4) + ", b5 " + number(h.b5);
+    };
+    html += "<h2>Parameters (the paper's units)</h2>\n<table>\n" + row({"parameter", "value"}, true);
+    html += row({"E<sub>n</sub>, E<sub>t</sub>", number(p.normal_modulus / 1e9) + " GPa, " + number(p.tangential_modulus / 1e9) + " GPa"});
+    html += row({"tension: σ<sub>T</sub>; H", mpa(p.tension_strength) + "; " + branch(p.tension)});
+    html += row({"compression: σ<sub>C</sub>; H", mpa(p.compression_strength) + "; " + branch(p.compression)});
+    html += row({"shear: ñ(p) = η(c + p); H", "c " + mpa(p.cohesion) + ", η " + number(p.friction) + "; " + branch(p.shear)});
+    html += row({"cut-offs g<sub>n,crit</sub>, g<sub>t,crit</sub>", number(p.normal_cutoff * 1e3) + " mm, " + number(p.tangential_cutoff * 1e3) + " mm"});
+    html += row({"density", number(s.material.density) + " kg/m³"});
+    std::string specimen = escape(s.specimen.kind) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
+    if (s.specimen.is_assembly())
+        specimen += ", " + std::to_string(s.specimen.columns) + " × " + std::to_string(s.specimen.rows) + ", bond tolerance " +
+                    number(s.specimen.bond_tolerance) + " R̄";
+    html += row({"specimen", specimen});
+    std::string test = escape(s.test.kind) + ", strain rate " + number(s.test.strain_rate) + " /s";
+    if (s.specimen.is_assembly())
+        test += ", " + escape(s.test.loading) + " (lateral " + escape(s.test.lateral) + "), explicit solver: local damping " +
+                number(s.solver.explicit_settings.local_damping) + ", safety " + number(s.solver.explicit_settings.safety) +
+                ", time step " + (r.contains("time_step_s") ? number(r["time_step_s"].get<double>()) + " s" : std::string("—"));
+    html += row({"test", test});
+    html += "</table>\n";
+
+    const json& v = r["provenance"];
+    html += "<h2>Provenance</h2>\n<table>\n";
+    html += row({"rockdem", escape(v["rockdem_version"].get<std::string>()) + ", commit " + escape(v["git_commit"].get<std::string>())});
+    html += row({"preset", escape(v["preset_file"].get<std::string>()) + " (hash " + escape(v["preset_hash"].get<std::string>()) +
+                               "); the exact preset that ran: <a href=\"preset.json\">preset.json</a>"});
+    if (s.specimen.kind == "irregular" || s.specimen.kind == "random") html += row({"seed", std::to_string(s.specimen.perturbation.seed)});
+    html += row({"threads", std::to_string(v["threads"].get<int>())});
+    html += row({"run time", number(r["wall_time_s"].get<double>(), "%.3g") + " s, " + std::to_string(r["steps"].get<long long>()) + " steps"});
+    html += row({"machine", escape(v["machine"].get<std::string>())});
+    html += "</table>\n<p>Data: <a href=\"curve.csv\">curve.csv</a>, <a href=\"result.json\">result.json</a></p>\n</body></html>\n";
+    return html;
+}
+
+}  // namespace rockdem::workbench

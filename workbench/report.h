@@ -1,0 +1,22 @@
+// report.html: a self-contained page in the output folder (it references only files beside
+// it) that a researcher can send to a colleague: the rock and the test, the measures beside
+// the laboratory targets with their errors, the stress–strain plot, the packing at the start,
+// the peak and the end, the parameters in the paper's units, and the provenance.
+#pragma once
+
+#include "scenario.h"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+// `result` is result.json as written; `images` the pictures in the folder to show, by name.
+std::string report_html(const Scenario& scenario, const nlohmann::json& result, const std::vector<std::string>& images);
+
+// How a measure is shown in the report: "3.499 MPa", "4.82 GPa", "0.726 ‰", "23.6 %".
+std::string format_measure(const std::string& key, double value);
+
+}  // namespace rockdem::workbench

@@ -8,6 +8,7 @@ add_library(rockdem_workbench
   micro_run.cpp
   output_files.cpp
   preset_reader.cpp
+  progress.cpp
   report.cpp
   report_common.cpp
   scenario.cpp

@@ -67,17 +67,15 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
 
 namespace {
 
-AssemblyCurve run_configuration(const Scenario& scenario, int index, FrameRecorder* frames) {
+AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer) {
     BuiltSpecimen built = build_specimen(scenario, index);
     AssemblyCurve curve;
     curve.porosity = built.porosity;
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
-    std::function<void(const sim::MacroRow&, const sim::Assembly&)> on_record;
-    if (frames) on_record = [frames](const sim::MacroRow& row, const sim::Assembly& a) { frames->record(row, a); };
     curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, scenario.solver.explicit_settings,
-                                     scenario.test.uniaxial, built.frame, on_record);
-    if (frames) frames->finish(built.assembly);
+                                     scenario.test.uniaxial, built.frame, observer.record);
+    if (observer.finish) observer.finish(built.assembly);
     const sim::Contacts& contacts = built.assembly.contacts;
     curve.contacts = contacts.size();
     for (const sim::ContactState& s : contacts.state) (s.mode == sim::ContactMode::frictional ? curve.frictional : curve.bonded)++;
@@ -160,11 +158,11 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 
 }  // namespace
 
-AssemblyRun run_assembly(const Scenario& scenario, FrameRecorder* frames) {
+AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) {
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     for (int k = 0; k < scenario.specimen.configurations; ++k)
-        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? frames : nullptr));
+        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? observer : RunObserver{}));
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return run;
 }

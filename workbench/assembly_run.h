@@ -7,6 +7,7 @@
 #include "sim/uniaxial_test.h"
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,10 +39,13 @@ struct AssemblyRun {
     double wall_time_s = 0.0;
 };
 
-class FrameRecorder;
+// Sees configuration 0 as it runs: every recorded row with the assembly, then the final state.
+struct RunObserver {
+    std::function<void(const sim::MacroRow&, const sim::Assembly&)> record;
+    std::function<void(const sim::Assembly&)> finish;
+};
 
-// Runs every configuration; `frames`, if given, sees configuration 0 as it goes.
-AssemblyRun run_assembly(const Scenario& scenario, FrameRecorder* frames = nullptr);
+AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {});
 
 std::string assembly_curve_csv(const AssemblyRun& run);
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);

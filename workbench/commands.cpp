@@ -4,6 +4,7 @@
 #include "figures.h"
 #include "render/png.h"
 #include "micro_run.h"
+#include "progress.h"
 #include "report.h"
 #include "output_files.h"
 #include "scenario.h"
@@ -90,7 +91,17 @@ int run_command(const RunOptions& options) {
     std::string result;
     if (scenario.specimen.is_assembly()) {
         FrameRecorder frames(scenario, folder);
-        const AssemblyRun run = run_assembly(scenario, &frames);
+        Progress progress(scenario.name, scenario.test.uniaxial.max_strain, options.quiet);
+        RunObserver observer;
+        observer.record = [&](const sim::MacroRow& row, const sim::Assembly& assembly) {
+            frames.record(row, assembly);
+            progress.update(row.step, row.strain, row.stress, row.broken_tension + row.broken_shear);
+        };
+        observer.finish = [&](const sim::Assembly& assembly) {
+            progress.finish();
+            frames.finish(assembly);
+        };
+        const AssemblyRun run = run_assembly(scenario, observer);
         result = write_assembly_outputs(scenario, run, folder);
     } else {
         const MicroRun run = run_micro(scenario);

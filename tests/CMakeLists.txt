@@ -46,3 +46,17 @@ add_test(NAME cli_run_with_frames_files
                  ${test_out}/frames/key_peak.png ${test_out}/frames/key_final.png ${test_out}/frames/curve.png
                  ${test_out}/frames/frames/frame_00000.png)
 set_tests_properties(cli_run_with_frames_files PROPERTIES DEPENDS cli_run_with_frames)
+
+# A sweep: one folder per member, the combined CSV, the summary, the family plot and report.
+add_test(NAME cli_sweep
+         COMMAND rockdem sweep ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json --out ${test_out}/sweep --force
+                 --quiet --vary material.tension.b2=-8e8,0 --vary material.tension.b4=-5000,-2000)
+add_test(NAME cli_sweep_files
+         COMMAND ${CMAKE_COMMAND} -E sha256sum ${test_out}/sweep/summary.csv ${test_out}/sweep/sweep.csv ${test_out}/sweep/family.png
+                 ${test_out}/sweep/report.html ${test_out}/sweep/member_3/report.html ${test_out}/sweep/member_3/curve.csv)
+set_tests_properties(cli_sweep_files PROPERTIES DEPENDS cli_sweep)
+add_test(NAME cli_sweep_refuses_bad_value
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=1,0"
+                 "-DEXPECT=--vary material.tension.b5=…0…: material.tension.b5: expected a number > 0"
+                 -DOUT=${test_out}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)

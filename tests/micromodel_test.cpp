@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 using namespace rockdem;
 using rockdem::test::preset;
@@ -163,7 +164,9 @@ TEST_CASE("sensitivity families behave as paper §3 says, and are written one CS
     CHECK(brittle.metrics.drop_fraction.has_value());
     CHECK_FALSE(ductile.metrics.drop_fraction.has_value());
 
-    const std::filesystem::path folder = std::filesystem::temp_directory_path() / "rockdem-sensitivity-test";
+    // One folder per process: test runs of two builds may run at once.
+    const std::filesystem::path folder =
+        std::filesystem::temp_directory_path() / ("rockdem-sensitivity-test-" + std::to_string(::getpid()));
     std::filesystem::remove_all(folder);
     std::filesystem::create_directories(folder);
     workbench::write_micro_outputs(base, workbench::run_micro(base), folder);

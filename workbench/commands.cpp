@@ -6,6 +6,8 @@
 #include "micro_run.h"
 #include "progress.h"
 #include "report.h"
+#include "report_common.h"
+#include "preset_reader.h"
 #include "output_files.h"
 #include "scenario.h"
 
@@ -82,16 +84,24 @@ double peak_rss_mb() {
 
 }  // namespace
 
-int run_command(const RunOptions& options) {
-    const Scenario scenario = load_scenario(options.preset, options.overrides);
-    const fs::path requested = options.out.empty() ? fs::path("out") / scenario.name : fs::path(options.out);
-    const fs::path folder = prepare_output_folder(requested, options.force);
-    if (folder != requested) std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
-    if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
-    std::string result;
+namespace {
+
+// One run into `folder`: outputs, report, and the curve in the loading sense for a family plot.
+struct RunOutcome {
+    std::string result;  // result.json
+    render::Series curve;
+};
+
+RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet) {
+    RunOutcome outcome;
+    const double sign = scenario.test.kind == "compression" ? -1.0 : 1.0;
+    const auto add_point = [&](double strain, double stress) {
+        outcome.curve.x.push_back(sign * strain * 1e3);
+        outcome.curve.y.push_back(sign * stress / 1e6);
+    };
     if (scenario.specimen.is_assembly()) {
         FrameRecorder frames(scenario, folder);
-        Progress progress(scenario.name, scenario.test.uniaxial.max_strain, options.quiet);
+        Progress progress(scenario.name, scenario.test.uniaxial.max_strain, quiet);
         RunObserver observer;
         observer.record = [&](const sim::MacroRow& row, const sim::Assembly& assembly) {
             frames.record(row, assembly);
@@ -102,17 +112,144 @@ int run_command(const RunOptions& options) {
             frames.finish(assembly);
         };
         const AssemblyRun run = run_assembly(scenario, observer);
-        result = write_assembly_outputs(scenario, run, folder);
+        outcome.result = write_assembly_outputs(scenario, run, folder);
+        for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(r.strain, r.stress);
     } else {
         const MicroRun run = run_micro(scenario);
-        result = write_micro_outputs(scenario, run, folder);
+        outcome.result = write_micro_outputs(scenario, run, folder);
+        for (const sim::MicroRow& r : run.curves.front().rows) add_point(r.strain, r.stress);
     }
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;
     for (const char* name : {"curve.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
         if (fs::exists(folder / name)) images.push_back(name);
-    write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(result), images));
-    if (!options.quiet) print_summary(result);
+    write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(outcome.result), images));
+    return outcome;
+}
+
+fs::path output_folder(const std::string& out, const std::string& name, bool force) {
+    const fs::path requested = out.empty() ? fs::path("out") / name : fs::path(out);
+    const fs::path folder = prepare_output_folder(requested, force);
+    if (folder != requested)
+        std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
+    return folder;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+    const Scenario scenario = load_scenario(options.preset, options.overrides);
+    const fs::path folder = output_folder(options.out, scenario.name, options.force);
+    if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
+    const RunOutcome outcome = run_into(scenario, folder, options.quiet);
+    if (!options.quiet) print_summary(outcome.result);
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return 0;
+}
+
+int sweep_command(const SweepOptions& options) {
+    // The grid of --vary values; every member is validated before any work starts.
+    struct Axis {
+        std::string path;
+        std::vector<std::string> values;
+    };
+    std::vector<Axis> axes;
+    for (const std::string& vary : options.varies) {
+        const std::size_t eq = vary.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == vary.size())
+            throw PresetError("--vary " + vary, "", "expected PATH=V1,V2,…, e.g. material.tension.b2=-4e8,-2e8,0");
+        Axis axis{vary.substr(0, eq), {}};
+        std::string rest = vary.substr(eq + 1);
+        for (std::size_t start = 0;;) {
+            const std::size_t comma = rest.find(',', start);
+            axis.values.push_back(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        axes.push_back(axis);
+    }
+    struct Member {
+        std::string label;
+        std::vector<std::string> values;
+        Scenario scenario;
+    };
+    std::vector<Member> members;
+    std::vector<std::size_t> index(axes.size(), 0);
+    const Scenario base = load_scenario(options.preset, options.overrides);
+    for (bool more = !axes.empty(); more;) {
+        std::vector<std::string> overrides = options.overrides, values;
+        std::string label;
+        for (std::size_t a = 0; a < axes.size(); ++a) {
+            overrides.push_back(axes[a].path + "=" + axes[a].values[index[a]]);
+            values.push_back(axes[a].values[index[a]]);
+            label += (label.empty() ? "" : ", ") + axes[a].path.substr(axes[a].path.rfind('.') + 1) + "=" + axes[a].values[index[a]];
+        }
+        try {
+            members.push_back({label, values, load_scenario(options.preset, overrides)});
+        } catch (const PresetError& e) {
+            // A bad value from --vary is reported as such.
+            for (std::size_t a = 0; a < axes.size(); ++a)
+                if (e.file() == "--set " + axes[a].path + "=" + axes[a].values[index[a]])
+                    throw PresetError("--vary " + axes[a].path + "=…" + axes[a].values[index[a]] + "…", e.path(), e.message());
+            throw;
+        }
+        more = false;
+        for (std::size_t a = axes.size(); a-- > 0;) {
+            if (++index[a] < axes[a].values.size()) { more = true; break; }
+            index[a] = 0;
+        }
+    }
+    if (members.empty()) throw PresetError("rockdem sweep", "", "expected at least one --vary PATH=V1,V2,…");
+
+    const fs::path folder = output_folder(options.out, base.name + "-sweep", options.force);
+    std::string combined = "member,strain,stress_pa\n";
+    std::string summary = "member,label";
+    for (const Axis& axis : axes) summary += "," + axis.path;
+    summary += ",young_modulus_pa,peak_stress_pa,strain_at_peak,post_peak_drop_fraction\n";
+    render::PlotSpec plot;
+    plot.title = base.name + ": sweep";
+    plot.x_label = "strain (‰)";
+    plot.y_label = base.test.kind == "compression" ? "compressive stress (MPa)" : "stress (MPa)";
+    std::string rows;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+        const std::string name = "member_" + std::to_string(m);
+        if (!options.quiet) std::cout << "running " << name << ": " << members[m].label << "\n";
+        fs::create_directories(folder / name);
+        RunOutcome outcome = run_into(members[m].scenario, folder / name, options.quiet);
+        const nlohmann::json r = nlohmann::json::parse(outcome.result);
+        const double sign = base.test.kind == "compression" ? -1.0 : 1.0;
+        for (std::size_t k = 0; k < outcome.curve.x.size(); ++k)
+            combined += std::to_string(m) + "," + format_number(sign * outcome.curve.x[k] * 1e-3) + "," + format_number(sign * outcome.curve.y[k] * 1e6) + "\n";
+        const auto value = [&](const char* key) { return r.contains(key) && r[key].is_number() ? format_number(r[key].get<double>()) : std::string(); };
+        summary += std::to_string(m) + ",\"" + members[m].label + "\"";
+        for (const std::string& v : members[m].values) summary += "," + v;
+        summary += "," + value("young_modulus_pa") + "," + value("peak_stress_pa") + "," + value("strain_at_peak") + "," +
+                   value("post_peak_drop_fraction") + "\n";
+        outcome.curve.label = members[m].label;
+        outcome.curve.color = render::series_color(m);
+        plot.series.push_back(outcome.curve);
+        rows += "<tr><td><a href=\"" + name + "/report.html\">" + name + "</a></td><td>" + members[m].label + "</td><td>" +
+                (r["young_modulus_pa"].is_number() ? format_measure("young_modulus_pa", r["young_modulus_pa"].get<double>()) : "") +
+                "</td><td>" + format_measure("peak_stress_pa", r["peak_stress_pa"].get<double>()) + "</td><td>" +
+                format_measure("strain_at_peak", r["strain_at_peak"].get<double>()) + "</td><td>" +
+                (r["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", r["post_peak_drop_fraction"].get<double>()) : "—") +
+                "</td></tr>\n";
+    }
+    write_file_atomically(folder / "sweep.csv", combined);
+    write_file_atomically(folder / "summary.csv", summary);
+    {
+        render::Canvas canvas(base.output.frame_width, base.output.frame_height);
+        ImDrawList* list = canvas.begin();
+        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
+        write_file_atomically(folder / "family.png", render::encode_png(canvas.finish()));
+    }
+    write_file_atomically(folder / "report.html",
+                          "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
+                              " sweep</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
+                              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style>"
+                              "</head><body>\n<h1>" + base.material.rock + ": sweep of " + base.name + "</h1>\n<img src=\"family.png\" alt=\"family\">\n"
+                              "<table><tr><th>member</th><th>values</th><th>E</th><th>peak</th><th>strain at peak</th><th>drop to</th></tr>\n" +
+                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p></body></html>\n");
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }

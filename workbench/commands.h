@@ -16,6 +16,13 @@ struct RunOptions {
     bool force = false, quiet = false;
 };
 
+struct SweepOptions {
+    std::string preset, out;
+    std::vector<std::string> varies;     // PATH=V1,V2,… (a grid over all of them)
+    std::vector<std::string> overrides;  // applied to every member
+    bool force = false, quiet = false;
+};
+
 struct ValidateOptions {
     std::string preset;
     std::vector<std::string> overrides;
@@ -34,6 +41,7 @@ struct BenchOptions {
 
 // Each returns the process exit status; bad input throws (main prints it on one line).
 int run_command(const RunOptions& options);
+int sweep_command(const SweepOptions& options);
 int validate_command(const ValidateOptions& options);
 int presets_command(const PresetsOptions& options);
 int bench_command(const BenchOptions& options);

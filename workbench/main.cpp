@@ -23,6 +23,15 @@ int main(int argc, char** argv) {
     run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
 
+    SweepOptions sweep;
+    CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a family of a preset over a grid of parameter values");
+    sweep_cmd->add_option("preset", sweep.preset, "Preset JSON file")->required();
+    sweep_cmd->add_option("--vary", sweep.varies, "PATH=V1,V2,… (repeatable: a grid)")->required();
+    sweep_cmd->add_option("--out", sweep.out, "Output folder (default out/<preset name>-sweep)");
+    sweep_cmd->add_option("--set", sweep.overrides, "Override a preset field for every member: path=value");
+    sweep_cmd->add_flag("--force", sweep.force, "Write into an existing non-empty folder");
+    sweep_cmd->add_flag("--quiet", sweep.quiet, "Print only the output folder");
+
     ValidateOptions validate;
     CLI::App* validate_cmd = app.add_subcommand("validate", "Check a preset without running it");
     validate_cmd->add_option("preset", validate.preset, "Preset JSON file")->required();
@@ -43,6 +52,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run_cmd) return run_command(run);
+        if (*sweep_cmd) return sweep_command(sweep);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);
         if (*bench_cmd) return bench_command(bench);

@@ -60,3 +60,5 @@ add_test(NAME cli_sweep_refuses_bad_value
                  "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=1,0"
                  "-DEXPECT=--vary material.tension.b5=…0…: material.tension.b5: expected a number > 0"
                  -DOUT=${test_out}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_usage COMMAND rockdem)
+set_tests_properties(cli_usage PROPERTIES PASS_REGULAR_EXPRESSION "Subcommands:.*run.*sweep.*validate.*presets.*bench")

@@ -12,11 +12,11 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     using namespace rockdem::workbench;
-    CLI::App app{"rockdem: rock as rigid disks bonded by elasto-plastic contact elements"};
+    CLI::App app{"rockdem: rock as rigid disks bonded by elasto-plastic contact elements", "rockdem"};
     app.require_subcommand(1);
 
     RunOptions run;
-    CLI::App* run_cmd = app.add_subcommand("run", "Run one preset and write curve.csv, result.json and preset.json");
+    CLI::App* run_cmd = app.add_subcommand("run", "Run one preset: curve.csv, result.json, report.html, plots, frames");
     run_cmd->add_option("preset", run.preset, "Preset JSON file")->required();
     run_cmd->add_option("--out", run.out, "Output folder (default out/<preset name>)");
     run_cmd->add_option("--set", run.overrides, "Override a preset field: path.to.field=value (repeatable)");
@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 100000))->capture_default_str();
     bench_cmd->add_option("--dir", bench.dir, "Folder of presets")->capture_default_str();
 
+    if (argc == 1) {  // no arguments: a short usage, not an error
+        std::cout << app.help();
+        return 0;
+    }
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run_cmd) return run_command(run);

@@ -43,95 +43,101 @@ double sum_of(const std::vector<double>& v, const std::vector<std::int32_t>& ids
 
 }  // namespace
 
-UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const ExplicitSettings& settings,
-                            const UniaxialProtocol& protocol, const SpecimenFrame& frame,
-                            const std::function<void(const MacroRow&, const Assembly&)>& on_record) {
-    ExplicitSolver solver(a, params, settings);
-    const Groups g = find_groups(a.disks);
-    const Disks& d = a.disks;
-    const double dt = solver.time_step();
-    const double direction = protocol.tension ? 1.0 : -1.0;
-    const double full_speed = direction * protocol.strain_rate * frame.height;  // m/s of the top grip
-    const bool platens = a.walls.size() == 2;
-    const double top0 = platens ? a.walls[1].y0 : mean_of(d.y0, g.top);
-    const double bottom0 = platens ? a.walls[0].y0 : mean_of(d.y0, g.bottom);
-    const double width0 = mean_of(d.x0, g.right) - mean_of(d.x0, g.left);
-    const double section = frame.width * a.thickness;
-
-    if (protocol.affine_start) {
-        Disks& moving = a.disks;
+UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                           const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record)
+    : a_(assembly), solver_(assembly, params, settings), protocol_(protocol), frame_(frame), on_record_(std::move(on_record)) {
+    const Groups g = find_groups(a_.disks);
+    top_ = g.top;
+    bottom_ = g.bottom;
+    left_ = g.left;
+    right_ = g.right;
+    const Disks& d = a_.disks;
+    full_speed_ = (protocol_.tension ? 1.0 : -1.0) * protocol_.strain_rate * frame_.height;  // m/s of the top grip
+    platens_ = a_.walls.size() == 2;
+    top0_ = platens_ ? a_.walls[1].y0 : mean_of(d.y0, top_);
+    bottom0_ = platens_ ? a_.walls[0].y0 : mean_of(d.y0, bottom_);
+    width0_ = mean_of(d.x0, right_) - mean_of(d.x0, left_);
+    if (protocol_.affine_start) {
+        Disks& moving = a_.disks;
         for (std::size_t k = 0; k < moving.size(); ++k)
-            moving.vy[k] = moving.role[k] == DiskRole::bottom_grip ? 0.0 : full_speed * (moving.y0[k] - bottom0) / frame.height;
+            moving.vy[k] = moving.role[k] == DiskRole::bottom_grip ? 0.0 : full_speed_ * (moving.y0[k] - bottom0_) / frame_.height;
+    }
+    result_.time_step = solver_.time_step();
+    record(running_);
+}
+
+void UniaxialTest::measure(MacroRow& row) const {
+    const Disks& d = a_.disks;
+    const double section = frame_.width * a_.thickness;
+    if (platens_) {
+        row.strain = (a_.walls[1].y - top0_ - (a_.walls[0].y - bottom0_)) / frame_.height;
+        row.stress = 0.5 * (solver_.wall_force(0) - solver_.wall_force(1)) / section;
+    } else {
+        row.strain = (mean_of(d.y, top_) - top0_ - (mean_of(d.y, bottom_) - bottom0_)) / frame_.height;
+        row.stress = 0.5 * (sum_of(d.fy, bottom_) - sum_of(d.fy, top_)) / section;
+    }
+    row.lateral_strain = width0_ > 0.0 ? (mean_of(d.x, right_) - mean_of(d.x, left_) - width0_) / width0_ : 0.0;
+}
+
+void UniaxialTest::record(MacroRow row) {
+    const double stored = solver_.strain_energy();
+    row.kinetic_ratio = stored > 0.0 ? solver_.kinetic_energy() / stored : 0.0;
+    row.unbalanced_ratio = solver_.unbalanced_force_ratio();
+    result_.rows.push_back(row);
+    if (on_record_) on_record_(row, a_);
+}
+
+bool UniaxialTest::step() {
+    if (!result_.stopped_because.empty()) return false;
+    const std::int64_t step = ++running_.step;
+    const double ramp = protocol_.affine_start || protocol_.ramp_steps <= 0
+                            ? 1.0 : std::min(1.0, double(step) / double(protocol_.ramp_steps));
+    const StepReport report = solver_.step(full_speed_ * ramp, 0.0);
+    running_.time = double(step) * result_.time_step;
+    running_.yielded += report.yielded;
+    running_.softened += report.softened;
+    running_.broken_tension += report.broken_tension;
+    running_.broken_shear += report.broken_shear;
+    running_.reclosed += report.reclosed;
+    measure(running_);
+    if (std::abs(running_.stress) > std::abs(result_.peak.stress)) result_.peak = running_;
+    const bool broke = report.first_broken_contact >= 0;
+    if (broke && result_.first_crack.step < 0) {
+        const std::int32_t c = report.first_broken_contact;
+        const Disks& d = a_.disks;
+        const std::int32_t i = a_.contacts.i[c], j = a_.contacts.j[c];
+        result_.first_crack = {step, c, 0.5 * (d.x0[i] + d.x0[j]), 0.5 * (d.y0[i] + d.y0[j]), running_.strain,
+                               a_.contacts.state[c].mode == ContactMode::broken_tension};
     }
 
-    UniaxialResult result;
-    result.time_step = dt;
-    MacroRow running;  // cumulative event counts and the light measures of every step
-    const auto measure = [&](MacroRow& row) {
-        if (platens) {
-            row.strain = (a.walls[1].y - top0 - (a.walls[0].y - bottom0)) / frame.height;
-            row.stress = 0.5 * (solver.wall_force(0) - solver.wall_force(1)) / section;
-        } else {
-            row.strain = (mean_of(d.y, g.top) - top0 - (mean_of(d.y, g.bottom) - bottom0)) / frame.height;
-            row.stress = 0.5 * (sum_of(d.fy, g.bottom) - sum_of(d.fy, g.top)) / section;
-        }
-        row.lateral_strain = width0 > 0.0 ? (mean_of(d.x, g.right) - mean_of(d.x, g.left) - width0) / width0 : 0.0;
-    };
-    const auto record = [&](MacroRow row) {
-        const double stored = solver.strain_energy();
-        row.kinetic_ratio = stored > 0.0 ? solver.kinetic_energy() / stored : 0.0;
-        row.unbalanced_ratio = solver.unbalanced_force_ratio();
-        result.rows.push_back(row);
-        if (on_record) on_record(row, a);
-    };
-    record(running);
+    const bool below = protocol_.stop_fraction > 0.0 && std::abs(running_.strain) > std::abs(result_.peak.strain) &&
+                       std::abs(running_.stress) < protocol_.stop_fraction * std::abs(result_.peak.stress);
+    below_since_ = below ? (below_since_ < 0 ? step : below_since_) : -1;
 
-    std::int64_t below_since = -1;  // first step of the current run of post-peak steps below stop_fraction
-    for (std::int64_t step = 1;; ++step) {
-        const double ramp = protocol.affine_start || protocol.ramp_steps <= 0
-                                ? 1.0 : std::min(1.0, double(step) / double(protocol.ramp_steps));
-        const StepReport report = solver.step(full_speed * ramp, 0.0);
-        running.step = step;
-        running.time = double(step) * dt;
-        running.yielded += report.yielded;
-        running.softened += report.softened;
-        running.broken_tension += report.broken_tension;
-        running.broken_shear += report.broken_shear;
-        running.reclosed += report.reclosed;
-        measure(running);
-        if (std::abs(running.stress) > std::abs(result.peak.stress)) result.peak = running;
-        const bool broke = report.first_broken_contact >= 0;
-        if (broke && result.first_crack.step < 0) {
-            const std::int32_t c = report.first_broken_contact;
-            const ContactState& s = a.contacts.state[c];
-            const std::int32_t i = a.contacts.i[c], j = a.contacts.j[c];
-            result.first_crack = {step, c, 0.5 * (d.x0[i] + d.x0[j]), 0.5 * (d.y0[i] + d.y0[j]), running.strain,
-                                  s.mode == ContactMode::broken_tension};
-        }
-
-        const bool below = protocol.stop_fraction > 0.0 && std::abs(running.strain) > std::abs(result.peak.strain) &&
-                           std::abs(running.stress) < protocol.stop_fraction * std::abs(result.peak.stress);
-        below_since = below ? (below_since < 0 ? step : below_since) : -1;
-
-        const std::int32_t bad = step % 64 == 0 || broke ? solver.first_non_finite_disk() : -1;
-        std::string stop;
-        if (bad >= 0) {
-            result.non_finite_disk = bad;
-            stop = "non-finite state";
-        } else if (std::abs(running.strain) >= protocol.max_strain) {
-            stop = "max_strain";
-        } else if (below_since >= 0 && step - below_since >= protocol.stop_hold_steps) {
-            stop = "post-peak stress below stop_fraction";
-        } else if (step >= protocol.max_steps) {
-            stop = "max_steps";
-        }
-        if (step % protocol.record_every == 0 || broke || !stop.empty()) record(running);
-        if (!stop.empty()) {
-            result.stopped_because = stop;
-            result.steps = step;
-            break;
-        }
+    const std::int32_t bad = step % 64 == 0 || broke ? solver_.first_non_finite_disk() : -1;
+    std::string stop;
+    if (bad >= 0) {
+        result_.non_finite_disk = bad;
+        stop = "non-finite state";
+    } else if (std::abs(running_.strain) >= protocol_.max_strain) {
+        stop = "max_strain";
+    } else if (below_since_ >= 0 && step - below_since_ >= protocol_.stop_hold_steps) {
+        stop = "post-peak stress below stop_fraction";
+    } else if (step >= protocol_.max_steps) {
+        stop = "max_steps";
     }
+    if (step % protocol_.record_every == 0 || broke || !stop.empty()) record(running_);
+    if (!stop.empty()) {
+        result_.stopped_because = stop;
+        result_.steps = step;
+        return false;
+    }
+    return true;
+}
+
+UniaxialResult UniaxialTest::finish() {
+    UniaxialResult result = result_;
+    if (result.steps == 0) result.steps = running_.step;
     // The peak joins the recorded rows, with the energy measures of the last row before it.
     auto after = std::find_if(result.rows.begin(), result.rows.end(), [&](const MacroRow& r) { return r.step >= result.peak.step; });
     if (after != result.rows.begin()) {
@@ -140,6 +146,14 @@ UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const Expl
     }
     if (after == result.rows.end() || after->step != result.peak.step) result.rows.insert(after, result.peak);
     return result;
+}
+
+UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const ExplicitSettings& settings,
+                            const UniaxialProtocol& protocol, const SpecimenFrame& frame, const RecordCallback& on_record) {
+    UniaxialTest test(a, params, settings, protocol, frame, on_record);
+    while (test.step()) {
+    }
+    return test.finish();
 }
 
 }  // namespace rockdem::sim

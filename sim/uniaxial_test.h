@@ -62,9 +62,39 @@ struct SpecimenFrame {
     double height = 0.0;  // H, m
 };
 
+using RecordCallback = std::function<void(const MacroRow&, const Assembly&)>;
+
+// The test step by step (the interactive session advances it command by command).
+class UniaxialTest {
+public:
+    UniaxialTest(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                 const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record = {});
+
+    bool step();                                   // one step; false once the test has stopped
+    bool stopped() const { return !result_.stopped_because.empty(); }
+    const MacroRow& current() const { return running_; }
+    const UniaxialResult& so_far() const { return result_; }  // rows recorded so far
+    UniaxialResult finish();                       // the result, the peak among its rows
+
+private:
+    void measure(MacroRow& row) const;
+    void record(MacroRow row);
+
+    Assembly& a_;
+    ExplicitSolver solver_;
+    const UniaxialProtocol protocol_;
+    const SpecimenFrame frame_;
+    RecordCallback on_record_;
+    std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
+    double full_speed_ = 0.0, top0_ = 0.0, bottom0_ = 0.0, width0_ = 0.0;
+    bool platens_ = false;
+    MacroRow running_;            // cumulative counts and the light measures of every step
+    std::int64_t below_since_ = -1;  // first step of the current run below stop_fraction past the peak
+    UniaxialResult result_;
+};
+
 // Runs the test on `assembly` (changed in place). `on_record` sees every recorded row.
 UniaxialResult run_uniaxial(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
-                            const UniaxialProtocol& protocol, const SpecimenFrame& frame,
-                            const std::function<void(const MacroRow&, const Assembly&)>& on_record = {});
+                            const UniaxialProtocol& protocol, const SpecimenFrame& frame, const RecordCallback& on_record = {});
 
 }  // namespace rockdem::sim

@@ -4,6 +4,7 @@
 
 #include <imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -50,6 +51,7 @@ ImDrawList* Canvas::begin() {
     ImGui::SetCurrentContext(imgui_);
     disks.clear();
     segments.clear();
+    clip = ImVec4(0, 0, float(width()), float(height()));
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
     return ImGui::GetForegroundDrawList();
@@ -61,7 +63,8 @@ Image Canvas::finish(std::uint32_t background) {
     const ImVec4 c = ImGui::ColorConvertU32ToFloat4(background);
     glClearColor(c.x, c.y, c.z, c.w);
     glClear(GL_COLOR_BUFFER_BIT);
-    primitives_->draw(disks, segments, width(), height());
+    primitives_->draw(disks, segments, width(), height(), std::max(0.0f, clip.x), std::max(0.0f, clip.y),
+                      std::min(float(width()), clip.z), std::min(float(height()), clip.w));
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     return context_.read_pixels();
 }

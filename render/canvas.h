@@ -36,6 +36,7 @@ public:
 
     std::vector<DiskInstance> disks;
     std::vector<SegmentInstance> segments;
+    ImVec4 clip{0, 0, 1e9f, 1e9f};  // the disk/segment layer's clip rectangle (x0, y0, x1, y1), pixels
 
 private:
     OffscreenContext context_;

@@ -149,6 +149,7 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     }
     if (!(high > low)) high = low + 1.0;
 
+    canvas.clip = ImVec4(a0.x, a0.y, a1.x, a1.y);
     canvas.disks.reserve(d.size());
     double mean_radius_px = 0.0;
     for (std::size_t k = 0; k < d.size(); ++k) {

@@ -123,12 +123,13 @@ PrimitiveRenderer::~PrimitiveRenderer() {
 }
 
 void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::vector<SegmentInstance>& segments,
-                             int width, int height) {
+                             int width, int height, float clip_x0, float clip_y0, float clip_x1, float clip_y1) {
     glViewport(0, 0, width, height);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDisable(GL_DEPTH_TEST);
-    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_SCISSOR_TEST);  // GL's origin is the bottom left
+    glScissor(GLint(clip_x0), GLint(float(height) - clip_y1), GLsizei(clip_x1 - clip_x0), GLsizei(clip_y1 - clip_y0));
     glBindVertexArray(vao_);
     glBindBuffer(GL_ARRAY_BUFFER, corner_buffer_);
     glEnableVertexAttribArray(0);
@@ -175,6 +176,7 @@ void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::
     glDisableVertexAttribArray(0);
     glBindVertexArray(0);
     glUseProgram(0);
+    glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace rockdem::render

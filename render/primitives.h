@@ -27,7 +27,9 @@ public:
     PrimitiveRenderer(const PrimitiveRenderer&) = delete;
     PrimitiveRenderer& operator=(const PrimitiveRenderer&) = delete;
 
-    void draw(const std::vector<DiskInstance>& disks, const std::vector<SegmentInstance>& segments, int width, int height);
+    // Draws within the clip rectangle (pixels, top left and bottom right).
+    void draw(const std::vector<DiskInstance>& disks, const std::vector<SegmentInstance>& segments, int width, int height,
+              float clip_x0, float clip_y0, float clip_x1, float clip_y1);
 
 private:
     unsigned disk_program_ = 0, segment_program_ = 0;

@@ -62,3 +62,10 @@ add_test(NAME cli_sweep_refuses_bad_value
                  -DOUT=${test_out}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_usage COMMAND rockdem)
 set_tests_properties(cli_usage PROPERTIES PASS_REGULAR_EXPRESSION "Subcommands:.*run.*sweep.*validate.*presets.*bench")
+# The interactive session from a script: a frame per command; the script's deliberate typo
+# makes the exit status 1 and is reported on stderr.
+add_test(NAME cli_workbench_script
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=workbench;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json;--script;${PROJECT_SOURCE_DIR}/tests/data/session.txt;--frames;${test_out}/session"
+                 "-DEXPECT=line 9: unknown command \"stpe\" (did you mean \"step\"?)" -DOUT=${test_out}/never
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)

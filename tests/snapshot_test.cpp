@@ -12,6 +12,7 @@
 #include "workbench/assembly_run.h"
 #include "workbench/figures.h"
 #include "workbench/micro_run.h"
+#include "workbench/session.h"
 
 #include <doctest/doctest.h>
 
@@ -19,6 +20,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 using namespace rockdem;
 
@@ -162,4 +164,25 @@ TEST_CASE("snapshot: curves as CSV, the micromodel exactly and a lattice run wit
     const workbench::Scenario lattice = small_lattice();
     const workbench::AssemblyRun run = workbench::run_assembly(lattice);
     check_csv("curve_lattice_10x20.csv", workbench::assembly_curve_csv(run), 1e-6);
+}
+
+TEST_CASE("snapshot: a scripted workbench session, frame by frame; a bad command is reported and the session goes on") {
+    const std::filesystem::path frames = std::filesystem::temp_directory_path() / ("rockdem-session-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(frames);
+    std::ostringstream out, err;
+    workbench::Session session(frames, out, err);
+    CHECK(session.execute("load " + test::preset_path("kimachi-sandstone-regular-traction")));
+    std::ifstream script(std::string(ROCKDEM_SOURCE_DIR) + "/tests/data/session.txt");
+    int commands = 1;
+    for (std::string line; std::getline(script, line);) {
+        REQUIRE(session.execute(line));
+        commands += line.find_first_not_of(" \t") != std::string::npos && line[line.find_first_not_of(" \t")] != '#';
+    }
+    CHECK(session.errors() == 1);
+    CHECK(err.str().find("unknown command \"stpe\" (did you mean \"step\"?)") != std::string::npos);
+    CHECK(std::distance(std::filesystem::directory_iterator(frames), std::filesystem::directory_iterator{}) == commands);
+    CHECK(out.str().find(session.last_frame().string()) != std::string::npos);
+    check_image("session_last_frame.png", read(session.last_frame().string()));
+    CHECK_FALSE(session.execute("quit"));
+    std::filesystem::remove_all(frames);
 }

@@ -12,6 +12,7 @@ add_library(rockdem_workbench
   report.cpp
   report_common.cpp
   scenario.cpp
+  session.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

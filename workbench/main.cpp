@@ -1,5 +1,6 @@
 // rockdem: the command-line workbench (architecture.md, "Contracts").
 #include "commands.h"
+#include "session.h"
 
 #include <CLI/CLI.hpp>
 
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
     run_cmd->add_option("preset", run.preset, "Preset JSON file")->required();
     run_cmd->add_option("--out", run.out, "Output folder (default out/<preset name>)");
     run_cmd->add_option("--set", run.overrides, "Override a preset field: path.to.field=value (repeatable)");
+    int threads = 0;
+    run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set solver.threads=N)")->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
 
@@ -31,6 +34,12 @@ int main(int argc, char** argv) {
     sweep_cmd->add_option("--set", sweep.overrides, "Override a preset field for every member: path=value");
     sweep_cmd->add_flag("--force", sweep.force, "Write into an existing non-empty folder");
     sweep_cmd->add_flag("--quiet", sweep.quiet, "Print only the output folder");
+
+    WorkbenchOptions session;
+    CLI::App* session_cmd = app.add_subcommand("workbench", "Interactive session: one command per line, a frame after each");
+    session_cmd->add_option("preset", session.preset, "Preset JSON file to load first");
+    session_cmd->add_option("--script", session.script, "Read the commands from this file instead of the terminal");
+    session_cmd->add_option("--frames", session.frames, "Folder for the frames")->capture_default_str();
 
     ValidateOptions validate;
     CLI::App* validate_cmd = app.add_subcommand("validate", "Check a preset without running it");
@@ -55,8 +64,12 @@ int main(int argc, char** argv) {
     }
     CLI11_PARSE(app, argc, argv);
     try {
-        if (*run_cmd) return run_command(run);
+        if (*run_cmd) {
+            if (threads > 0) run.overrides.push_back("solver.threads=" + std::to_string(threads));
+            return run_command(run);
+        }
         if (*sweep_cmd) return sweep_command(sweep);
+        if (*session_cmd) return workbench_command(session);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);
         if (*bench_cmd) return bench_command(bench);

@@ -145,7 +145,11 @@ render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::Mac
     render::PackingStyle style;
     style.magnification = scenario_.output.magnification;
     style.field = disk_field(scenario_.output.field);
-    return render_frame(*canvas_, scenario_, assembly, rows_, row, style);
+    // The curve as it was at that row: a key frame of the start shows no curve yet.
+    std::vector<sim::MacroRow> so_far;
+    for (const sim::MacroRow& r : rows_)
+        if (r.step <= row.step) so_far.push_back(r);
+    return render_frame(*canvas_, scenario_, assembly, so_far, row, style);
 }
 
 void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assembly) {

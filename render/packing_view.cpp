@@ -19,6 +19,23 @@ const char* field_name(DiskField field) {
     return "";
 }
 
+const std::vector<std::string>& field_keys() {
+    static const std::vector<std::string> keys = {"none", "axial_stress", "displacement", "rotation", "damage"};
+    return keys;
+}
+
+bool parse_field(const std::string& key, DiskField& field) {
+    static const DiskField fields[] = {DiskField::none, DiskField::axial_stress, DiskField::displacement, DiskField::rotation,
+                                       DiskField::damage};
+    const auto& keys = field_keys();
+    for (std::size_t k = 0; k < keys.size(); ++k)
+        if (keys[k] == key) {
+            field = fields[k];
+            return true;
+        }
+    return false;
+}
+
 namespace {
 
 const ImU32 ink = IM_COL32(30, 30, 30, 255);

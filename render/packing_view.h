@@ -7,6 +7,7 @@
 #include "sim/assembly.h"
 
 #include <string>
+#include <vector>
 
 namespace rockdem::render {
 
@@ -22,6 +23,11 @@ struct PackingStyle {
 };
 
 const char* field_name(DiskField field);  // with its unit, for the colour bar
+
+// The fields by the names presets and the session use: none, axial_stress, displacement,
+// rotation, damage. parse_field is false for any other name.
+const std::vector<std::string>& field_keys();
+bool parse_field(const std::string& key, DiskField& field);
 
 // Draws into `region` of the canvas (pixels). The canvas frame must have begun.
 void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::Assembly& assembly,

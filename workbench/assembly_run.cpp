@@ -84,7 +84,7 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
         curve.first_crack_row = std::min(built.row[contacts.i[c]], built.row[contacts.j[c]]);
     }
 
-    const double sign = scenario.test.uniaxial.tension ? 1.0 : -1.0;
+    const double sign = loading_sign(scenario);
     std::vector<double> strain, stress;
     for (const sim::MacroRow& r : curve.result.rows) {
         strain.push_back(sign * r.strain);
@@ -184,7 +184,7 @@ std::string assembly_curve_csv(const AssemblyRun& run) {
 }
 
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run) {
-    const double sign = scenario.test.uniaxial.tension ? 1.0 : -1.0;
+    const double sign = loading_sign(scenario);
     // One configuration: its measures at the top level. Several: their means, with the
     // statistics and each configuration listed.
     json result = configuration_json(run.configurations.front(), sign);

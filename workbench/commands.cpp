@@ -94,7 +94,7 @@ struct RunOutcome {
 
 RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet) {
     RunOutcome outcome;
-    const double sign = scenario.test.kind == "compression" ? -1.0 : 1.0;
+    const double sign = loading_sign(scenario);
     const auto add_point = [&](double strain, double stress) {
         outcome.curve.x.push_back(sign * strain * 1e3);
         outcome.curve.y.push_back(sign * stress / 1e6);
@@ -217,7 +217,7 @@ int sweep_command(const SweepOptions& options) {
         fs::create_directories(folder / name);
         RunOutcome outcome = run_into(members[m].scenario, folder / name, options.quiet);
         const nlohmann::json r = nlohmann::json::parse(outcome.result);
-        const double sign = base.test.kind == "compression" ? -1.0 : 1.0;
+        const double sign = loading_sign(base);
         for (std::size_t k = 0; k < outcome.curve.x.size(); ++k)
             combined += std::to_string(m) + "," + format_number(sign * outcome.curve.x[k] * 1e-3) + "," + format_number(sign * outcome.curve.y[k] * 1e6) + "\n";
         const auto value = [&](const char* key) { return r.contains(key) && r[key].is_number() ? format_number(r[key].get<double>()) : std::string(); };

@@ -16,12 +16,11 @@ namespace {
 
 constexpr int gif_width = 640, gif_height = 480;
 
+// output.field was validated against render::field_keys().
 render::DiskField disk_field(const std::string& name) {
-    if (name == "none") return render::DiskField::none;
-    if (name == "displacement") return render::DiskField::displacement;
-    if (name == "rotation") return render::DiskField::rotation;
-    if (name == "damage") return render::DiskField::damage;
-    return render::DiskField::axial_stress;
+    render::DiskField field = render::DiskField::axial_stress;
+    render::parse_field(name, field);
+    return field;
 }
 
 // The laboratory curve of output.laboratory_curve, in the loading sense (MPa against ‰).
@@ -41,8 +40,6 @@ void add_laboratory_curve(render::PlotSpec& plot, const Scenario& s, double sign
     }
     if (!lab.x.empty()) plot.series.push_back(lab);
 }
-
-double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
 
 std::string printf_string(const char* format, double a, double b) {
     char text[128];

@@ -18,9 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// +1 when the test loads in tension or positive shear, −1 in compression.
-double loading_sign(const Scenario& s) { return s.test.protocol.kind == sim::MicroTestKind::compression ? -1.0 : 1.0; }
-
 sim::CurveMetrics measure(const std::vector<sim::MicroRow>& rows, double sign) {
     std::vector<double> strain, stress;
     strain.reserve(rows.size());

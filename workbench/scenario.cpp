@@ -1,6 +1,7 @@
 #include "scenario.h"
 
 #include "preset_reader.h"
+#include "render/packing_view.h"
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,8 @@
 namespace rockdem::workbench {
 
 using nlohmann::json;
+
+double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
 
 const std::vector<std::string>& target_keys() {
     static const std::vector<std::string> keys = {
@@ -267,7 +270,7 @@ Output read_output(const ObjectReader& r) {
     o.record_every = r.integer_or("record_every", o.record_every, 1, 1000000000);
     o.frames = r.integer_or("frames", o.frames, 0, 1000000000);
     o.magnification = r.number_or("magnification", o.magnification, Range::between(1.0, 1e6, ""));
-    o.field = r.choice_or("field", {"none", "axial_stress", "displacement", "rotation", "damage"}, o.field);
+    o.field = r.choice_or("field", render::field_keys(), o.field);
     o.frame_width = int(r.integer_or("frame_width", o.frame_width, 320, 7680));
     o.frame_height = int(r.integer_or("frame_height", o.frame_height, 240, 4320));
     o.laboratory_curve = r.text_or("laboratory_curve", "");

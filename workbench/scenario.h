@@ -95,6 +95,9 @@ Scenario parse_scenario(const std::string& name, const std::string& text, const 
 // One member of a family of `base`: its overrides applied, the families removed.
 Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member);
 
+// +1 when the test loads in tension (or positive shear), −1 in compression: the loading sense.
+double loading_sign(const Scenario& scenario);
+
 // The keys a preset's `targets` may use (those result.json reports).
 const std::vector<std::string>& target_keys();
 

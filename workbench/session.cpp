@@ -44,12 +44,11 @@ double number(const std::string& text, const std::string& what) {
 }
 
 render::DiskField field_of(const std::string& name) {
-    if (name == "none") return render::DiskField::none;
-    if (name == "axial_stress") return render::DiskField::axial_stress;
-    if (name == "displacement") return render::DiskField::displacement;
-    if (name == "rotation") return render::DiskField::rotation;
-    if (name == "damage") return render::DiskField::damage;
-    throw std::runtime_error("expected a field: none, axial_stress, displacement, rotation or damage, found \"" + name + "\"");
+    render::DiskField field;
+    if (render::parse_field(name, field)) return field;
+    std::string known;
+    for (const std::string& k : render::field_keys()) known += (known.empty() ? "" : ", ") + k;
+    throw std::runtime_error("expected a field (" + known + "), found \"" + name + "\"");
 }
 
 }  // namespace
@@ -240,7 +239,7 @@ render::Image Session::render() {
         const sim::MacroRow& now = test_->current();
         ImGui::Text("peak %.4f MPa at %.4f permille", r.peak.stress / 1e6, r.peak.strain * 1e3);
         std::vector<double> strain, stress;
-        const double sign = scenario_->test.uniaxial.tension ? 1.0 : -1.0;
+        const double sign = loading_sign(*scenario_);
         for (const sim::MacroRow& row : r.rows) {
             strain.push_back(sign * row.strain);
             stress.push_back(sign * row.stress);

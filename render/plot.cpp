@@ -105,6 +105,7 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
     for (const Level& l : plot.levels) { y_lo = std::min(y_lo, l.y); y_hi = std::max(y_hi, l.y); }
     if (x_lo > x_hi) { x_lo = 0; x_hi = 1; }
     x_lo = std::min(x_lo, 0.0);
+    if (!(x_hi > x_lo)) x_hi = x_lo + 1.0;  // a curve of one point (a key frame of the start)
     if (!(y_hi > y_lo)) y_hi = y_lo + 1.0;
     const double y_pad = 0.06 * (y_hi - y_lo);
     y_hi += y_pad;

@@ -95,4 +95,76 @@ double coordination_number(const Assembly& a) {
     return 2.0 * double(active) / double(a.disks.size());
 }
 
+void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads) {
+    Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    const std::int64_t n = std::int64_t(d.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t k = 0; k < n; ++k) {
+        double fx = 0.0, fy = 0.0, m = 0.0;
+        for (std::int32_t e = adjacency.offset[k]; e < adjacency.offset[k + 1]; ++e) {
+            const std::int32_t contact = adjacency.contact[e];
+            const double side = adjacency.side[e];
+            fx += side * c.fx[contact];
+            fy += side * c.fy[contact];
+            m += side > 0 ? c.moment_i[contact] : c.moment_j[contact];
+        }
+        d.fx[k] = fx;
+        d.fy[k] = fy;
+        d.moment[k] = m;
+    }
+    const WallContacts& w = a.wall_contacts;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        d.fx[w.disk[k]] += w.fx[k];
+        d.fy[w.disk[k]] += w.fy[k];
+        d.moment[w.disk[k]] += w.moment[k];
+    }
+}
+
+double platen_force(const Assembly& a, std::size_t wall) {
+    const WallContacts& c = a.wall_contacts;
+    double f = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (std::size_t(c.wall[k]) == wall) f -= c.fy[k];
+    return f;
+}
+
+double strain_energy(const Assembly& a, const ContactParams& params) {
+    const Contacts& c = a.contacts;
+    double e = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState& s = c.state[k];
+        const double volume = c.length[k] * c.length[k] * a.thickness;  // A ℓ
+        e += 0.5 * volume * (s.normal_stress * s.normal_stress / params.normal_modulus +
+                             s.tangential_stress * s.tangential_stress / params.tangential_modulus);
+    }
+    return e;
+}
+
+double unbalanced_force_ratio(const Assembly& a) {
+    const Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    double unbalanced = 0.0, contact = 0.0;
+    std::size_t free_disks = 0, loaded = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        if (d.role[k] != DiskRole::free) continue;
+        unbalanced += std::hypot(d.fx[k], d.fy[k]);
+        ++free_disks;
+    }
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const double f = std::hypot(c.fx[k], c.fy[k]);
+        if (f == 0.0) continue;
+        contact += f;
+        ++loaded;
+    }
+    if (free_disks == 0 || loaded == 0 || contact == 0.0) return 0.0;
+    return (unbalanced / double(free_disks)) / (contact / double(loaded));
+}
+
+std::int32_t first_non_finite_disk(const Disks& d) {
+    for (std::size_t k = 0; k < d.size(); ++k)
+        if (!std::isfinite(d.x[k] + d.y[k] + d.theta[k] + d.vx[k] + d.vy[k] + d.omega[k])) return std::int32_t(k);
+    return -1;
+}
+
 }  // namespace rockdem::sim

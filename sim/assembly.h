@@ -80,4 +80,21 @@ struct Assembly {
 // Coordination number: 2 × bonded-or-touching contacts / disks.
 double coordination_number(const Assembly& a);
 
+// Each disk's resultant of its contacts' forces and moments (fx, fy, moment), summed in the
+// fixed CSR order of `adjacency` and then the disk–wall contacts in contact order: the same
+// bits on any number of threads.
+void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads);
+
+// The y force the specimen exerts on platen `wall` (N): compression pushes the top one up.
+double platen_force(const Assembly& a, std::size_t wall);
+
+// Elastic energy stored in the disk–disk contacts (J).
+double strain_energy(const Assembly& a, const ContactParams& params);
+
+// The first disk with a non-finite state, or −1 (a run stops with this as its diagnosis).
+std::int32_t first_non_finite_disk(const Disks& d);
+
+// Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
+double unbalanced_force_ratio(const Assembly& a);
+
 }  // namespace rockdem::sim

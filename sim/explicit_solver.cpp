@@ -1,6 +1,5 @@
 #include "explicit_solver.h"
 
-#include "packing.h"
 #include "random.h"
 
 #include <algorithm>
@@ -13,14 +12,10 @@ namespace {
 
 double sign(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
 
-std::uint64_t pair_key(std::int32_t i, std::int32_t j, std::size_t disks) {
-    return std::uint64_t(i) * std::uint64_t(disks) + std::uint64_t(j);
-}
-
 }  // namespace
 
 ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings)
-    : a_(assembly), params_(params), settings_(settings) {
+    : a_(assembly), params_(params), settings_(settings), search_(assembly) {
     const Disks& d = a_.disks;
     const std::size_t n = d.size();
     inverse_mass_.resize(n);
@@ -50,31 +45,9 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
 
     dt_ = settings_.safety * critical_time_step();
 
-    double radius_sum = 0.0;
-    for (double r : d.radius) radius_sum += r;
-    detection_margin_ = 0.1 * radius_sum / double(std::max<std::size_t>(n, 1));
-    x_searched_ = d.x;
-    y_searched_ = d.y;
-    for (std::size_t c = 0; c < a_.contacts.size(); ++c) pair_keys_.push_back(pair_key(a_.contacts.i[c], a_.contacts.j[c], n));
-    std::sort(pair_keys_.begin(), pair_keys_.end());
     set_dashpots(0);
-    wall_contact_of_.assign(a_.walls.size() * n, -1);
-    for (std::size_t c = 0; c < a_.wall_contacts.size(); ++c)
-        wall_contact_of_[a_.wall_contacts.wall[c] * n + a_.wall_contacts.disk[c]] = std::int32_t(c);
-    add_wall_contacts();
     wall_params_ = params_;
     wall_params_.friction = settings_.wall_friction;
-}
-
-void ExplicitSolver::add_wall_contacts() {
-    const Disks& d = a_.disks;
-    const std::size_t n = d.size();
-    for (std::size_t w = 0; w < a_.walls.size(); ++w)
-        for (std::size_t k = 0; k < n; ++k)
-            if (wall_contact_of_[w * n + k] < 0 && wall_gap(d, a_.walls[w], std::int32_t(k)) < 2.0 * detection_margin_) {
-                wall_contact_of_[w * n + k] = std::int32_t(a_.wall_contacts.size());
-                a_.wall_contacts.add(d, a_.walls, std::int32_t(k), std::int32_t(w));
-            }
 }
 
 // Disk–wall contacts, in contact order: few (one row per platen), so not worth threads.
@@ -98,14 +71,6 @@ void ExplicitSolver::wall_forces() {
         c.fy[k] = fn * ny + ft * sy;
         c.moment[k] = d.radius[i] * ft;
     }
-}
-
-double ExplicitSolver::wall_force(std::size_t wall) const {
-    const WallContacts& c = a_.wall_contacts;
-    double f = 0.0;
-    for (std::size_t k = 0; k < c.size(); ++k)
-        if (std::size_t(c.wall[k]) == wall) f -= c.fy[k];
-    return f;
 }
 
 // The critical step of central differences, 2/√λ_max of M⁻¹K, with K the elastic stiffness
@@ -176,9 +141,9 @@ StepReport ExplicitSolver::step(double top_velocity, double bottom_velocity) {
     bottom_velocity_ = bottom_velocity;
     contact_forces(report);
     wall_forces();
-    gather();
+    gather_contact_forces(a_, adjacency_, settings_.threads);
     integrate(top_velocity, bottom_velocity);
-    if (moved_since_search_ > detection_margin_) detect_new_contacts(report);
+    if (moved_since_search_ > search_.margin()) detect_new_contacts(report);
     return report;
 }
 
@@ -238,38 +203,13 @@ void ExplicitSolver::contact_forces(StepReport& report) {
     report.first_broken_contact = first_broken == std::numeric_limits<std::int32_t>::max() ? -1 : first_broken;
 }
 
-void ExplicitSolver::gather() {
-    Disks& d = a_.disks;
-    const Contacts& c = a_.contacts;
-    const std::int64_t n = std::int64_t(d.size());
-#pragma omp parallel for schedule(static) num_threads(settings_.threads)
-    for (std::int64_t k = 0; k < n; ++k) {
-        double fx = 0.0, fy = 0.0, m = 0.0;
-        for (std::int32_t a = adjacency_.offset[k]; a < adjacency_.offset[k + 1]; ++a) {
-            const std::int32_t contact = adjacency_.contact[a];
-            const double side = adjacency_.side[a];
-            fx += side * c.fx[contact];
-            fy += side * c.fy[contact];
-            m += side > 0 ? c.moment_i[contact] : c.moment_j[contact];
-        }
-        d.fx[k] = fx;
-        d.fy[k] = fy;
-        d.moment[k] = m;
-    }
-    const WallContacts& w = a_.wall_contacts;
-    for (std::size_t k = 0; k < w.size(); ++k) {
-        d.fx[w.disk[k]] += w.fx[k];
-        d.fy[w.disk[k]] += w.fy[k];
-        d.moment[w.disk[k]] += w.moment[k];
-    }
-}
-
 void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     Disks& d = a_.disks;
     const std::int64_t n = std::int64_t(d.size());
     const double dt = dt_, damping = settings_.local_damping;
     const bool lateral_fixed = settings_.lateral_grips_fixed;
     double moved = moved_since_search_;
+    const std::vector<double>&x_searched = search_.x_searched(), &y_searched = search_.y_searched();
 #pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(max : moved)
     for (std::int64_t k = 0; k < n; ++k) {
         // Cundall's local damping: each force component reduced by a |F| against the motion
@@ -290,42 +230,23 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
         d.x[k] += d.vx[k] * dt;
         d.y[k] += d.vy[k] * dt;
         d.theta[k] += d.omega[k] * dt;
-        moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched_[k]), std::abs(d.y[k] - y_searched_[k])));
+        moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched[k]), std::abs(d.y[k] - y_searched[k])));
     }
     moved_since_search_ = moved;
     if (a_.walls.size() == 2) {
         a_.walls[0].y += bottom_velocity * dt;
         a_.walls[1].y += top_velocity * dt;
-        moved_since_search_ = std::max(moved_since_search_, std::abs(a_.walls[1].y - top_wall_searched_));
+        moved_since_search_ = std::max(moved_since_search_, search_.platen_moved(a_));
     }
 }
 
 void ExplicitSolver::detect_new_contacts(StepReport& report) {
-    Disks& d = a_.disks;
-    Contacts& c = a_.contacts;
-    const std::size_t n = d.size();
-    double mean_radius = 0.0;
-    for (double r : d.radius) mean_radius += r;
-    mean_radius /= double(n);
-    const std::size_t before = c.size();
-    // Each disk moves at most one margin between searches, so pairs closer than two margins
-    // can touch before the next one (twice that again covers R̄ below the mean radius).
-    for (const auto& [i, j] : find_bond_pairs(d, 4.0 * detection_margin_ / mean_radius)) {
-        const std::uint64_t key = pair_key(i, j, n);
-        if (std::binary_search(pair_keys_.begin(), pair_keys_.end(), key)) continue;
-        c.add(d, i, j, ContactMode::frictional);
-    }
-    for (std::size_t k = before; k < c.size(); ++k) pair_keys_.push_back(pair_key(c.i[k], c.j[k], n));
-    std::sort(pair_keys_.begin(), pair_keys_.end());
-    if (c.size() != before) {
-        adjacency_.build(n, c);
+    const std::size_t before = a_.contacts.size();
+    report.new_contacts = search_.search(a_);
+    if (report.new_contacts > 0) {
+        adjacency_.build(a_.disks.size(), a_.contacts);
         set_dashpots(before);
     }
-    report.new_contacts = std::int32_t(c.size() - before);
-    add_wall_contacts();
-    if (a_.walls.size() == 2) top_wall_searched_ = a_.walls[1].y;
-    x_searched_ = d.x;
-    y_searched_ = d.y;
     moved_since_search_ = 0.0;
 }
 
@@ -337,45 +258,6 @@ double ExplicitSolver::kinetic_energy() const {
         e += 0.5 * (d.vx[k] * d.vx[k] + vy * vy) / inverse_mass_[k] + 0.5 * d.omega[k] * d.omega[k] / inverse_inertia_[k];
     }
     return e;
-}
-
-double ExplicitSolver::strain_energy() const {
-    const Contacts& c = a_.contacts;
-    double e = 0.0;
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& s = c.state[k];
-        const double volume = c.length[k] * c.length[k] * a_.thickness;  // A ℓ
-        e += 0.5 * volume * (s.normal_stress * s.normal_stress / params_.normal_modulus +
-                             s.tangential_stress * s.tangential_stress / params_.tangential_modulus);
-    }
-    return e;
-}
-
-double ExplicitSolver::unbalanced_force_ratio() const {
-    const Disks& d = a_.disks;
-    const Contacts& c = a_.contacts;
-    double unbalanced = 0.0, contact = 0.0;
-    std::size_t free_disks = 0, loaded = 0;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-        if (d.role[k] != DiskRole::free) continue;
-        unbalanced += std::hypot(d.fx[k], d.fy[k]);
-        ++free_disks;
-    }
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        const double f = std::hypot(c.fx[k], c.fy[k]);
-        if (f == 0.0) continue;
-        contact += f;
-        ++loaded;
-    }
-    if (free_disks == 0 || loaded == 0 || contact == 0.0) return 0.0;
-    return (unbalanced / double(free_disks)) / (contact / double(loaded));
-}
-
-std::int32_t ExplicitSolver::first_non_finite_disk() const {
-    const Disks& d = a_.disks;
-    for (std::size_t k = 0; k < d.size(); ++k)
-        if (!std::isfinite(d.x[k] + d.y[k] + d.vx[k] + d.vy[k] + d.omega[k])) return std::int32_t(k);
-    return -1;
 }
 
 }  // namespace rockdem::sim

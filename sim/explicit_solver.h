@@ -13,6 +13,7 @@
 
 #include "assembly.h"
 #include "contact_law.h"
+#include "contact_search.h"
 
 #include <cstdint>
 #include <vector>
@@ -54,24 +55,13 @@ public:
     // affine velocity field (the imposed quasi-static motion), and the elastic energy stored
     // in the contacts (J). Their ratio shows whether a run is quasi-static.
     double kinetic_energy() const;
-    double strain_energy() const;
-    // Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
-    double unbalanced_force_ratio() const;
-
-    // The y force the specimen exerts on platen `wall` (N): compression pushes the top one up.
-    double wall_force(std::size_t wall) const;
-
-    // The first non-finite disk state, or −1 (a run stops with this as its diagnosis).
-    std::int32_t first_non_finite_disk() const;
 
 private:
     void contact_forces(StepReport& report);
-    void gather();
     void integrate(double top_velocity, double bottom_velocity);
     void detect_new_contacts(StepReport& report);
     void set_dashpots(std::size_t from_contact);
     void wall_forces();
-    void add_wall_contacts();
     double critical_time_step() const;
 
     Assembly& a_;
@@ -83,15 +73,9 @@ private:
     std::vector<double> reference_height_;                  // (y0 − y0_bottom grip)/H, or 0 without grips
     double top_velocity_ = 0.0, bottom_velocity_ = 0.0;     // the grips' velocities of the last step
     std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m
-    // New contacts: every pair closer than 2 × margin is a contact element (inactive until it
-    // touches); the search is repeated once some disk has moved `margin` since the last one.
-    double detection_margin_ = 0.0;  // m
+    ContactSearch search_;
     double moved_since_search_ = 0.0;  // m, the largest displacement since the last search
-    std::vector<double> x_searched_, y_searched_;
-    std::vector<std::uint64_t> pair_keys_;  // sorted i × disks + j of every contact
-    std::vector<std::int32_t> wall_contact_of_;  // [wall × disks + disk]: its wall contact, or −1
-    ContactParams wall_params_;                   // the law with the platens' friction
-    double top_wall_searched_ = 0.0;
+    ContactParams wall_params_;        // the law with the platens' friction
 };
 
 }  // namespace rockdem::sim

@@ -43,9 +43,13 @@ double sum_of(const std::vector<double>& v, const std::vector<std::int32_t>& ids
 
 }  // namespace
 
-UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
                            const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record)
-    : a_(assembly), solver_(assembly, params, settings), protocol_(protocol), frame_(frame), on_record_(std::move(on_record)) {
+    : a_(assembly), params_(params), protocol_(protocol), frame_(frame), on_record_(std::move(on_record)) {
+    if (solver.implicit)
+        implicit_ = std::make_unique<ImplicitSolver>(assembly, params, solver.implicit_settings, frame.height, protocol.tension ? 1.0 : -1.0);
+    else
+        explicit_ = std::make_unique<ExplicitSolver>(assembly, params, solver.explicit_settings);
     const Groups g = find_groups(a_.disks);
     top_ = g.top;
     bottom_ = g.bottom;
@@ -57,21 +61,23 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
     top0_ = platens_ ? a_.walls[1].y0 : mean_of(d.y0, top_);
     bottom0_ = platens_ ? a_.walls[0].y0 : mean_of(d.y0, bottom_);
     width0_ = mean_of(d.x0, right_) - mean_of(d.x0, left_);
-    if (protocol_.affine_start) {
+    if (explicit_ && protocol_.affine_start) {
         Disks& moving = a_.disks;
         for (std::size_t k = 0; k < moving.size(); ++k)
             moving.vy[k] = moving.role[k] == DiskRole::bottom_grip ? 0.0 : full_speed_ * (moving.y0[k] - bottom0_) / frame_.height;
     }
-    result_.time_step = solver_.time_step();
+    result_.time_step = explicit_ ? explicit_->time_step() : 0.0;
     record(running_);
 }
+
+UniaxialTest::~UniaxialTest() = default;
 
 void UniaxialTest::measure(MacroRow& row) const {
     const Disks& d = a_.disks;
     const double section = frame_.width * a_.thickness;
     if (platens_) {
         row.strain = (a_.walls[1].y - top0_ - (a_.walls[0].y - bottom0_)) / frame_.height;
-        row.stress = 0.5 * (solver_.wall_force(0) - solver_.wall_force(1)) / section;
+        row.stress = 0.5 * (platen_force(a_, 0) - platen_force(a_, 1)) / section;
     } else {
         row.strain = (mean_of(d.y, top_) - top0_ - (mean_of(d.y, bottom_) - bottom0_)) / frame_.height;
         row.stress = 0.5 * (sum_of(d.fy, bottom_) - sum_of(d.fy, top_)) / section;
@@ -80,9 +86,9 @@ void UniaxialTest::measure(MacroRow& row) const {
 }
 
 void UniaxialTest::record(MacroRow row) {
-    const double stored = solver_.strain_energy();
-    row.kinetic_ratio = stored > 0.0 ? solver_.kinetic_energy() / stored : 0.0;
-    row.unbalanced_ratio = solver_.unbalanced_force_ratio();
+    const double stored = strain_energy(a_, params_);
+    row.kinetic_ratio = explicit_ && stored > 0.0 ? explicit_->kinetic_energy() / stored : 0.0;
+    row.unbalanced_ratio = unbalanced_force_ratio(a_);
     result_.rows.push_back(row);
     if (on_record_) on_record_(row, a_);
 }
@@ -92,14 +98,31 @@ bool UniaxialTest::step() {
     const std::int64_t step = ++running_.step;
     const double ramp = protocol_.affine_start || protocol_.ramp_steps <= 0
                             ? 1.0 : std::min(1.0, double(step) / double(protocol_.ramp_steps));
-    const StepReport report = solver_.step(full_speed_ * ramp, 0.0);
-    running_.time = double(step) * result_.time_step;
+    const double strain_before = running_.strain;
+    StepReport report;
+    if (implicit_) {
+        const LoadStep load = implicit_->advance();
+        report = load.events;
+        running_.control = load.control;
+        running_.iterations = load.iterations;
+        result_.newton_iterations += load.iterations;
+        result_.relaxation_steps += load.relaxation_steps;
+        result_.factorizations = implicit_->factorizations();
+    } else {
+        report = explicit_->step(full_speed_ * ramp, 0.0);
+        running_.time = double(step) * result_.time_step;
+    }
+    running_.unstable = report.unstable;
     running_.yielded += report.yielded;
     running_.softened += report.softened;
     running_.broken_tension += report.broken_tension;
     running_.broken_shear += report.broken_shear;
     running_.reclosed += report.reclosed;
     measure(running_);
+    if (implicit_) {
+        path_length_ += std::abs(running_.strain - strain_before);
+        running_.time = path_length_ / protocol_.strain_rate;
+    }
     if (std::abs(running_.stress) > std::abs(result_.peak.stress)) result_.peak = running_;
     const bool broke = report.first_broken_contact >= 0;
     if (broke && result_.first_crack.step < 0) {
@@ -114,19 +137,20 @@ bool UniaxialTest::step() {
                        std::abs(running_.stress) < protocol_.stop_fraction * std::abs(result_.peak.stress);
     below_since_ = below ? (below_since_ < 0 ? step : below_since_) : -1;
 
-    const std::int32_t bad = step % 64 == 0 || broke ? solver_.first_non_finite_disk() : -1;
+    const std::int32_t bad = implicit_ || step % 64 == 0 || broke ? first_non_finite_disk(a_.disks) : -1;
     std::string stop;
     if (bad >= 0) {
         result_.non_finite_disk = bad;
         stop = "non-finite state";
     } else if (std::abs(running_.strain) >= protocol_.max_strain) {
         stop = "max_strain";
-    } else if (below_since_ >= 0 && step - below_since_ >= protocol_.stop_hold_steps) {
+    } else if (below_since_ >= 0 && (implicit_ || step - below_since_ >= protocol_.stop_hold_steps)) {
+        // A static solution has no passing transients: the implicit test stops at once.
         stop = "post-peak stress below stop_fraction";
     } else if (step >= protocol_.max_steps) {
         stop = "max_steps";
     }
-    if (step % protocol_.record_every == 0 || broke || !stop.empty()) record(running_);
+    if (implicit_ || step % protocol_.record_every == 0 || broke || !stop.empty()) record(running_);
     if (!stop.empty()) {
         result_.stopped_because = stop;
         result_.steps = step;
@@ -148,9 +172,9 @@ UniaxialResult UniaxialTest::finish() {
     return result;
 }
 
-UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const ExplicitSettings& settings,
+UniaxialResult run_uniaxial(Assembly& a, const ContactParams& params, const SolverChoice& solver,
                             const UniaxialProtocol& protocol, const SpecimenFrame& frame, const RecordCallback& on_record) {
-    UniaxialTest test(a, params, settings, protocol, frame, on_record);
+    UniaxialTest test(a, params, solver, protocol, frame, on_record);
     while (test.step()) {
     }
     return test.finish();

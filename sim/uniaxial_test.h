@@ -4,9 +4,11 @@
 
 #include "assembly.h"
 #include "explicit_solver.h"
+#include "implicit_solver.h"
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,9 @@ struct MacroRow {
     double lateral_strain = 0.0;     // change of the mean distance between the side disks
     double kinetic_ratio = 0.0;      // kinetic energy / strain energy in the contacts
     double unbalanced_ratio = 0.0;   // mean unbalanced force / mean contact force
+    PathControl control = PathControl::dynamic;  // how the step was solved
+    std::int32_t iterations = 0;     // Newton iterations of an implicit load step
+    std::int64_t unstable = 0;       // contacts whose law snapped (E + H' < 0) in this step
     std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0;  // cumulative
 };
 
@@ -52,7 +57,8 @@ struct UniaxialResult {
     MacroRow peak;                   // the step of largest |σ| (every step is checked)
     FirstCrack first_crack;
     std::int64_t steps = 0;
-    double time_step = 0.0;          // s
+    double time_step = 0.0;          // s (explicit)
+    std::int64_t newton_iterations = 0, factorizations = 0, relaxation_steps = 0;  // implicit
     std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", …
     std::int32_t non_finite_disk = -1;
 };
@@ -62,13 +68,24 @@ struct SpecimenFrame {
     double height = 0.0;  // H, m
 };
 
+// Which solver advances the test: the explicit one (a step is a time step) or the implicit
+// one (a step is a load step, every one recorded, time_s the pseudo-time of the strain path).
+struct SolverChoice {
+    SolverChoice(const ExplicitSettings& settings) : explicit_settings(settings) {}
+    SolverChoice(const ImplicitSettings& settings) : implicit(true), implicit_settings(settings) {}
+    bool implicit = false;
+    ExplicitSettings explicit_settings;
+    ImplicitSettings implicit_settings;
+};
+
 using RecordCallback = std::function<void(const MacroRow&, const Assembly&)>;
 
 // The test step by step (the interactive session advances it command by command).
 class UniaxialTest {
 public:
-    UniaxialTest(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+    UniaxialTest(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
                  const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record = {});
+    ~UniaxialTest();
 
     bool step();                                   // one step; false once the test has stopped
     bool stopped() const { return !result_.stopped_because.empty(); }
@@ -81,7 +98,9 @@ private:
     void record(MacroRow row);
 
     Assembly& a_;
-    ExplicitSolver solver_;
+    const ContactParams params_;
+    std::unique_ptr<ExplicitSolver> explicit_;
+    std::unique_ptr<ImplicitSolver> implicit_;
     const UniaxialProtocol protocol_;
     const SpecimenFrame frame_;
     RecordCallback on_record_;
@@ -90,11 +109,12 @@ private:
     bool platens_ = false;
     MacroRow running_;            // cumulative counts and the light measures of every step
     std::int64_t below_since_ = -1;  // first step of the current run below stop_fraction past the peak
+    double path_length_ = 0.0;       // implicit: Σ |Δε| of the load steps
     UniaxialResult result_;
 };
 
 // Runs the test on `assembly` (changed in place). `on_record` sees every recorded row.
-UniaxialResult run_uniaxial(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+UniaxialResult run_uniaxial(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
                             const UniaxialProtocol& protocol, const SpecimenFrame& frame, const RecordCallback& on_record = {});
 
 }  // namespace rockdem::sim

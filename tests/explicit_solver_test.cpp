@@ -96,7 +96,7 @@ TEST_CASE("viscous contact damping dissipates a free oscillation that undamped c
         a.disks.vx[1] = 1e-4;
         ExplicitSolver solver(a, p, settings);
         for (int step = 0; step < 3000; ++step) solver.step(0.0, 0.0);
-        return solver.kinetic_energy() + solver.strain_energy();
+        return solver.kinetic_energy() + strain_energy(a, p);
     };
     const double initial = 0.5 * 1e-8 * 2500.0 * M_PI * 0.25e-6;  // ½ m v²
     // Half the energy is the pair's centre-of-mass motion, which no contact damping touches.

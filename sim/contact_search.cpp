@@ -1,0 +1,81 @@
+#include "contact_search.h"
+
+#include "packing.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem::sim {
+
+namespace {
+
+std::uint64_t pair_key(std::int32_t i, std::int32_t j, std::size_t disks) {
+    return std::uint64_t(i) * std::uint64_t(disks) + std::uint64_t(j);
+}
+
+}  // namespace
+
+ContactSearch::ContactSearch(Assembly& a) {
+    const Disks& d = a.disks;
+    const std::size_t n = d.size();
+    double radius_sum = 0.0;
+    for (double r : d.radius) radius_sum += r;
+    margin_ = 0.1 * radius_sum / double(std::max<std::size_t>(n, 1));
+    x_searched_ = d.x;
+    y_searched_ = d.y;
+    for (std::size_t c = 0; c < a.contacts.size(); ++c) pair_keys_.push_back(pair_key(a.contacts.i[c], a.contacts.j[c], n));
+    std::sort(pair_keys_.begin(), pair_keys_.end());
+    wall_contact_of_.assign(a.walls.size() * n, -1);
+    for (std::size_t c = 0; c < a.wall_contacts.size(); ++c)
+        wall_contact_of_[a.wall_contacts.wall[c] * n + a.wall_contacts.disk[c]] = std::int32_t(c);
+    add_wall_contacts(a);
+    if (a.walls.size() == 2) top_wall_searched_ = a.walls[1].y;
+}
+
+void ContactSearch::add_wall_contacts(Assembly& a) {
+    const Disks& d = a.disks;
+    const std::size_t n = d.size();
+    for (std::size_t w = 0; w < a.walls.size(); ++w)
+        for (std::size_t k = 0; k < n; ++k)
+            if (wall_contact_of_[w * n + k] < 0 && wall_gap(d, a.walls[w], std::int32_t(k)) < 2.0 * margin_) {
+                wall_contact_of_[w * n + k] = std::int32_t(a.wall_contacts.size());
+                a.wall_contacts.add(d, a.walls, std::int32_t(k), std::int32_t(w));
+            }
+}
+
+double ContactSearch::platen_moved(const Assembly& a) const {
+    return a.walls.size() == 2 ? std::abs(a.walls[1].y - top_wall_searched_) : 0.0;
+}
+
+double ContactSearch::largest_move(const Assembly& a) const {
+    const Disks& d = a.disks;
+    double moved = platen_moved(a);
+    for (std::size_t k = 0; k < d.size(); ++k)
+        moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched_[k]), std::abs(d.y[k] - y_searched_[k])));
+    return moved;
+}
+
+std::int32_t ContactSearch::search(Assembly& a) {
+    Disks& d = a.disks;
+    Contacts& c = a.contacts;
+    const std::size_t n = d.size();
+    double mean_radius = 0.0;
+    for (double r : d.radius) mean_radius += r;
+    mean_radius /= double(n);
+    const std::size_t before = c.size();
+    // Each disk moves at most one margin between searches, so pairs closer than two margins
+    // can touch before the next one (twice that again covers R̄ below the mean radius).
+    for (const auto& [i, j] : find_bond_pairs(d, 4.0 * margin_ / mean_radius)) {
+        if (std::binary_search(pair_keys_.begin(), pair_keys_.end(), pair_key(i, j, n))) continue;
+        c.add(d, i, j, ContactMode::frictional);
+    }
+    for (std::size_t k = before; k < c.size(); ++k) pair_keys_.push_back(pair_key(c.i[k], c.j[k], n));
+    std::sort(pair_keys_.begin(), pair_keys_.end());
+    add_wall_contacts(a);
+    if (a.walls.size() == 2) top_wall_searched_ = a.walls[1].y;
+    x_searched_ = d.x;
+    y_searched_ = d.y;
+    return std::int32_t(c.size() - before);
+}
+
+}  // namespace rockdem::sim

@@ -1,0 +1,40 @@
+// New contacts during a run: pairs that come within reach become frictional contact
+// elements (inactive until they touch), disks near a platen get a disk–wall contact. Shared
+// by the explicit and the implicit solver.
+#pragma once
+
+#include "assembly.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rockdem::sim {
+
+class ContactSearch {
+public:
+    // Notes the pairs already in contact and adds the disk–wall contacts within reach.
+    explicit ContactSearch(Assembly& a);
+
+    // Every pair closer than 2 × margin is a contact element; a new search is due once some
+    // disk (or the top platen) has moved a margin since the last one.
+    double margin() const { return margin_; }
+    const std::vector<double>& x_searched() const { return x_searched_; }
+    const std::vector<double>& y_searched() const { return y_searched_; }
+    double platen_moved(const Assembly& a) const;        // m, since the last search
+    double largest_move(const Assembly& a) const;        // m, any disk or the top platen
+
+    // Adds the frictional contacts and disk–wall contacts that may touch before the next
+    // search; returns the number of new disk–disk contacts (their indices follow the old ones).
+    std::int32_t search(Assembly& a);
+
+private:
+    void add_wall_contacts(Assembly& a);
+
+    double margin_ = 0.0;
+    std::vector<double> x_searched_, y_searched_;
+    std::vector<std::uint64_t> pair_keys_;       // sorted i × disks + j of every contact
+    std::vector<std::int32_t> wall_contact_of_;  // [wall × disks + disk]: its wall contact, or −1
+    double top_wall_searched_ = 0.0;
+};
+
+}  // namespace rockdem::sim

@@ -1,0 +1,578 @@
+#include "implicit_solver.h"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rockdem::sim {
+
+// Eigen's supernodal SparseLU with COLAMD ordering: the Jacobian is not symmetric (the shear
+// yield depends on the normal stress, the control row replaces the grip's equation) and is
+// indefinite past the peak, which rules out Cholesky and LDLᵀ; the pattern of a 2-D contact
+// network factors with little fill.
+struct ImplicitSolver::Linear {
+    std::vector<Eigen::Triplet<double>> triplets;
+    Eigen::SparseMatrix<double> jacobian;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+};
+
+const char* path_control_name(PathControl control) {
+    switch (control) {
+        case PathControl::dynamic: return "dynamic";
+        case PathControl::displacement: return "displacement";
+        case PathControl::opening: return "opening";
+        case PathControl::relaxation: return "relaxation";
+    }
+    return "?";
+}
+
+namespace {
+
+constexpr int disk_dofs = 3;
+// A frictional contact whose gap is closed to within this strain gets its closed stiffness in
+// the tangent, so that Newton sees a support that the next iterate will press on.
+constexpr double touch_tolerance = 1e-9;
+
+std::uint32_t count_events(StepReport& r, const ContactUpdate& u) {
+    const std::uint32_t e = u.events;
+    r.yielded += (e & (event_yield_tension | event_yield_compression | event_yield_shear)) != 0;
+    r.softened += (e & (event_softened_tension | event_softened_compression | event_softened_shear)) != 0;
+    r.broken_tension += (e & event_broken_tension) != 0;
+    r.broken_shear += (e & event_broken_shear) != 0;
+    r.reclosed += (e & event_reclosed) != 0;
+    r.unstable += u.unstable;
+    return e;
+}
+
+// The law's tangent, or the closed-contact stiffness of a frictional contact just touching.
+ContactTangent newton_tangent(const ContactParams& p, const ContactUpdate& u) {
+    const ContactState& s = u.state;
+    if (!is_bonded(s.mode) && !s.in_touch && -(s.normal_strain + s.initial_gap_strain) > -touch_tolerance)
+        return {p.normal_modulus, 0.0, 0.0, p.tangential_modulus};
+    return u.tangent;
+}
+
+// K += (A/ℓ) [Gn Gt] D [Gn Gt]ᵀ for local gradients of size m (row-major m × m).
+void add_material_stiffness(double* k, int m, const double* gn, const double* gt, const ContactTangent& d, double scale) {
+    for (int r = 0; r < m; ++r)
+        for (int c = 0; c < m; ++c)
+            k[r * m + c] += scale * (gn[r] * (d.nn * gn[c] + d.nt * gt[c]) + gt[r] * (d.tn * gn[c] + d.tt * gt[c]));
+}
+
+}  // namespace
+
+ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, const ImplicitSettings& settings,
+                               double height, double loading_sign)
+    : a_(assembly), params_(params), settings_(settings), height_(height), sign_(loading_sign), search_(assembly),
+      linear_(std::make_unique<Linear>()) {
+    wall_params_ = params_;
+    wall_params_.friction = settings_.wall_friction;
+    number_unknowns();
+    adjacency_.build(a_.disks.size(), a_.contacts);
+    double mean_radius = 0.0;
+    for (double r : a_.disks.radius) mean_radius += r;
+    mean_radius /= double(std::max<std::size_t>(a_.disks.size(), 1));
+    // A spring of 1e-9 contact stiffness on every unknown, in the Jacobian only: it makes the
+    // free rigid motions of loose fragments solvable (their residual is zero) and leaves the
+    // equilibrium itself unchanged.
+    regularization_ = 1e-9 * params_.normal_modulus * a_.thickness;
+    rotational_regularization_ = regularization_ * mean_radius * mean_radius;
+    step_ = settings_.initial_step;
+    save_converged();
+    Control none;
+    evaluate(false, none, nullptr);
+}
+
+ImplicitSolver::~ImplicitSolver() = default;
+
+void ImplicitSolver::number_unknowns() {
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    unknown_.assign(disk_dofs * n, -1);
+    // With free lateral grips nothing holds the specimen's sideways rigid motion: the x of
+    // the bottom grip disk nearest its middle is fixed (no lateral load, so no reaction).
+    std::int32_t pinned = -1;
+    if (!settings_.lateral_grips_fixed) {
+        double middle = 0.0;
+        std::size_t count = 0;
+        for (std::size_t k = 0; k < n; ++k)
+            if (d.role[k] == DiskRole::bottom_grip) { middle += d.x0[k]; ++count; }
+        middle /= double(std::max<std::size_t>(count, 1));
+        for (std::size_t k = 0; k < n; ++k)
+            if (d.role[k] == DiskRole::bottom_grip && (pinned < 0 || std::abs(d.x0[k] - middle) < std::abs(d.x0[pinned] - middle)))
+                pinned = std::int32_t(k);
+    }
+    std::int32_t next = 0;
+    std::vector<std::size_t> top;
+    for (std::size_t k = 0; k < n; ++k) {
+        const DiskRole role = d.role[k];
+        const bool x_free = role == DiskRole::free || (!settings_.lateral_grips_fixed && std::int32_t(k) != pinned);
+        if (x_free) unknown_[disk_dofs * k] = next++;
+        if (role == DiskRole::free) unknown_[disk_dofs * k + 1] = next++;
+        if (role == DiskRole::top_grip) top.push_back(k);
+        unknown_[disk_dofs * k + 2] = next++;
+    }
+    for (std::size_t k : top) unknown_[disk_dofs * k + 1] = next;  // every top grip disk moves with λ
+    unknowns_ = next + 1;
+}
+
+void ImplicitSolver::save_converged() {
+    x_c_ = a_.disks.x;
+    y_c_ = a_.disks.y;
+    theta_c_ = a_.disks.theta;
+    wall_y_c_.clear();
+    for (const Wall& w : a_.walls) wall_y_c_.push_back(w.y);
+    contacts_c_ = a_.contacts.state;
+    walls_c_ = a_.wall_contacts.state;
+    lambda_c_ = lambda_;
+}
+
+void ImplicitSolver::restore_converged() {
+    a_.disks.x = x_c_;
+    a_.disks.y = y_c_;
+    a_.disks.theta = theta_c_;
+    for (std::size_t w = 0; w < a_.walls.size(); ++w) a_.walls[w].y = wall_y_c_[w];
+    a_.contacts.state = contacts_c_;
+    a_.wall_contacts.state = walls_c_;
+    lambda_ = lambda_c_;
+    evaluate(false, Control{}, nullptr);
+}
+
+std::vector<double> ImplicitSolver::iterate() const {
+    const Disks& d = a_.disks;
+    std::vector<double> z;
+    z.reserve(disk_dofs * d.size() + 2);
+    z.insert(z.end(), d.x.begin(), d.x.end());
+    z.insert(z.end(), d.y.begin(), d.y.end());
+    z.insert(z.end(), d.theta.begin(), d.theta.end());
+    z.push_back(lambda_);
+    z.push_back(a_.walls.size() == 2 ? a_.walls[1].y : 0.0);
+    return z;
+}
+
+void ImplicitSolver::set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale) {
+    Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    std::vector<double>* coordinate[disk_dofs] = {&d.x, &d.y, &d.theta};
+    for (int c = 0; c < disk_dofs; ++c)
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::int32_t u = unknown_[disk_dofs * k + c];
+            (*coordinate[c])[k] = base[c * n + k] + (u >= 0 ? scale * correction[u] : 0.0);
+        }
+    const double step = scale * correction[unknowns_ - 1];
+    lambda_ = base[disk_dofs * n] + step;
+    if (a_.walls.size() == 2) a_.walls[1].y = base[disk_dofs * n + 1] + step;
+}
+
+double ImplicitSolver::opening_of(std::int32_t c) const {
+    const Disks& d = a_.disks;
+    const std::int32_t i = a_.contacts.i[c], j = a_.contacts.j[c];
+    return std::hypot(d.x[j] - d.x[i], d.y[j] - d.y[i]) - a_.contacts.rest_distance[c];
+}
+
+double ImplicitSolver::constraint(const Control& control) const {
+    return control.opening ? opening_of(control.contact) - control.target : lambda_ - control.target;
+}
+
+double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport* events) {
+    Disks& d = a_.disks;
+    Contacts& c = a_.contacts;
+    WallContacts& w = a_.wall_contacts;
+    const std::int64_t count = std::int64_t(c.size());
+    const double thickness = a_.thickness;
+    local_force_.resize(6 * c.size());
+    local_stiffness_.resize(36 * c.size());
+    unstable_.resize(c.size());
+    StepReport report;
+    std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0;
+    std::int32_t first_broken = std::numeric_limits<std::int32_t>::max();
+#pragma omp parallel for schedule(static) num_threads(settings_.threads) \
+    reduction(+ : yielded, softened, broken_t, broken_s, reclosed, unstable) reduction(min : first_broken)
+    for (std::int64_t k = 0; k < count; ++k) {
+        const std::int32_t i = c.i[k], j = c.j[k];
+        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
+        const double distance = std::sqrt(dx * dx + dy * dy);
+        const double nx = dx / distance, ny = dy / distance, sx = -ny, sy = nx;
+        const double dx0 = x_c_[j] - x_c_[i], dy0 = y_c_[j] - y_c_[i];
+        const double distance0 = std::sqrt(dx0 * dx0 + dy0 * dy0);
+        const double turn = std::atan2(dx0 * dy - dy0 * dx, dx0 * dx + dy0 * dy);  // Δφ of the line of centres
+        const double ri = d.radius[i], rj = d.radius[j], length = c.length[k];
+        const double normal_strain = (distance - c.rest_distance[k]) / length;
+        const double slip = distance0 * turn - (ri * (d.theta[i] - theta_c_[i]) + rj * (d.theta[j] - theta_c_[j]));
+        const ContactState& before = contacts_c_[k];
+        const ContactUpdate u = update_contact(params_, length, before, normal_strain - before.normal_strain, slip / length);
+        c.state[k] = u.state;
+        unstable_[k] = u.unstable;
+        StepReport mine;
+        if (count_events(mine, u) & (event_broken_tension | event_broken_shear)) first_broken = std::min(first_broken, std::int32_t(k));
+        yielded += mine.yielded;
+        softened += mine.softened;
+        broken_t += mine.broken_tension;
+        broken_s += mine.broken_shear;
+        reclosed += mine.reclosed;
+        unstable += mine.unstable;
+
+        const double area = length * thickness;
+        const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+        const double a = distance0 / distance;  // ∂g_t/∂d = d0 ∂φ/∂d = (d0/d) s
+        const double gn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
+        const double gt[6] = {-a * sx, -a * sy, -ri, a * sx, a * sy, -rj};
+        double* f = &local_force_[6 * k];
+        for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
+        c.fx[k] = -f[0];
+        c.fy[k] = -f[1];
+        c.moment_i[k] = -f[2];
+        c.moment_j[k] = -f[5];
+        if (!tangent) continue;
+        double* s = &local_stiffness_[36 * k];
+        std::fill(s, s + 36, 0.0);
+        add_material_stiffness(s, 6, gn, gt, newton_tangent(params_, u), area / length);
+        // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
+        // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
+        const double g = fn / distance, h = -ft * distance0 / (distance * distance);
+        const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
+                                    {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
+        constexpr int translation[4] = {0, 1, 3, 4};
+        for (int r = 0; r < 4; ++r)
+            for (int q = 0; q < 4; ++q) {
+                const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
+                s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
+            }
+    }
+    report.yielded = yielded;
+    report.softened = softened;
+    report.broken_tension = broken_t;
+    report.broken_shear = broken_s;
+    report.reclosed = reclosed;
+    report.unstable = unstable;
+    report.first_broken_contact = first_broken == std::numeric_limits<std::int32_t>::max() ? -1 : first_broken;
+
+    // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
+    // the disk and the wall's y; the wall's material point does not slide or spin.
+    wall_force_.resize(4 * w.size());
+    wall_stiffness_.resize(16 * w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const std::int32_t i = w.disk[k];
+        const Wall& wall = a_.walls[w.wall[k]];
+        const double facing = wall.facing, length = w.length[k], r = d.radius[i];
+        const double normal_strain = (wall_gap(d, wall, i) - w.rest_gap[k]) / length;
+        const double slip = -facing * (d.x[i] - x_c_[i]) - r * (d.theta[i] - theta_c_[i]);
+        const ContactState& before = walls_c_[k];
+        const ContactUpdate u = update_contact(wall_params_, length, before, normal_strain - before.normal_strain, slip / length);
+        w.state[k] = u.state;
+        count_events(report, u);
+        const double area = length * thickness;
+        const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+        const double gn[4] = {0.0, facing, 0.0, -facing};
+        const double gt[4] = {-facing, 0.0, -r, 0.0};
+        double* f = &wall_force_[4 * k];
+        for (int q = 0; q < 4; ++q) f[q] = fn * gn[q] + ft * gt[q];
+        w.fx[k] = -f[0];
+        w.fy[k] = -f[1];
+        w.moment[k] = -f[2];
+        if (!tangent) continue;
+        double* s = &wall_stiffness_[16 * k];
+        std::fill(s, s + 16, 0.0);
+        add_material_stiffness(s, 4, gn, gt, newton_tangent(wall_params_, u), area / length);
+    }
+    if (events) *events = report;
+
+    gather_contact_forces(a_, adjacency_, settings_.threads);
+    const std::size_t n = d.size();
+    residual_.assign(unknowns_, 0.0);
+    const std::vector<double>* force[disk_dofs] = {&d.fx, &d.fy, &d.moment};
+    const std::int32_t lambda = unknowns_ - 1;
+    for (std::size_t k = 0; k < n; ++k)
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u >= 0 && u != lambda) residual_[u] -= (*force[q])[k];
+        }
+    double norm = 0.0;
+    for (std::int32_t u = 0; u < lambda; ++u) norm += residual_[u] * residual_[u];
+    residual_[lambda] = constraint(control);
+    double scale = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) scale += c.fx[k] * c.fx[k] + c.fy[k] * c.fy[k];
+    for (std::size_t k = 0; k < w.size(); ++k) scale += w.fx[k] * w.fx[k] + w.fy[k] * w.fy[k];
+    force_scale_ = std::sqrt(scale);
+
+    if (tangent) {
+        // Rows of the equilibrium of each unknown except λ (the grip's reaction is not an
+        // equation), then the control row; contact order, so the sums are always the same.
+        std::vector<Eigen::Triplet<double>>& t = linear_->triplets;
+        t.clear();
+        t.reserve(36 * c.size() + 16 * w.size() + std::size_t(unknowns_) + 8);
+        const auto scatter = [&](const std::int32_t* dofs, int m, const double* s) {
+            for (int r = 0; r < m; ++r) {
+                if (dofs[r] < 0 || dofs[r] == lambda) continue;
+                for (int q = 0; q < m; ++q)
+                    if (dofs[q] >= 0 && s[r * m + q] != 0.0) t.emplace_back(dofs[r], dofs[q], s[r * m + q]);
+            }
+        };
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            std::int32_t dofs[6];
+            for (int q = 0; q < disk_dofs; ++q) {
+                dofs[q] = unknown_[disk_dofs * c.i[k] + q];
+                dofs[q + 3] = unknown_[disk_dofs * c.j[k] + q];
+            }
+            scatter(dofs, 6, &local_stiffness_[36 * k]);
+        }
+        for (std::size_t k = 0; k < w.size(); ++k) {
+            const std::int32_t i = w.disk[k];
+            const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * i + 2],
+                                          w.wall[k] == 1 ? lambda : -1};
+            scatter(dofs, 4, &wall_stiffness_[16 * k]);
+        }
+        for (std::size_t k = 0; k < n; ++k)
+            for (int q = 0; q < disk_dofs; ++q) {
+                const std::int32_t u = unknown_[disk_dofs * k + q];
+                if (u >= 0 && u != lambda) t.emplace_back(u, u, q == 2 ? rotational_regularization_ : regularization_);
+            }
+        if (control.opening) {
+            const std::int32_t k = control.contact, i = c.i[k], j = c.j[k];
+            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
+            const double distance = std::hypot(dx, dy);
+            const double gn[4] = {-dx / distance, -dy / distance, dx / distance, dy / distance};
+            const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * j],
+                                          unknown_[disk_dofs * j + 1]};
+            for (int q = 0; q < 4; ++q)
+                if (dofs[q] >= 0) t.emplace_back(lambda, dofs[q], gn[q]);
+        } else {
+            t.emplace_back(lambda, lambda, 1.0);
+        }
+        linear_->jacobian.resize(unknowns_, unknowns_);
+        linear_->jacobian.setFromTriplets(t.begin(), t.end());
+    }
+    return std::sqrt(norm);
+}
+
+NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events) {
+    NewtonOutcome out;
+    // The opening constraint is met once within 1e-9 of the contact's elastic-limit opening.
+    const double constraint_tolerance = control.opening
+        ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
+        : 0.0;
+    double norm = evaluate(true, control, &events);
+    double first_work = -1.0, work = 0.0;
+    for (;;) {
+        const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
+        const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
+        const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;
+        const bool energy = first_work <= 0.0 || work <= settings_.energy_tolerance * first_work;
+        out.residual_ratio = force_scale_ > 0.0 ? norm / force_scale_ : 0.0;
+        if (!std::isfinite(norm)) return out;
+        if (forces && path && energy) {
+            out.converged = true;
+            return out;
+        }
+        if (out.iterations >= settings_.max_iterations) return out;
+        ++out.iterations;
+        linear_->lu.compute(linear_->jacobian);
+        ++factorizations_;
+        if (linear_->lu.info() != Eigen::Success) return out;
+        const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
+        const Eigen::VectorXd solved = linear_->lu.solve(-r);
+        const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
+        const double work_before = std::abs(solved.dot(r));
+        if (first_work < 0.0) first_work = work_before;
+        const std::vector<double> base = iterate();
+        // Backtracking line search on ‖r‖: halve the correction until the residual falls.
+        double scale = 1.0;
+        set_iterate(base, correction, scale);
+        double trial = evaluate(true, control, &events);
+        for (int cut = 0; settings_.line_search && cut < 4 && !(trial < norm); ++cut) {
+            scale *= 0.5;
+            set_iterate(base, correction, scale);
+            trial = evaluate(true, control, &events);
+        }
+        norm = trial;
+        const Eigen::Map<const Eigen::VectorXd> r_new(residual_.data(), unknowns_);
+        work = std::abs(scale * solved.dot(r_new));
+    }
+}
+
+NewtonOutcome ImplicitSolver::solve_displacement(double displacement) {
+    Control control;
+    control.target = displacement;
+    StepReport events;
+    const NewtonOutcome out = newton(control, events);
+    if (!out.converged) restore_converged();
+    return out;
+}
+
+NewtonOutcome ImplicitSolver::solve_opening(std::int32_t contact, double opening) {
+    Control control;
+    control.opening = true;
+    control.contact = contact;
+    control.target = opening;
+    StepReport events;
+    const NewtonOutcome out = newton(control, events);
+    if (!out.converged) restore_converged();
+    return out;
+}
+
+// The bonded contact furthest along its loading branch: the largest α, then the highest
+// stress over strength; the lowest index among equals.
+std::int32_t ImplicitSolver::most_damaged_contact() const {
+    const Contacts& c = a_.contacts;
+    std::int32_t best = -1;
+    double best_alpha = 0.0, best_ratio = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState& s = c.state[k];
+        if (!is_bonded(s.mode) || sign_ * s.normal_stress < 0.0) continue;
+        const double alpha = sign_ > 0 ? s.alpha_tension : s.alpha_compression;
+        const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
+        const double ratio = strength > 0.0 ? std::abs(s.normal_stress) / strength : 0.0;
+        if (alpha > best_alpha || (alpha == best_alpha && ratio > best_ratio)) {
+            best = std::int32_t(k);
+            best_alpha = alpha;
+            best_ratio = ratio;
+        }
+    }
+    return best;
+}
+
+// How many more steps like the last one (as a fraction) until the first elastic bonded
+// contact reaches its strength, from each contact's stress change in the last step: the
+// response is linear there, so a step of that size lands on the limit.
+double ImplicitSolver::steps_to_next_limit() const {
+    const Contacts& c = a_.contacts;
+    double fraction = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState &now = c.state[k], &before = contacts_c_[k];
+        if (!is_bonded(now.mode) || now.alpha_tension != before.alpha_tension ||
+            now.alpha_compression != before.alpha_compression || now.alpha_shear != before.alpha_shear)
+            continue;
+        const double dn = now.normal_stress - before.normal_stress;
+        if (dn * now.normal_stress > 0.0) {
+            const double strength = now.normal_stress > 0.0 ? tension_yield(params_, now.alpha_tension)
+                                                            : compression_yield(params_, now.alpha_compression);
+            const double room = strength - std::abs(now.normal_stress);
+            if (room > 0.0) fraction = std::min(fraction, room / std::abs(dn));
+        }
+        const double dt = now.tangential_stress - before.tangential_stress;
+        if (dt * now.tangential_stress > 0.0) {
+            const double room = shear_yield(params_, now.alpha_shear, -now.normal_stress) - std::abs(now.tangential_stress);
+            if (room > 0.0) fraction = std::min(fraction, room / std::abs(dt));
+        }
+    }
+    return fraction;
+}
+
+std::int64_t ImplicitSolver::relax(LoadStep& step) {
+    // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
+    // have died out: the jump across a snap-back to the next equilibrium.
+    ExplicitSettings dynamic;
+    dynamic.threads = settings_.threads;
+    dynamic.lateral_grips_fixed = settings_.lateral_grips_fixed;
+    dynamic.wall_friction = settings_.wall_friction;
+    Disks& d = a_.disks;
+    std::fill(d.vx.begin(), d.vx.end(), 0.0);
+    std::fill(d.vy.begin(), d.vy.end(), 0.0);
+    std::fill(d.omega.begin(), d.omega.end(), 0.0);
+    std::int64_t steps = 0;
+    {
+        ExplicitSolver solver(a_, params_, dynamic);
+        while (steps < settings_.relaxation_max_steps) {
+            const StepReport r = solver.step(0.0, 0.0);
+            ++steps;
+            step.events.yielded += r.yielded;
+            step.events.softened += r.softened;
+            step.events.broken_tension += r.broken_tension;
+            step.events.broken_shear += r.broken_shear;
+            step.events.reclosed += r.reclosed;
+            step.events.unstable += r.unstable;
+            if (r.first_broken_contact >= 0 && step.events.first_broken_contact < 0) step.events.first_broken_contact = r.first_broken_contact;
+            if (steps % 50 == 0 && steps >= 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
+            if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
+        }
+    }
+    std::fill(d.vx.begin(), d.vx.end(), 0.0);
+    std::fill(d.vy.begin(), d.vy.end(), 0.0);
+    std::fill(d.omega.begin(), d.omega.end(), 0.0);
+    // The explicit solver may have added contacts: start the bookkeeping afresh from here.
+    search_ = ContactSearch(a_);
+    adjacency_.build(d.size(), a_.contacts);
+    save_converged();
+    return steps;
+}
+
+LoadStep ImplicitSolver::advance() {
+    LoadStep out;
+    const double opening_scale = params_.tension_strength / params_.normal_modulus;  // elastic-limit strain
+    for (;;) {
+        if (mode_ == PathControl::displacement) {
+            double h = step_;
+            if (accepted_steps_ > 0) {
+                const double limit = steps_to_next_limit() * last_step_;
+                if (limit >= settings_.min_step && limit < h) h = limit;
+            }
+            const NewtonOutcome o = solve_displacement(lambda_ + sign_ * h * height_);
+            ++out.attempts;
+            if (o.converged) {
+                out.control = PathControl::displacement;
+                out.iterations = o.iterations;
+                out.residual_ratio = o.residual_ratio;
+                last_step_ = h;
+                if (o.iterations <= 3) step_ = std::min(settings_.max_step, 1.5 * step_);
+                else if (o.iterations > 8) step_ = std::max(settings_.min_step, 0.5 * step_);
+                break;
+            }
+            step_ *= 0.25;
+            if (step_ >= settings_.min_step) continue;
+            step_ = settings_.initial_step;
+            controlled_ = most_damaged_contact();
+            if (controlled_ < 0) {
+                mode_ = PathControl::relaxation;
+                continue;
+            }
+            mode_ = PathControl::opening;
+            opening_step_ = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
+        } else if (mode_ == PathControl::opening) {
+            const NewtonOutcome o = solve_opening(controlled_, opening_of(controlled_) + sign_ * opening_step_);
+            ++out.attempts;
+            if (o.converged) {
+                out.control = PathControl::opening;
+                out.controlled_contact = controlled_;
+                out.iterations = o.iterations;
+                out.residual_ratio = o.residual_ratio;
+                const double full = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
+                if (o.iterations <= 3) opening_step_ = std::min(20.0 * full, 1.5 * opening_step_);
+                // Back to driving the grip once the controlled contact carries nothing more.
+                const ContactState& s = a_.contacts.state[controlled_];
+                const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
+                if (!is_bonded(s.mode) || strength == 0.0) mode_ = PathControl::displacement;
+                break;
+            }
+            opening_step_ *= 0.25;
+            const double smallest = settings_.min_opening_step * opening_scale * a_.contacts.length[controlled_];
+            if (opening_step_ < smallest) mode_ = PathControl::relaxation;
+        } else {
+            out.control = PathControl::relaxation;
+            out.relaxation_steps = relax(out);
+            mode_ = PathControl::displacement;
+            step_ = settings_.initial_step;
+            // Polish the relaxed state into an equilibrium at the held grip displacement.
+            const NewtonOutcome o = solve_displacement(lambda_);
+            out.iterations = o.iterations;
+            out.residual_ratio = o.residual_ratio;
+            break;
+        }
+    }
+    // The events of the accepted state, the new contacts it brings into reach.
+    StepReport events;
+    evaluate(false, Control{}, &events);
+    if (out.control != PathControl::relaxation) out.events = events;
+    if (search_.largest_move(a_) > search_.margin()) {
+        out.events.new_contacts = search_.search(a_);
+        if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
+        evaluate(false, Control{}, nullptr);
+    }
+    save_converged();
+    ++accepted_steps_;
+    return out;
+}
+
+}  // namespace rockdem::sim

@@ -1,0 +1,164 @@
+// The implicit quasi-static solver: Newton–Raphson on the contact network, no inertia and no
+// damping to tune (paper §2: penalty contact elements solved statically).
+//
+// Unknowns are (u_x, u_y, θ) of every free disk and one load parameter λ, the displacement of
+// the top grip (or top platen) from its start; the bottom grip or platen is fixed. Each load
+// step solves
+//     r(q, λ) = 0                     equilibrium of every free degree of freedom,
+//     c(q, λ) = 0                     the path control:
+//        displacement control   λ − λ_target                         (the grip is driven),
+//        opening control        g_n,c − g_target of one contact c    (λ is unknown: snap-back),
+// with the consistent tangent: each contact's algorithmic tangent (contact_law.h) through the
+// gradients of g_n and g_t, plus the geometric terms F_n ∂²g_n + F_t ∂²g_t, so rigid rotations
+// of fragments carry their forces with them. The law is re-evaluated from the state of the
+// last converged step at every iteration (backward Euler per step).
+//
+// Within a step the tangential displacement is g_t = g_t,0 + d_0 Δφ − R_i Δθ_i − R_j Δθ_j, with
+// Δφ the rotation of the line of centres and d_0 the centre distance at the step's start: the
+// explicit solver's ∫ (v_rel · s − R_i ω_i − R_j ω_j) dt for a step, made a function of the
+// positions so that it has a gradient.
+#pragma once
+
+#include "assembly.h"
+#include "contact_law.h"
+#include "contact_search.h"
+#include "explicit_solver.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace rockdem::sim {
+
+struct ImplicitSettings {
+    // Load steps under displacement control, as strain of the grip separation over H.
+    double initial_step = 2e-5;
+    double min_step = 1e-8;
+    double max_step = 5e-5;
+    // Opening control: steps of the controlled contact's opening, as a fraction of its
+    // opening at the elastic limit (σ_T ℓ / E_n).
+    double opening_step = 0.05;
+    double min_opening_step = 1e-5;
+    // Convergence needs both: ‖r‖ ≤ force_tolerance × ‖contact forces‖, and the work of the
+    // residual on the last correction ≤ energy_tolerance × that of the first.
+    double force_tolerance = 1e-7;
+    double energy_tolerance = 1e-12;
+    int max_iterations = 25;
+    bool line_search = true;
+    int threads = 1;                   // contact evaluation
+    bool lateral_grips_fixed = false;
+    double wall_friction = 0.5;
+    // A dynamic-relaxation jump ends when the unbalanced-force ratio falls below this.
+    double relaxation_tolerance = 1e-5;
+    std::int64_t relaxation_max_steps = 400'000;
+};
+
+// How a load step was solved (recorded in every curve row).
+enum class PathControl : std::uint8_t {
+    dynamic,       // an explicit solver step
+    displacement,  // Newton, grip displacement prescribed
+    opening,       // Newton, the opening of one contact prescribed, the grip displacement unknown
+    relaxation,    // dynamic relaxation with the grips held, where Newton found no path
+};
+
+const char* path_control_name(PathControl control);
+
+struct LoadStep {
+    StepReport events;            // contact events of the step (counts)
+    PathControl control = PathControl::displacement;
+    std::int32_t iterations = 0;  // Newton iterations of the accepted solve (all tries: attempts)
+    std::int32_t attempts = 0;    // solves tried (step cuts and control switches included)
+    std::int32_t controlled_contact = -1;
+    std::int64_t relaxation_steps = 0;
+    double residual_ratio = 0.0;  // ‖r‖ / ‖contact forces‖ at the accepted state
+};
+
+struct NewtonOutcome {
+    bool converged = false;
+    std::int32_t iterations = 0;
+    double residual_ratio = 0.0;
+};
+
+class ImplicitSolver {
+public:
+    // `height`: H, to turn the step sizes (strains) into grip displacements; `loading_sign`:
+    // +1 to pull the grips apart, −1 to push them together.
+    ImplicitSolver(Assembly& assembly, const ContactParams& params, const ImplicitSettings& settings, double height,
+                   double loading_sign);
+    ~ImplicitSolver();
+
+    // One accepted load step along the path: displacement control with adaptive steps that
+    // land on the next elastic limit; where Newton fails at the smallest step, opening control
+    // of the most damaged contact; where that fails too, a dynamic-relaxation jump.
+    LoadStep advance();
+
+    // Newton to equilibrium with the grip at `displacement` (m from its start). On failure the
+    // state of the last converged step is restored.
+    NewtonOutcome solve_displacement(double displacement);
+    // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
+    NewtonOutcome solve_opening(std::int32_t contact, double opening);
+
+    double grip_displacement() const { return lambda_; }
+    std::int64_t factorizations() const { return factorizations_; }
+
+private:
+    struct Control {
+        bool opening = false;
+        std::int32_t contact = -1;
+        double target = 0.0;
+    };
+    void number_unknowns();
+    void save_converged();
+    void restore_converged();
+    // Contact states and forces at the current positions (from the converged states); with
+    // `tangent`, also the Jacobian of (r, c). Returns ‖r‖₂ of the free degrees of freedom.
+    double evaluate(bool tangent, const Control& control, StepReport* events);
+    double constraint(const Control& control) const;
+    struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
+    void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
+    std::vector<double> iterate() const;
+    NewtonOutcome newton(const Control& control, StepReport& events);
+    std::int32_t most_damaged_contact() const;
+    double steps_to_next_limit() const;
+    std::int64_t relax(LoadStep& step);
+    double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
+
+    Assembly& a_;
+    const ContactParams params_;
+    ContactParams wall_params_;
+    const ImplicitSettings settings_;
+    const double height_, sign_;
+    ContactSearch search_;
+
+    // Degrees of freedom: unknown_[3k + {0,1,2}] is the index of disk k's x, y, θ among the
+    // unknowns, −1 where fixed; λ is the last unknown.
+    std::vector<std::int32_t> unknown_;
+    std::int32_t unknowns_ = 0;
+    double lambda_ = 0.0;
+
+    // The last converged state.
+    std::vector<double> x_c_, y_c_, theta_c_, wall_y_c_;
+    std::vector<ContactState> contacts_c_, walls_c_;
+    double lambda_c_ = 0.0;
+
+    // Per contact: the 6 (disk–disk) or 4 (disk–wall) local forces and stiffnesses of the
+    // last evaluation, filled in parallel and assembled in contact order.
+    std::vector<double> local_force_, local_stiffness_, wall_force_, wall_stiffness_;
+    std::vector<std::uint8_t> unstable_;
+    Adjacency adjacency_;
+    std::vector<double> residual_;  // (r of the free degrees of freedom, c)
+    std::unique_ptr<Linear> linear_;
+    double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
+    double regularization_ = 0.0, rotational_regularization_ = 0.0;
+    std::int64_t factorizations_ = 0;
+
+    // Path following.
+    PathControl mode_ = PathControl::displacement;
+    double step_ = 0.0;          // strain of the next displacement step
+    double last_step_ = 0.0;     // strain of the last accepted one
+    double opening_step_ = 0.0;  // m, the next opening step
+    std::int32_t controlled_ = -1;
+    std::int64_t accepted_steps_ = 0;
+};
+
+}  // namespace rockdem::sim

@@ -71,6 +71,17 @@ ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, 
     wall_params_ = params_;
     wall_params_.friction = settings_.wall_friction;
     number_unknowns();
+    // Each disk's share of the grip's motion in the affine field: its initial height over H.
+    double bottom = a_.walls.size() == 2 ? a_.walls[0].y0 : 0.0;
+    if (a_.walls.size() != 2) {
+        double sum = 0.0;
+        std::size_t count = 0;
+        for (std::size_t k = 0; k < a_.disks.size(); ++k)
+            if (a_.disks.role[k] == DiskRole::bottom_grip) { sum += a_.disks.y0[k]; ++count; }
+        bottom = count > 0 ? sum / double(count) : 0.0;
+    }
+    affine_.resize(a_.disks.size());
+    for (std::size_t k = 0; k < a_.disks.size(); ++k) affine_[k] = (a_.disks.y0[k] - bottom) / height_;
     adjacency_.build(a_.disks.size(), a_.contacts);
     double mean_radius = 0.0;
     for (double r : a_.disks.radius) mean_radius += r;
@@ -165,6 +176,14 @@ void ImplicitSolver::set_iterate(const std::vector<double>& base, const std::vec
     const double step = scale * correction[unknowns_ - 1];
     lambda_ = base[disk_dofs * n] + step;
     if (a_.walls.size() == 2) a_.walls[1].y = base[disk_dofs * n + 1] + step;
+}
+
+double ImplicitSolver::grip_force() const {
+    if (a_.walls.size() == 2) return platen_force(a_, 1);
+    double f = 0.0;
+    for (std::size_t k = 0; k < a_.disks.size(); ++k)
+        if (a_.disks.role[k] == DiskRole::top_grip) f -= a_.disks.fy[k];
+    return f;
 }
 
 double ImplicitSolver::opening_of(std::int32_t c) const {
@@ -354,17 +373,23 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     const double constraint_tolerance = control.opening
         ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
         : 0.0;
+    const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : lambda_c_));
     double norm = evaluate(true, control, &events);
     double first_work = -1.0, work = 0.0;
     for (;;) {
         const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
         const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
         const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;
-        const bool energy = first_work <= 0.0 || work <= settings_.energy_tolerance * first_work;
+        // The work is measured against the larger of the first correction's and the contact
+        // forces' work over the step's motion: a predictor that was nearly exact leaves a
+        // first work at round-off, which no later iteration could undercut.
+        const double reference = std::max(first_work, force_scale_ * step_motion);
+        const bool energy = first_work <= 0.0 || work <= settings_.energy_tolerance * reference;
         out.residual_ratio = force_scale_ > 0.0 ? norm / force_scale_ : 0.0;
         if (!std::isfinite(norm)) return out;
         if (forces && path && energy) {
             out.converged = true;
+            out.unstable = events.unstable;
             return out;
         }
         if (out.iterations >= settings_.max_iterations) return out;
@@ -375,34 +400,70 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
         const Eigen::VectorXd solved = linear_->lu.solve(-r);
         const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
-        const double work_before = std::abs(solved.dot(r));
-        if (first_work < 0.0) first_work = work_before;
+        const auto force_work = [&](const Eigen::VectorXd& forces) {
+            return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));
+        };
+        if (first_work <= 0.0) first_work = force_work(r);
         const std::vector<double> base = iterate();
-        // Backtracking line search on ‖r‖: halve the correction until the residual falls.
+        // Backtracking line search on the merit √(‖r‖² + (k c)²), k = E_n t turning the
+        // control's misfit into a force: halve the correction until the merit falls.
+        const double stiffness = params_.normal_modulus * a_.thickness;
+        const auto merit = [&](double force_norm) { return std::hypot(force_norm, stiffness * residual_[unknowns_ - 1]); };
+        const double merit_before = merit(norm);
         double scale = 1.0;
         set_iterate(base, correction, scale);
         double trial = evaluate(true, control, &events);
-        for (int cut = 0; settings_.line_search && cut < 4 && !(trial < norm); ++cut) {
+        for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
             scale *= 0.5;
             set_iterate(base, correction, scale);
             trial = evaluate(true, control, &events);
         }
         norm = trial;
-        const Eigen::Map<const Eigen::VectorXd> r_new(residual_.data(), unknowns_);
-        work = std::abs(scale * solved.dot(r_new));
+        work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(residual_.data(), unknowns_));
+        if (first_work <= 0.0) first_work = work;  // opening control: the step's load comes with the first correction
     }
 }
 
+// The first iterate of a displacement step: the last displacement step's increment scaled to
+// this one (exact in the elastic range), or else the affine field of the grip's motion. A
+// predictor that moved the grip alone would put the whole step into the contacts next to it,
+// and the law could snap them before Newton has spread the strain.
+std::vector<double> ImplicitSolver::predictor(double grip_step) const {
+    std::vector<double> move(unknowns_, 0.0);
+    const double last = last_increment_.empty() ? 0.0 : last_increment_.back();
+    if (last != 0.0) {
+        for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = last_increment_[u] * (grip_step / last);
+        return move;
+    }
+    const Disks& d = a_.disks;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const std::int32_t u = unknown_[disk_dofs * k + 1];
+        if (u >= 0 && u != unknowns_ - 1) move[u] = grip_step * affine_[k];
+    }
+    move[unknowns_ - 1] = grip_step;
+    return move;
+}
+
 NewtonOutcome ImplicitSolver::solve_displacement(double displacement) {
+    const NewtonOutcome out = attempt_displacement(displacement);
+    if (out.converged) {
+        LoadStep step;
+        accept(step);
+    }
+    return out;
+}
+
+NewtonOutcome ImplicitSolver::attempt_displacement(double displacement) {
     Control control;
     control.target = displacement;
+    set_iterate(iterate(), predictor(displacement - lambda_), 1.0);
     StepReport events;
     const NewtonOutcome out = newton(control, events);
     if (!out.converged) restore_converged();
     return out;
 }
 
-NewtonOutcome ImplicitSolver::solve_opening(std::int32_t contact, double opening) {
+NewtonOutcome ImplicitSolver::attempt_opening(std::int32_t contact, double opening) {
     Control control;
     control.opening = true;
     control.contact = contact;
@@ -415,12 +476,13 @@ NewtonOutcome ImplicitSolver::solve_opening(std::int32_t contact, double opening
 
 // The bonded contact furthest along its loading branch: the largest α, then the highest
 // stress over strength; the lowest index among equals.
-std::int32_t ImplicitSolver::most_damaged_contact() const {
+std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState>* states) const {
     const Contacts& c = a_.contacts;
+    const std::vector<ContactState>& state = states ? *states : c.state;
     std::int32_t best = -1;
     double best_alpha = 0.0, best_ratio = 0.0;
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& s = c.state[k];
+        const ContactState& s = state[k];
         if (!is_bonded(s.mode) || sign_ * s.normal_stress < 0.0) continue;
         const double alpha = sign_ > 0 ? s.alpha_tension : s.alpha_compression;
         const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
@@ -464,7 +526,7 @@ double ImplicitSolver::steps_to_next_limit() const {
 std::int64_t ImplicitSolver::relax(LoadStep& step) {
     // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
     // have died out: the jump across a snap-back to the next equilibrium.
-    ExplicitSettings dynamic;
+    ExplicitSettings dynamic = settings_.relaxation;
     dynamic.threads = settings_.threads;
     dynamic.lateral_grips_fixed = settings_.lateral_grips_fixed;
     dynamic.wall_friction = settings_.wall_friction;
@@ -505,12 +567,20 @@ LoadStep ImplicitSolver::advance() {
     for (;;) {
         if (mode_ == PathControl::displacement) {
             double h = step_;
-            if (accepted_steps_ > 0) {
-                const double limit = steps_to_next_limit() * last_step_;
-                if (limit >= settings_.min_step && limit < h) h = limit;
-            }
-            const NewtonOutcome o = solve_displacement(lambda_ + sign_ * h * height_);
+            const double limit = limit_fraction_ * last_step_;
+            if (limit >= settings_.min_step && limit < h) h = limit;
+            const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
             ++out.attempts;
+            // A load drop of over a tenth in one step that no contact's law snapped for is a
+            // structural snap-back: the grip cannot follow it, the opening of a contact can.
+            const double force = grip_force();
+            if (o.converged && o.unstable == 0 && std::abs(force) < 0.9 * std::abs(last_force_) &&
+                (controlled_ = most_damaged_contact(&contacts_c_)) >= 0) {
+                restore_converged();
+                mode_ = PathControl::opening;
+                opening_step_ = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
+                continue;
+            }
             if (o.converged) {
                 out.control = PathControl::displacement;
                 out.iterations = o.iterations;
@@ -531,7 +601,7 @@ LoadStep ImplicitSolver::advance() {
             mode_ = PathControl::opening;
             opening_step_ = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
         } else if (mode_ == PathControl::opening) {
-            const NewtonOutcome o = solve_opening(controlled_, opening_of(controlled_) + sign_ * opening_step_);
+            const NewtonOutcome o = attempt_opening(controlled_, opening_of(controlled_) + sign_ * opening_step_);
             ++out.attempts;
             if (o.converged) {
                 out.control = PathControl::opening;
@@ -550,29 +620,49 @@ LoadStep ImplicitSolver::advance() {
             const double smallest = settings_.min_opening_step * opening_scale * a_.contacts.length[controlled_];
             if (opening_step_ < smallest) mode_ = PathControl::relaxation;
         } else {
+            // Newton found no path here: move the grip on by a step (with the predictor) and
+            // let the specimen find the equilibrium there dynamically.
             out.control = PathControl::relaxation;
+            set_iterate(iterate(), predictor(sign_ * settings_.initial_step * height_), 1.0);
             out.relaxation_steps = relax(out);
             mode_ = PathControl::displacement;
             step_ = settings_.initial_step;
             // Polish the relaxed state into an equilibrium at the held grip displacement.
-            const NewtonOutcome o = solve_displacement(lambda_);
+            const NewtonOutcome o = attempt_displacement(lambda_);
             out.iterations = o.iterations;
             out.residual_ratio = o.residual_ratio;
             break;
         }
     }
-    // The events of the accepted state, the new contacts it brings into reach.
+    accept(out);
+    return out;
+}
+
+// The bookkeeping of an accepted step: its events, what the next step predicts from it, the
+// new contacts it brings into reach; then it is the converged state.
+void ImplicitSolver::accept(LoadStep& out) {
     StepReport events;
     evaluate(false, Control{}, &events);
     if (out.control != PathControl::relaxation) out.events = events;
+    last_force_ = grip_force();
+    const bool driven = out.control == PathControl::displacement;
+    limit_fraction_ = driven ? steps_to_next_limit() : 0.0;
+    last_increment_.assign(driven ? unknowns_ : 0, 0.0);
+    if (driven) {
+        const Disks& d = a_.disks;
+        const std::vector<double>* now[disk_dofs] = {&d.x, &d.y, &d.theta};
+        const std::vector<double>* before[disk_dofs] = {&x_c_, &y_c_, &theta_c_};
+        for (std::size_t k = 0; k < d.size(); ++k)
+            for (int q = 0; q < disk_dofs; ++q)
+                if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) last_increment_[u] = (*now[q])[k] - (*before[q])[k];
+        last_increment_.back() = lambda_ - lambda_c_;
+    }
     if (search_.largest_move(a_) > search_.margin()) {
         out.events.new_contacts = search_.search(a_);
         if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
         evaluate(false, Control{}, nullptr);
     }
     save_converged();
-    ++accepted_steps_;
-    return out;
 }
 
 }  // namespace rockdem::sim

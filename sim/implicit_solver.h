@@ -38,17 +38,19 @@ struct ImplicitSettings {
     // Opening control: steps of the controlled contact's opening, as a fraction of its
     // opening at the elastic limit (σ_T ℓ / E_n).
     double opening_step = 0.05;
-    double min_opening_step = 1e-5;
+    double min_opening_step = 1e-3;
     // Convergence needs both: ‖r‖ ≤ force_tolerance × ‖contact forces‖, and the work of the
     // residual on the last correction ≤ energy_tolerance × that of the first.
     double force_tolerance = 1e-7;
-    double energy_tolerance = 1e-12;
+    double energy_tolerance = 1e-9;
     int max_iterations = 25;
     bool line_search = true;
     int threads = 1;                   // contact evaluation
     bool lateral_grips_fixed = false;
     double wall_friction = 0.5;
-    // A dynamic-relaxation jump ends when the unbalanced-force ratio falls below this.
+    // A dynamic-relaxation jump (explicit steps with these settings, the grips held) ends
+    // when the unbalanced-force ratio falls below relaxation_tolerance.
+    ExplicitSettings relaxation;
     double relaxation_tolerance = 1e-5;
     std::int64_t relaxation_max_steps = 400'000;
 };
@@ -75,6 +77,7 @@ struct LoadStep {
 
 struct NewtonOutcome {
     bool converged = false;
+    std::int64_t unstable = 0;      // contacts whose law snapped at the converged state
     std::int32_t iterations = 0;
     double residual_ratio = 0.0;
 };
@@ -92,11 +95,9 @@ public:
     // of the most damaged contact; where that fails too, a dynamic-relaxation jump.
     LoadStep advance();
 
-    // Newton to equilibrium with the grip at `displacement` (m from its start). On failure the
-    // state of the last converged step is restored.
+    // Newton to equilibrium with the grip at `displacement` (m from its start), accepted as
+    // the next converged state; on failure the last converged state is restored.
     NewtonOutcome solve_displacement(double displacement);
-    // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
-    NewtonOutcome solve_opening(std::int32_t contact, double opening);
 
     double grip_displacement() const { return lambda_; }
     std::int64_t factorizations() const { return factorizations_; }
@@ -108,6 +109,10 @@ private:
         double target = 0.0;
     };
     void number_unknowns();
+    NewtonOutcome attempt_displacement(double displacement);
+    // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
+    NewtonOutcome attempt_opening(std::int32_t contact, double opening);
+    void accept(LoadStep& step);
     void save_converged();
     void restore_converged();
     // Contact states and forces at the current positions (from the converged states); with
@@ -117,8 +122,10 @@ private:
     struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
     std::vector<double> iterate() const;
+    std::vector<double> predictor(double grip_step) const;
     NewtonOutcome newton(const Control& control, StepReport& events);
-    std::int32_t most_damaged_contact() const;
+    std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
+    double grip_force() const;  // N, the specimen's pull on the top grip or platen
     double steps_to_next_limit() const;
     std::int64_t relax(LoadStep& step);
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
@@ -158,7 +165,10 @@ private:
     double last_step_ = 0.0;     // strain of the last accepted one
     double opening_step_ = 0.0;  // m, the next opening step
     std::int32_t controlled_ = -1;
-    std::int64_t accepted_steps_ = 0;
+    std::vector<double> affine_;          // per disk: (y0 − y0 of the bottom grip) / H
+    std::vector<double> last_increment_;  // unknowns' change in the last displacement step (empty: none)
+    double last_force_ = 0.0;      // grip force of the last accepted step
+    double limit_fraction_ = 0.0;  // steps like the last until the next elastic limit (0: none known)
 };
 
 }  // namespace rockdem::sim

@@ -6,6 +6,7 @@ add_executable(rockdem_tests
   scenario_test.cpp
   assembly_test.cpp
   explicit_solver_test.cpp
+  implicit_solver_test.cpp
   snapshot_test.cpp
   report_test.cpp
 )

@@ -73,7 +73,7 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     curve.porosity = built.porosity;
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
-    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, scenario.solver.explicit_settings,
+    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, solver_choice(scenario),
                                      scenario.test.uniaxial, built.frame, observer.record);
     if (observer.finish) observer.finish(built.assembly);
     const sim::Contacts& contacts = built.assembly.contacts;
@@ -167,17 +167,43 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) 
     return run;
 }
 
+CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCurve& other, double sign) {
+    // The other curve up to its peak, where strain grows with the load: interpolated linearly.
+    std::vector<double> strain, stress;
+    for (const sim::MacroRow& r : other.result.rows) {
+        if (r.step > other.result.peak.step) break;
+        if (!strain.empty() && sign * r.strain <= strain.back()) continue;
+        strain.push_back(sign * r.strain);
+        stress.push_back(sign * r.stress);
+    }
+    CurveComparison out;
+    const double peak = reference.metrics.peak_stress;
+    for (const sim::MacroRow& r : reference.result.rows) {
+        if (r.step > reference.result.peak.step) break;
+        const double e = sign * r.strain;
+        const auto above = std::upper_bound(strain.begin(), strain.end(), e);
+        if (above == strain.begin() || above == strain.end()) continue;
+        const std::size_t k = std::size_t(above - strain.begin());
+        const double w = (e - strain[k - 1]) / (strain[k] - strain[k - 1]);
+        const double interpolated = stress[k - 1] + w * (stress[k] - stress[k - 1]);
+        out.max_pre_peak_difference = std::max(out.max_pre_peak_difference, std::abs(interpolated - sign * r.stress) / peak);
+        ++out.compared_rows;
+    }
+    return out;
+}
+
 std::string assembly_curve_csv(const AssemblyRun& run) {
     std::string csv =
         "step,time_s,strain,stress_pa,lateral_strain,kinetic_energy_ratio,unbalanced_force_ratio,yielded,softened,"
-        "broken_tension,broken_shear,reclosed,configuration\n";
+        "broken_tension,broken_shear,reclosed,configuration,control,newton_iterations,unstable_contacts\n";
     for (std::size_t c = 0; c < run.configurations.size(); ++c) {
         for (const sim::MacroRow& r : run.configurations[c].result.rows) {
             csv += std::to_string(r.step) + ',' + format_number(r.time) + ',' + format_number(r.strain) + ',' +
                    format_number(r.stress) + ',' + format_number(r.lateral_strain) + ',' + format_number(r.kinetic_ratio) + ',' +
                    format_number(r.unbalanced_ratio) + ',' + std::to_string(r.yielded) + ',' + std::to_string(r.softened) + ',' +
                    std::to_string(r.broken_tension) + ',' + std::to_string(r.broken_shear) + ',' + std::to_string(r.reclosed) +
-                   ',' + std::to_string(c) + '\n';
+                   ',' + std::to_string(c) + ',' + sim::path_control_name(r.control) + ',' + std::to_string(r.iterations) + ',' +
+                   std::to_string(r.unstable) + '\n';
         }
     }
     return csv;
@@ -214,7 +240,7 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     result["specimen"] = scenario.specimen.kind;
     result["solver"] = scenario.solver.kind;
     result["wall_time_s"] = run.wall_time_s;
-    add_targets_and_provenance(result, scenario, scenario.solver.explicit_settings.threads);
+    add_targets_and_provenance(result, scenario, scenario.solver.threads());
     return result.dump(2) + "\n";
 }
 

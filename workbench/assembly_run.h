@@ -47,6 +47,13 @@ struct RunObserver {
 
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {});
 
+// Two runs of the same specimen (e.g. the explicit and the implicit solver), in the loading sense.
+struct CurveComparison {
+    double max_pre_peak_difference = 0.0;  // max |σ_other(ε) − σ_ref(ε)| over ref's rows up to its peak, / ref's peak
+    std::size_t compared_rows = 0;
+};
+CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCurve& other, double sign);
+
 std::string assembly_curve_csv(const AssemblyRun& run);
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);
 // Writes curve.csv, curve.png, preset.json and result.json; returns the text of result.json.

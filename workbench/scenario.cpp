@@ -17,6 +17,11 @@ using nlohmann::json;
 
 double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
 
+sim::SolverChoice solver_choice(const Scenario& s, bool other) {
+    if ((s.solver.kind == "implicit") != other) return s.solver.implicit_settings;
+    return s.solver.explicit_settings;
+}
+
 const std::vector<std::string>& target_keys() {
     static const std::vector<std::string> keys = {
         "young_modulus_pa", "peak_stress_pa", "strain_at_peak", "post_peak_drop_fraction",
@@ -170,15 +175,29 @@ Specimen read_specimen(const ObjectReader& r) {
     return s;
 }
 
-Solver read_solver(const ObjectReader& r) {
+// Both solvers' settings are read whatever the kind: the explicit ones also drive the
+// implicit solver's relaxation jumps, and either set serves `compare`.
+Solver read_solver(const ObjectReader& r, double max_strain) {
     Solver s;
-    s.kind = r.choice("kind", {"explicit"});
+    s.kind = r.choice("kind", {"explicit", "implicit"});
     sim::ExplicitSettings& e = s.explicit_settings;
     e.threads = int(r.integer_or("threads", e.threads, 1, 256));
     e.local_damping = r.number_or("local_damping", e.local_damping, {0.0, 1.0, false, true, ""});
     e.viscous_damping = r.number_or("viscous_damping", e.viscous_damping, Range::between(0.0, 1.0, "of critical"));
     e.safety = r.number_or("safety", e.safety, {0.0, 1.0, true, false, "of the critical time step"});
     e.density_scaling = r.number_or("density_scaling", e.density_scaling, Range::between(1.0, 1e12, ""));
+    sim::ImplicitSettings& i = s.implicit_settings;
+    i.threads = e.threads;
+    i.initial_step = r.number_or("initial_step", max_strain / 300.0, {0.0, max_strain, true, false, "strain"});
+    i.max_step = r.number_or("max_step", std::max(i.initial_step, max_strain / 100.0), {i.initial_step, max_strain, false, false, "strain, ≥ initial_step"});
+    i.min_step = r.number_or("min_step", i.initial_step / 64.0, {0.0, i.initial_step, true, false, "strain, ≤ initial_step"});
+    i.opening_step = r.number_or("opening_step", i.opening_step, {0.0, 10.0, true, false, "× the contact's elastic-limit opening"});
+    i.force_tolerance = r.number_or("force_tolerance", i.force_tolerance, {0.0, 0.1, true, false, "of the contact forces' norm"});
+    i.energy_tolerance = r.number_or("energy_tolerance", i.energy_tolerance, {0.0, 0.1, true, false, "of the first iteration's work"});
+    i.max_iterations = int(r.integer_or("max_iterations", i.max_iterations, 1, 1000));
+    i.line_search = r.boolean_or("line_search", i.line_search);
+    i.relaxation = e;
+    s.compare = r.boolean_or("compare", false);
     r.finish();
     return s;
 }
@@ -300,9 +319,13 @@ Scenario read_scenario(const std::string& file, const json& document) {
     s.specimen = read_specimen(top.object("specimen"));
     s.test = read_test(top.object("test"), s.material, s.specimen);
     if (s.specimen.is_assembly()) {
-        s.solver = read_solver(top.object("solver"));
-        s.solver.explicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
-        s.solver.explicit_settings.wall_friction = s.test.platen_friction;
+        s.solver = read_solver(top.object("solver"), s.test.uniaxial.max_strain);
+        for (sim::ExplicitSettings* e : {&s.solver.explicit_settings, &s.solver.implicit_settings.relaxation}) {
+            e->lateral_grips_fixed = s.test.lateral == "fixed";
+            e->wall_friction = s.test.platen_friction;
+        }
+        s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
+        s.solver.implicit_settings.wall_friction = s.test.platen_friction;
     } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
                            "found " + describe_json(top.raw("solver")));

@@ -37,8 +37,11 @@ struct Specimen {
 };
 
 struct Solver {
-    std::string kind;              // "explicit" (assemblies); absent for the micromodel
-    sim::ExplicitSettings explicit_settings;
+    std::string kind;              // "explicit" | "implicit" (assemblies); absent for the micromodel
+    sim::ExplicitSettings explicit_settings;  // explicit runs, and the implicit solver's relaxation jumps
+    sim::ImplicitSettings implicit_settings;
+    bool compare = false;          // also run the other solver on configuration 0 and compare
+    int threads() const { return kind == "implicit" ? implicit_settings.threads : explicit_settings.threads; }
 };
 
 // One member of a sensitivity family: overrides applied to the preset, with a label.
@@ -94,6 +97,9 @@ Scenario parse_scenario(const std::string& name, const std::string& text, const 
 
 // One member of a family of `base`: its overrides applied, the families removed.
 Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member);
+
+// The solver the scenario's test runs with (`other`: the one it is compared with).
+sim::SolverChoice solver_choice(const Scenario& scenario, bool other = false);
 
 // +1 when the test loads in tension (or positive shear), −1 in compression: the loading sense.
 double loading_sign(const Scenario& scenario);

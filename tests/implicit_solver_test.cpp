@@ -1,0 +1,191 @@
+// The implicit solver against exact results (model.md §6), the micromodel, an analytic
+// snap-back, and the explicit solver.
+#include "workbench/assembly_run.h"
+
+#include "paper_sets.h"
+#include "sim/implicit_solver.h"
+#include "sim/micromodel.h"
+#include "sim/uniaxial_test.h"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace rockdem;
+using rockdem::test::preset;
+
+namespace {
+
+const std::vector<std::string> elastic = {
+    "material.tension.strength=1e12", "material.compression.strength=1e12", "material.cohesion=1e12",
+    "material.normal_cutoff=1",       "material.tangential_cutoff=1",       "test.max_strain=2e-4",
+    "solver.kind=implicit",
+};
+
+std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
+    base.insert(base.end(), more.begin(), more.end());
+    return base;
+}
+
+const workbench::AssemblyCurve& only(const workbench::AssemblyRun& run) { return run.configurations.front(); }
+
+// Two disks, the bottom one gripped and the top one driven, their contact normalized by the
+// control length L0 = 2R: the micromodel as an assembly.
+sim::Assembly two_disk_assembly(double radius) {
+    sim::Assembly a;
+    a.disks.add(0.0, 0.0, radius, sim::DiskRole::bottom_grip);
+    a.disks.add(0.0, 2.0 * radius, radius, sim::DiskRole::top_grip);
+    a.disks.set_mass(2500.0, 1.0);
+    a.contacts.add(a.disks, 0, 1, sim::ContactMode::bonded);
+    a.contacts.length[0] = 2.0 * radius;
+    return a;
+}
+
+}  // namespace
+
+TEST_CASE("implicit, square packing: E = E_n and nu = 0 to 0.1 %, the peak lands on sigma_T/2") {
+    const workbench::Scenario s = preset("kimachi-sandstone-regular-traction", {"solver.kind=implicit", "test.max_strain=8e-4"});
+    const auto run = only(workbench::run_assembly(s));
+    CHECK(std::abs(*run.metrics.young_modulus / s.material.contact.normal_modulus - 1.0) < 1e-3);
+    CHECK(std::abs(*run.poisson_ratio) < 1e-3);
+    // Steps are cut to land on the first elastic limit: the peak is exact, not a step short.
+    CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
+    CHECK(run.result.rows.size() > 20);
+}
+
+TEST_CASE("implicit, hexagonal packing: E and nu of the finite specimen's linear solve to 0.5 %") {
+    const workbench::Scenario s = preset("kimachi-sandstone-hexagonal-traction", elastic);
+    const double en = s.material.contact.normal_modulus, et = s.material.contact.tangential_modulus;
+    const double e_lattice = 2.0 * std::sqrt(3.0) * en * (en + et) / (3.0 * en + et);
+    const auto run = only(workbench::run_assembly(s));
+    MESSAGE("implicit hexagonal 25 x 50: E/E_lattice " << *run.metrics.young_modulus / e_lattice << ", nu " << *run.poisson_ratio);
+    // model.md §6: the linear solve of this specimen gives 0.979 × the formula and ν = 0.192
+    // (ν here from the side disks' mean displacement: 0.190).
+    CHECK(std::abs(*run.metrics.young_modulus / e_lattice / 0.979 - 1.0) < 0.005);
+    CHECK(std::abs(*run.poisson_ratio / 0.192 - 1.0) < 0.015);
+}
+
+TEST_CASE("implicit: the two-disk micromodel through the general solver, exactly") {
+    for (const std::string name : {"kimachi-sandstone-micro-traction", "tako-sandstone-micro-traction", "akiyoshi-marble-micro-traction",
+                             "akiyoshi-marble-micro-cyclic-traction", "akiyoshi-marble-micro-compression"}) {
+        CAPTURE(name);
+        const workbench::Scenario s = preset(name);
+        const sim::ContactParams& p = s.material.contact;
+        sim::MicroSpecimen specimen;
+        specimen.radius_i = specimen.radius_j = s.specimen.radius;
+        const std::vector<sim::MicroRow> micro = sim::run_micromodel(p, specimen, s.test.protocol);
+        sim::Assembly a = two_disk_assembly(s.specimen.radius);
+        const double l0 = 2.0 * s.specimen.radius;
+        sim::ImplicitSolver solver(a, p, sim::ImplicitSettings{}, l0, 1.0);
+        double peak = 0.0, worst = 0.0;
+        for (const sim::MicroRow& row : micro) peak = std::max(peak, std::abs(row.stress));
+        for (const sim::MicroRow& row : micro) {
+            REQUIRE(solver.solve_displacement(row.strain * l0).converged);
+            const double stress = -a.disks.fy[1] / (l0 * a.thickness);
+            worst = std::max(worst, std::abs(stress - row.stress));
+        }
+        CHECK(micro.size() > 100);
+        CHECK(worst < 1e-9 * peak);
+    }
+}
+
+TEST_CASE("implicit: a chain with one weak contact snaps back, and opening control follows the branch exactly") {
+    // A column of disks; disks 1 and 2 are smaller, so contact 1–2 has the smallest R̄ and the
+    // least strength (F = σ w t). Its linear softening (E + b2 > 0, stable in itself) with 12
+    // contacts in series snaps back: the others unload faster than it opens.
+    sim::ContactParams p;
+    p.normal_modulus = 5e9;
+    p.tangential_modulus = 2e9;
+    p.tension_strength = 5e6;
+    p.compression_strength = 1e12;
+    p.tension = {0.0, -1e9, 0.0, 1.0, 0.0};  // H = b2 α, b2 = −E/5
+    p.cohesion = 1e12;
+    p.friction = 0.5;
+    p.normal_cutoff = 1.0;
+    p.tangential_cutoff = 1.0;
+    const double big = 0.5e-3;
+    const std::vector<double> radii = {big, 0.3e-3, 0.4e-3, big, big, big, big, big, big, big, big, big, big};
+    sim::Assembly a;
+    double y = 0.0;
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+        if (k > 0) y += radii[k - 1] + radii[k];
+        const sim::DiskRole role = k == 0 ? sim::DiskRole::bottom_grip : k + 1 == radii.size() ? sim::DiskRole::top_grip : sim::DiskRole::free;
+        a.disks.add(0.0, y, radii[k], role);
+    }
+    a.disks.set_mass(2500.0, 1.0);
+    for (std::int32_t k = 0; k + 1 < std::int32_t(radii.size()); ++k) a.contacts.add(a.disks, k, k + 1, sim::ContactMode::bonded);
+    const std::size_t contacts = a.contacts.size();
+    REQUIRE(contacts == 12);
+    const double weak = a.contacts.length[1], t = a.thickness, e = p.normal_modulus, b2 = p.tension.b2;
+
+    sim::ImplicitSettings settings;
+    settings.lateral_grips_fixed = true;
+    settings.initial_step = settings.max_step = 2e-5;
+    settings.min_step = 1e-7;
+    const double height = y;
+    sim::ImplicitSolver solver(a, p, settings, height, 1.0);
+    double peak_force = 0.0, smallest_after_peak = 1e300, peak_delta = 0.0;
+    bool opened = false, snapped_back = false;
+    double worst = 0.0;
+    for (int step = 0; step < 400; ++step) {
+        const sim::LoadStep s = solver.advance();
+        const double force = -a.disks.fy.back();
+        const double delta = solver.grip_displacement();
+        if (force > peak_force) { peak_force = force; peak_delta = delta; }
+        const double sigma = force / (weak * t);
+        // Analytic: δ = R̄_w [(σ_w − σ_T)/b2 + n σ_w/E] on the softening branch, n σ_w R̄_w/E before.
+        const bool softening = a.contacts.state[1].alpha_tension > 0.0;
+        const double exact = softening ? weak * ((sigma - p.tension_strength) / b2 + double(contacts) * sigma / e)
+                                       : double(contacts) * force / (e * t);
+        if (sigma > 0.0 || !softening) worst = std::max(worst, std::abs(delta - exact));  // not past the floor
+        if (s.control == sim::PathControl::opening) opened = true;
+        if (softening) {
+            smallest_after_peak = std::min(smallest_after_peak, delta);
+            if (delta < peak_delta - 1e-9) snapped_back = true;
+        }
+        if (a.contacts.state[1].normal_stress == 0.0 && softening) break;  // softened to zero
+    }
+    const double exact_peak_delta = double(contacts) * p.tension_strength * weak / e;
+    MESSAGE("snap-back: peak " << peak_force << " N at δ " << peak_delta << " m; δ falls to " << smallest_after_peak
+                               << " m; worst |δ − analytic| " << worst << " m");
+    CHECK(std::abs(peak_force / (p.tension_strength * weak * t) - 1.0) < 1e-9);
+    CHECK(std::abs(peak_delta / exact_peak_delta - 1.0) < 1e-9);
+    CHECK(opened);
+    CHECK(snapped_back);
+    // Towards zero stress the chain's δ falls to the weak contact's opening σ_T R̄_w/|b2|, 42 %
+    // of the peak's: the branch is followed, not jumped.
+    CHECK(smallest_after_peak < 0.5 * peak_delta);
+    CHECK(smallest_after_peak > weak * p.tension_strength / -b2);
+    CHECK(worst < 1e-6 * exact_peak_delta);
+}
+
+TEST_CASE("implicit against explicit: E within 1 %, peak within 2 %, pre-peak curves within 1 % (10 x 20 specimens)") {
+    for (const std::string name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression", "tako-sandstone-irregular-traction"}) {
+        CAPTURE(name);
+        const std::vector<std::string> small = {"specimen.columns=10", "specimen.rows=20", "output.frames=0"};
+        // The explicit run at a slow rate: irregular packings slip-weaken with rate (0.396 MPa
+        // at 1 /s, 0.373 at 1/16 /s on this specimen), the implicit solution is the static limit.
+        const auto explicit_run = only(workbench::run_assembly(preset(name, with(small, {"test.strain_rate=0.0625"}))));
+        const std::vector<std::string> peak_only = with(small, {"solver.kind=implicit", "test.max_strain=" + std::to_string(1.05 * explicit_run.metrics.strain_at_peak)});
+        const auto implicit_run = only(workbench::run_assembly(preset(name, peak_only)));
+        CHECK(std::abs(*implicit_run.metrics.young_modulus / *explicit_run.metrics.young_modulus - 1.0) < 0.01);
+        CHECK(std::abs(implicit_run.metrics.peak_stress / explicit_run.metrics.peak_stress - 1.0) < 0.02);
+        const workbench::CurveComparison d = workbench::compare_curves(explicit_run, implicit_run, workbench::loading_sign(preset(name)));
+        MESSAGE(name << ": E " << *implicit_run.metrics.young_modulus / *explicit_run.metrics.young_modulus << ", peak "
+                     << implicit_run.metrics.peak_stress / explicit_run.metrics.peak_stress << " of explicit; pre-peak difference "
+                     << d.max_pre_peak_difference * 100 << " % of peak over " << d.compared_rows << " rows");
+        CHECK(d.compared_rows > 10);
+        CHECK(d.max_pre_peak_difference < 0.01);
+    }
+}
+
+TEST_CASE("implicit determinism: 1 and 2 threads give identical curve.csv") {
+    const std::vector<std::string> one = {"specimen.configurations=1", "specimen.columns=10", "specimen.rows=20",
+                                          "test.max_strain=3e-4", "solver.kind=implicit"};
+    const auto a = workbench::assembly_curve_csv(workbench::run_assembly(preset("tako-sandstone-irregular-traction", one)));
+    const auto b = workbench::assembly_curve_csv(
+        workbench::run_assembly(preset("tako-sandstone-irregular-traction", with(one, {"solver.threads=2"}))));
+    CHECK(a == b);
+    CHECK(a.find(",displacement,") != std::string::npos);
+}

@@ -567,7 +567,8 @@ LoadStep ImplicitSolver::advance() {
     for (;;) {
         if (mode_ == PathControl::displacement) {
             double h = step_;
-            const double limit = limit_fraction_ * last_step_;
+            // A hair short of the limit, so that round-off cannot carry it over.
+            const double limit = limit_fraction_ * last_step_ * (1.0 - 1e-9);
             if (limit >= settings_.min_step && limit < h) h = limit;
             const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
             ++out.attempts;
@@ -623,7 +624,7 @@ LoadStep ImplicitSolver::advance() {
             // Newton found no path here: move the grip on by a step (with the predictor) and
             // let the specimen find the equilibrium there dynamically.
             out.control = PathControl::relaxation;
-            set_iterate(iterate(), predictor(sign_ * settings_.initial_step * height_), 1.0);
+            set_iterate(iterate(), predictor(sign_ * settings_.max_step * height_), 1.0);
             out.relaxation_steps = relax(out);
             mode_ = PathControl::displacement;
             step_ = settings_.initial_step;

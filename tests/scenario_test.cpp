@@ -95,7 +95,10 @@ TEST_CASE("bad assembly presets are refused the same way") {
     const std::string good = preset_text("kimachi-sandstone-regular-traction");
     REQUIRE(refusal(good).empty());
     const BadInput cases[] = {
-        {{"solver.kind=implicit"}, "solver.kind: expected one of \"explicit\", found \"implicit\""},
+        {{"solver.kind=implicti"}, "solver.kind: expected one of \"explicit\", \"implicit\", found \"implicti\""},
+        {{"solver.max_step=1"}, "solver.max_step: expected a number in"},
+        {{"solver.force_tolerance=0"}, "solver.force_tolerance: expected a number in (0, 0.1] of the contact forces' norm, found 0"},
+        {{"solver.compare=3"}, "solver.compare: expected"},
         {{"solver.threads=0"}, "solver.threads: expected an integer in [1, 256], found 0"},
         {{"solver.local_damping=1"}, "solver.local_damping: expected a number in [0, 1), found 1"},
         {{"solver.safety=1.5"}, "solver.safety: expected a number in (0, 1] of the critical time step, found 1.5"},

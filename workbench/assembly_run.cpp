@@ -67,13 +67,13 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
 
 namespace {
 
-AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer) {
+AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer, const sim::SolverChoice& solver) {
     BuiltSpecimen built = build_specimen(scenario, index);
     AssemblyCurve curve;
     curve.porosity = built.porosity;
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
-    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, solver_choice(scenario),
+    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, solver,
                                      scenario.test.uniaxial, built.frame, observer.record);
     if (observer.finish) observer.finish(built.assembly);
     const sim::Contacts& contacts = built.assembly.contacts;
@@ -151,6 +151,9 @@ json configuration_json(const AssemblyCurve& c, double sign) {
         {"coordination_number", c.coordination},
         {"porosity", c.porosity},
         {"time_step_s", c.result.time_step},
+        {"newton_iterations", c.result.newton_iterations},
+        {"factorizations", c.result.factorizations},
+        {"relaxation_steps", c.result.relaxation_steps},
         {"steps", c.result.steps},
         {"stopped_because", c.result.stopped_because},
     };
@@ -162,10 +165,17 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) 
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     for (int k = 0; k < scenario.specimen.configurations; ++k)
-        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? observer : RunObserver{}));
-    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? observer : RunObserver{}, solver_choice(scenario)));
+    const auto end = std::chrono::steady_clock::now();
+    run.wall_time_s = std::chrono::duration<double>(end - start).count();
+    if (scenario.solver.compare) {
+        run.comparison.push_back(run_configuration(scenario, 0, RunObserver{}, solver_choice(scenario, true)));
+        run.comparison_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - end).count();
+    }
     return run;
 }
+
+std::string other_solver(const Scenario& scenario) { return scenario.solver.kind == "implicit" ? "explicit" : "implicit"; }
 
 CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCurve& other, double sign) {
     // The other curve up to its peak, where strain grows with the load: interpolated linearly.
@@ -240,6 +250,20 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     result["specimen"] = scenario.specimen.kind;
     result["solver"] = scenario.solver.kind;
     result["wall_time_s"] = run.wall_time_s;
+    if (!run.comparison.empty()) {
+        // Configuration 0 by both solvers: the ratios are this preset's solver over the other.
+        const AssemblyCurve &mine = run.configurations.front(), &other = run.comparison.front();
+        const double time_0 = run.wall_time_s / double(run.configurations.size());
+        json c = configuration_json(other, sign);
+        c["solver"] = other_solver(scenario);
+        c["wall_time_s"] = run.comparison_wall_time_s;
+        c["wall_time_ratio"] = time_0 / run.comparison_wall_time_s;
+        c["peak_stress_ratio"] = mine.metrics.peak_stress / other.metrics.peak_stress;
+        if (mine.metrics.young_modulus && other.metrics.young_modulus)
+            c["young_modulus_ratio"] = *mine.metrics.young_modulus / *other.metrics.young_modulus;
+        c["max_pre_peak_difference_pct"] = 100.0 * compare_curves(other, mine, sign).max_pre_peak_difference;
+        result["comparison"] = c;
+    }
     add_targets_and_provenance(result, scenario, scenario.solver.threads());
     return result.dump(2) + "\n";
 }

@@ -37,6 +37,9 @@ struct AssemblyCurve {
 struct AssemblyRun {
     std::vector<AssemblyCurve> configurations;
     double wall_time_s = 0.0;
+    // solver.compare: configuration 0 again with the other solver.
+    std::vector<AssemblyCurve> comparison;
+    double comparison_wall_time_s = 0.0;
 };
 
 // Sees configuration 0 as it runs: every recorded row with the assembly, then the final state.
@@ -46,6 +49,9 @@ struct RunObserver {
 };
 
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {});
+
+// The name of the solver `solver.compare` runs beside the preset's own.
+std::string other_solver(const Scenario& scenario);
 
 // Two runs of the same specimen (e.g. the explicit and the implicit solver), in the loading sense.
 struct CurveComparison {

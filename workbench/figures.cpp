@@ -156,7 +156,8 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
         peak_ = std::make_unique<sim::Assembly>(assembly);
         peak_row_ = row;
     }
-    const long long every = scenario_.output.frames;
+    // Implicit steps are load steps, each one recorded: a frame every frames/record_every.
+    const long long every = scenario_.solver.kind == "implicit" ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
     if (every <= 0 || row.step % every != 0) return;
     const render::Image image = frame(assembly, row);
     char name[32];
@@ -189,6 +190,12 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
         const AssemblyCurve& c = run.configurations[k];
         const std::string label = run.configurations.size() > 1 ? "configuration " + std::to_string(k) : std::to_string(c.disks) + " disks";
         plot.series.push_back(curve_series(c.result.rows, sign, label, render::series_color(k)));
+    }
+    if (!run.comparison.empty()) {
+        // Both solvers on one figure: the preset's solver is named in its series, too.
+        plot.series.front().label = scenario.solver.kind + " solver" + (run.configurations.size() > 1 ? ", configuration 0" : "");
+        plot.series.push_back(curve_series(run.comparison.front().result.rows, sign, other_solver(scenario) + " solver",
+                                           render::series_color(run.configurations.size())));
     }
     add_peak_fit_and_target(plot, scenario, run.configurations.front().metrics);
     render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);

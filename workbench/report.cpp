@@ -106,6 +106,22 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         html += "</table>\n";
     }
 
+    if (r.contains("comparison")) {
+        // solver.compare: the same specimen by the other solver (the curve plot shows both).
+        const json& c = r["comparison"];
+        const auto ratio = [&](const char* key) { return c.contains(key) && c[key].is_number() ? number(c[key].get<double>(), "%.4f") : std::string("—"); };
+        html += "<h2>" + escape(s.solver.kind) + " against the " + escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
+                row({"measure", escape(s.solver.kind), escape(c["solver"].get<std::string>()), "ratio"}, true);
+        for (const char* key : {"young_modulus_pa", "peak_stress_pa"}) {
+            if (!r[key].is_number() || !c[key].is_number()) continue;
+            html += row({key == std::string("peak_stress_pa") ? "peak stress" : "Young's modulus", format_measure(key, r[key].get<double>()),
+                         format_measure(key, c[key].get<double>()), ratio(key == std::string("peak_stress_pa") ? "peak_stress_ratio" : "young_modulus_ratio")});
+        }
+        html += row({"wall time", number(r["wall_time_s"].get<double>()) + " s", number(c["wall_time_s"].get<double>()) + " s", ratio("wall_time_ratio")});
+        html += row({"largest pre-peak difference", number(c["max_pre_peak_difference_pct"].get<double>(), "%.3g") + " % of peak", "", ""});
+        html += "</table>\n";
+    }
+
     for (const std::string& image : images) {
         const std::string caption = image == "curve.png"         ? "Stress–strain curve with the peak, the modulus fit and the laboratory value"
                                     : image == "key_initial.png" ? "At the start"

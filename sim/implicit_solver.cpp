@@ -205,11 +205,12 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     local_force_.resize(6 * c.size());
     local_stiffness_.resize(36 * c.size());
     unstable_.resize(c.size());
+    ++evaluations_;
     StepReport report;
-    std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0;
+    std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0, softening = 0;
     std::int32_t first_broken = std::numeric_limits<std::int32_t>::max();
 #pragma omp parallel for schedule(static) num_threads(settings_.threads) \
-    reduction(+ : yielded, softened, broken_t, broken_s, reclosed, unstable) reduction(min : first_broken)
+    reduction(+ : yielded, softened, broken_t, broken_s, reclosed, unstable, softening) reduction(min : first_broken)
     for (std::int64_t k = 0; k < count; ++k) {
         const std::int32_t i = c.i[k], j = c.j[k];
         const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
@@ -225,6 +226,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         const ContactUpdate u = update_contact(params_, length, before, normal_strain - before.normal_strain, slip / length);
         c.state[k] = u.state;
         unstable_[k] = u.unstable;
+        softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
         StepReport mine;
         if (count_events(mine, u) & (event_broken_tension | event_broken_shear)) first_broken = std::min(first_broken, std::int32_t(k));
         yielded += mine.yielded;
@@ -268,6 +270,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     report.reclosed = reclosed;
     report.unstable = unstable;
     report.first_broken_contact = first_broken == std::numeric_limits<std::int32_t>::max() ? -1 : first_broken;
+    softening_contacts_ = softening;
 
     // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
     // the disk and the wall's y; the wall's material point does not slide or spin.
@@ -499,7 +502,7 @@ std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState
 // How many more steps like the last one (as a fraction) until the first elastic bonded
 // contact reaches its strength, from each contact's stress change in the last step: the
 // response is linear there, so a step of that size lands on the limit.
-double ImplicitSolver::steps_to_next_limit() const {
+double ImplicitSolver::steps_to_next_limit(double at_least) const {
     const Contacts& c = a_.contacts;
     double fraction = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < c.size(); ++k) {
@@ -512,18 +515,18 @@ double ImplicitSolver::steps_to_next_limit() const {
             const double strength = now.normal_stress > 0.0 ? tension_yield(params_, now.alpha_tension)
                                                             : compression_yield(params_, now.alpha_compression);
             const double room = strength - std::abs(now.normal_stress);
-            if (room > 0.0) fraction = std::min(fraction, room / std::abs(dn));
+            if (room > 0.0 && room / std::abs(dn) >= at_least) fraction = std::min(fraction, room / std::abs(dn));
         }
         const double dt = now.tangential_stress - before.tangential_stress;
         if (dt * now.tangential_stress > 0.0) {
             const double room = shear_yield(params_, now.alpha_shear, -now.normal_stress) - std::abs(now.tangential_stress);
-            if (room > 0.0) fraction = std::min(fraction, room / std::abs(dt));
+            if (room > 0.0 && room / std::abs(dt) >= at_least) fraction = std::min(fraction, room / std::abs(dt));
         }
     }
     return fraction;
 }
 
-std::int64_t ImplicitSolver::relax(LoadStep& step) {
+std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
     // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
     // have died out: the jump across a snap-back to the next equilibrium.
     ExplicitSettings dynamic = settings_.relaxation;
@@ -537,8 +540,25 @@ std::int64_t ImplicitSolver::relax(LoadStep& step) {
     std::int64_t steps = 0;
     {
         ExplicitSolver solver(a_, params_, dynamic);
+        // The grip moves on by `grip_step` at the test's strain rate, then is held.
+        const double speed = sign_ * settings_.relaxation_strain_rate * height_;
+        const std::int64_t moving = std::int64_t(std::ceil(std::abs(grip_step) / (std::abs(speed) * solver.time_step())));
+        const double velocity = moving > 0 ? grip_step / (double(moving) * solver.time_step()) : 0.0;
+        // From the affine velocity field of the grip's motion, as the explicit test starts:
+        // from rest, the grip would first stretch the contacts next to it alone.
+        for (std::size_t k = 0; k < d.size(); ++k)
+            if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
         while (steps < settings_.relaxation_max_steps) {
-            const StepReport r = solver.step(0.0, 0.0);
+            const bool driving = steps < moving;
+            if (steps == moving) {
+                // The grip stops: so does everything (kinetic damping), and the held specimen
+                // settles from rest near its equilibrium instead of ringing.
+                std::fill(d.vx.begin(), d.vx.end(), 0.0);
+                std::fill(d.vy.begin(), d.vy.end(), 0.0);
+                std::fill(d.omega.begin(), d.omega.end(), 0.0);
+            }
+            const StepReport r = solver.step(driving ? velocity : 0.0, 0.0);
+            if (driving) lambda_ += velocity * solver.time_step();
             ++steps;
             step.events.yielded += r.yielded;
             step.events.softened += r.softened;
@@ -547,7 +567,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step) {
             step.events.reclosed += r.reclosed;
             step.events.unstable += r.unstable;
             if (r.first_broken_contact >= 0 && step.events.first_broken_contact < 0) step.events.first_broken_contact = r.first_broken_contact;
-            if (steps % 50 == 0 && steps >= 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
+            if (steps % 50 == 0 && steps >= moving + 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
             if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
         }
     }
@@ -568,7 +588,7 @@ LoadStep ImplicitSolver::advance() {
         if (mode_ == PathControl::displacement) {
             double h = step_;
             // A hair short of the limit, so that round-off cannot carry it over.
-            const double limit = limit_fraction_ * last_step_ * (1.0 - 1e-9);
+            const double limit = limit_fraction_ * std::abs(last_increment_.empty() ? 0.0 : last_increment_.back()) / height_ * (1.0 - 1e-9);
             if (limit >= settings_.min_step && limit < h) h = limit;
             const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
             ++out.attempts;
@@ -583,15 +603,20 @@ LoadStep ImplicitSolver::advance() {
                 continue;
             }
             if (o.converged) {
+                after_relaxation_ = false;
                 out.control = PathControl::displacement;
                 out.iterations = o.iterations;
                 out.residual_ratio = o.residual_ratio;
-                last_step_ = h;
                 if (o.iterations <= 3) step_ = std::min(settings_.max_step, 1.5 * step_);
                 else if (o.iterations > 8) step_ = std::max(settings_.min_step, 0.5 * step_);
                 break;
             }
             step_ *= 0.25;
+            // Just after a relaxation jump Newton gets one try: where it failed it fails again.
+            if (after_relaxation_) {
+                mode_ = PathControl::relaxation;
+                continue;
+            }
             if (step_ >= settings_.min_step) continue;
             step_ = settings_.initial_step;
             controlled_ = most_damaged_contact();
@@ -621,11 +646,11 @@ LoadStep ImplicitSolver::advance() {
             const double smallest = settings_.min_opening_step * opening_scale * a_.contacts.length[controlled_];
             if (opening_step_ < smallest) mode_ = PathControl::relaxation;
         } else {
-            // Newton found no path here: move the grip on by a step (with the predictor) and
-            // let the specimen find the equilibrium there dynamically.
+            // Newton found no path here: the explicit solver carries the grip on by a step
+            // and lets the specimen settle, the dynamics choosing the branch (the crack).
             out.control = PathControl::relaxation;
-            set_iterate(iterate(), predictor(sign_ * settings_.max_step * height_), 1.0);
-            out.relaxation_steps = relax(out);
+            out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
+            after_relaxation_ = true;
             mode_ = PathControl::displacement;
             step_ = settings_.initial_step;
             // Polish the relaxed state into an equilibrium at the held grip displacement.
@@ -636,6 +661,10 @@ LoadStep ImplicitSolver::advance() {
         }
     }
     accept(out);
+    // Several contacts softening at once: the path branches (a homogeneous state that would
+    // localize, contacts that compete). The static solution alone cannot tell which branch is
+    // stable; the explicit solver carries the next step and its dynamics choose.
+    if (softening_contacts_ > 1 && mode_ != PathControl::opening) mode_ = PathControl::relaxation;
     return out;
 }
 
@@ -647,7 +676,9 @@ void ImplicitSolver::accept(LoadStep& out) {
     if (out.control != PathControl::relaxation) out.events = events;
     last_force_ = grip_force();
     const bool driven = out.control == PathControl::displacement;
-    limit_fraction_ = driven ? steps_to_next_limit() : 0.0;
+    // Contacts already at their limit (closer than a smallest step) do not cut the next step.
+    const double last = std::abs(lambda_ - lambda_c_) / height_;
+    limit_fraction_ = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
     last_increment_.assign(driven ? unknowns_ : 0, 0.0);
     if (driven) {
         const Disks& d = a_.disks;

@@ -51,6 +51,7 @@ struct ImplicitSettings {
     // A dynamic-relaxation jump (explicit steps with these settings, the grips held) ends
     // when the unbalanced-force ratio falls below relaxation_tolerance.
     ExplicitSettings relaxation;
+    double relaxation_strain_rate = 1.0;  // 1/s, of the grip while the explicit solver carries it
     double relaxation_tolerance = 1e-5;
     std::int64_t relaxation_max_steps = 400'000;
 };
@@ -101,6 +102,7 @@ public:
 
     double grip_displacement() const { return lambda_; }
     std::int64_t factorizations() const { return factorizations_; }
+    std::int64_t evaluations() const { return evaluations_; }  // of every contact's law
 
 private:
     struct Control {
@@ -126,8 +128,8 @@ private:
     NewtonOutcome newton(const Control& control, StepReport& events);
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen
-    double steps_to_next_limit() const;
-    std::int64_t relax(LoadStep& step);
+    double steps_to_next_limit(double at_least) const;
+    std::int64_t relax(LoadStep& step, double grip_step);
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
 
     Assembly& a_;
@@ -155,14 +157,15 @@ private:
     Adjacency adjacency_;
     std::vector<double> residual_;  // (r of the free degrees of freedom, c)
     std::unique_ptr<Linear> linear_;
+    std::int64_t softening_contacts_ = 0;  // bonded contacts with a negative tangent, last evaluation
     double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
-    std::int64_t factorizations_ = 0;
+    std::int64_t factorizations_ = 0, evaluations_ = 0;
 
     // Path following.
     PathControl mode_ = PathControl::displacement;
     double step_ = 0.0;          // strain of the next displacement step
-    double last_step_ = 0.0;     // strain of the last accepted one
+    bool after_relaxation_ = false;
     double opening_step_ = 0.0;  // m, the next opening step
     std::int32_t controlled_ = -1;
     std::vector<double> affine_;          // per disk: (y0 − y0 of the bottom grip) / H

@@ -108,6 +108,7 @@ bool UniaxialTest::step() {
         result_.newton_iterations += load.iterations;
         result_.relaxation_steps += load.relaxation_steps;
         result_.factorizations = implicit_->factorizations();
+        result_.evaluations = implicit_->evaluations();
     } else {
         report = explicit_->step(full_speed_ * ramp, 0.0);
         running_.time = double(step) * result_.time_step;

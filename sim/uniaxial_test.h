@@ -58,7 +58,7 @@ struct UniaxialResult {
     FirstCrack first_crack;
     std::int64_t steps = 0;
     double time_step = 0.0;          // s (explicit)
-    std::int64_t newton_iterations = 0, factorizations = 0, relaxation_steps = 0;  // implicit
+    std::int64_t newton_iterations = 0, factorizations = 0, evaluations = 0, relaxation_steps = 0;  // implicit
     std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", …
     std::int32_t non_finite_disk = -1;
 };

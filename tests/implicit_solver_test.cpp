@@ -189,3 +189,15 @@ TEST_CASE("implicit determinism: 1 and 2 threads give identical curve.csv") {
     CHECK(a == b);
     CHECK(a.find(",displacement,") != std::string::npos);
 }
+
+TEST_CASE("implicit post-peak: where several contacts soften at once the explicit solver carries the step, and a row breaks") {
+    const workbench::Scenario s = preset("kimachi-sandstone-regular-traction",
+                                         {"specimen.columns=10", "specimen.rows=20", "solver.kind=implicit", "output.frames=0"});
+    const auto run = only(workbench::run_assembly(s));
+    CHECK(run.result.rows.back().broken_tension >= 10);  // one full row of vertical bonds
+    CHECK(run.result.stopped_because == "post-peak stress below stop_fraction");
+    bool relaxed = false;
+    for (const sim::MacroRow& r : run.result.rows) relaxed |= r.control == sim::PathControl::relaxation;
+    CHECK(relaxed);
+    CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
+}

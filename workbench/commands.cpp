@@ -359,6 +359,43 @@ void bench_assemblies(const BenchOptions& options) {
                           {"peak_rss_mb", peak_rss_mb()}});
 }
 
+// The implicit solver against the explicit one on the same specimen and loading range (up to
+// just past the peak), in one process: wall-time ratio, Newton iterations per load step, and
+// how both grow with the specimen.
+void bench_implicit(const BenchOptions& options) {
+    struct Case { const char* preset; double max_strain; int columns, rows; };
+    std::vector<Case> cases = {{"kimachi-sandstone-regular-traction", 8e-4, 25, 50}, {"tako-sandstone-irregular-traction", 2.5e-4, 25, 50},
+                               {"kimachi-sandstone-regular-traction", 8e-4, 100, 200}, {"tako-sandstone-irregular-traction", 2.5e-4, 100, 200}};
+    if (options.quick) cases = {{"tako-sandstone-irregular-traction", 2.5e-4, 10, 20}};
+    for (const Case& c : cases) {
+        const std::string size = std::to_string(c.columns) + "x" + std::to_string(c.rows);
+        std::vector<std::string> overrides = {"specimen.columns=" + std::to_string(c.columns), "specimen.rows=" + std::to_string(c.rows),
+                                              "test.max_strain=" + format_number(c.max_strain), "output.frames=0"};
+        if (std::string(c.preset).find("irregular") != std::string::npos) overrides.push_back("specimen.configurations=1");
+        const fs::path file = fs::path(options.dir) / (std::string(c.preset) + ".json");
+        overrides.push_back("solver.kind=explicit");
+        const AssemblyRun explicit_run = run_assembly(load_scenario(file.string(), overrides));
+        overrides.back() = "solver.kind=implicit";
+        const AssemblyRun implicit_run = run_assembly(load_scenario(file.string(), overrides));
+        const AssemblyCurve& e = explicit_run.configurations.front();
+        const AssemblyCurve& i = implicit_run.configurations.front();
+        const double t = implicit_run.wall_time_s;
+        const double load_steps = double(i.result.steps);
+        print_bench(options, {{"case", std::string(c.preset) + "-" + size + " implicit to " + format_number(c.max_strain * 1e3) + " permille"},
+                              {"disks", i.disks}, {"contacts", i.contacts}, {"threads", 1}, {"steps", i.result.steps},
+                              {"median_wall_s", t}, {"steps_per_s", load_steps / t},
+                              {"contact_updates_per_s", double(i.result.evaluations) * double(i.contacts) / t},
+                              {"newton_iterations_per_step", double(i.result.newton_iterations) / load_steps},
+                              {"factorizations", i.result.factorizations}, {"explicit_steps", e.result.steps},
+                              {"explicit_wall_s", explicit_run.wall_time_s}, {"wall_time_ratio", t / explicit_run.wall_time_s},
+                              {"peak_ratio", i.metrics.peak_stress / e.metrics.peak_stress}, {"peak_rss_mb", peak_rss_mb()}});
+        if (!options.json)
+            std::printf("    %.2f Newton iterations per load step, %lld factorizations; implicit %.3g s vs explicit %.3g s (%lld steps): ratio %.3g; peak ratio %.4f\n",
+                        double(i.result.newton_iterations) / load_steps, (long long)i.result.factorizations, t, explicit_run.wall_time_s,
+                        (long long)e.result.steps, t / explicit_run.wall_time_s, i.metrics.peak_stress / e.metrics.peak_stress);
+    }
+}
+
 // Milliseconds per frame, render and PNG encoding, of the run frame (packing view beside
 // the curve) at 1920 × 1080, after a short traction run so contacts have states.
 void bench_rendering(const BenchOptions& options) {
@@ -404,6 +441,7 @@ void bench_rendering(const BenchOptions& options) {
 int bench_command(const BenchOptions& options) {
     bench_micromodels(options);
     bench_assemblies(options);
+    bench_implicit(options);
     bench_rendering(options);
     return 0;
 }

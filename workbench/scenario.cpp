@@ -325,6 +325,7 @@ Scenario read_scenario(const std::string& file, const json& document) {
             e->wall_friction = s.test.platen_friction;
         }
         s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
+        s.solver.implicit_settings.relaxation_strain_rate = s.test.strain_rate;
         s.solver.implicit_settings.wall_friction = s.test.platen_friction;
     } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "

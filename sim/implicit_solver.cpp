@@ -653,10 +653,14 @@ LoadStep ImplicitSolver::advance() {
             after_relaxation_ = true;
             mode_ = PathControl::displacement;
             step_ = settings_.initial_step;
-            // Polish the relaxed state into an equilibrium at the held grip displacement.
-            const NewtonOutcome o = attempt_displacement(lambda_);
-            out.iterations = o.iterations;
-            out.residual_ratio = o.residual_ratio;
+            // Polish the relaxed state into an equilibrium at the held grip displacement,
+            // unless contacts still compete: Newton would not settle that either.
+            evaluate(false, Control{}, nullptr);
+            if (softening_contacts_ <= 1) {
+                const NewtonOutcome o = attempt_displacement(lambda_);
+                out.iterations = o.iterations;
+            }
+            out.residual_ratio = unbalanced_force_ratio(a_);
             break;
         }
     }

@@ -52,8 +52,8 @@ struct ImplicitSettings {
     // when the unbalanced-force ratio falls below relaxation_tolerance.
     ExplicitSettings relaxation;
     double relaxation_strain_rate = 1.0;  // 1/s, of the grip while the explicit solver carries it
-    double relaxation_tolerance = 1e-5;
-    std::int64_t relaxation_max_steps = 400'000;
+    double relaxation_tolerance = 1e-4;
+    std::int64_t relaxation_max_steps = 50'000;
 };
 
 // How a load step was solved (recorded in every curve row).

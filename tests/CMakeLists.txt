@@ -21,6 +21,12 @@ foreach(preset kimachi-sandstone-micro-traction akiyoshi-marble-micro-compressio
            COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/${preset}.json
                    -DOUT=${test_out}/${preset} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
 endforeach()
+# Both solvers on one specimen, compared in the report.
+add_test(NAME cli_run_implicit_compare
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/tako-sandstone-regular-traction.json
+                 "-DSET=solver.kind=implicit;solver.compare=true;specimen.columns=10;specimen.rows=20;output.frames=0"
+                 "-DREPORT_HAS=implicit against the explicit solver" -DOUT=${test_out}/implicit-compare
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
 add_test(NAME cli_refuses_bad_set
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-micro-traction.json;--out;${test_out}/refused;--set;material.tension.b4=x"

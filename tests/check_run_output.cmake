@@ -1,8 +1,12 @@
 # ctest helper: runs `rockdem run` into a fresh folder and checks the output contract
 # (architecture.md): curve.csv's leading columns, result.json's keys, no temporary files.
-# Usage: cmake -DROCKDEM=… -DPRESET=… -DOUT=… -P check_run_output.cmake
+# Usage: cmake -DROCKDEM=… -DPRESET=… -DOUT=… [-DSET=path=value;…] [-DREPORT_HAS=text] -P check_run_output.cmake
 file(REMOVE_RECURSE "${OUT}")
-execute_process(COMMAND "${ROCKDEM}" run "${PRESET}" --out "${OUT}" --quiet
+set(overrides "")
+foreach(override IN LISTS SET)
+  list(APPEND overrides --set "${override}")
+endforeach()
+execute_process(COMMAND "${ROCKDEM}" run "${PRESET}" --out "${OUT}" --quiet ${overrides}
                 RESULT_VARIABLE status OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "rockdem run failed (${status}): ${stderr}")
@@ -36,4 +40,11 @@ if(NOT no_target)
   string(JSON peak GET "${result}" peak_stress_pa)
   string(JSON error GET "${result}" targets peak_stress_pa error_pct)
   message(STATUS "peak ${peak} Pa against target ${target} Pa: error ${error} %")
+endif()
+if(DEFINED REPORT_HAS)
+  file(READ "${OUT}/report.html" report)
+  string(FIND "${report}" "${REPORT_HAS}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "report.html lacks '${REPORT_HAS}'")
+  endif()
 endif()

@@ -14,21 +14,12 @@
 
 using namespace rockdem;
 using rockdem::test::preset;
+using rockdem::test::with;
+using rockdem::test::only;
 
 namespace {
 
-const std::vector<std::string> elastic = {
-    "material.tension.strength=1e12", "material.compression.strength=1e12", "material.cohesion=1e12",
-    "material.normal_cutoff=1",       "material.tangential_cutoff=1",       "test.max_strain=2e-4",
-    "solver.kind=implicit",
-};
-
-std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
-    base.insert(base.end(), more.begin(), more.end());
-    return base;
-}
-
-const workbench::AssemblyCurve& only(const workbench::AssemblyRun& run) { return run.configurations.front(); }
+const std::vector<std::string> elastic = with(test::elastic_contacts, {"solver.kind=implicit"});
 
 // Two disks, the bottom one gripped and the top one driven, their contact normalized by the
 // control length L0 = 2R: the micromodel as an assembly.

@@ -2,6 +2,7 @@
 // bundled presets so that tests and presets cannot drift apart.
 #pragma once
 
+#include "workbench/assembly_run.h"
 #include "workbench/scenario.h"
 
 #include <string>
@@ -15,6 +16,20 @@ inline std::string preset_path(const std::string& name) {
 inline workbench::Scenario preset(const std::string& name, const std::vector<std::string>& overrides = {}) {
     return workbench::load_scenario(preset_path(name), overrides);
 }
+
+// Elastic contacts (strengths and cut-offs out of reach) for the exact lattice results.
+inline const std::vector<std::string> elastic_contacts = {
+    "material.tension.strength=1e12", "material.compression.strength=1e12", "material.cohesion=1e12",
+    "material.normal_cutoff=1",       "material.tangential_cutoff=1",       "test.max_strain=2e-4",
+};
+
+inline std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
+    base.insert(base.end(), more.begin(), more.end());
+    return base;
+}
+
+// The first (usually the only) configuration of an assembly run.
+inline const workbench::AssemblyCurve& only(const workbench::AssemblyRun& run) { return run.configurations.front(); }
 
 inline sim::ContactParams kimachi() { return preset("kimachi-sandstone-micro-traction").material.contact; }
 inline sim::ContactParams tako() { return preset("tako-sandstone-micro-traction").material.contact; }

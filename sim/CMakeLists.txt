@@ -2,9 +2,9 @@
 add_library(rockdem_sim
   assembly.cpp
   contact_law.cpp
+  contact_search.cpp
   curve_metrics.cpp
   deposition.cpp
-  contact_search.cpp
   explicit_solver.cpp
   implicit_solver.cpp
   micromodel.cpp

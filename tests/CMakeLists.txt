@@ -7,6 +7,7 @@ add_executable(rockdem_tests
   assembly_test.cpp
   explicit_solver_test.cpp
   implicit_solver_test.cpp
+  calibration_test.cpp
   snapshot_test.cpp
   report_test.cpp
 )

@@ -3,6 +3,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 add_library(rockdem_workbench
   assembly_run.cpp
+  calibration.cpp
   commands.cpp
   figures.cpp
   micro_run.cpp

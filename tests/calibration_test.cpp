@@ -1,0 +1,46 @@
+// Calibration step 1: the micromodel fitted to a curve it made itself, from elsewhere.
+#include "workbench/calibration.h"
+
+#include "paper_sets.h"
+#include "workbench/micro_run.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace rockdem;
+
+TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and sigma_T within 1 %, the curve within 2 % of peak") {
+    const workbench::Scenario truth = test::preset("kimachi-sandstone-micro-traction");
+    const sim::ContactParams& p = truth.material.contact;
+    // The "laboratory" curve: the true model sampled every 0.01 ‰ up to 2 ‰.
+    std::vector<workbench::CurvePoint> target;
+    {
+        const workbench::Scenario run = workbench::parse_scenario(truth.file, truth.document, {"test.max_strain=0.002", "test.stop_fraction=0"});
+        const auto rows = workbench::run_micro(run).curves.front().rows;
+        std::size_t k = 1;
+        for (double e = 1e-5; e <= 0.002; e += 1e-5) {
+            while (k + 1 < rows.size() && rows[k].strain < e) ++k;
+            const double w = (e - rows[k - 1].strain) / (rows[k].strain - rows[k - 1].strain);
+            target.push_back({e, rows[k - 1].stress + w * (rows[k].stress - rows[k - 1].stress)});
+        }
+    }
+    const std::vector<workbench::FreeParameter> free = {
+        {"material.normal_modulus", 1.2 * p.normal_modulus, 0.6 * p.normal_modulus, 1.6 * p.normal_modulus},
+        {"material.tension.strength", 0.85 * p.tension_strength, 0.6 * p.tension_strength, 1.6 * p.tension_strength},
+        {"material.tension.b2", 0.6 * p.tension.b2, 1.6 * p.tension.b2, 0.0},
+    };
+    const workbench::MicroFit fit = workbench::fit_micromodel(truth, target, free);
+    MESSAGE("fit: E " << fit.values[0] / p.normal_modulus << ", sigma_T " << fit.values[1] / p.tension_strength << ", b2 "
+                      << fit.values[2] / p.tension.b2 << " of the truth; RMS " << fit.rms_pct_of_peak << " % of peak; "
+                      << fit.evaluations << " evaluations in " << fit.wall_time_s << " s");
+    CHECK(std::abs(fit.values[0] / p.normal_modulus - 1.0) < 0.01);
+    CHECK(std::abs(fit.values[1] / p.tension_strength - 1.0) < 0.01);
+    CHECK(fit.rms_pct_of_peak < 2.0);
+    CHECK(fit.fitted_stress.size() == target.size());
+    // The start was off: the fit did the work.
+    const workbench::Scenario start = workbench::parse_scenario(truth.file, truth.document,
+        {"material.normal_modulus=" + std::to_string(free[0].start), "material.tension.strength=" + std::to_string(free[1].start),
+         "material.tension.b2=" + std::to_string(free[2].start), "test.max_strain=0.002", "test.stop_fraction=0"});
+    CHECK(workbench::micro_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
+}

@@ -1,0 +1,135 @@
+#include "calibration.h"
+
+#include "micro_run.h"
+#include "preset_reader.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace rockdem::workbench {
+
+namespace {
+
+std::string number_text(double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
+Scenario with_values(const Scenario& base, const std::vector<FreeParameter>& free, const std::vector<double>& values,
+                     double max_strain) {
+    std::vector<std::string> overrides = {"test.max_strain=" + number_text(max_strain), "test.stop_fraction=0"};
+    for (std::size_t k = 0; k < free.size(); ++k) overrides.push_back(free[k].path + "=" + number_text(values[k]));
+    return parse_scenario(base.file, base.document, overrides);
+}
+
+}  // namespace
+
+double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted) {
+    const MicroRun run = run_micro(scenario);
+    const std::vector<sim::MicroRow>& rows = run.curves.front().rows;
+    double peak = 0.0, sum = 0.0;
+    for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
+    if (fitted) fitted->clear();
+    std::size_t k = 1;
+    for (const CurvePoint& p : target) {
+        // The model's rows are monotonic in strain for traction and compression.
+        while (k + 1 < rows.size() && rows[k].strain < p.strain) ++k;
+        if (rows.size() < 2) return std::numeric_limits<double>::infinity();
+        const sim::MicroRow &a = rows[k - 1], &b = rows[k];
+        const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
+        const double stress = a.stress + w * (b.stress - a.stress);
+        if (fitted) fitted->push_back(stress);
+        sum += (stress - p.stress) * (stress - p.stress);
+    }
+    return 100.0 * std::sqrt(sum / double(target.size())) / peak;
+}
+
+MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
+                        int max_evaluations) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t n = free.size();
+    double max_strain = 0.0;
+    for (const CurvePoint& p : target) max_strain = std::max(max_strain, std::abs(p.strain));
+    MicroFit fit;
+    const auto to_values = [&](const std::vector<double>& u) {
+        std::vector<double> v(n);
+        for (std::size_t k = 0; k < n; ++k) v[k] = free[k].lower + std::clamp(u[k], 0.0, 1.0) * (free[k].upper - free[k].lower);
+        return v;
+    };
+    const auto misfit = [&](const std::vector<double>& u) {
+        ++fit.evaluations;
+        try {
+            return micro_misfit(with_values(base, free, to_values(u), 1.001 * max_strain), target);
+        } catch (const PresetError&) {
+            return std::numeric_limits<double>::infinity();  // outside what the preset rules allow
+        }
+    };
+    std::vector<double> best(n);
+    for (std::size_t k = 0; k < n; ++k) best[k] = (free[k].start - free[k].lower) / (free[k].upper - free[k].lower);
+    double best_value = misfit(best);
+    // Nelder–Mead (reflection 1, expansion 2, contraction ½, shrink ½), restarted from the best
+    // point with a simplex half the size each time, down to 1e-4 of the ranges.
+    for (double size = 0.2; size > 1e-4 && fit.evaluations < max_evaluations; size *= 0.5) {
+        std::vector<std::vector<double>> simplex(n + 1, best);
+        std::vector<double> value(n + 1, best_value);
+        for (std::size_t k = 0; k < n; ++k) {
+            simplex[k + 1][k] += best[k] + size <= 1.0 ? size : -size;
+            value[k + 1] = misfit(simplex[k + 1]);
+        }
+        for (int iteration = 0; iteration < 400 && fit.evaluations < max_evaluations; ++iteration) {
+            std::vector<std::size_t> order(n + 1);
+            std::iota(order.begin(), order.end(), 0);
+            std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return value[a] < value[b]; });
+            const std::size_t lo = order.front(), hi = order.back(), second = order[n - 1];
+            if (value[hi] - value[lo] < 1e-9 * (1.0 + value[lo])) break;
+            std::vector<double> centre(n, 0.0);
+            for (std::size_t v : order)
+                if (v != hi)
+                    for (std::size_t k = 0; k < n; ++k) centre[k] += simplex[v][k] / double(n);
+            const auto along = [&](double t) {
+                std::vector<double> p(n);
+                for (std::size_t k = 0; k < n; ++k) p[k] = centre[k] + t * (simplex[hi][k] - centre[k]);
+                return p;
+            };
+            const std::vector<double> reflected = along(-1.0);
+            const double fr = misfit(reflected);
+            if (fr < value[lo]) {
+                const std::vector<double> expanded = along(-2.0);
+                const double fe = misfit(expanded);
+                if (fe < fr) { simplex[hi] = expanded; value[hi] = fe; }
+                else { simplex[hi] = reflected; value[hi] = fr; }
+            } else if (fr < value[second]) {
+                simplex[hi] = reflected;
+                value[hi] = fr;
+            } else {
+                const std::vector<double> contracted = along(fr < value[hi] ? -0.5 : 0.5);
+                const double fc = misfit(contracted);
+                if (fc < std::min(fr, value[hi])) {
+                    simplex[hi] = contracted;
+                    value[hi] = fc;
+                } else {
+                    for (std::size_t v = 0; v <= n; ++v) {
+                        if (v == lo) continue;
+                        for (std::size_t k = 0; k < n; ++k) simplex[v][k] = simplex[lo][k] + 0.5 * (simplex[v][k] - simplex[lo][k]);
+                        value[v] = misfit(simplex[v]);
+                    }
+                }
+            }
+        }
+        const std::size_t lo = std::size_t(std::min_element(value.begin(), value.end()) - value.begin());
+        if (value[lo] < best_value) {
+            best = simplex[lo];
+            best_value = value[lo];
+        }
+    }
+    fit.values = to_values(best);
+    fit.rms_pct_of_peak = micro_misfit(with_values(base, free, fit.values, 1.001 * max_strain), target, &fit.fitted_stress);
+    fit.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return fit;
+}
+
+}  // namespace rockdem::workbench

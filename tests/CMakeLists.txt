@@ -28,6 +28,16 @@ add_test(NAME cli_run_implicit_compare
                  "-DSET=solver.kind=implicit;solver.compare=true;specimen.columns=10;specimen.rows=20;output.frames=0"
                  "-DREPORT_HAS=implicit against the explicit solver" -DOUT=${test_out}/implicit-compare
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
+# Calibration from a synthetic Kimachi curve (the micromodel's own, 0–2 ‰), started elsewhere.
+add_test(NAME cli_calibrate
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;square;--quiet;--force"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+add_test(NAME cli_calibrate_refuses_bad_curve
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/session.txt;--out;${test_out}/calibrate-refused"
+                 "-DEXPECT=session.txt: line 1: expected the header strain,stress_pa, found" -DOUT=${test_out}/calibrate-refused
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_refuses_bad_set
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-micro-traction.json;--out;${test_out}/refused;--set;material.tension.b4=x"

@@ -3,7 +3,10 @@
 #include "micro_run.h"
 #include "preset_reader.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <fstream>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -27,6 +30,55 @@ Scenario with_values(const Scenario& base, const std::vector<FreeParameter>& fre
 }
 
 }  // namespace
+
+std::vector<CurvePoint> read_curve_csv(const std::string& file) {
+    std::ifstream in(file);
+    if (!in) throw PresetError(file, "", "cannot open the curve file");
+    std::string line;
+    std::vector<CurvePoint> curve;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (number == 1) {
+            if (line.rfind("strain,stress_pa", 0) != 0)
+                throw PresetError(file, "line 1", "expected the header strain,stress_pa, found \"" + line + "\"");
+            continue;
+        }
+        if (line.empty()) continue;
+        double strain = 0.0, stress = 0.0;
+        char rest = 0;
+        if (std::sscanf(line.c_str(), "%lf,%lf%c", &strain, &stress, &rest) < 2 || (rest != 0 && rest != ',') ||
+            !std::isfinite(strain) || !std::isfinite(stress))
+            throw PresetError(file, "line " + std::to_string(number), "expected two finite numbers strain,stress_pa, found \"" + line + "\"");
+        if (!curve.empty() && strain <= curve.back().strain)
+            throw PresetError(file, "line " + std::to_string(number), "expected the strain to increase, found " + number_text(strain) +
+                                                                            " after " + number_text(curve.back().strain));
+        curve.push_back({strain, stress});
+    }
+    if (curve.size() < 3) throw PresetError(file, "", "expected at least 3 points, found " + std::to_string(curve.size()));
+    return curve;
+}
+
+std::string square_packing_preset(const Scenario& micro) {
+    nlohmann::json d = nlohmann::json::parse(micro.document);
+    for (const char* branch : {"tension", "compression"}) {
+        nlohmann::json& b = d["material"][branch];
+        b["strength"] = 2.0 * b["strength"].get<double>();
+        b["b1"] = 2.0 * b["b1"].get<double>();
+        b["b3"] = 2.0 * b["b3"].get<double>();
+        b["b4"] = 0.5 * b["b4"].get<double>();
+    }
+    nlohmann::json& shear = d["material"]["shear"];
+    shear["b1"] = 2.0 * shear["b1"].get<double>();
+    shear["b3"] = 2.0 * shear["b3"].get<double>();
+    shear["b4"] = 0.5 * shear["b4"].get<double>();
+    d["name"] = micro.name + "-square";
+    d["description"] = "Configuration O (25 x 50 square packing) with the micromodel's parameters, converted exactly (model.md §7)";
+    d["specimen"] = {{"kind", "square"}, {"columns", 25}, {"rows", 50}, {"radius", micro.specimen.radius}, {"thickness", micro.specimen.thickness}};
+    d["test"] = {{"kind", micro.test.kind}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
+    d["solver"] = {{"kind", "explicit"}};
+    d["output"] = {{"record_every", 1}};
+    return d.dump(2);
+}
 
 double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted) {
     const MicroRun run = run_micro(scenario);

@@ -29,6 +29,15 @@ struct MicroFit {
     double wall_time_s = 0.0;
 };
 
+// A curve CSV with the header `strain,stress_pa` (tension positive), strains increasing;
+// refused with the file, the line and what was expected.
+std::vector<CurvePoint> read_curve_csv(const std::string& file);
+
+// The micromodel's parameters on the regular square packing (model.md §7, exact): strengths,
+// b1 and b3 × 2, b4 × ½, the rest × 1 (cohesion and cut-offs too, as in the paper's tables); the
+// preset `micro` becomes Configuration O in the same test, explicit solver.
+std::string square_packing_preset(const Scenario& micro);
+
 // The misfit of `scenario` (a monotonic micromodel test) against `target`, as RMS % of the
 // target's peak; the model's stress at the target's strains in `fitted` if given. A scenario
 // the preset rules refuse gets an infinite misfit.

@@ -40,7 +40,15 @@ struct BenchOptions {
 };
 
 // Each returns the process exit status; bad input throws (main prints it on one line).
+struct CalibrateOptions {
+    std::string preset, target_curve, out, packing;
+    std::vector<std::string> free;       // preset paths; default E_n, σ_T and b2 of tension
+    std::vector<std::string> overrides;  // applied to the base preset
+    bool force = false, quiet = false;
+};
+
 int run_command(const RunOptions& options);
+int calibrate_command(const CalibrateOptions& options);
 int sweep_command(const SweepOptions& options);
 int validate_command(const ValidateOptions& options);
 int presets_command(const PresetsOptions& options);

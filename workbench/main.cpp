@@ -26,6 +26,17 @@ int main(int argc, char** argv) {
     run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
 
+    CalibrateOptions calibrate;
+    CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to a laboratory curve (and convert them to a square packing)");
+    calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction)")->required();
+    calibrate_cmd->add_option("--target-curve", calibrate.target_curve, "CSV strain,stress_pa (tension positive)")->required();
+    calibrate_cmd->add_option("--free", calibrate.free, "Preset paths to fit (comma-separated; default E_n, tension strength and b2)")->delimiter(',');
+    calibrate_cmd->add_option("--packing", calibrate.packing, "square: convert exactly (model.md §7) and run Configuration O");
+    calibrate_cmd->add_option("--out", calibrate.out, "Output folder (default out/<preset name>-calibration)");
+    calibrate_cmd->add_option("--set", calibrate.overrides, "Override a field of the base preset: path=value");
+    calibrate_cmd->add_flag("--force", calibrate.force, "Write into an existing non-empty folder");
+    calibrate_cmd->add_flag("--quiet", calibrate.quiet, "Print only the output folder");
+
     SweepOptions sweep;
     CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a family of a preset over a grid of parameter values");
     sweep_cmd->add_option("preset", sweep.preset, "Preset JSON file")->required();
@@ -69,6 +80,7 @@ int main(int argc, char** argv) {
             return run_command(run);
         }
         if (*sweep_cmd) return sweep_command(sweep);
+        if (*calibrate_cmd) return calibrate_command(calibrate);
         if (*session_cmd) return workbench_command(session);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);

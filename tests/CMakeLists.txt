@@ -33,6 +33,11 @@ add_test(NAME cli_calibrate
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;square;--quiet;--force"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# From the laboratory facts alone (E, σ_t, the drop to 20 %), started elsewhere: E_n, σ_T, b4.
+add_test(NAME cli_calibrate_metrics
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-metrics
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-laboratory-metrics.json;--free;material.normal_modulus,material.tension.strength,material.tension.b4;--set;material.normal_modulus=5.5e9;--set;material.tension.strength=2.8e6;--set;material.tension.b4=-3000;--quiet;--force"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 add_test(NAME cli_calibrate_refuses_bad_curve
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/session.txt;--out;${test_out}/calibrate-refused"

@@ -80,31 +80,76 @@ std::string square_packing_preset(const Scenario& micro) {
     return d.dump(2);
 }
 
-double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted) {
+std::vector<MetricTarget> read_metric_targets(const std::string& file) {
+    std::ifstream in(file);
+    if (!in) throw PresetError(file, "", "cannot open the metrics file");
+    const nlohmann::json d = nlohmann::json::parse(in, nullptr, false);
+    if (d.is_discarded() || !d.is_object()) throw PresetError(file, "", "expected a JSON object of result.json keys and values");
+    const std::vector<std::string> keys = {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "post_peak_drop_fraction", "final_stress_fraction"};
+    const nlohmann::json weights = d.value("weights", nlohmann::json::object());
+    std::vector<MetricTarget> out;
+    for (const auto& [key, value] : d.items()) {
+        if (key == "weights" || key == "source") continue;
+        if (std::find(keys.begin(), keys.end(), key) == keys.end())
+            throw PresetError(file, key, "expected one of young_modulus_pa, peak_stress_pa, strain_at_peak, post_peak_drop_fraction, final_stress_fraction");
+        if (!value.is_number() || value.get<double>() == 0.0 || !std::isfinite(value.get<double>()))
+            throw PresetError(file, key, "expected a finite non-zero number, found " + value.dump());
+        const nlohmann::json w = weights.value(key, nlohmann::json(1.0));
+        if (!w.is_number() || w.get<double>() <= 0.0) throw PresetError(file, "weights." + key, "expected a positive number, found " + w.dump());
+        out.push_back({key, value.get<double>(), w.get<double>()});
+    }
+    if (out.empty()) throw PresetError(file, "", "expected at least one metric");
+    return out;
+}
+
+std::optional<double> micro_metric(const sim::CurveMetrics& m, const std::string& key) {
+    if (key == "young_modulus_pa") return m.young_modulus;
+    if (key == "peak_stress_pa") return m.peak_stress;
+    if (key == "strain_at_peak") return m.strain_at_peak;
+    if (key == "post_peak_drop_fraction") return m.drop_fraction;
+    if (key == "final_stress_fraction") return m.final_fraction;
+    return std::nullopt;
+}
+
+double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted,
+                    const std::vector<MetricTarget>& metrics, std::vector<double>* metric_values, double* curve_rms) {
     const MicroRun run = run_micro(scenario);
     const std::vector<sim::MicroRow>& rows = run.curves.front().rows;
+    if (rows.size() < 2) return std::numeric_limits<double>::infinity();
     double peak = 0.0, sum = 0.0;
     for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
     if (fitted) fitted->clear();
     std::size_t k = 1;
     for (const CurvePoint& p : target) {
-        // The model's rows are monotonic in strain for traction and compression.
+        // The model's rows are monotonic in strain for traction.
         while (k + 1 < rows.size() && rows[k].strain < p.strain) ++k;
-        if (rows.size() < 2) return std::numeric_limits<double>::infinity();
         const sim::MicroRow &a = rows[k - 1], &b = rows[k];
         const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
         const double stress = a.stress + w * (b.stress - a.stress);
         if (fitted) fitted->push_back(stress);
         sum += (stress - p.stress) * (stress - p.stress);
     }
-    return 100.0 * std::sqrt(sum / double(target.size())) / peak;
+    const double rms = target.empty() ? 0.0 : 100.0 * std::sqrt(sum / double(target.size())) / peak;
+    if (curve_rms) *curve_rms = rms;
+    double objective = rms * rms;
+    if (metric_values) metric_values->clear();
+    for (const MetricTarget& m : metrics) {
+        // A curve without the measure (no drop, say) misses it by 1000 %: worse than any curve
+        // that has it, so the search does not settle where the measure vanishes.
+        const std::optional<double> v = micro_metric(run.curves.front().metrics, m.key);
+        if (metric_values) metric_values->push_back(v.value_or(std::numeric_limits<double>::quiet_NaN()));
+        const double error = v ? 100.0 * (*v - m.value) / m.value : 1000.0;
+        objective += m.weight * error * error;
+    }
+    return std::sqrt(objective);
 }
 
 MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
-                        int max_evaluations) {
+                        const std::vector<MetricTarget>& metrics, int max_evaluations) {
     const auto start = std::chrono::steady_clock::now();
     const std::size_t n = free.size();
-    double max_strain = 0.0;
+    // Without a curve the model runs its preset's strain range.
+    double max_strain = target.empty() ? base.test.protocol.max_strain / 1.001 : 0.0;
     for (const CurvePoint& p : target) max_strain = std::max(max_strain, std::abs(p.strain));
     MicroFit fit;
     const auto to_values = [&](const std::vector<double>& u) {
@@ -115,7 +160,7 @@ MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& tar
     const auto misfit = [&](const std::vector<double>& u) {
         ++fit.evaluations;
         try {
-            return micro_misfit(with_values(base, free, to_values(u), 1.001 * max_strain), target);
+            return micro_misfit(with_values(base, free, to_values(u), 1.001 * max_strain), target, nullptr, metrics);
         } catch (const PresetError&) {
             return std::numeric_limits<double>::infinity();  // outside what the preset rules allow
         }
@@ -179,7 +224,8 @@ MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& tar
         }
     }
     fit.values = to_values(best);
-    fit.rms_pct_of_peak = micro_misfit(with_values(base, free, fit.values, 1.001 * max_strain), target, &fit.fitted_stress);
+    fit.objective = micro_misfit(with_values(base, free, fit.values, 1.001 * max_strain), target, &fit.fitted_stress, metrics,
+                                 &fit.metric_values, &fit.rms_pct_of_peak);
     fit.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return fit;
 }

@@ -4,7 +4,9 @@
 #pragma once
 
 #include "scenario.h"
+#include "sim/curve_metrics.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,20 @@ struct CurvePoint {
     double stress = 0.0;  // Pa
 };
 
+// A measure of the curve (a result.json key: young_modulus_pa, peak_stress_pa, strain_at_peak,
+// post_peak_drop_fraction, final_stress_fraction) to hit, with its weight.
+struct MetricTarget {
+    std::string key;
+    double value = 0.0, weight = 1.0;
+};
+
+// {"young_modulus_pa": 4.9e9, …, "weights": {"young_modulus_pa": 2, …}}; refused with the file,
+// the key and what was expected.
+std::vector<MetricTarget> read_metric_targets(const std::string& file);
+
+// The metric of `key` for a micromodel curve (nullopt where the curve has none, e.g. no drop).
+std::optional<double> micro_metric(const sim::CurveMetrics& m, const std::string& key);
+
 // A preset path the fit may move, within [lower, upper], from `start`.
 struct FreeParameter {
     std::string path;
@@ -23,7 +39,9 @@ struct FreeParameter {
 
 struct MicroFit {
     std::vector<double> values;          // per free parameter
-    double rms_pct_of_peak = 0.0;        // RMS of (model − target) over the target's points, % of its peak
+    double rms_pct_of_peak = 0.0;        // RMS of (model − target) over the target's points, % of its peak (0: no curve)
+    double objective = 0.0;              // √(curve RMS² + Σ weight × (100 relative metric error)²)
+    std::vector<double> metric_values;   // the model's, per metric target
     std::vector<double> fitted_stress;   // the model at the target's strains, Pa
     int evaluations = 0;
     double wall_time_s = 0.0;
@@ -38,14 +56,18 @@ std::vector<CurvePoint> read_curve_csv(const std::string& file);
 // preset `micro` becomes Configuration O in the same test, explicit solver.
 std::string square_packing_preset(const Scenario& micro);
 
-// The misfit of `scenario` (a monotonic micromodel test) against `target`, as RMS % of the
-// target's peak; the model's stress at the target's strains in `fitted` if given. A scenario
-// the preset rules refuse gets an infinite misfit.
-double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr);
+// The misfit of `scenario` (a monotonic micromodel test): the RMS of its curve against
+// `target` in % of the target's peak, combined with the weighted relative errors (in %) of
+// `metrics`. The model's stress at the target's strains in `fitted`, its metrics in
+// `metric_values`, the curve part alone in `curve_rms`, if given.
+double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr,
+                    const std::vector<MetricTarget>& metrics = {}, std::vector<double>* metric_values = nullptr,
+                    double* curve_rms = nullptr);
 
 // Minimizes micro_misfit over the free parameters (Nelder–Mead on [0, 1]-scaled values, with
 // restarts from the best point), starting from each parameter's `start`.
+// `target` or `metrics` may be empty (not both); the objective is the misfit above.
 MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
-                        int max_evaluations = 4000);
+                        const std::vector<MetricTarget>& metrics = {}, int max_evaluations = 4000);
 
 }  // namespace rockdem::workbench

@@ -41,7 +41,7 @@ struct BenchOptions {
 
 // Each returns the process exit status; bad input throws (main prints it on one line).
 struct CalibrateOptions {
-    std::string preset, target_curve, out, packing;
+    std::string preset, target_curve, target_metrics, out, packing;
     std::vector<std::string> free;       // preset paths; default E_n, σ_T and b2 of tension
     std::vector<std::string> overrides;  // applied to the base preset
     bool force = false, quiet = false;

@@ -202,9 +202,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     WallContacts& w = a_.wall_contacts;
     const std::int64_t count = std::int64_t(c.size());
     const double thickness = a_.thickness;
-    local_force_.resize(6 * c.size());
     local_stiffness_.resize(36 * c.size());
-    unstable_.resize(c.size());
     ++evaluations_;
     StepReport report;
     std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0, softening = 0;
@@ -225,7 +223,6 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         const ContactState& before = contacts_c_[k];
         const ContactUpdate u = update_contact(params_, length, before, normal_strain - before.normal_strain, slip / length);
         c.state[k] = u.state;
-        unstable_[k] = u.unstable;
         softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
         StepReport mine;
         if (count_events(mine, u) & (event_broken_tension | event_broken_shear)) first_broken = std::min(first_broken, std::int32_t(k));
@@ -241,7 +238,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         const double a = distance0 / distance;  // ∂g_t/∂d = d0 ∂φ/∂d = (d0/d) s
         const double gn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
         const double gt[6] = {-a * sx, -a * sy, -ri, a * sx, a * sy, -rj};
-        double* f = &local_force_[6 * k];
+        double f[6];
         for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
         c.fx[k] = -f[0];
         c.fy[k] = -f[1];
@@ -274,7 +271,6 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
 
     // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
     // the disk and the wall's y; the wall's material point does not slide or spin.
-    wall_force_.resize(4 * w.size());
     wall_stiffness_.resize(16 * w.size());
     for (std::size_t k = 0; k < w.size(); ++k) {
         const std::int32_t i = w.disk[k];
@@ -290,7 +286,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
         const double gn[4] = {0.0, facing, 0.0, -facing};
         const double gt[4] = {-facing, 0.0, -r, 0.0};
-        double* f = &wall_force_[4 * k];
+        double f[4];
         for (int q = 0; q < 4; ++q) f[q] = fn * gn[q] + ft * gt[q];
         w.fx[k] = -f[0];
         w.fy[k] = -f[1];

@@ -150,10 +150,9 @@ private:
     std::vector<ContactState> contacts_c_, walls_c_;
     double lambda_c_ = 0.0;
 
-    // Per contact: the 6 (disk–disk) or 4 (disk–wall) local forces and stiffnesses of the
-    // last evaluation, filled in parallel and assembled in contact order.
-    std::vector<double> local_force_, local_stiffness_, wall_force_, wall_stiffness_;
-    std::vector<std::uint8_t> unstable_;
+    // Per contact: the 6 × 6 (disk–disk) or 4 × 4 (disk–wall) local stiffness of the last
+    // evaluation, filled in parallel and assembled in contact order.
+    std::vector<double> local_stiffness_, wall_stiffness_;
     Adjacency adjacency_;
     std::vector<double> residual_;  // (r of the free degrees of freedom, c)
     std::unique_ptr<Linear> linear_;

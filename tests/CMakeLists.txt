@@ -8,6 +8,7 @@ add_executable(rockdem_tests
   explicit_solver_test.cpp
   implicit_solver_test.cpp
   calibration_test.cpp
+  upscaling_test.cpp
   snapshot_test.cpp
   report_test.cpp
 )

@@ -3,6 +3,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 add_library(rockdem_workbench
   assembly_run.cpp
+  calibrate_command.cpp
   calibration.cpp
   commands.cpp
   figures.cpp
@@ -14,11 +15,12 @@ add_library(rockdem_workbench
   report_common.cpp
   scenario.cpp
   session.cpp
+  upscaling.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(rockdem_workbench PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
-target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json PRIVATE rockdem_options)
+target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen rockdem_options)
 
 add_executable(rockdem main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)

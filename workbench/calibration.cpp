@@ -58,26 +58,13 @@ std::vector<CurvePoint> read_curve_csv(const std::string& file) {
     return curve;
 }
 
-std::string square_packing_preset(const Scenario& micro) {
-    nlohmann::json d = nlohmann::json::parse(micro.document);
-    for (const char* branch : {"tension", "compression"}) {
-        nlohmann::json& b = d["material"][branch];
-        b["strength"] = 2.0 * b["strength"].get<double>();
-        b["b1"] = 2.0 * b["b1"].get<double>();
-        b["b3"] = 2.0 * b["b3"].get<double>();
-        b["b4"] = 0.5 * b["b4"].get<double>();
+double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target) {
+    double peak = 0.0, sum = 0.0;
+    for (std::size_t k = 0; k < target.size(); ++k) {
+        peak = std::max(peak, std::abs(target[k].stress));
+        sum += (model[k] - target[k].stress) * (model[k] - target[k].stress);
     }
-    nlohmann::json& shear = d["material"]["shear"];
-    shear["b1"] = 2.0 * shear["b1"].get<double>();
-    shear["b3"] = 2.0 * shear["b3"].get<double>();
-    shear["b4"] = 0.5 * shear["b4"].get<double>();
-    d["name"] = micro.name + "-square";
-    d["description"] = "Configuration O (25 x 50 square packing) with the micromodel's parameters, converted exactly (model.md §7)";
-    d["specimen"] = {{"kind", "square"}, {"columns", 25}, {"rows", 50}, {"radius", micro.specimen.radius}, {"thickness", micro.specimen.thickness}};
-    d["test"] = {{"kind", micro.test.kind}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
-    d["solver"] = {{"kind", "explicit"}};
-    d["output"] = {{"record_every", 1}};
-    return d.dump(2);
+    return target.empty() ? 0.0 : 100.0 * std::sqrt(sum / double(target.size())) / peak;
 }
 
 std::vector<MetricTarget> read_metric_targets(const std::string& file) {
@@ -116,20 +103,9 @@ double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& tar
     const MicroRun run = run_micro(scenario);
     const std::vector<sim::MicroRow>& rows = run.curves.front().rows;
     if (rows.size() < 2) return std::numeric_limits<double>::infinity();
-    double peak = 0.0, sum = 0.0;
-    for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
-    if (fitted) fitted->clear();
-    std::size_t k = 1;
-    for (const CurvePoint& p : target) {
-        // The model's rows are monotonic in strain for traction.
-        while (k + 1 < rows.size() && rows[k].strain < p.strain) ++k;
-        const sim::MicroRow &a = rows[k - 1], &b = rows[k];
-        const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
-        const double stress = a.stress + w * (b.stress - a.stress);
-        if (fitted) fitted->push_back(stress);
-        sum += (stress - p.stress) * (stress - p.stress);
-    }
-    const double rms = target.empty() ? 0.0 : 100.0 * std::sqrt(sum / double(target.size())) / peak;
+    const std::vector<double> model = stress_at_strains(rows, target);
+    const double rms = rms_pct_of_peak(model, target);
+    if (fitted) *fitted = model;
     if (curve_rms) *curve_rms = rms;
     double objective = rms * rms;
     if (metric_values) metric_values->clear();

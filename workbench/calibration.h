@@ -6,6 +6,7 @@
 #include "scenario.h"
 #include "sim/curve_metrics.h"
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,14 +48,28 @@ struct MicroFit {
     double wall_time_s = 0.0;
 };
 
+// The stress of `rows` (anything with .strain and .stress, strains mostly increasing) at each
+// of the target's strains, by linear interpolation, held at the ends.
+template <class Row>
+std::vector<double> stress_at_strains(const std::vector<Row>& rows, const std::vector<CurvePoint>& target) {
+    std::vector<double> out;
+    if (rows.size() < 2) return out;
+    std::size_t k = 1;
+    for (const CurvePoint& p : target) {
+        while (k + 1 < rows.size() && rows[k].strain < p.strain) ++k;
+        const Row &a = rows[k - 1], &b = rows[k];
+        const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
+        out.push_back(a.stress + w * (b.stress - a.stress));
+    }
+    return out;
+}
+
+// RMS of (model − target) in % of the target's peak magnitude.
+double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target);
+
 // A curve CSV with the header `strain,stress_pa` (tension positive), strains increasing;
 // refused with the file, the line and what was expected.
 std::vector<CurvePoint> read_curve_csv(const std::string& file);
-
-// The micromodel's parameters on the regular square packing (model.md §7, exact): strengths,
-// b1 and b3 × 2, b4 × ½, the rest × 1 (cohesion and cut-offs too, as in the paper's tables); the
-// preset `micro` becomes Configuration O in the same test, explicit solver.
-std::string square_packing_preset(const Scenario& micro);
 
 // The misfit of `scenario` (a monotonic micromodel test): the RMS of its curve against
 // `target` in % of the target's peak, combined with the weighted relative errors (in %) of

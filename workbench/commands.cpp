@@ -1,7 +1,5 @@
 #include "commands.h"
 
-#include "calibration.h"
-
 #include "assembly_run.h"
 #include "figures.h"
 #include "render/png.h"
@@ -129,14 +127,6 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
     return outcome;
 }
 
-fs::path output_folder(const std::string& out, const std::string& name, bool force) {
-    const fs::path requested = out.empty() ? fs::path("out") / name : fs::path(out);
-    const fs::path folder = prepare_output_folder(requested, force);
-    if (folder != requested)
-        std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
-    return folder;
-}
-
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -145,157 +135,6 @@ int run_command(const RunOptions& options) {
     if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
     const RunOutcome outcome = run_into(scenario, folder, options.quiet);
     if (!options.quiet) print_summary(outcome.result);
-    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
-    return 0;
-}
-
-int calibrate_command(const CalibrateOptions& options) {
-    const Scenario base = load_scenario(options.preset, options.overrides);
-    if (base.specimen.kind != "micromodel" || base.test.kind != "traction")
-        throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction: expected a micromodel preset with "
-                                                           "test.kind traction, found " + base.specimen.kind + " " + base.test.kind);
-    if (!options.packing.empty() && options.packing != "square")
-        throw PresetError("--packing " + options.packing, "", "expected square (the exact conversion of model.md §7); the numerical "
-                                                              "upscaling of other packings is not built yet");
-    if (options.target_curve.empty() && options.target_metrics.empty())
-        throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
-    const std::vector<CurvePoint> target = options.target_curve.empty() ? std::vector<CurvePoint>{} : read_curve_csv(options.target_curve);
-    const std::vector<MetricTarget> metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
-    // Free parameters: bounds a factor 2 either side of the preset's value.
-    const nlohmann::json document = nlohmann::json::parse(base.document);
-    std::vector<FreeParameter> free;
-    const std::vector<std::string> paths = options.free.empty()
-        ? std::vector<std::string>{"material.normal_modulus", "material.tension.strength", "material.tension.b2"} : options.free;
-    for (const std::string& path : paths) {
-        std::string pointer = "/" + path;
-        std::replace(pointer.begin(), pointer.end(), '.', '/');
-        const nlohmann::json::json_pointer at(pointer);
-        if (!document.contains(at) || !document[at].is_number())
-            throw PresetError("--free " + path, path, "expected a numeric field of the preset");
-        const double v = document[at].get<double>();
-        if (v == 0.0) throw PresetError("--free " + path, path, "is 0 in the preset: start it off zero, so the fit has a scale for its bounds");
-        free.push_back({path, v, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v)});
-    }
-    const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
-    MicroFit fit = fit_micromodel(base, target, free, metrics);
-    std::vector<std::string> fitted;
-    for (std::size_t k = 0; k < free.size(); ++k) fitted.push_back(free[k].path + "=" + format_number(fit.values[k]));
-    const Scenario calibrated = parse_scenario(options.preset, base.document, fitted);
-    // Sensitivity: the misfit when one value moves 1 % from the optimum (the larger of ±).
-    nlohmann::json sensitivity = nlohmann::json::object();
-    for (std::size_t k = 0; k < free.size(); ++k) {
-        double worst = 0.0;
-        for (double f : {0.99, 1.01}) {
-            std::vector<std::string> moved = fitted;
-            moved[k] = free[k].path + "=" + format_number(f * fit.values[k]);
-            if (!target.empty()) moved.push_back("test.max_strain=" + format_number(1.001 * target.back().strain));
-            moved.push_back("test.stop_fraction=0");
-            worst = std::max(worst, micro_misfit(parse_scenario(options.preset, base.document, moved), target, nullptr, metrics));
-        }
-        sensitivity[free[k].path] = {{"objective_at_1pct", worst}};
-    }
-    nlohmann::json metric_rows = nlohmann::json::array();
-    for (std::size_t k = 0; k < metrics.size(); ++k)
-        metric_rows.push_back({{"key", metrics[k].key}, {"target", metrics[k].value}, {"weight", metrics[k].weight},
-                               {"model", optional_number(std::isnan(fit.metric_values[k]) ? std::optional<double>{} : fit.metric_values[k])},
-                               {"error_pct", 100.0 * (fit.metric_values[k] - metrics[k].value) / metrics[k].value}});
-    nlohmann::json result = {{"fit_rms_pct_of_peak", fit.rms_pct_of_peak}, {"objective", fit.objective}, {"metrics", metric_rows},
-                             {"evaluations", fit.evaluations}, {"wall_time_s", fit.wall_time_s},
-                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"sensitivity", sensitivity},
-                             {"target_curve", options.target_curve}, {"base_preset", options.preset}};
-    for (std::size_t k = 0; k < free.size(); ++k) {
-        result["fitted"][free[k].path] = fit.values[k];
-        result["start"][free[k].path] = free[k].start;
-    }
-    std::string calibrated_json = calibrated.document;
-    std::vector<double> packing_stress;
-    if (options.packing == "square" && !target.empty()) {
-        // Steps 2 and 3: the exact conversion, and the packing run against the same curve.
-        calibrated_json = square_packing_preset(calibrated);
-        const Scenario packing = parse_scenario((folder / "calibrated.json").string(), calibrated_json);
-        const AssemblyRun run = run_assembly(packing);
-        const sim::UniaxialResult& r = run.configurations.front().result;
-        double sum = 0.0, peak = 0.0;
-        std::size_t k = 1;
-        for (const CurvePoint& p : target) {
-            peak = std::max(peak, std::abs(p.stress));
-            while (k + 1 < r.rows.size() && r.rows[k].strain < p.strain) ++k;
-            const sim::MacroRow &a = r.rows[k - 1], &b = r.rows[k];
-            const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
-            packing_stress.push_back(a.stress + w * (b.stress - a.stress));
-            sum += (packing_stress.back() - p.stress) * (packing_stress.back() - p.stress);
-        }
-        result["packing"] = {{"kind", "square"}, {"rms_pct_of_peak", 100.0 * std::sqrt(sum / double(target.size())) / peak},
-                             {"wall_time_s", run.wall_time_s}, {"disks", run.configurations.front().disks}};
-    }
-    std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
-    for (std::size_t k = 0; k < target.size(); ++k)
-        csv += format_number(target[k].strain) + "," + format_number(target[k].stress) + "," + format_number(fit.fitted_stress[k]) +
-               (packing_stress.empty() ? "" : "," + format_number(packing_stress[k])) + "\n";
-    render::PlotSpec plot;
-    plot.title = base.name + ": calibration";
-    plot.x_label = "axial strain (‰)";
-    plot.y_label = "tensile stress (MPa)";
-    const auto series = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
-        if (stress.empty()) return;
-        render::Series s;
-        s.label = label;
-        s.color = render::series_color(colour);
-        s.thickness = thickness;
-        for (std::size_t k = 0; k < target.size(); ++k) {
-            s.x.push_back(target[k].strain * 1e3);
-            s.y.push_back(stress[k] / 1e6);
-        }
-        plot.series.push_back(s);
-    };
-    std::vector<double> target_stress;
-    for (const CurvePoint& p : target) target_stress.push_back(p.stress);
-    if (target.empty()) {
-        // Metrics only: the calibrated model's own curve.
-        render::Series s;
-        s.label = "micromodel fit";
-        s.color = render::series_color(0);
-        const MicroRun model = run_micro(calibrated);
-        for (const sim::MicroRow& r : model.curves.front().rows) {
-            s.x.push_back(r.strain * 1e3);
-            s.y.push_back(r.stress / 1e6);
-            csv += format_number(r.strain) + ",," + format_number(r.stress) + "\n";
-        }
-        plot.series.push_back(s);
-    }
-    series("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
-    series("micromodel fit", fit.fitted_stress, 0, 2.0f);
-    if (!packing_stress.empty()) series("square packing, converted", packing_stress, 1, 2.0f);
-    {
-        render::Canvas canvas(base.output.frame_width, base.output.frame_height);
-        render::draw_plot(canvas.begin(), canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
-        write_file_atomically(folder / "fit.png", render::encode_png(canvas.finish()));
-    }
-    std::string rows;
-    for (std::size_t k = 0; k < free.size(); ++k)
-        rows += "<tr><td>" + free[k].path + "</td><td>" + format_number(free[k].start) + "</td><td>" + format_number(fit.values[k]) +
-                "</td><td>" + format_number(sensitivity[free[k].path]["objective_at_1pct"].get<double>()) + "</td></tr>\n";
-    for (const nlohmann::json& m : metric_rows)
-        rows += "<tr><td>target " + m["key"].get<std::string>() + "</td><td>" + format_number(m["target"].get<double>()) + "</td><td>" +
-                (m["model"].is_number() ? format_number(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
-                (m["error_pct"].is_number() ? format_number(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
-    write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
-    write_file_atomically(folder / "fit.csv", csv);
-    write_file_atomically(folder / "result.json", result.dump(2) + "\n");
-    write_file_atomically(folder / "report.html",
-                          "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
-                              " calibration</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
-                              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
-                              "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
-                              (target.empty() ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(target.size()) +
-                              " curve points, " + std::to_string(metrics.size()) + " metrics). Objective " + format_number(fit.objective) + ", curve RMS " + format_number(fit.rms_pct_of_peak) +
-                              " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " + format_number(fit.wall_time_s) + " s." +
-                              (result.contains("packing") ? " Square packing with the converted parameters: RMS " +
-                                                                format_number(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak." : "") +
-                              "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
-                              "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows +
-                              "</table>\n<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
-                              "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p></body></html>\n");
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }

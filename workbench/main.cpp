@@ -27,12 +27,15 @@ int main(int argc, char** argv) {
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
 
     CalibrateOptions calibrate;
-    CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to a laboratory curve (and convert them to a square packing)");
+    CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to laboratory targets, and upscale them to a packing");
     calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction)")->required();
     calibrate_cmd->add_option("--target-curve", calibrate.target_curve, "CSV strain,stress_pa (tension positive)");
     calibrate_cmd->add_option("--target-metrics", calibrate.target_metrics, "JSON of result.json keys and values, with optional \"weights\"");
     calibrate_cmd->add_option("--free", calibrate.free, "Preset paths to fit (comma-separated; default E_n, tension strength and b2)")->delimiter(',');
-    calibrate_cmd->add_option("--packing", calibrate.packing, "square: convert exactly (model.md §7) and run Configuration O");
+    calibrate_cmd->add_option("--packing", calibrate.packing,
+                              "square (exact conversion, model.md §7) | hexagonal | irregular | random (scaling study, "
+                              "conversion, check and correction on Configuration O of that kind)");
+    calibrate_cmd->add_option("--packing-set", calibrate.packing_overrides, "Override a field of the packing's preset: path=value");
     calibrate_cmd->add_option("--out", calibrate.out, "Output folder (default out/<preset name>-calibration)");
     calibrate_cmd->add_option("--set", calibrate.overrides, "Override a field of the base preset: path=value");
     calibrate_cmd->add_flag("--force", calibrate.force, "Write into an existing non-empty folder");

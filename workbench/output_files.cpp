@@ -1,6 +1,7 @@
 #include "output_files.h"
 
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 namespace rockdem::workbench {
@@ -32,6 +33,14 @@ fs::path prepare_output_folder(const fs::path& requested, bool force) {
         throw std::runtime_error(chosen.string() + " exists and is not a folder");
     fs::create_directories(chosen);
     return chosen;
+}
+
+fs::path output_folder(const std::string& out, const std::string& name, bool force) {
+    const fs::path requested = out.empty() ? fs::path("out") / name : fs::path(out);
+    const fs::path folder = prepare_output_folder(requested, force);
+    if (folder != requested)
+        std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
+    return folder;
 }
 
 }  // namespace rockdem::workbench

@@ -14,4 +14,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 // `requested-2`, `requested-3`, … The folder is created.
 std::filesystem::path prepare_output_folder(const std::filesystem::path& requested, bool force);
 
+// The folder of a command's outputs: `out`, or out/<name> when `out` is empty, prepared as
+// above; says on stderr when it had to pick another.
+std::filesystem::path output_folder(const std::string& out, const std::string& name, bool force);
+
 }  // namespace rockdem::workbench

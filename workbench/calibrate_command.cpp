@@ -1,0 +1,330 @@
+// `rockdem calibrate`: the micromodel fitted to laboratory targets (step 1), upscaled to a
+// packing (step 2) and checked on it (step 3), with the evidence (issue 7).
+#include "calibration.h"
+#include "commands.h"
+#include "micro_run.h"
+#include "output_files.h"
+#include "preset_reader.h"
+#include "render/canvas.h"
+#include "render/plot.h"
+#include "render/png.h"
+#include "report_common.h"
+#include "upscaling.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The free parameters: the chosen paths (default E_n, σ_T and b2 of tension), bounded a
+// factor 2 either side of the base preset's value.
+std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, const Scenario& base) {
+    const nlohmann::json document = nlohmann::json::parse(base.document);
+    std::vector<FreeParameter> free;
+    const std::vector<std::string> paths = options.free.empty()
+        ? std::vector<std::string>{"material.normal_modulus", "material.tension.strength", "material.tension.b2"} : options.free;
+    for (const std::string& path : paths) {
+        std::string pointer = "/" + path;
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        const nlohmann::json::json_pointer at(pointer);
+        if (!document.contains(at) || !document[at].is_number())
+            throw PresetError("--free " + path, path, "expected a numeric field of the preset");
+        const double v = document[at].get<double>();
+        if (v == 0.0) throw PresetError("--free " + path, path, "is 0 in the preset: start it off zero, so the fit has a scale for its bounds");
+        free.push_back({path, v, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v)});
+    }
+    return free;
+}
+
+// The calibrated micromodel run over the target's strains (or its preset's).
+Scenario over_target(const Scenario& s, const std::vector<CurvePoint>& target, std::vector<std::string> overrides = {}) {
+    if (!target.empty()) overrides.push_back("test.max_strain=" + format_number(1.001 * target.back().strain));
+    overrides.push_back("test.stop_fraction=0");
+    return parse_scenario(s.file, s.document, overrides);
+}
+
+// Sensitivity: the objective when one value moves 1 % from the optimum (the larger of ±).
+nlohmann::json sensitivity_json(const Scenario& calibrated, const std::vector<FreeParameter>& free, const MicroFit& fit,
+                                const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics) {
+    nlohmann::json sensitivity = nlohmann::json::object();
+    for (std::size_t k = 0; k < free.size(); ++k) {
+        double worst = 0.0;
+        for (double f : {0.99, 1.01})
+            worst = std::max(worst, micro_misfit(over_target(calibrated, target, {free[k].path + "=" + format_number(f * fit.values[k])}),
+                                                 target, nullptr, metrics));
+        sensitivity[free[k].path] = {{"objective_at_1pct", worst}};
+    }
+    return sensitivity;
+}
+
+render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
+                         float thickness = 2.0f, bool dashed = false) {
+    render::Series s;
+    s.label = label;
+    s.x = x;
+    s.y = y;
+    s.color = render::series_color(colour);
+    s.thickness = thickness;
+    s.dashed = dashed;
+    return s;
+}
+
+void write_plots(const fs::path& file, const std::vector<render::PlotSpec>& panels, int width, int height) {
+    render::Canvas canvas(width, height);
+    ImDrawList* list = canvas.begin();
+    const float panel_width = float(width) / float(panels.size());
+    for (std::size_t k = 0; k < panels.size(); ++k)
+        render::draw_plot(list, canvas.fonts(), ImVec2(float(k) * panel_width, 0), ImVec2(float(k + 1) * panel_width, float(height)), panels[k]);
+    write_file_atomically(file, render::encode_png(canvas.finish()));
+}
+
+// scaling.png: Φ_E and Φ_t over L/R, the runs, the fitted laws and the paper's modulus law.
+void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int width, int height) {
+    double x_min = 1e300, x_max = 0.0;
+    for (const ScalingRun& r : study.runs) {
+        x_min = std::min(x_min, r.size);
+        x_max = std::max(x_max, r.size);
+    }
+    std::vector<double> x;
+    for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.1 * x_max - 0.8 * x_min) * k / 100.0);
+    const auto short_number = [](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.3g", v);
+        return std::string(text);
+    };
+    const auto law_curve = [&](const ExponentialLaw& law, double scale) {
+        std::vector<double> y;
+        for (double v : x) y.push_back(law.at(v * scale));
+        return y;
+    };
+    ExponentialLaw paper;
+    paper.a = -2.0, paper.b = 0.98, paper.c = 0.26, paper.size_effect = true;
+    render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", {}, {}, {}};
+    render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", {}, {}, {}};
+    for (std::size_t k = 0; k < study.ratios.size(); ++k)
+        modulus.series.push_back(series_of("fit, E_t/E_n " + short_number(study.ratios[k]), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
+    modulus.series.push_back(series_of("paper (x = L/R)", x, law_curve(paper, 1.0), 7, 2.0f, true));
+    modulus.series.push_back(series_of("paper (x = L/2R)", x, law_curve(paper, 0.5), 8, 2.0f, true));
+    strength.series.push_back(series_of("fit", x, law_curve(study.strength, 1.0), 0));
+    for (const ScalingRun& r : study.runs) {
+        const std::size_t k = std::size_t(std::find(study.ratios.begin(), study.ratios.end(), r.ratio) - study.ratios.begin());
+        modulus.markers.push_back({r.size, r.modulus_factor, "", render::series_color(k)});
+        if (k == 0) strength.markers.push_back({r.size, r.strength_factor, "", render::series_color(0)});
+    }
+    write_plots(file, {modulus, strength}, width, height);
+}
+
+// scatter.png: every configuration's curve on the packing, the micromodel's, the target's.
+void write_scatter_plot(const fs::path& file, const std::string& title, const PackingStage& stage, const MicroRun& micro,
+                        const std::vector<CurvePoint>& target, int width, int height) {
+    render::PlotSpec plot{title, "axial strain (‰)", "tensile stress (MPa)", {}, {}, {}};
+    const auto add = [&](const std::string& label, const auto& rows, std::size_t colour, float thickness) {
+        std::vector<double> x, y;
+        for (const auto& r : rows) {
+            x.push_back(r.strain * 1e3);
+            y.push_back(r.stress / 1e6);
+        }
+        plot.series.push_back(series_of(label, x, y, colour, thickness));
+    };
+    if (!target.empty()) add("target curve", target, 2, 6.0f);
+    add("micromodel fit", micro.curves.front().rows, 0, 2.0f);
+    for (std::size_t k = 0; k < stage.run.configurations.size(); ++k)
+        add(k == 0 ? "packing, each configuration" : "", stage.run.configurations[k].result.rows, 1, 1.5f);
+    write_plots(file, {plot}, width, height);
+}
+
+std::string cell(double v) { return "<td>" + format_number(v) + "</td>"; }
+
+std::string stage_table(const std::string& title, const PackingStage& stage, const PackingCalibration& c) {
+    std::string html = "<h3>" + title + "</h3>\n<table><tr><th>configuration</th><th>E (Pa)</th><th>peak (Pa)</th></tr>\n";
+    for (std::size_t k = 0; k < stage.run.configurations.size(); ++k)
+        html += "<tr><td>" + std::to_string(k) + "</td>" + cell(*stage.run.configurations[k].metrics.young_modulus) +
+                cell(stage.run.configurations[k].metrics.peak_stress) + "</tr>\n";
+    const auto row = [&](const std::string& name, double e, double p) { return "<tr><td>" + name + "</td>" + cell(e) + cell(p) + "</tr>\n"; };
+    html += row("mean", stage.modulus.mean, stage.peak.mean) + row("standard deviation", stage.modulus.sd, stage.peak.sd) +
+            row("min", stage.modulus.min, stage.peak.min) + row("max", stage.modulus.max, stage.peak.max) +
+            row("micromodel (target)", c.micro_modulus, c.micro_peak) +
+            row("mean error %", 100.0 * (stage.modulus.mean / c.micro_modulus - 1.0), 100.0 * (stage.peak.mean / c.micro_peak - 1.0));
+    const nlohmann::json m = nlohmann::json::parse(stage.preset)["material"];
+    return html + "</table>\n<p>Contact E_n " + format_number(m["normal_modulus"].get<double>()) + " Pa, E_t " +
+           format_number(m["tangential_modulus"].get<double>()) + " Pa, tension strength " + format_number(m["tension"]["strength"].get<double>()) +
+           " Pa, b4 " + format_number(m["tension"]["b4"].get<double>()) + "; " + std::to_string(stage.run.configurations.front().disks) +
+           " disks, " + format_number(stage.run.wall_time_s) + " s.</p>\n";
+}
+
+std::string law_row(const std::string& name, const ExponentialLaw& law) {
+    const auto pm = [](double v, double e) { return "<td>" + format_number(v) + (std::isfinite(e) ? " ± " + format_number(e) : "") + "</td>"; };
+    if (!law.size_effect) return "<tr><td>" + name + "</td><td>0 (no size effect)</td>" + pm(law.b, law.b_error) + "<td>—</td>" + cell(law.rms) + "</tr>\n";
+    return "<tr><td>" + name + "</td>" + pm(law.a, law.a_error) + pm(law.b, law.b_error) + pm(law.c, law.c_error) + cell(law.rms) + "</tr>\n";
+}
+
+std::string packing_html(const PackingCalibration& c) {
+    std::string html = "<h2>Upscaling to the " + c.kind + " packing</h2>\n";
+    if (c.study) {
+        const ScalingStudy& s = *c.study;
+        html += "<p>Scaling study (paper §5): " + std::to_string(s.runs.size()) + " runs in " + format_number(s.wall_time_s) +
+                " s, fitted with y = A e<sup>−Cx</sup> + B, x = L/R (L the width, R the radius; the paper counts Configuration O as "
+                "L/R = 25, i.e. in diameters, which halves C). Errors are standard errors from the residuals.</p>\n"
+                "<img src=\"scaling.png\" alt=\"scaling laws\">\n<table><tr><th>law</th><th>A</th><th>B</th><th>C</th><th>rms</th></tr>\n" +
+                law_row("Phi_E = E/E_micro, E_t/E_n " + format_number(s.ratios.front()), s.modulus) +
+                law_row("Phi_t = peak/peak_micro", s.strength);
+        for (std::size_t k = 1; k < s.ratios.size(); ++k) html += law_row("Phi_E, E_t/E_n " + format_number(s.ratios[k]), s.modulus_by_ratio[k]);
+        html += "<tr><td>paper, modulus</td><td>−2.0</td><td>0.98</td><td>0.26</td><td></td></tr>\n</table>\n<p>At the target L/R = " +
+                format_number(s.target_size) + ": Phi_E " + format_number(c.modulus_factor) + ", Phi_t " + format_number(c.strength_factor) +
+                "; the conversion divides the contact moduli by Phi_E and the strengths by Phi_t.</p>\n";
+    } else {
+        html += "<p>Exact conversion (model.md §7): Phi_E = 1, Phi_t = ½.</p>\n";
+    }
+    html += "<img src=\"scatter.png\" alt=\"packing curves\">\n" + stage_table("Converted", c.converted, c);
+    if (c.corrected) html += stage_table("Corrected on its own run", *c.corrected, c);
+    return html + "<p>Final contact stiffness against the square packing's (the micromodel's E_n): " +
+           format_number(100.0 * c.stiffness_change_vs_square) + " % (the paper needed ≈ −20 % for its irregular packings). Packing stage " +
+           format_number(c.wall_time_s) + " s.</p>\n";
+}
+
+}  // namespace
+
+int calibrate_command(const CalibrateOptions& options) {
+    const Scenario base = load_scenario(options.preset, options.overrides);
+    if (base.specimen.kind != "micromodel" || base.test.kind != "traction")
+        throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction: expected a micromodel preset with "
+                                                           "test.kind traction, found " + base.specimen.kind + " " + base.test.kind);
+    if (options.target_curve.empty() && options.target_metrics.empty())
+        throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
+    if (options.packing.empty() && !options.packing_overrides.empty())
+        throw PresetError("--packing-set", "", "expected --packing too");
+    // A bad --packing or --packing-set is refused before the fit.
+    if (!options.packing.empty()) packing_template(base, options.packing, options.packing_overrides);
+    const std::vector<CurvePoint> target = options.target_curve.empty() ? std::vector<CurvePoint>{} : read_curve_csv(options.target_curve);
+    const std::vector<MetricTarget> metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
+    const std::vector<FreeParameter> free = free_parameters(options, base);
+    const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
+
+    // Step 1: the micromodel.
+    const MicroFit fit = fit_micromodel(base, target, free, metrics);
+    std::vector<std::string> fitted;
+    for (std::size_t k = 0; k < free.size(); ++k) fitted.push_back(free[k].path + "=" + format_number(fit.values[k]));
+    const Scenario calibrated = parse_scenario(options.preset, base.document, fitted);
+    const nlohmann::json sensitivity = sensitivity_json(calibrated, free, fit, target, metrics);
+    nlohmann::json metric_rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < metrics.size(); ++k)
+        metric_rows.push_back({{"key", metrics[k].key}, {"target", metrics[k].value}, {"weight", metrics[k].weight},
+                               {"model", optional_number(std::isnan(fit.metric_values[k]) ? std::optional<double>{} : fit.metric_values[k])},
+                               {"error_pct", 100.0 * (fit.metric_values[k] - metrics[k].value) / metrics[k].value}});
+    nlohmann::json result = {{"fit_rms_pct_of_peak", fit.rms_pct_of_peak}, {"objective", fit.objective}, {"metrics", metric_rows},
+                             {"evaluations", fit.evaluations}, {"wall_time_s", fit.wall_time_s},
+                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"sensitivity", sensitivity},
+                             {"target_curve", options.target_curve}, {"base_preset", options.preset}};
+    for (std::size_t k = 0; k < free.size(); ++k) {
+        result["fitted"][free[k].path] = fit.values[k];
+        result["start"][free[k].path] = free[k].start;
+    }
+    const MicroRun micro = run_micro(over_target(calibrated, target));
+
+    // Steps 2 and 3: the packing.
+    std::string calibrated_json = calibrated.document;
+    std::optional<PackingCalibration> packing;
+    std::vector<double> packing_stress;
+    if (!options.packing.empty()) {
+        const sim::CurveMetrics& m = micro.curves.front().metrics;
+        if (!m.young_modulus) throw std::runtime_error("the calibrated micromodel has no modulus: nothing to upscale");
+        packing = calibrate_packing(calibrated, options.packing, options.packing_overrides, *m.young_modulus, m.peak_stress);
+        calibrated_json = packing->final_stage().preset;
+        result["packing"] = packing_json(*packing);
+        if (!target.empty()) {
+            // The mean over the configurations, against the target.
+            const std::vector<AssemblyCurve>& configurations = packing->final_stage().run.configurations;
+            packing_stress.assign(target.size(), 0.0);
+            for (const AssemblyCurve& c : configurations) {
+                const std::vector<double> s = stress_at_strains(c.result.rows, target);
+                for (std::size_t k = 0; k < s.size(); ++k) packing_stress[k] += s[k] / double(configurations.size());
+            }
+            result["packing"]["rms_pct_of_peak"] = rms_pct_of_peak(packing_stress, target);
+        }
+    }
+
+    std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
+    for (std::size_t k = 0; k < target.size(); ++k)
+        csv += format_number(target[k].strain) + "," + format_number(target[k].stress) + "," + format_number(fit.fitted_stress[k]) +
+               (packing_stress.empty() ? "" : "," + format_number(packing_stress[k])) + "\n";
+    if (target.empty())  // metrics only: the calibrated model's own curve
+        for (const sim::MicroRow& r : micro.curves.front().rows) csv += format_number(r.strain) + ",," + format_number(r.stress) + "\n";
+
+    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", "tensile stress (MPa)", {}, {}, {}};
+    const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
+        if (stress.empty()) return;
+        std::vector<double> x, y;
+        for (std::size_t k = 0; k < target.size(); ++k) {
+            x.push_back(target[k].strain * 1e3);
+            y.push_back(stress[k] / 1e6);
+        }
+        plot.series.push_back(series_of(label, x, y, colour, thickness));
+    };
+    std::vector<double> target_stress;
+    for (const CurvePoint& p : target) target_stress.push_back(p.stress);
+    at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
+    if (target.empty()) {
+        std::vector<double> x, y;
+        for (const sim::MicroRow& r : micro.curves.front().rows) {
+            x.push_back(r.strain * 1e3);
+            y.push_back(r.stress / 1e6);
+        }
+        plot.series.push_back(series_of("micromodel fit", x, y, 0));
+        for (const nlohmann::json& m : metric_rows)
+            if (m["key"] == "peak_stress_pa")
+                plot.levels.push_back({m["target"].get<double>() / 1e6, "target peak", render::series_color(2)});
+    }
+    at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
+    at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
+    const int width = base.output.frame_width, height = base.output.frame_height;
+    write_plots(folder / "fit.png", {plot}, width, height);
+    if (packing) {
+        write_scatter_plot(folder / "scatter.png", base.material.rock + " on the " + options.packing + " packing", packing->final_stage(),
+                           micro, target, width, height);
+        if (packing->study) write_scaling_plot(folder / "scaling.png", *packing->study, 2 * width, height);
+    }
+
+    std::string rows;
+    for (std::size_t k = 0; k < free.size(); ++k)
+        rows += "<tr><td>" + free[k].path + "</td>" + cell(free[k].start) + cell(fit.values[k]) +
+                cell(sensitivity[free[k].path]["objective_at_1pct"].get<double>()) + "</tr>\n";
+    for (const nlohmann::json& m : metric_rows)
+        rows += "<tr><td>target " + m["key"].get<std::string>() + "</td>" + cell(m["target"].get<double>()) + "<td>" +
+                (m["model"].is_number() ? format_number(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
+                (m["error_pct"].is_number() ? format_number(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
+    write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
+    write_file_atomically(folder / "fit.csv", csv);
+    write_file_atomically(folder / "result.json", result.dump(2) + "\n");
+    write_file_atomically(
+        folder / "report.html",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
+            " calibration</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
+            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
+            "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
+            (target.empty() ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(target.size()) + " curve points, " +
+            std::to_string(metrics.size()) + " metrics). Objective " + format_number(fit.objective) + ", curve RMS " +
+            format_number(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
+            format_number(fit.wall_time_s) + " s." +
+            (result.contains("packing") && result["packing"].contains("rms_pct_of_peak")
+                 ? " The " + options.packing + " packing with the converted parameters: RMS " +
+                       format_number(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak."
+                 : "") +
+            "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
+            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
+            (packing ? packing_html(*packing) : std::string()) +
+            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
+            "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p></body></html>\n");
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return 0;
+}
+
+}  // namespace rockdem::workbench

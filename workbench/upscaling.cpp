@@ -1,0 +1,340 @@
+#include "upscaling.h"
+
+#include "preset_reader.h"
+#include "report_common.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace rockdem::workbench {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// For a fixed decay C the law is linear in A and B: their least squares, and the residual sum.
+struct LinearPart {
+    double a = 0.0, b = 0.0, residual = 0.0;
+};
+LinearPart linear_part(const std::vector<double>& x, const std::vector<double>& y, double c) {
+    Eigen::MatrixXd m(x.size(), 2);
+    Eigen::VectorXd v(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        m(Eigen::Index(k), 0) = std::exp(-c * x[k]);
+        m(Eigen::Index(k), 1) = 1.0;
+        v(Eigen::Index(k)) = y[k];
+    }
+    const Eigen::Vector2d ab = m.colPivHouseholderQr().solve(v);
+    return {ab(0), ab(1), (m * ab - v).squaredNorm()};
+}
+
+}  // namespace
+
+ExponentialLaw fit_exponential_law(const std::vector<double>& x, const std::vector<double>& y) {
+    ExponentialLaw law;
+    const double mean = std::accumulate(y.begin(), y.end(), 0.0) / double(y.size());
+    const auto [low, high] = std::minmax_element(y.begin(), y.end());
+    const auto [x_low, x_high] = std::minmax_element(x.begin(), x.end());
+    double flat = 0.0;
+    for (double v : y) flat += (v - mean) * (v - mean);
+    law.b = mean;
+    law.rms = std::sqrt(flat / double(y.size()));
+    law.c = nan;
+    law.a_error = law.c_error = nan;
+    law.b_error = y.size() > 1 ? std::sqrt(flat / double(y.size() - 1) / double(y.size())) : nan;
+    // A flat y (the square packing: no size effect at all) leaves C undetermined.
+    if (*high - *low <= 1e-6 * std::abs(mean) || *x_high <= *x_low || y.size() < 3) return law;
+    // Variable projection: the residual as a function of C alone, searched on a log grid over
+    // decay lengths from half the smallest size to ten times the largest, then refined by
+    // golden sections. A best C on either end is no law the sizes resolve: a drop within the
+    // smallest size, or a trend that does not level off.
+    const double c_min = 0.1 / *x_high, c_max = 2.0 / *x_low;
+    const int grid = 200;
+    int best_k = 0;
+    double best_c = c_min, best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= grid; ++k) {
+        const double c = c_min * std::pow(c_max / c_min, double(k) / grid);
+        const double r = linear_part(x, y, c).residual;
+        if (r < best) { best = r; best_c = c; best_k = k; }
+    }
+    if (best_k == 0 || best_k == grid) return law;
+    const double step = std::pow(c_max / c_min, 1.0 / grid);
+    double lo = std::log(best_c / step), hi = std::log(best_c * step);
+    const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int k = 0; k < 60; ++k) {
+        const double m1 = hi - golden * (hi - lo), m2 = lo + golden * (hi - lo);
+        if (linear_part(x, y, std::exp(m1)).residual < linear_part(x, y, std::exp(m2)).residual) hi = m2;
+        else lo = m1;
+    }
+    const double c = std::exp(0.5 * (lo + hi));
+    const LinearPart ab = linear_part(x, y, c);
+    // Beyond the straight line's fit the exponential must earn its third parameter.
+    if (ab.residual >= flat * (1.0 - 1e-9)) return law;
+    law.size_effect = true;
+    law.a = ab.a;
+    law.b = ab.b;
+    law.c = c;
+    law.rms = std::sqrt(ab.residual / double(y.size()));
+    if (y.size() > 3) {
+        // Standard errors: s² (JᵀJ)⁻¹ with J the law's derivatives in (A, B, C).
+        Eigen::MatrixXd j(x.size(), 3);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            const double e = std::exp(-c * x[k]);
+            j.row(Eigen::Index(k)) << e, 1.0, -ab.a * x[k] * e;
+        }
+        const double s2 = ab.residual / double(y.size() - 3);
+        const Eigen::Matrix3d cov = s2 * (j.transpose() * j).inverse();
+        law.a_error = std::sqrt(cov(0, 0));
+        law.b_error = std::sqrt(cov(1, 1));
+        law.c_error = std::sqrt(cov(2, 2));
+    } else {
+        law.a_error = law.b_error = law.c_error = nan;
+    }
+    return law;
+}
+
+nlohmann::json law_json(const ExponentialLaw& law) {
+    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    return {{"A", number(law.a)}, {"B", number(law.b)}, {"C", number(law.c)}, {"A_error", number(law.a_error)},
+            {"B_error", number(law.b_error)}, {"C_error", number(law.c_error)}, {"rms", law.rms}, {"size_effect", law.size_effect}};
+}
+
+void scale_contact_law(nlohmann::json& material, double modulus, double stress, double cutoff) {
+    const auto times = [](nlohmann::json& object, const char* key, double factor) {
+        if (object.contains(key)) object[key] = factor * object[key].get<double>();
+    };
+    times(material, "normal_modulus", modulus);
+    times(material, "tangential_modulus", modulus);
+    times(material, "cohesion", stress);
+    times(material, "normal_cutoff", cutoff);
+    times(material, "tangential_cutoff", cutoff);
+    for (const char* branch : {"tension", "compression", "shear"}) {
+        if (!material.contains(branch)) continue;
+        nlohmann::json& b = material[branch];
+        times(b, "strength", stress);
+        times(b, "b1", stress);
+        times(b, "b3", stress);
+        times(b, "b2", modulus);
+        times(b, "b4", modulus / stress);
+    }
+}
+
+std::string packing_template(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides) {
+    nlohmann::json d = nlohmann::json::parse(micro.document);
+    scale_contact_law(d["material"], 1.0, 1.0, 0.5);
+    nlohmann::json specimen = {{"kind", kind}, {"columns", 25}, {"rows", 50}, {"radius", micro.specimen.radius},
+                               {"thickness", micro.specimen.thickness}, {"bond_tolerance", 0.1}};
+    if (kind == "irregular") {
+        // The paper's perturbed square lattice (as the bundled Tako and Akiyoshi presets).
+        specimen.update({{"lattice", "square"}, {"bond_tolerance", 0.2}, {"seed", 1}, {"amplitude", 0.15}, {"fraction", 0.5},
+                         {"configurations", 5}});
+    } else if (kind == "random") {
+        specimen.update({{"radius_spread", 0.3}, {"seed", 1}, {"configurations", 5}});
+    } else if (kind != "square" && kind != "hexagonal") {
+        throw PresetError("--packing " + kind, "", "expected square, hexagonal, irregular or random");
+    }
+    d["name"] = micro.name + "-" + kind;
+    d["specimen"] = specimen;
+    d["test"] = {{"kind", micro.test.kind}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
+    d["solver"] = {{"kind", "explicit"}};
+    d["output"] = {{"record_every", 20}};
+    d.erase("targets");
+    // Validated here, so that a bad --packing-set is refused before any run.
+    return parse_scenario("--packing " + kind, d.dump(2), overrides).document;
+}
+
+std::string converted_preset(const std::string& packing_template, double modulus_factor, double strength_factor,
+                             const std::string& description) {
+    nlohmann::json d = nlohmann::json::parse(packing_template);
+    // Modulus × 1/Φ_E and stress × 1/Φ_t bring the packing's E and peak to the micromodel's;
+    // its contact strains then scale by Φ_E/Φ_t, and the cut-offs with them.
+    scale_contact_law(d["material"], 1.0 / modulus_factor, 1.0 / strength_factor, modulus_factor / strength_factor);
+    d["description"] = description;
+    return d.dump(2);
+}
+
+ScalingStudy run_scaling_study(const std::string& packing_template, double micro_modulus, double micro_peak) {
+    const auto start = std::chrono::steady_clock::now();
+    const Scenario packing = parse_scenario("the packing template", packing_template);
+    const int columns = packing.specimen.columns;
+    const double rows_per_column = double(packing.specimen.rows) / columns;
+    const double ratio = packing.material.contact.tangential_modulus / packing.material.contact.normal_modulus;
+    ScalingStudy study;
+    study.target_size = 2.0 * columns;  // L = columns × 2R, x = L/R
+    study.ratios = {ratio};
+    for (double r : {0.25, 0.5, 1.0})
+        if (std::abs(r / ratio - 1.0) > 0.01) study.ratios.push_back(r);
+    std::vector<int> sizes;
+    for (double f : {0.2, 0.3, 0.45, 0.7, 1.0}) {
+        const int c = std::max(3, int(std::lround(f * columns)));
+        if (sizes.empty() || c > sizes.back()) sizes.push_back(c);
+    }
+    for (std::size_t k = 0; k < study.ratios.size(); ++k) {
+        std::vector<double> x, phi_e, phi_t;
+        for (int c : sizes) {
+            std::vector<std::string> overrides = {
+                "specimen.columns=" + std::to_string(c),
+                "specimen.rows=" + std::to_string(std::max(3, int(std::lround(rows_per_column * c)))),
+                "material.tangential_modulus=" + format_number(study.ratios[k] * packing.material.contact.normal_modulus),
+                "test.stop_fraction=0.5",  // just past the peak
+                "output.frames=0"};
+            if (k > 0 && packing.specimen.configurations > 1) overrides.push_back("specimen.configurations=1");
+            const AssemblyRun run = run_assembly(parse_scenario(packing.file, packing_template, overrides));
+            for (std::size_t n = 0; n < run.configurations.size(); ++n) {
+                const sim::CurveMetrics& m = run.configurations[n].metrics;
+                if (!m.young_modulus) throw std::runtime_error("scaling run at " + std::to_string(c) + " columns: no modulus (no peak?)");
+                ScalingRun r{c, 2.0 * c, study.ratios[k], int(n), *m.young_modulus / micro_modulus, m.peak_stress / micro_peak};
+                study.runs.push_back(r);
+                x.push_back(r.size);
+                phi_e.push_back(r.modulus_factor);
+                phi_t.push_back(r.strength_factor);
+            }
+        }
+        study.modulus_by_ratio.push_back(fit_exponential_law(x, phi_e));
+        if (k == 0) study.strength = fit_exponential_law(x, phi_t);
+    }
+    study.modulus = study.modulus_by_ratio.front();
+    study.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return study;
+}
+
+nlohmann::json scaling_json(const ScalingStudy& study) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const ScalingRun& r : study.runs)
+        runs.push_back({{"columns", r.columns}, {"size", r.size}, {"stiffness_ratio", r.ratio}, {"configuration", r.configuration},
+                        {"modulus_factor", r.modulus_factor}, {"strength_factor", r.strength_factor}});
+    nlohmann::json by_ratio = nlohmann::json::array();
+    for (std::size_t k = 0; k < study.ratios.size(); ++k) {
+        nlohmann::json law = law_json(study.modulus_by_ratio[k]);
+        law["stiffness_ratio"] = study.ratios[k];
+        law["at_target"] = study.modulus_by_ratio[k].at(study.target_size);
+        by_ratio.push_back(law);
+    }
+    return {{"size_definition", "x = L/R: L the specimen width (columns x 2R), R the disk radius; the paper calls Configuration O "
+                                "(25 columns) L/R = 25, i.e. counts diameters"},
+            {"law", "y = A exp(-C x) + B"},
+            {"modulus_law", law_json(study.modulus)},
+            {"strength_law", law_json(study.strength)},
+            {"paper_modulus_law", {{"A", -2.0}, {"B", 0.98}, {"C", 0.26}}},
+            {"modulus_by_stiffness_ratio", by_ratio},
+            {"target_size", study.target_size},
+            {"modulus_factor_at_target", study.modulus.at(study.target_size)},
+            {"strength_factor_at_target", study.strength.at(study.target_size)},
+            {"runs", runs},
+            {"wall_time_s", study.wall_time_s}};
+}
+
+Scatter scatter_of(const std::vector<double>& values) {
+    Scatter s;
+    if (values.empty()) return s;
+    s.mean = std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
+    double sum = 0.0;
+    for (double v : values) sum += (v - s.mean) * (v - s.mean);
+    s.sd = values.size() > 1 ? std::sqrt(sum / double(values.size() - 1)) : 0.0;
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    s.min = *lo;
+    s.max = *hi;
+    return s;
+}
+
+nlohmann::json scatter_json(const Scatter& s) {
+    return {{"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max}};
+}
+
+}  // namespace rockdem::workbench
+
+namespace rockdem::workbench {
+
+namespace {
+
+PackingStage run_stage(std::string preset) {
+    PackingStage stage;
+    stage.preset = std::move(preset);
+    stage.run = run_assembly(parse_scenario("calibrated.json", stage.preset));
+    std::vector<double> modulus, peak;
+    for (const AssemblyCurve& c : stage.run.configurations) {
+        if (!c.metrics.young_modulus) throw std::runtime_error("the converted packing's run has no modulus (no peak within test.max_strain?)");
+        modulus.push_back(*c.metrics.young_modulus);
+        peak.push_back(c.metrics.peak_stress);
+    }
+    stage.modulus = scatter_of(modulus);
+    stage.peak = scatter_of(peak);
+    return stage;
+}
+
+nlohmann::json stage_json(const PackingStage& stage, double micro_modulus, double micro_peak) {
+    const nlohmann::json d = nlohmann::json::parse(stage.preset);
+    nlohmann::json configurations = nlohmann::json::array();
+    for (const AssemblyCurve& c : stage.run.configurations)
+        configurations.push_back({{"young_modulus_pa", *c.metrics.young_modulus}, {"peak_stress_pa", c.metrics.peak_stress}});
+    return {{"young_modulus_pa", scatter_json(stage.modulus)},
+            {"peak_stress_pa", scatter_json(stage.peak)},
+            {"modulus_error_pct", 100.0 * (stage.modulus.mean / micro_modulus - 1.0)},
+            {"peak_error_pct", 100.0 * (stage.peak.mean / micro_peak - 1.0)},
+            {"configurations", configurations},
+            {"disks", stage.run.configurations.front().disks},
+            {"wall_time_s", stage.run.wall_time_s},
+            {"material", d["material"]}};
+}
+
+}  // namespace
+
+PackingCalibration calibrate_packing(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides,
+                                     double micro_modulus, double micro_peak) {
+    const auto start = std::chrono::steady_clock::now();
+    PackingCalibration c;
+    c.kind = kind;
+    c.micro_modulus = micro_modulus;
+    c.micro_peak = micro_peak;
+    const std::string packing = packing_template(micro, kind, overrides);
+    std::string description;
+    if (kind == "square") {
+        description = "the micromodel's parameters on a square packing, converted exactly (model.md §7)";
+    } else {
+        c.study = run_scaling_study(packing, micro_modulus, micro_peak);
+        c.modulus_factor = c.study->modulus.at(c.study->target_size);
+        c.strength_factor = c.study->strength.at(c.study->target_size);
+        description = "the micromodel's parameters on a " + kind + " packing, converted by the scaling laws at L/R = " +
+                      format_number(c.study->target_size) + " (Phi_E " + format_number(c.modulus_factor) + ", Phi_t " +
+                      format_number(c.strength_factor) + ")";
+    }
+    c.converted = run_stage(converted_preset(packing, c.modulus_factor, c.strength_factor, description));
+    if (kind != "square") {
+        // The laws are fitted over sizes and configurations; the target's own runs may still
+        // miss. The law is homogeneous, so one correction of each factor hits the mean again.
+        const double stiffness = micro_modulus / c.converted.modulus.mean, strength = micro_peak / c.converted.peak.mean;
+        if (std::abs(stiffness - 1.0) > 0.005 || std::abs(strength - 1.0) > 0.005) {
+            nlohmann::json d = nlohmann::json::parse(c.converted.preset);
+            scale_contact_law(d["material"], stiffness, strength, strength / stiffness);
+            d["description"] = description + ", then corrected on its own run (stiffness x " + format_number(stiffness) + ", strengths x " +
+                               format_number(strength) + ")";
+            c.corrected = run_stage(d.dump(2));
+        }
+    }
+    const double final_modulus = nlohmann::json::parse(c.final_stage().preset)["material"]["normal_modulus"].get<double>();
+    c.stiffness_change_vs_square = final_modulus / micro.material.contact.normal_modulus - 1.0;
+    c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return c;
+}
+
+nlohmann::json packing_json(const PackingCalibration& c) {
+    nlohmann::json j = {{"kind", c.kind},
+                        {"modulus_factor", c.modulus_factor},
+                        {"strength_factor", c.strength_factor},
+                        {"micromodel", {{"young_modulus_pa", c.micro_modulus}, {"peak_stress_pa", c.micro_peak}}},
+                        {"converted", stage_json(c.converted, c.micro_modulus, c.micro_peak)},
+                        {"corrected", c.corrected ? stage_json(*c.corrected, c.micro_modulus, c.micro_peak) : nlohmann::json(nullptr)},
+                        {"stiffness_change_vs_square_pct", 100.0 * c.stiffness_change_vs_square},
+                        {"configurations", c.final_stage().run.configurations.size()},
+                        {"disks", c.final_stage().run.configurations.front().disks},
+                        {"wall_time_s", c.wall_time_s}};
+    if (c.study) j["scaling"] = scaling_json(*c.study);
+    return j;
+}
+
+}  // namespace rockdem::workbench

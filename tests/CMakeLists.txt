@@ -33,7 +33,19 @@ add_test(NAME cli_run_implicit_compare
 add_test(NAME cli_calibrate
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;square;--quiet;--force"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+                 -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# The same upscaled to small hexagonal and irregular packings through the scaling study.
+foreach(kind hexagonal irregular)
+  add_test(NAME cli_calibrate_${kind}
+           COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-${kind}
+                   "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;${kind};--packing-set;specimen.columns=8;--packing-set;specimen.rows=16;--quiet;--force"
+                   -DPACKING=${kind} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+endforeach()
+add_test(NAME cli_calibrate_refuses_bad_packing
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--packing;cubic;--out;${test_out}/calibrate-refused-packing"
+                 "-DEXPECT=--packing cubic: expected square, hexagonal, irregular or random" -DOUT=${test_out}/calibrate-refused-packing
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 # From the laboratory facts alone (E, σ_t, the drop to 20 %), started elsewhere: E_n, σ_T, b4.
 add_test(NAME cli_calibrate_metrics
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-metrics

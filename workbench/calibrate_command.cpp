@@ -249,6 +249,14 @@ int calibrate_command(const CalibrateOptions& options) {
                 for (std::size_t k = 0; k < s.size(); ++k) packing_stress[k] += s[k] / double(configurations.size());
             }
             result["packing"]["rms_pct_of_peak"] = rms_pct_of_peak(packing_stress, target);
+            // Up to the target's peak: past it a packing localizes (one row softens while the
+            // rest unload), which no single contact shows.
+            const std::size_t peak = std::size_t(std::max_element(target.begin(), target.end(), [](const CurvePoint& a, const CurvePoint& b) {
+                                                     return a.stress < b.stress;
+                                                 }) - target.begin());
+            const std::vector<CurvePoint> rising(target.begin(), target.begin() + std::ptrdiff_t(peak + 1));
+            result["packing"]["pre_peak_rms_pct_of_peak"] =
+                rms_pct_of_peak(std::vector<double>(packing_stress.begin(), packing_stress.begin() + std::ptrdiff_t(peak + 1)), rising);
         }
     }
 
@@ -316,7 +324,9 @@ int calibrate_command(const CalibrateOptions& options) {
             format_number(fit.wall_time_s) + " s." +
             (result.contains("packing") && result["packing"].contains("rms_pct_of_peak")
                  ? " The " + options.packing + " packing with the converted parameters: RMS " +
-                       format_number(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak."
+                       format_number(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
+                       format_number(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
+                       " % up to the target's peak (past it the packing localizes in one row of contacts)."
                  : "") +
             "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
             "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +

@@ -40,7 +40,8 @@ void scale_contact_law(nlohmann::json& material, double modulus, double stress, 
 // Configuration O of `kind` (square | hexagonal | irregular | random: 25 × 50, the micromodel's
 // radius; irregular and random five configurations) carrying the micromodel's law with contact
 // strains at failure kept (cut-offs × ½, the packing's contact length R̄ against the
-// micromodel's 2R̄), loaded as the micromodel is, explicit solver; then `overrides`.
+// micromodel's 2R̄), loaded as the micromodel is (implicit solver on the square packing,
+// explicit at 1/s on the others); then `overrides`.
 std::string packing_template(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides);
 
 // The packing that reproduces the micromodel when its modulus is `modulus_factor` × and its

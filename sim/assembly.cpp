@@ -40,7 +40,10 @@ void Contacts::add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMo
     rest_distance.push_back(d);
     ContactState s;
     s.mode = mode;
-    s.initial_gap_strain = (d - ra - rb) / harmonic;
+    // A bond made across an overlap (a perturbed packing) is at rest there: once broken, the
+    // pair touches at that distance instead of springing apart with the locked-in overlap's
+    // force (measured: a 440 MPa spike in a 5 × 10 irregular packing when such a bond broke).
+    s.initial_gap_strain = (mode == ContactMode::bonded ? std::max(0.0, d - ra - rb) : d - ra - rb) / harmonic;
     s.in_touch = mode == ContactMode::bonded || d < ra + rb;
     state.push_back(s);
     fx.push_back(0.0);

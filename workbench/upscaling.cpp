@@ -145,7 +145,8 @@ std::string packing_template(const Scenario& micro, const std::string& kind, con
     // exactly and fast; the others slide and buckle, where it is slow (issue 6's note), so
     // they run explicit at the presets' rate.
     d["solver"] = {{"kind", kind == "square" ? "implicit" : "explicit"}};
-    d["output"] = {{"record_every", 20}};
+    // Every step recorded: the small packings of the scaling study may peak within 20 steps.
+    d["output"] = {{"record_every", 1}};
     d.erase("targets");
     // Validated here, so that a bad --packing-set is refused before any run.
     return parse_scenario("--packing " + kind, d.dump(2), overrides).document;
@@ -190,7 +191,11 @@ ScalingStudy run_scaling_study(const std::string& packing_template, double micro
             const AssemblyRun run = run_assembly(parse_scenario(packing.file, packing_template, overrides));
             for (std::size_t n = 0; n < run.configurations.size(); ++n) {
                 const sim::CurveMetrics& m = run.configurations[n].metrics;
-                if (!m.young_modulus) throw std::runtime_error("scaling run at " + std::to_string(c) + " columns: no modulus (no peak?)");
+                if (!m.young_modulus)
+                    throw std::runtime_error("scaling study: the run at " + std::to_string(c) + " columns, configuration " + std::to_string(n) +
+                                             ", has no modulus (no rising part before its peak: peak " +
+                                             format_number(m.peak_stress) + " Pa at strain " + format_number(m.strain_at_peak) + ", " +
+                                             std::to_string(run.configurations[n].result.rows.size()) + " rows)");
                 ScalingRun r{c, 2.0 * c, study.ratios[k], int(n), *m.young_modulus / micro_modulus, m.peak_stress / micro_peak};
                 study.runs.push_back(r);
                 x.push_back(r.size);

@@ -66,6 +66,13 @@ nlohmann::json sensitivity_json(const Scenario& calibrated, const std::vector<Fr
     return sensitivity;
 }
 
+// Five significant digits: the report is read, result.json keeps every digit.
+std::string brief(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.5g", v);
+    return text;
+}
+
 render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
                          float thickness = 2.0f, bool dashed = false) {
     render::Series s;
@@ -96,11 +103,6 @@ void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int wid
     }
     std::vector<double> x;
     for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.1 * x_max - 0.8 * x_min) * k / 100.0);
-    const auto short_number = [](double v) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.3g", v);
-        return std::string(text);
-    };
     const auto law_curve = [&](const ExponentialLaw& law, double scale) {
         std::vector<double> y;
         for (double v : x) y.push_back(law.at(v * scale));
@@ -111,7 +113,7 @@ void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int wid
     render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", {}, {}, {}};
     render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", {}, {}, {}};
     for (std::size_t k = 0; k < study.ratios.size(); ++k)
-        modulus.series.push_back(series_of("fit, E_t/E_n " + short_number(study.ratios[k]), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
+        modulus.series.push_back(series_of("fit, E_t/E_n " + brief(study.ratios[k]), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
     modulus.series.push_back(series_of("paper (x = L/R)", x, law_curve(paper, 1.0), 7, 2.0f, true));
     modulus.series.push_back(series_of("paper (x = L/2R)", x, law_curve(paper, 0.5), 8, 2.0f, true));
     strength.series.push_back(series_of("fit", x, law_curve(study.strength, 1.0), 0));
@@ -142,7 +144,7 @@ void write_scatter_plot(const fs::path& file, const std::string& title, const Pa
     write_plots(file, {plot}, width, height);
 }
 
-std::string cell(double v) { return "<td>" + format_number(v) + "</td>"; }
+std::string cell(double v) { return "<td>" + brief(v) + "</td>"; }
 
 std::string stage_table(const std::string& title, const PackingStage& stage, const PackingCalibration& c) {
     std::string html = "<h3>" + title + "</h3>\n<table><tr><th>configuration</th><th>E (Pa)</th><th>peak (Pa)</th></tr>\n";
@@ -155,14 +157,14 @@ std::string stage_table(const std::string& title, const PackingStage& stage, con
             row("micromodel (target)", c.micro_modulus, c.micro_peak) +
             row("mean error %", 100.0 * (stage.modulus.mean / c.micro_modulus - 1.0), 100.0 * (stage.peak.mean / c.micro_peak - 1.0));
     const nlohmann::json m = nlohmann::json::parse(stage.preset)["material"];
-    return html + "</table>\n<p>Contact E_n " + format_number(m["normal_modulus"].get<double>()) + " Pa, E_t " +
-           format_number(m["tangential_modulus"].get<double>()) + " Pa, tension strength " + format_number(m["tension"]["strength"].get<double>()) +
-           " Pa, b4 " + format_number(m["tension"]["b4"].get<double>()) + "; " + std::to_string(stage.run.configurations.front().disks) +
-           " disks, " + format_number(stage.run.wall_time_s) + " s.</p>\n";
+    return html + "</table>\n<p>Contact E_n " + brief(m["normal_modulus"].get<double>()) + " Pa, E_t " +
+           brief(m["tangential_modulus"].get<double>()) + " Pa, tension strength " + brief(m["tension"]["strength"].get<double>()) +
+           " Pa, b4 " + brief(m["tension"]["b4"].get<double>()) + "; " + std::to_string(stage.run.configurations.front().disks) +
+           " disks, " + brief(stage.run.wall_time_s) + " s.</p>\n";
 }
 
 std::string law_row(const std::string& name, const ExponentialLaw& law) {
-    const auto pm = [](double v, double e) { return "<td>" + format_number(v) + (std::isfinite(e) ? " ± " + format_number(e) : "") + "</td>"; };
+    const auto pm = [](double v, double e) { return "<td>" + brief(v) + (std::isfinite(e) ? " ± " + brief(e) : "") + "</td>"; };
     if (!law.size_effect) return "<tr><td>" + name + "</td><td>0 (no size effect)</td>" + pm(law.b, law.b_error) + "<td>—</td>" + cell(law.rms) + "</tr>\n";
     return "<tr><td>" + name + "</td>" + pm(law.a, law.a_error) + pm(law.b, law.b_error) + pm(law.c, law.c_error) + cell(law.rms) + "</tr>\n";
 }
@@ -171,24 +173,25 @@ std::string packing_html(const PackingCalibration& c) {
     std::string html = "<h2>Upscaling to the " + c.kind + " packing</h2>\n";
     if (c.study) {
         const ScalingStudy& s = *c.study;
-        html += "<p>Scaling study (paper §5): " + std::to_string(s.runs.size()) + " runs in " + format_number(s.wall_time_s) +
+        html += "<p>Scaling study (paper §5): " + std::to_string(s.runs.size()) + " runs in " + brief(s.wall_time_s) +
                 " s, fitted with y = A e<sup>−Cx</sup> + B, x = L/R (L the width, R the radius; the paper counts Configuration O as "
                 "L/R = 25, i.e. in diameters, which halves C). Errors are standard errors from the residuals.</p>\n"
                 "<img src=\"scaling.png\" alt=\"scaling laws\">\n<table><tr><th>law</th><th>A</th><th>B</th><th>C</th><th>rms</th></tr>\n" +
-                law_row("Phi_E = E/E_micro, E_t/E_n " + format_number(s.ratios.front()), s.modulus) +
+                law_row("Phi_E = E/E_micro, E_t/E_n " + brief(s.ratios.front()), s.modulus) +
                 law_row("Phi_t = peak/peak_micro", s.strength);
-        for (std::size_t k = 1; k < s.ratios.size(); ++k) html += law_row("Phi_E, E_t/E_n " + format_number(s.ratios[k]), s.modulus_by_ratio[k]);
+        for (std::size_t k = 1; k < s.ratios.size(); ++k) html += law_row("Phi_E, E_t/E_n " + brief(s.ratios[k]), s.modulus_by_ratio[k]);
         html += "<tr><td>paper, modulus</td><td>−2.0</td><td>0.98</td><td>0.26</td><td></td></tr>\n</table>\n<p>At the target L/R = " +
-                format_number(s.target_size) + ": Phi_E " + format_number(c.modulus_factor) + ", Phi_t " + format_number(c.strength_factor) +
+                brief(s.target_size) + ": Phi_E " + brief(c.modulus_factor) + ", Phi_t " + brief(c.strength_factor) +
                 "; the conversion divides the contact moduli by Phi_E and the strengths by Phi_t.</p>\n";
     } else {
         html += "<p>Exact conversion (model.md §7): Phi_E = 1, Phi_t = ½.</p>\n";
     }
     html += "<img src=\"scatter.png\" alt=\"packing curves\">\n" + stage_table("Converted", c.converted, c);
-    if (c.corrected) html += stage_table("Corrected on its own run", *c.corrected, c);
+    if (c.corrected) html += stage_table("Corrected on its own runs (" + std::to_string(c.corrections) + " correction" +
+                                         (c.corrections > 1 ? "s" : "") + ")", *c.corrected, c);
     return html + "<p>Final contact stiffness against the square packing's (the micromodel's E_n): " +
-           format_number(100.0 * c.stiffness_change_vs_square) + " % (the paper needed ≈ −20 % for its irregular packings). Packing stage " +
-           format_number(c.wall_time_s) + " s.</p>\n";
+           brief(100.0 * c.stiffness_change_vs_square) + " % (the paper needed ≈ −20 % for its irregular packings). Packing stage " +
+           brief(c.wall_time_s) + " s.</p>\n";
 }
 
 }  // namespace
@@ -307,8 +310,8 @@ int calibrate_command(const CalibrateOptions& options) {
                 cell(sensitivity[free[k].path]["objective_at_1pct"].get<double>()) + "</tr>\n";
     for (const nlohmann::json& m : metric_rows)
         rows += "<tr><td>target " + m["key"].get<std::string>() + "</td>" + cell(m["target"].get<double>()) + "<td>" +
-                (m["model"].is_number() ? format_number(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
-                (m["error_pct"].is_number() ? format_number(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
+                (m["model"].is_number() ? brief(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
+                (m["error_pct"].is_number() ? brief(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
     write_file_atomically(folder / "fit.csv", csv);
     write_file_atomically(folder / "result.json", result.dump(2) + "\n");
@@ -319,13 +322,13 @@ int calibrate_command(const CalibrateOptions& options) {
             "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
             "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
             (target.empty() ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(target.size()) + " curve points, " +
-            std::to_string(metrics.size()) + " metrics). Objective " + format_number(fit.objective) + ", curve RMS " +
-            format_number(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
-            format_number(fit.wall_time_s) + " s." +
+            std::to_string(metrics.size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
+            brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
+            brief(fit.wall_time_s) + " s." +
             (result.contains("packing") && result["packing"].contains("rms_pct_of_peak")
                  ? " The " + options.packing + " packing with the converted parameters: RMS " +
-                       format_number(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
-                       format_number(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
+                       brief(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
+                       brief(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
                        " % up to the target's peak (past it the packing localizes in one row of contacts)."
                  : "") +
             "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"

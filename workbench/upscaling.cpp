@@ -314,14 +314,20 @@ PackingCalibration calibrate_packing(const Scenario& micro, const std::string& k
     c.converted = run_stage(converted_preset(packing, c.modulus_factor, c.strength_factor, description));
     if (kind != "square") {
         // The laws are fitted over sizes and configurations; the target's own runs may still
-        // miss. The law is homogeneous, so one correction of each factor hits the mean again.
-        const double stiffness = micro_modulus / c.converted.modulus.mean, strength = micro_peak / c.converted.peak.mean;
-        if (std::abs(stiffness - 1.0) > 0.005 || std::abs(strength - 1.0) > 0.005) {
-            nlohmann::json d = nlohmann::json::parse(c.converted.preset);
-            scale_contact_law(d["material"], stiffness, strength, strength / stiffness);
-            d["description"] = description + ", then corrected on its own run (stiffness x " + format_number(stiffness) + ", strengths x " +
+        // miss. The law is homogeneous, so a correction of each factor hits the mean again, up
+        // to what the rate and the failure pattern change; at most three.
+        double stiffness = 1.0, strength = 1.0;
+        for (const PackingStage* stage = &c.converted; c.corrections < 3; stage = &*c.corrected) {
+            const double k_e = micro_modulus / stage->modulus.mean, k_s = micro_peak / stage->peak.mean;
+            if (std::abs(k_e - 1.0) <= 0.005 && std::abs(k_s - 1.0) <= 0.005) break;
+            stiffness *= k_e;
+            strength *= k_s;
+            nlohmann::json d = nlohmann::json::parse(stage->preset);
+            scale_contact_law(d["material"], k_e, k_s, k_s / k_e);
+            d["description"] = description + ", then corrected on its own runs (stiffness x " + format_number(stiffness) + ", strengths x " +
                                format_number(strength) + ")";
             c.corrected = run_stage(d.dump(2));
+            ++c.corrections;
         }
     }
     const double final_modulus = nlohmann::json::parse(c.final_stage().preset)["material"]["normal_modulus"].get<double>();
@@ -337,6 +343,7 @@ nlohmann::json packing_json(const PackingCalibration& c) {
                         {"micromodel", {{"young_modulus_pa", c.micro_modulus}, {"peak_stress_pa", c.micro_peak}}},
                         {"converted", stage_json(c.converted, c.micro_modulus, c.micro_peak)},
                         {"corrected", c.corrected ? stage_json(*c.corrected, c.micro_modulus, c.micro_peak) : nlohmann::json(nullptr)},
+                        {"corrections", c.corrections},
                         {"stiffness_change_vs_square_pct", 100.0 * c.stiffness_change_vs_square},
                         {"configurations", c.final_stage().run.configurations.size()},
                         {"disks", c.final_stage().run.configurations.front().disks},

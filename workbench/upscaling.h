@@ -90,14 +90,15 @@ struct PackingStage {
 
 // Steps 2 and 3 on one packing. The square packing: the exact conversion and its run. Any
 // other: the scaling study, the conversion its laws give at the target size, that run, and
-// where its mean E or peak misses the micromodel's by more than 0.5 % the homogeneous
-// correction (stiffness × E_micro/E, strengths × peak_micro/peak) and its run.
+// while its mean E or peak misses the micromodel's by more than 0.5 % the homogeneous
+// correction (stiffness × E_micro/E, strengths × peak_micro/peak) and its run, at most three.
 struct PackingCalibration {
     std::string kind;
     std::optional<ScalingStudy> study;
     double modulus_factor = 1.0, strength_factor = 0.5;  // Φ_E, Φ_t the conversion used
     PackingStage converted;
-    std::optional<PackingStage> corrected;
+    std::optional<PackingStage> corrected;  // the last correction's
+    int corrections = 0;
     double micro_modulus = 0.0, micro_peak = 0.0;
     // The final E_n against the square packing's (the micromodel's own E_n): paper §7's ≈ −20 %.
     double stiffness_change_vs_square = 0.0;

@@ -102,3 +102,26 @@ TEST_CASE("upscaling: a hexagonal packing converted and corrected reproduces the
     const double converted_modulus = nlohmann::json::parse(c.converted.preset)["material"]["normal_modulus"].get<double>();
     CHECK(converted_modulus == doctest::Approx(micro.material.contact.normal_modulus / c.modulus_factor));
 }
+
+TEST_CASE("upscaling: the scaling study on an elastic hexagonal lattice levels off at the lattice homogenization, every E_t/E_n") {
+    // Elastic contacts: the study's Φ_E = E/E_n against 2√3 (1 + r)/(3 + r), the infinite
+    // lattice (model.md §6), which a free-sided specimen approaches from below as it widens.
+    // The edge layers cost ∝ 1/L (the error halves as the width doubles), which the paper's
+    // exponential cannot follow: it levels off early, B a few % under the lattice (measured
+    // 0.966 × for 3…16 columns), so B is a law over the sizes run, not the infinite lattice.
+    const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", test::elastic_contacts);
+    const std::string packing = workbench::packing_template(micro, "hexagonal", {"specimen.columns=16", "specimen.rows=32"});
+    const workbench::ScalingStudy study = workbench::run_scaling_study(packing, micro.material.contact.normal_modulus, 1.0);
+    REQUIRE(study.ratios.size() == 4);
+    for (std::size_t k = 0; k < study.ratios.size(); ++k) {
+        const double r = study.ratios[k], lattice = 2.0 * std::sqrt(3.0) * (1.0 + r) / (3.0 + r);
+        const workbench::ExponentialLaw& law = study.modulus_by_ratio[k];
+        MESSAGE("E_t/E_n " << r << ": B " << law.b << " ± " << law.b_error << ", A " << law.a << ", C " << law.c << "; lattice "
+                           << lattice << ", at L/R 32 " << law.at(study.target_size) / lattice << " of it");
+        CHECK(law.size_effect);
+        CHECK(law.a < 0.0);  // softer when narrower: the free edges
+        CHECK(law.b < lattice);
+        CHECK(law.b > 0.95 * lattice);
+        CHECK(law.at(study.target_size) < law.b);
+    }
+}

@@ -41,6 +41,11 @@ foreach(kind hexagonal irregular)
                    "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;${kind};--packing-set;specimen.columns=8;--packing-set;specimen.rows=16;--quiet;--force"
                    -DPACKING=${kind} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 endforeach()
+add_test(NAME cli_calibrate_refuses_bad_bounds
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-laboratory-metrics.json;--free;material.tension.b4=-2000:-1000;--out;${test_out}/calibrate-refused-bounds"
+                 "-DEXPECT=--free material.tension.b4=-2000:-1000: material.tension.b4: the start -5000 (the preset's value, or --set) is outside -2000:-1000"
+                 -DOUT=${test_out}/calibrate-refused-bounds -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_calibrate_refuses_bad_packing
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--packing;cubic;--out;${test_out}/calibrate-refused-packing"
@@ -49,7 +54,7 @@ add_test(NAME cli_calibrate_refuses_bad_packing
 # From the laboratory facts alone (E, σ_t, the drop to 20 %), started elsewhere: E_n, σ_T, b4.
 add_test(NAME cli_calibrate_metrics
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-metrics
-                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-laboratory-metrics.json;--free;material.normal_modulus,material.tension.strength,material.tension.b4;--set;material.normal_modulus=5.5e9;--set;material.tension.strength=2.8e6;--set;material.tension.b4=-3000;--quiet;--force"
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-laboratory-metrics.json;--free;material.normal_modulus,material.tension.strength,material.tension.b4=-9000:-1000;--set;material.normal_modulus=5.5e9;--set;material.tension.strength=2.8e6;--set;material.tension.b4=-3000;--quiet;--force"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 add_test(NAME cli_calibrate_refuses_bad_curve
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>

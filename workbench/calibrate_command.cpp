@@ -25,22 +25,36 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The free parameters: the chosen paths (default E_n, σ_T and b2 of tension), bounded a
-// factor 2 either side of the base preset's value.
+// The free parameters: the chosen paths (default E_n, σ_T and b2 of tension), each either
+// `path` (bounded a factor 2 either side of the base preset's value) or `path=low:high`.
 std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, const Scenario& base) {
     const nlohmann::json document = nlohmann::json::parse(base.document);
     std::vector<FreeParameter> free;
-    const std::vector<std::string> paths = options.free.empty()
+    const std::vector<std::string> entries = options.free.empty()
         ? std::vector<std::string>{"material.normal_modulus", "material.tension.strength", "material.tension.b2"} : options.free;
-    for (const std::string& path : paths) {
+    for (const std::string& entry : entries) {
+        const std::size_t eq = entry.find('=');
+        const std::string path = entry.substr(0, eq);
+        const std::string where = "--free " + entry;
         std::string pointer = "/" + path;
         std::replace(pointer.begin(), pointer.end(), '.', '/');
         const nlohmann::json::json_pointer at(pointer);
-        if (!document.contains(at) || !document[at].is_number())
-            throw PresetError("--free " + path, path, "expected a numeric field of the preset");
+        if (!document.contains(at) || !document[at].is_number()) throw PresetError(where, path, "expected a numeric field of the preset");
         const double v = document[at].get<double>();
-        if (v == 0.0) throw PresetError("--free " + path, path, "is 0 in the preset: start it off zero, so the fit has a scale for its bounds");
-        free.push_back({path, v, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v)});
+        if (eq == std::string::npos) {
+            if (v == 0.0)
+                throw PresetError(where, path, "is 0 in the preset: give bounds (" + path + "=LOW:HIGH) or start it off zero");
+            free.push_back({path, v, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v)});
+            continue;
+        }
+        double low = 0.0, high = 0.0;
+        char rest = 0;
+        if (std::sscanf(entry.c_str() + eq + 1, "%lf:%lf%c", &low, &high, &rest) != 2 || !std::isfinite(low) || !std::isfinite(high) || low >= high)
+            throw PresetError(where, path, "expected bounds LOW:HIGH with LOW < HIGH, e.g. " + path + "=-9000:-1000");
+        if (v < low || v > high)
+            throw PresetError(where, path, "the start " + format_number(v) + " (the preset's value, or --set) is outside " +
+                                               format_number(low) + ":" + format_number(high));
+        free.push_back({path, v, low, high});
     }
     return free;
 }
@@ -225,11 +239,13 @@ int calibrate_command(const CalibrateOptions& options) {
                                {"error_pct", 100.0 * (fit.metric_values[k] - metrics[k].value) / metrics[k].value}});
     nlohmann::json result = {{"fit_rms_pct_of_peak", fit.rms_pct_of_peak}, {"objective", fit.objective}, {"metrics", metric_rows},
                              {"evaluations", fit.evaluations}, {"wall_time_s", fit.wall_time_s},
-                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"sensitivity", sensitivity},
+                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"bounds", nlohmann::json::object()},
+                             {"sensitivity", sensitivity},
                              {"target_curve", options.target_curve}, {"base_preset", options.preset}};
     for (std::size_t k = 0; k < free.size(); ++k) {
         result["fitted"][free[k].path] = fit.values[k];
         result["start"][free[k].path] = free[k].start;
+        result["bounds"][free[k].path] = {free[k].lower, free[k].upper};
     }
     const MicroRun micro = run_micro(over_target(calibrated, target));
 

@@ -42,7 +42,7 @@ struct BenchOptions {
 // Each returns the process exit status; bad input throws (main prints it on one line).
 struct CalibrateOptions {
     std::string preset, target_curve, target_metrics, out, packing;
-    std::vector<std::string> free;       // preset paths; default E_n, σ_T and b2 of tension
+    std::vector<std::string> free;       // PATH or PATH=LOW:HIGH; default E_n, σ_T and b2 of tension
     std::vector<std::string> overrides;  // applied to the base preset
     std::vector<std::string> packing_overrides;  // applied to the packing's preset
     bool force = false, quiet = false;

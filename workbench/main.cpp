@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction)")->required();
     calibrate_cmd->add_option("--target-curve", calibrate.target_curve, "CSV strain,stress_pa (tension positive)");
     calibrate_cmd->add_option("--target-metrics", calibrate.target_metrics, "JSON of result.json keys and values, with optional \"weights\"");
-    calibrate_cmd->add_option("--free", calibrate.free, "Preset paths to fit (comma-separated; default E_n, tension strength and b2)")->delimiter(',');
+    calibrate_cmd->add_option("--free", calibrate.free, "Preset paths to fit, comma-separated, each PATH (bounds x0.5..x2 of its value) or PATH=LOW:HIGH (default E_n, tension strength and b2)")->delimiter(',');
     calibrate_cmd->add_option("--packing", calibrate.packing,
                               "square (exact conversion, model.md §7) | hexagonal | irregular | random (scaling study, "
                               "conversion, check and correction on Configuration O of that kind)");

@@ -34,6 +34,17 @@ add_test(NAME cli_calibrate
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;square;--quiet;--force"
                  -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# Compression: Akiyoshi's micromodel curve (table 1, linear softening), started elsewhere, and
+# its square packing.
+add_test(NAME cli_calibrate_compression
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-compression -DTRUE_MODULUS=9629000000
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--free;material.normal_modulus,material.compression.strength,material.compression.b2;--set;material.normal_modulus=8e9;--set;material.compression.strength=80e6;--set;material.compression.b2=-3e9;--packing;square;--packing-set;specimen.columns=10;--packing-set;specimen.rows=20;--quiet;--force"
+                 -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+add_test(NAME cli_calibrate_refuses_curve_of_other_sense
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--out;${test_out}/calibrate-refused-sense"
+                 "-DEXPECT=akiyoshi-micro-synthetic-compression-curve.csv: strain: expected positive strains (tension positive: a traction curve) for the base preset's traction test, found -0.0001"
+                 -DOUT=${test_out}/calibrate-refused-sense -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 # The same upscaled to small hexagonal and irregular packings through the scaling study.
 foreach(kind hexagonal irregular)
   add_test(NAME cli_calibrate_${kind}

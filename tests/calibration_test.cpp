@@ -7,6 +7,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 using namespace rockdem;
 
@@ -43,4 +46,18 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
         {"material.normal_modulus=" + std::to_string(free[0].start), "material.tension.strength=" + std::to_string(free[1].start),
          "material.tension.b2=" + std::to_string(free[2].start), "test.max_strain=0.002", "test.stop_fraction=0"});
     CHECK(workbench::micro_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
+}
+
+TEST_CASE("calibration curves: strains move one way, increasing for traction and decreasing for compression") {
+    const std::string file = (std::filesystem::temp_directory_path() / "rockdem-test-curve-direction.csv").string();
+    const auto write = [&](const std::string& text) {
+        std::ofstream(file) << text;
+    };
+    write("strain,stress_pa\n0,0\n-1e-4,-1e6\n-2e-4,-2e6\n");
+    CHECK(workbench::read_curve_csv(file).back().strain == doctest::Approx(-2e-4));
+    write("strain,stress_pa\n0,0\n1e-4,1e6\n5e-5,2e6\n");
+    CHECK_THROWS_WITH(workbench::read_curve_csv(file), doctest::Contains("line 4: expected the strain to keep increasing, found 5e-05 after 0.0001"));
+    write("strain,stress_pa\n-1e-4,-1e6\n0,0\n");
+    CHECK_THROWS_WITH(workbench::read_curve_csv(file), doctest::Contains("line 3: expected the strain to keep decreasing"));
+    std::remove(file.c_str());
 }

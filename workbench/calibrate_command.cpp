@@ -139,22 +139,28 @@ void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int wid
     write_plots(file, {modulus, strength}, width, height);
 }
 
-// scatter.png: every configuration's curve on the packing, the micromodel's, the target's.
+std::string stress_label(double sign) { return sign > 0.0 ? "tensile stress (MPa)" : "compressive stress (MPa)"; }
+
+// Rows (tension positive) as a series in the loading sense, ‰ and MPa.
+template <class Row>
+render::Series loading_series(const std::string& label, const std::vector<Row>& rows, double sign, std::size_t colour, float thickness) {
+    std::vector<double> x, y;
+    for (const Row& r : rows) {
+        x.push_back(sign * r.strain * 1e3);
+        y.push_back(sign * r.stress / 1e6);
+    }
+    return series_of(label, x, y, colour, thickness);
+}
+
+// scatter.png: every configuration's curve on the packing, the micromodel's, the target's
+// (in the loading sense already).
 void write_scatter_plot(const fs::path& file, const std::string& title, const PackingStage& stage, const MicroRun& micro,
-                        const std::vector<CurvePoint>& target, int width, int height) {
-    render::PlotSpec plot{title, "axial strain (‰)", "tensile stress (MPa)", {}, {}, {}};
-    const auto add = [&](const std::string& label, const auto& rows, std::size_t colour, float thickness) {
-        std::vector<double> x, y;
-        for (const auto& r : rows) {
-            x.push_back(r.strain * 1e3);
-            y.push_back(r.stress / 1e6);
-        }
-        plot.series.push_back(series_of(label, x, y, colour, thickness));
-    };
-    if (!target.empty()) add("target curve", target, 2, 6.0f);
-    add("micromodel fit", micro.curves.front().rows, 0, 2.0f);
+                        const std::vector<CurvePoint>& target, double sign, int width, int height) {
+    render::PlotSpec plot{title, "axial strain (‰)", stress_label(sign), {}, {}, {}};
+    if (!target.empty()) plot.series.push_back(loading_series("target curve", target, 1.0, 2, 6.0f));
+    plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
     for (std::size_t k = 0; k < stage.run.configurations.size(); ++k)
-        add(k == 0 ? "packing, each configuration" : "", stage.run.configurations[k].result.rows, 1, 1.5f);
+        plot.series.push_back(loading_series(k == 0 ? "packing, each configuration" : "", stage.run.configurations[k].result.rows, sign, 1, 1.5f));
     write_plots(file, {plot}, width, height);
 }
 
@@ -212,16 +218,25 @@ std::string packing_html(const PackingCalibration& c) {
 
 int calibrate_command(const CalibrateOptions& options) {
     const Scenario base = load_scenario(options.preset, options.overrides);
-    if (base.specimen.kind != "micromodel" || base.test.kind != "traction")
-        throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction: expected a micromodel preset with "
-                                                           "test.kind traction, found " + base.specimen.kind + " " + base.test.kind);
+    if (base.specimen.kind != "micromodel" || (base.test.kind != "traction" && base.test.kind != "compression"))
+        throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction or compression: expected a micromodel "
+                                                           "preset with test.kind traction or compression, found " + base.specimen.kind + " " +
+                                                           base.test.kind);
+    const double sign = loading_sign(base);
     if (options.target_curve.empty() && options.target_metrics.empty())
         throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
     if (options.packing.empty() && !options.packing_overrides.empty())
         throw PresetError("--packing-set", "", "expected --packing too");
     // A bad --packing or --packing-set is refused before the fit.
     if (!options.packing.empty()) packing_template(base, options.packing, options.packing_overrides);
-    const std::vector<CurvePoint> target = options.target_curve.empty() ? std::vector<CurvePoint>{} : read_curve_csv(options.target_curve);
+    // The target in the loading sense, as the model's measures are.
+    const std::vector<CurvePoint> target =
+        options.target_curve.empty() ? std::vector<CurvePoint>{} : signed_curve(read_curve_csv(options.target_curve), sign);
+    for (const CurvePoint& p : target)
+        if (p.strain < 0.0)
+            throw PresetError(options.target_curve, "strain", std::string("expected ") + (sign > 0.0 ? "positive strains (tension positive: a traction curve)" :
+                                                                                     "negative strains (tension positive: a compression curve)") +
+                                                                  " for the base preset's " + base.test.kind + " test, found " + format_number(sign * p.strain));
     const std::vector<MetricTarget> metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
     const std::vector<FreeParameter> free = free_parameters(options, base);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
@@ -264,7 +279,7 @@ int calibrate_command(const CalibrateOptions& options) {
             const std::vector<AssemblyCurve>& configurations = packing->final_stage().run.configurations;
             packing_stress.assign(target.size(), 0.0);
             for (const AssemblyCurve& c : configurations) {
-                const std::vector<double> s = stress_at_strains(c.result.rows, target);
+                const std::vector<double> s = stress_at_strains(c.result.rows, target, sign);
                 for (std::size_t k = 0; k < s.size(); ++k) packing_stress[k] += s[k] / double(configurations.size());
             }
             result["packing"]["rms_pct_of_peak"] = rms_pct_of_peak(packing_stress, target);
@@ -281,12 +296,12 @@ int calibrate_command(const CalibrateOptions& options) {
 
     std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
     for (std::size_t k = 0; k < target.size(); ++k)
-        csv += format_number(target[k].strain) + "," + format_number(target[k].stress) + "," + format_number(fit.fitted_stress[k]) +
-               (packing_stress.empty() ? "" : "," + format_number(packing_stress[k])) + "\n";
+        csv += format_number(sign * target[k].strain) + "," + format_number(sign * target[k].stress) + "," +
+               format_number(sign * fit.fitted_stress[k]) + (packing_stress.empty() ? "" : "," + format_number(sign * packing_stress[k])) + "\n";
     if (target.empty())  // metrics only: the calibrated model's own curve
         for (const sim::MicroRow& r : micro.curves.front().rows) csv += format_number(r.strain) + ",," + format_number(r.stress) + "\n";
 
-    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", "tensile stress (MPa)", {}, {}, {}};
+    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), {}, {}, {}};
     const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
         if (stress.empty()) return;
         std::vector<double> x, y;
@@ -300,12 +315,7 @@ int calibrate_command(const CalibrateOptions& options) {
     for (const CurvePoint& p : target) target_stress.push_back(p.stress);
     at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
     if (target.empty()) {
-        std::vector<double> x, y;
-        for (const sim::MicroRow& r : micro.curves.front().rows) {
-            x.push_back(r.strain * 1e3);
-            y.push_back(r.stress / 1e6);
-        }
-        plot.series.push_back(series_of("micromodel fit", x, y, 0));
+        plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
         for (const nlohmann::json& m : metric_rows)
             if (m["key"] == "peak_stress_pa")
                 plot.levels.push_back({m["target"].get<double>() / 1e6, "target peak", render::series_color(2)});
@@ -316,7 +326,7 @@ int calibrate_command(const CalibrateOptions& options) {
     write_plots(folder / "fit.png", {plot}, width, height);
     if (packing) {
         write_scatter_plot(folder / "scatter.png", base.material.rock + " on the " + options.packing + " packing", packing->final_stage(),
-                           micro, target, width, height);
+                           micro, target, sign, width, height);
         if (packing->study) write_scaling_plot(folder / "scaling.png", *packing->study, 2 * width, height);
     }
 

@@ -2,6 +2,7 @@
 
 #include "micro_run.h"
 #include "preset_reader.h"
+#include "report_common.h"
 
 #include <nlohmann/json.hpp>
 
@@ -49,9 +50,12 @@ std::vector<CurvePoint> read_curve_csv(const std::string& file) {
         if (std::sscanf(line.c_str(), "%lf,%lf%c", &strain, &stress, &rest) < 2 || (rest != 0 && rest != ',') ||
             !std::isfinite(strain) || !std::isfinite(stress))
             throw PresetError(file, "line " + std::to_string(number), "expected two finite numbers strain,stress_pa, found \"" + line + "\"");
-        if (!curve.empty() && strain <= curve.back().strain)
-            throw PresetError(file, "line " + std::to_string(number), "expected the strain to increase, found " + number_text(strain) +
-                                                                            " after " + number_text(curve.back().strain));
+        // The direction is set by the first point off zero strain.
+        const double direction = curve.empty() ? 0.0 : curve.back().strain != 0.0 ? curve.back().strain : strain;
+        if (!curve.empty() && (direction > 0.0 ? strain <= curve.back().strain : strain >= curve.back().strain))
+            throw PresetError(file, "line " + std::to_string(number),
+                              std::string("expected the strain to keep ") + (direction > 0.0 ? "increasing" : "decreasing") + ", found " +
+                                  format_number(strain) + " after " + format_number(curve.back().strain));
         curve.push_back({strain, stress});
     }
     if (curve.size() < 3) throw PresetError(file, "", "expected at least 3 points, found " + std::to_string(curve.size()));
@@ -103,7 +107,7 @@ double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& tar
     const MicroRun run = run_micro(scenario);
     const std::vector<sim::MicroRow>& rows = run.curves.front().rows;
     if (rows.size() < 2) return std::numeric_limits<double>::infinity();
-    const std::vector<double> model = stress_at_strains(rows, target);
+    const std::vector<double> model = stress_at_strains(rows, target, loading_sign(scenario));
     const double rms = rms_pct_of_peak(model, target);
     if (fitted) *fitted = model;
     if (curve_rms) *curve_rms = rms;

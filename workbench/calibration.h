@@ -43,36 +43,47 @@ struct MicroFit {
     double rms_pct_of_peak = 0.0;        // RMS of (model − target) over the target's points, % of its peak (0: no curve)
     double objective = 0.0;              // √(curve RMS² + Σ weight × (100 relative metric error)²)
     std::vector<double> metric_values;   // the model's, per metric target
-    std::vector<double> fitted_stress;   // the model at the target's strains, Pa
+    std::vector<double> fitted_stress;   // the model at the target's strains, Pa, loading sense
     int evaluations = 0;
     double wall_time_s = 0.0;
 };
 
-// The stress of `rows` (anything with .strain and .stress, strains mostly increasing) at each
-// of the target's strains, by linear interpolation, held at the ends.
+// The stress of `rows` (anything with .strain and .stress, tension positive) at each of the
+// target's strains, both in the loading sense (× `sign`: +1 traction, −1 compression), by
+// linear interpolation, held at the ends; the rows' loading-sense strains mostly increase.
 template <class Row>
-std::vector<double> stress_at_strains(const std::vector<Row>& rows, const std::vector<CurvePoint>& target) {
+std::vector<double> stress_at_strains(const std::vector<Row>& rows, const std::vector<CurvePoint>& target, double sign = 1.0) {
     std::vector<double> out;
     if (rows.size() < 2) return out;
     std::size_t k = 1;
     for (const CurvePoint& p : target) {
-        while (k + 1 < rows.size() && rows[k].strain < p.strain) ++k;
-        const Row &a = rows[k - 1], &b = rows[k];
-        const double w = b.strain > a.strain ? std::clamp((p.strain - a.strain) / (b.strain - a.strain), 0.0, 1.0) : 1.0;
-        out.push_back(a.stress + w * (b.stress - a.stress));
+        while (k + 1 < rows.size() && sign * rows[k].strain < p.strain) ++k;
+        const double ea = sign * rows[k - 1].strain, eb = sign * rows[k].strain;
+        const double w = eb > ea ? std::clamp((p.strain - ea) / (eb - ea), 0.0, 1.0) : 1.0;
+        out.push_back(sign * (rows[k - 1].stress + w * (rows[k].stress - rows[k - 1].stress)));
     }
     return out;
+}
+
+// The curve × `sign`: tension-positive to the loading sense and back.
+inline std::vector<CurvePoint> signed_curve(std::vector<CurvePoint> curve, double sign) {
+    for (CurvePoint& p : curve) {
+        p.strain *= sign;
+        p.stress *= sign;
+    }
+    return curve;
 }
 
 // RMS of (model − target) in % of the target's peak magnitude.
 double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target);
 
-// A curve CSV with the header `strain,stress_pa` (tension positive), strains increasing;
-// refused with the file, the line and what was expected.
+// A curve CSV with the header `strain,stress_pa` (tension positive), strains moving one way
+// (increasing for traction, decreasing for compression); refused with the file, the line and
+// what was expected.
 std::vector<CurvePoint> read_curve_csv(const std::string& file);
 
-// The misfit of `scenario` (a monotonic micromodel test): the RMS of its curve against
-// `target` in % of the target's peak, combined with the weighted relative errors (in %) of
+// The misfit of `scenario` (a monotonic micromodel test, traction or compression): the RMS of
+// its curve against `target` (in the loading sense) in % of the target's peak, combined with the weighted relative errors (in %) of
 // `metrics`. The model's stress at the target's strains in `fitted`, its metrics in
 // `metric_values`, the curve part alone in `curve_rms`, if given.
 double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr,

@@ -209,6 +209,12 @@ std::string packing_html(const PackingCalibration& c) {
     html += "<img src=\"scatter.png\" alt=\"packing curves\">\n" + stage_table("Converted", c.converted, c);
     if (c.corrected) html += stage_table("Corrected on its own runs (" + std::to_string(c.corrections) + " correction" +
                                          (c.corrections > 1 ? "s" : "") + ")", *c.corrected, c);
+    if (!c.converged)
+        html += "<p><strong>The corrections did not converge:</strong> the final mean E and peak are " +
+                brief(100.0 * (c.final_stage().modulus.mean / c.micro_modulus - 1.0)) + " % and " +
+                brief(100.0 * (c.final_stage().peak.mean / c.micro_peak - 1.0)) +
+                " % off the micromodel's. This packing's failure does not scale with its contact law (buckling, sliding, a "
+                "changed failure pattern), so the homogeneous conversion cannot reproduce it.</p>\n";
     return html + "<p>Final contact stiffness against the square packing's (the micromodel's E_n): " +
            brief(100.0 * c.stiffness_change_vs_square) + " % (the paper needed ≈ −20 % for its irregular packings). Packing stage " +
            brief(c.wall_time_s) + " s.</p>\n";
@@ -274,6 +280,11 @@ int calibrate_command(const CalibrateOptions& options) {
         packing = calibrate_packing(calibrated, options.packing, options.packing_overrides, *m.young_modulus, m.peak_stress);
         calibrated_json = packing->final_stage().preset;
         result["packing"] = packing_json(*packing);
+        if (!packing->converged)
+            std::cerr << "rockdem: warning: the " << options.packing << " packing's mean E and peak stay "
+                      << brief(100.0 * (packing->final_stage().modulus.mean / packing->micro_modulus - 1.0)) << " % and "
+                      << brief(100.0 * (packing->final_stage().peak.mean / packing->micro_peak - 1.0))
+                      << " % off the micromodel's after 3 corrections (see report.html)\n";
         if (!target.empty()) {
             // The mean over the configurations, against the target.
             const std::vector<AssemblyCurve>& configurations = packing->final_stage().run.configurations;

@@ -317,9 +317,11 @@ PackingCalibration calibrate_packing(const Scenario& micro, const std::string& k
         // miss. The law is homogeneous, so a correction of each factor hits the mean again, up
         // to what the rate and the failure pattern change; at most three.
         double stiffness = 1.0, strength = 1.0;
-        for (const PackingStage* stage = &c.converted; c.corrections < 3; stage = &*c.corrected) {
+        const auto within = [&](const PackingStage& stage) {
+            return std::abs(micro_modulus / stage.modulus.mean - 1.0) <= 0.005 && std::abs(micro_peak / stage.peak.mean - 1.0) <= 0.005;
+        };
+        for (const PackingStage* stage = &c.converted; c.corrections < 3 && !within(*stage); stage = &*c.corrected) {
             const double k_e = micro_modulus / stage->modulus.mean, k_s = micro_peak / stage->peak.mean;
-            if (std::abs(k_e - 1.0) <= 0.005 && std::abs(k_s - 1.0) <= 0.005) break;
             stiffness *= k_e;
             strength *= k_s;
             nlohmann::json d = nlohmann::json::parse(stage->preset);
@@ -329,6 +331,7 @@ PackingCalibration calibrate_packing(const Scenario& micro, const std::string& k
             c.corrected = run_stage(d.dump(2));
             ++c.corrections;
         }
+        c.converged = within(c.final_stage());
     }
     const double final_modulus = nlohmann::json::parse(c.final_stage().preset)["material"]["normal_modulus"].get<double>();
     c.stiffness_change_vs_square = final_modulus / micro.material.contact.normal_modulus - 1.0;
@@ -344,6 +347,7 @@ nlohmann::json packing_json(const PackingCalibration& c) {
                         {"converted", stage_json(c.converted, c.micro_modulus, c.micro_peak)},
                         {"corrected", c.corrected ? stage_json(*c.corrected, c.micro_modulus, c.micro_peak) : nlohmann::json(nullptr)},
                         {"corrections", c.corrections},
+                        {"converged", c.converged},
                         {"stiffness_change_vs_square_pct", 100.0 * c.stiffness_change_vs_square},
                         {"configurations", c.final_stage().run.configurations.size()},
                         {"disks", c.final_stage().run.configurations.front().disks},

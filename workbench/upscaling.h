@@ -99,6 +99,9 @@ struct PackingCalibration {
     PackingStage converted;
     std::optional<PackingStage> corrected;  // the last correction's
     int corrections = 0;
+    // The final mean E and peak within 0.5 % of the micromodel's. Not so when the packing's
+    // failure does not scale with its contact law (buckling, friction): then say so.
+    bool converged = true;
     double micro_modulus = 0.0, micro_peak = 0.0;
     // The final E_n against the square packing's (the micromodel's own E_n): paper §7's ≈ −20 %.
     double stiffness_change_vs_square = 0.0;

@@ -334,7 +334,26 @@ int calibrate_command(const CalibrateOptions& options) {
     at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
     at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
     const int width = base.output.frame_width, height = base.output.frame_height;
-    write_plots(folder / "fit.png", {plot}, width, height);
+    if (target.empty()) {
+        write_plots(folder / "fit.png", {plot}, width, height);
+    } else {
+        // Beside the fit, its residuals in % of the target's peak.
+        double peak = 0.0;
+        for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
+        render::PlotSpec residuals{"residuals", "axial strain (‰)", "model − target (% of the target's peak)", {}, {}, {}};
+        const auto residual = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour) {
+            if (stress.empty()) return;
+            std::vector<double> x, y;
+            for (std::size_t k = 0; k < target.size(); ++k) {
+                x.push_back(target[k].strain * 1e3);
+                y.push_back(100.0 * (stress[k] - target[k].stress) / peak);
+            }
+            residuals.series.push_back(series_of(label, x, y, colour));
+        };
+        residual("micromodel fit", fit.fitted_stress, 0);
+        residual(options.packing + " packing", packing_stress, 1);
+        write_plots(folder / "fit.png", {plot, residuals}, 2 * width, height);
+    }
     if (packing) {
         write_scatter_plot(folder / "scatter.png", base.material.rock + " on the " + options.packing + " packing", packing->final_stage(),
                            micro, target, sign, width, height);

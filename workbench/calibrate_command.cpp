@@ -220,6 +220,38 @@ std::string packing_html(const PackingCalibration& c) {
            brief(c.wall_time_s) + " s.</p>\n";
 }
 
+// report.html: the fit, the micromodel's parameters and measures, the packing's upscaling.
+std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const MicroFit& fit,
+                        const std::vector<FreeParameter>& free, const nlohmann::json& result, const std::optional<PackingCalibration>& packing) {
+    std::string rows;
+    for (std::size_t k = 0; k < free.size(); ++k)
+        rows += "<tr><td>" + free[k].path + "</td>" + cell(free[k].start) + cell(fit.values[k]) +
+                cell(result["sensitivity"][free[k].path]["objective_at_1pct"].get<double>()) + "</tr>\n";
+    for (const nlohmann::json& m : result["metrics"])
+        rows += "<tr><td>target " + m["key"].get<std::string>() + "</td>" + cell(m["target"].get<double>()) + "<td>" +
+                (m["model"].is_number() ? brief(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
+                (m["error_pct"].is_number() ? brief(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
+    const bool packing_curve = result.contains("packing") && result["packing"].contains("rms_pct_of_peak");
+    return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
+           " calibration</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
+           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
+           "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
+           (curve_points == 0 ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(curve_points) + " curve points, " +
+           std::to_string(result["metrics"].size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
+           brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
+           brief(fit.wall_time_s) + " s." +
+           (packing_curve ? " The " + options.packing + " packing with the converted parameters: RMS " +
+                                brief(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
+                                brief(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
+                                " % up to the target's peak."
+                          : "") +
+           "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
+           "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
+           (packing ? packing_html(*packing) : std::string()) +
+           "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
+           "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p></body></html>\n";
+}
+
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& options) {
@@ -360,38 +392,10 @@ int calibrate_command(const CalibrateOptions& options) {
         if (packing->study) write_scaling_plot(folder / "scaling.png", *packing->study, 2 * width, height);
     }
 
-    std::string rows;
-    for (std::size_t k = 0; k < free.size(); ++k)
-        rows += "<tr><td>" + free[k].path + "</td>" + cell(free[k].start) + cell(fit.values[k]) +
-                cell(sensitivity[free[k].path]["objective_at_1pct"].get<double>()) + "</tr>\n";
-    for (const nlohmann::json& m : metric_rows)
-        rows += "<tr><td>target " + m["key"].get<std::string>() + "</td>" + cell(m["target"].get<double>()) + "<td>" +
-                (m["model"].is_number() ? brief(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
-                (m["error_pct"].is_number() ? brief(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
     write_file_atomically(folder / "fit.csv", csv);
     write_file_atomically(folder / "result.json", result.dump(2) + "\n");
-    write_file_atomically(
-        folder / "report.html",
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
-            " calibration</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
-            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
-            "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
-            (target.empty() ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(target.size()) + " curve points, " +
-            std::to_string(metrics.size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
-            brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
-            brief(fit.wall_time_s) + " s." +
-            (result.contains("packing") && result["packing"].contains("rms_pct_of_peak")
-                 ? " The " + options.packing + " packing with the converted parameters: RMS " +
-                       brief(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
-                       brief(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
-                       " % up to the target's peak (past it the packing localizes in one row of contacts)."
-                 : "") +
-            "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
-            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
-            (packing ? packing_html(*packing) : std::string()) +
-            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
-            "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p></body></html>\n");
+    write_file_atomically(folder / "report.html", report_html(base, options, target.size(), fit, free, result, packing));
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }

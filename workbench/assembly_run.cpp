@@ -65,6 +65,18 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     return built;
 }
 
+Statistics statistics(const std::vector<double>& v) {
+    Statistics s;
+    if (v.empty()) return s;
+    s.min = *std::min_element(v.begin(), v.end());
+    s.max = *std::max_element(v.begin(), v.end());
+    for (double x : v) s.mean += x;
+    s.mean /= double(v.size());
+    for (double x : v) s.deviation += (x - s.mean) * (x - s.mean);
+    s.deviation = v.size() > 1 ? std::sqrt(s.deviation / double(v.size() - 1)) : 0.0;
+    return s;
+}
+
 namespace {
 
 AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer, const sim::SolverChoice& solver) {
@@ -105,22 +117,6 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     }
     curve.poisson_ratio = sim::least_squares_slope(axial, lateral);
     return curve;
-}
-
-struct Statistics {
-    double mean = 0, deviation = 0, min = 0, max = 0;
-};
-
-Statistics statistics(const std::vector<double>& v) {
-    Statistics s;
-    if (v.empty()) return s;
-    s.min = *std::min_element(v.begin(), v.end());
-    s.max = *std::max_element(v.begin(), v.end());
-    for (double x : v) s.mean += x;
-    s.mean /= double(v.size());
-    for (double x : v) s.deviation += (x - s.mean) * (x - s.mean);
-    s.deviation = v.size() > 1 ? std::sqrt(s.deviation / double(v.size() - 1)) : 0.0;
-    return s;
 }
 
 json configuration_json(const AssemblyCurve& c, double sign) {

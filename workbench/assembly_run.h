@@ -50,6 +50,12 @@ struct RunObserver {
 
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {});
 
+// Mean, sample standard deviation and range of one measure over a packing's configurations.
+struct Statistics {
+    double mean = 0, deviation = 0, min = 0, max = 0;
+};
+Statistics statistics(const std::vector<double>& v);
+
 // The name of the solver `solver.compare` runs beside the preset's own.
 std::string other_solver(const Scenario& scenario);
 

@@ -172,7 +172,7 @@ std::string stage_table(const std::string& title, const PackingStage& stage, con
         html += "<tr><td>" + std::to_string(k) + "</td>" + cell(*stage.run.configurations[k].metrics.young_modulus) +
                 cell(stage.run.configurations[k].metrics.peak_stress) + "</tr>\n";
     const auto row = [&](const std::string& name, double e, double p) { return "<tr><td>" + name + "</td>" + cell(e) + cell(p) + "</tr>\n"; };
-    html += row("mean", stage.modulus.mean, stage.peak.mean) + row("standard deviation", stage.modulus.sd, stage.peak.sd) +
+    html += row("mean", stage.modulus.mean, stage.peak.mean) + row("standard deviation", stage.modulus.deviation, stage.peak.deviation) +
             row("min", stage.modulus.min, stage.peak.min) + row("max", stage.modulus.max, stage.peak.max) +
             row("micromodel (target)", c.micro_modulus, c.micro_peak) +
             row("mean error %", 100.0 * (stage.modulus.mean / c.micro_modulus - 1.0), 100.0 * (stage.peak.mean / c.micro_peak - 1.0));

@@ -73,7 +73,7 @@ ExponentialLaw fit_exponential_law(const std::vector<double>& x, const std::vect
     }
     const double c = std::exp(0.5 * (lo + hi));
     const LinearPart ab = linear_part(x, y, c);
-    // Beyond the straight line's fit the exponential must earn its third parameter.
+    // The exponential must do better than the mean alone.
     if (ab.residual >= flat * (1.0 - 1e-9)) return law;
     law.size_effect = true;
     law.a = ab.a;
@@ -237,28 +237,12 @@ nlohmann::json scaling_json(const ScalingStudy& study) {
             {"wall_time_s", study.wall_time_s}};
 }
 
-Scatter scatter_of(const std::vector<double>& values) {
-    Scatter s;
-    if (values.empty()) return s;
-    s.mean = std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
-    double sum = 0.0;
-    for (double v : values) sum += (v - s.mean) * (v - s.mean);
-    s.sd = values.size() > 1 ? std::sqrt(sum / double(values.size() - 1)) : 0.0;
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    s.min = *lo;
-    s.max = *hi;
-    return s;
-}
-
-nlohmann::json scatter_json(const Scatter& s) {
-    return {{"mean", s.mean}, {"sd", s.sd}, {"min", s.min}, {"max", s.max}};
-}
-
-}  // namespace rockdem::workbench
-
-namespace rockdem::workbench {
 
 namespace {
+
+nlohmann::json statistics_json(const Statistics& s) {
+    return {{"mean", s.mean}, {"sd", s.deviation}, {"min", s.min}, {"max", s.max}};
+}
 
 PackingStage run_stage(std::string preset) {
     PackingStage stage;
@@ -270,8 +254,8 @@ PackingStage run_stage(std::string preset) {
         modulus.push_back(*c.metrics.young_modulus);
         peak.push_back(c.metrics.peak_stress);
     }
-    stage.modulus = scatter_of(modulus);
-    stage.peak = scatter_of(peak);
+    stage.modulus = statistics(modulus);
+    stage.peak = statistics(peak);
     return stage;
 }
 
@@ -280,8 +264,8 @@ nlohmann::json stage_json(const PackingStage& stage, double micro_modulus, doubl
     nlohmann::json configurations = nlohmann::json::array();
     for (const AssemblyCurve& c : stage.run.configurations)
         configurations.push_back({{"young_modulus_pa", *c.metrics.young_modulus}, {"peak_stress_pa", c.metrics.peak_stress}});
-    return {{"young_modulus_pa", scatter_json(stage.modulus)},
-            {"peak_stress_pa", scatter_json(stage.peak)},
+    return {{"young_modulus_pa", statistics_json(stage.modulus)},
+            {"peak_stress_pa", statistics_json(stage.peak)},
             {"modulus_error_pct", 100.0 * (stage.modulus.mean / micro_modulus - 1.0)},
             {"peak_error_pct", 100.0 * (stage.peak.mean / micro_peak - 1.0)},
             {"configurations", configurations},

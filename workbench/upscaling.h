@@ -74,18 +74,12 @@ struct ScalingStudy {
 ScalingStudy run_scaling_study(const std::string& packing_template, double micro_modulus, double micro_peak);
 nlohmann::json scaling_json(const ScalingStudy& study);
 
-// Mean, sample standard deviation and range of one measure over a packing's configurations.
-struct Scatter {
-    double mean = 0.0, sd = 0.0, min = 0.0, max = 0.0;
-};
-Scatter scatter_of(const std::vector<double>& values);
-nlohmann::json scatter_json(const Scatter& s);
 
 // One packing preset and its run, every configuration.
 struct PackingStage {
     std::string preset;
     AssemblyRun run;
-    Scatter modulus, peak;  // Pa, over the configurations
+    Statistics modulus, peak;  // Pa, over the configurations
 };
 
 // Steps 2 and 3 on one packing. The square packing: the exact conversion and its run. Any

@@ -116,7 +116,8 @@ void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int wid
         x_max = std::max(x_max, r.size);
     }
     std::vector<double> x;
-    for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.1 * x_max - 0.8 * x_min) * k / 100.0);
+    // The laws drawn on to 1.5 × the largest size: the legend, top right, then covers no run.
+    for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.5 * x_max - 0.8 * x_min) * k / 100.0);
     const auto law_curve = [&](const ExponentialLaw& law, double scale) {
         std::vector<double> y;
         for (double v : x) y.push_back(law.at(v * scale));

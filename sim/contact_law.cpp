@@ -23,12 +23,33 @@ double compression_yield(const ContactParams& p, double alpha_c) {
     return std::max(0.0, p.compression_strength + plastic_function(p.compression, alpha_c));
 }
 
-double shear_limit(const ContactParams& p, double normal_pressure) {
-    return p.friction * (p.cohesion + normal_pressure);
+double shear_pressure(const ContactParams& p, double normal_stress) {
+    switch (p.shear_pressure) {
+        case ShearPressure::signed_stress: return -normal_stress;
+        case ShearPressure::compression_only: return std::max(0.0, -normal_stress);
+        case ShearPressure::paper_sign: return normal_stress;
+        case ShearPressure::magnitude: return std::abs(normal_stress);
+    }
+    return -normal_stress;
 }
 
-double shear_yield(const ContactParams& p, double alpha_s, double normal_pressure) {
-    return std::max(0.0, shear_limit(p, normal_pressure) + plastic_function(p.shear, alpha_s));
+// One-sided at the kinks of σ_n = 0: a contact at exactly zero normal stress is taken as tensile.
+double shear_pressure_slope(const ContactParams& p, double normal_stress) {
+    switch (p.shear_pressure) {
+        case ShearPressure::signed_stress: return -1.0;
+        case ShearPressure::compression_only: return normal_stress < 0.0 ? -1.0 : 0.0;
+        case ShearPressure::paper_sign: return 1.0;
+        case ShearPressure::magnitude: return normal_stress < 0.0 ? -1.0 : 1.0;
+    }
+    return -1.0;
+}
+
+double shear_limit(const ContactParams& p, double normal_stress) {
+    return p.friction * (p.cohesion + shear_pressure(p, normal_stress));
+}
+
+double shear_yield(const ContactParams& p, double alpha_s, double normal_stress) {
+    return std::max(0.0, shear_limit(p, normal_stress) + plastic_function(p.shear, alpha_s));
 }
 
 bool is_bonded(ContactMode mode) { return mode == ContactMode::bonded; }
@@ -171,8 +192,7 @@ void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
     }
 
     const double et = p.tangential_modulus;
-    const double pressure = -s.normal_stress;
-    const double limit = shear_limit(p, pressure);
+    const double limit = shear_limit(p, s.normal_stress);
     const double trial_t = et * (s.tangential_strain - s.tangential_plastic_strain);
     const double sign_t = trial_t >= 0.0 ? 1.0 : -1.0;
     s.tangential_stress = trial_t;
@@ -193,11 +213,11 @@ void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
         if (rm.unstable) {
             u.tangent.tt = 0.0;
         } else {
-            // Implicit differentiation of E_t(ε_t − ε_t^p) = ±Y_S(α_S, p), with dp = −dσ_n.
+            // Implicit differentiation of E_t(ε_t − ε_t^p) = ±Y_S(α_S, p(σ_n)).
             const double denominator = et + rm.hardening_slope;
             u.tangent.tt = et * rm.hardening_slope / denominator;
-            const double dyield_dpressure = rm.floored ? 0.0 : p.friction;
-            u.tangent.tn = -sign_t * dyield_dpressure * et / denominator * u.tangent.nn;
+            const double dyield_dstress = rm.floored ? 0.0 : p.friction * shear_pressure_slope(p, s.normal_stress);
+            u.tangent.tn = sign_t * dyield_dstress * et / denominator * u.tangent.nn;
         }
     }
 

@@ -25,6 +25,15 @@ struct PlasticFunction {
 double plastic_function(const PlasticFunction& h, double alpha);             // H(α), Pa
 double plastic_function_slope(const PlasticFunction& h, double alpha);       // H'(α), Pa
 
+// The pressure p in the shear limit ñ(p) = η (c + p), read from the normal stress σ_n (tension
+// positive). The paper writes ñ(σ_n) = η (c + σ_n) without a sign convention (model.md §3).
+enum class ShearPressure : std::uint8_t {
+    signed_stress,     // p = −σ_n: tension lowers the cohesive part (gone above σ_n = c)
+    compression_only,  // p = max(0, −σ_n): compression adds friction, tension takes nothing away
+    paper_sign,        // p = +σ_n: the formula read literally with tension positive
+    magnitude,         // p = |σ_n|
+};
+
 struct ContactParams {
     double normal_modulus = 0.0;       // E_n, Pa
     double tangential_modulus = 0.0;   // E_t, Pa
@@ -35,6 +44,7 @@ struct ContactParams {
     PlasticFunction shear;
     double cohesion = 0.0;             // c in ñ(p) = η (c + p), Pa
     double friction = 0.0;             // η, dimensionless; also the Coulomb coefficient once broken
+    ShearPressure shear_pressure = ShearPressure::compression_only;  // p(σ_n) of ñ(p)
     double normal_cutoff = 0.0;        // g_n,crit, m (traction cut-off)
     double tangential_cutoff = 0.0;    // g_t,crit, m (tangential critical displacement)
 };
@@ -42,8 +52,12 @@ struct ContactParams {
 // Yield strengths (model.md §3), floored at zero.
 double tension_yield(const ContactParams& p, double alpha_t);
 double compression_yield(const ContactParams& p, double alpha_c);
-double shear_limit(const ContactParams& p, double normal_pressure);          // ñ(p), not floored
-double shear_yield(const ContactParams& p, double alpha_s, double normal_pressure);
+// The shear limit's pressure p(σ_n) and its slope dp/dσ_n, for the reading in `p`.
+double shear_pressure(const ContactParams& p, double normal_stress);
+double shear_pressure_slope(const ContactParams& p, double normal_stress);
+// ñ(p(σ_n)), not floored, and Y_S; both take the normal stress σ_n (Pa, tension positive).
+double shear_limit(const ContactParams& p, double normal_stress);
+double shear_yield(const ContactParams& p, double alpha_s, double normal_stress);
 
 enum class ContactMode : std::uint8_t {
     bonded,           // cohesive elasto-plastic element

@@ -515,7 +515,7 @@ double ImplicitSolver::steps_to_next_limit(double at_least) const {
         }
         const double dt = now.tangential_stress - before.tangential_stress;
         if (dt * now.tangential_stress > 0.0) {
-            const double room = shear_yield(params_, now.alpha_shear, -now.normal_stress) - std::abs(now.tangential_stress);
+            const double room = shear_yield(params_, now.alpha_shear, now.normal_stress) - std::abs(now.tangential_stress);
             if (room > 0.0 && room / std::abs(dt) >= at_least) fraction = std::min(fraction, room / std::abs(dt));
         }
     }
@@ -664,7 +664,7 @@ LoadStep ImplicitSolver::advance() {
     // Several contacts softening at once: the path branches (a homogeneous state that would
     // localize, contacts that compete). The static solution alone cannot tell which branch is
     // stable; the explicit solver carries the next step and its dynamics choose.
-    if (softening_contacts_ > 1 && mode_ != PathControl::opening) mode_ = PathControl::relaxation;
+    if (softening_contacts_ > 1 && mode_ != PathControl::opening && !settings_.homogeneous_post_peak) mode_ = PathControl::relaxation;
     return out;
 }
 

@@ -48,6 +48,11 @@ struct ImplicitSettings {
     int threads = 1;                   // contact evaluation
     bool lateral_grips_fixed = false;
     double wall_friction = 0.5;
+    // Where several bonded contacts soften at once the path branches. By default the explicit
+    // solver carries that step and its dynamics pick the branch (one row localizes); with this
+    // set, Newton stays on the homogeneous equilibrium (a perfect lattice then follows its
+    // contacts' law to the end, paper fig. 15).
+    bool homogeneous_post_peak = false;
     // A dynamic-relaxation jump (explicit steps with these settings, the grips held) ends
     // when the unbalanced-force ratio falls below relaxation_tolerance.
     ExplicitSettings relaxation;

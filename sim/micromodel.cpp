@@ -65,7 +65,7 @@ public:
             if (d > 0.0) reach = std::min(reach, d);
         };
         if (shear) {
-            const double yield = shear_yield(params_, s.alpha_shear, -s.normal_stress);
+            const double yield = shear_yield(params_, s.alpha_shear, s.normal_stress);
             consider(s.tangential_plastic_strain + sign * yield / params_.tangential_modulus, s.tangential_strain);
             consider(sign * params_.tangential_cutoff / length_, s.tangential_strain);
         } else {

@@ -79,7 +79,7 @@ TEST_CASE("return mapping: consistency |sigma| = Y(alpha) after every plastic st
             }
             if (plastic_shear) {
                 ++plastic_steps;
-                const double y = shear_yield(p, s.alpha_shear, -s.normal_stress);
+                const double y = shear_yield(p, s.alpha_shear, s.normal_stress);
                 CHECK(std::abs(s.tangential_stress) == doctest::Approx(y).epsilon(1e-9).scale(y == 0.0 ? 1e-9 : 0.0));
             }
         }

@@ -102,7 +102,7 @@ TEST_CASE("shear at constant p: yield at n(p) = eta (c + p), Coulomb sliding at 
         for (std::size_t i = 1; i < c.rows.size(); ++i) REQUIRE(c.rows[i].normal_stress == doctest::Approx(-c.normal_stress).scale(1.0));
         auto first_plastic = std::find_if(c.rows.begin(), c.rows.end(), [](const sim::MicroRow& row) { return row.events & sim::event_yield_shear; });
         REQUIRE(first_plastic != c.rows.end());
-        CHECK(std::abs((first_plastic - 1)->stress) == doctest::Approx(sim::shear_limit(p, c.normal_stress)).epsilon(0.005));
+        CHECK(std::abs((first_plastic - 1)->stress) == doctest::Approx(sim::shear_limit(p, -c.normal_stress)).epsilon(0.005));
         CHECK(c.rows.back().mode == sim::ContactMode::broken_shear);
         CHECK(std::abs(c.rows.back().stress) == doctest::Approx(p.friction * c.normal_stress).epsilon(1e-9).scale(1.0));
     }

@@ -9,6 +9,7 @@ add_library(rockdem_workbench
   figures.cpp
   micro_run.cpp
   output_files.cpp
+  post_peak.cpp
   preset_reader.cpp
   progress.cpp
   report.cpp

@@ -2,19 +2,46 @@
 
 #include "figures.h"
 #include "output_files.h"
+#include "post_peak.h"
+#include "preset_reader.h"
 #include "report_common.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <stdexcept>
 
 namespace rockdem::workbench {
 
 using nlohmann::json;
+
+namespace {
+
+using Pairs = std::vector<std::pair<std::int32_t, std::int32_t>>;
+
+// Refuses a perturbation that pushes two disks more than the mean radius into each other:
+// such a pair is no longer two grains.
+void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks) {
+    double mean_radius = 0.0;
+    for (double r : disks.radius) mean_radius += r;
+    mean_radius /= double(disks.size());
+    for (const auto& [i, j] : sim::find_bond_pairs(disks, 0.0)) {
+        const double overlap = disks.radius[i] + disks.radius[j] - std::hypot(disks.x[j] - disks.x[i], disks.y[j] - disks.y[i]);
+        if (overlap <= mean_radius) continue;
+        throw PresetError(scenario.file, "specimen.amplitude",
+                          "expected a perturbation that leaves no two disks overlapping by more than R; configuration " +
+                              std::to_string(index) + " (seed " + std::to_string(scenario.specimen.perturbation.seed + std::uint64_t(index)) +
+                              ") moves disks " + std::to_string(i) + " and " + std::to_string(j) + " " + format_number(overlap / mean_radius) +
+                              " R into each other (amplitude " + format_number(scenario.specimen.perturbation.amplitude) +
+                              ", radius_scatter " + format_number(scenario.specimen.perturbation.radius_scatter) + "): lower them");
+    }
+}
+
+}  // namespace
 
 BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     const Specimen& spec = scenario.specimen;
@@ -36,10 +63,13 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     } else {
         specimen = sim::lattice_specimen(lattice);
     }
+    Pairs lattice_bonds;
     if (spec.kind == "irregular") {
+        lattice_bonds = sim::find_bond_pairs(specimen.disks, spec.bond_tolerance);
         sim::Perturbation p = spec.perturbation;
         p.seed += std::uint64_t(index);
         sim::perturb(specimen, p);
+        check_overlaps(scenario, index, specimen.disks);
     }
     BuiltSpecimen built;
     built.porosity = sim::porosity(specimen);
@@ -60,8 +90,19 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     built.assembly.disks = std::move(specimen.disks);
     built.assembly.thickness = spec.thickness;
     built.assembly.disks.set_mass(scenario.material.density, spec.thickness);
-    for (const auto& [i, j] : sim::find_bond_pairs(built.assembly.disks, spec.bond_tolerance))
-        built.assembly.contacts.add(built.assembly.disks, i, j, sim::ContactMode::bonded);
+    Pairs bonds = sim::find_bond_pairs(built.assembly.disks, spec.bond_tolerance);
+    if (spec.kind == "irregular") {
+        Pairs kept, gained, all;
+        std::set_intersection(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(kept));
+        std::set_difference(bonds.begin(), bonds.end(), lattice_bonds.begin(), lattice_bonds.end(), std::back_inserter(gained));
+        built.bonds = {lattice_bonds.size(), lattice_bonds.size() - kept.size(), gained.size()};
+        if (spec.keep_lattice_bonds) {
+            std::set_union(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(all));
+            bonds = std::move(all);
+            built.bonds.lost = 0;
+        }
+    }
+    for (const auto& [i, j] : bonds) built.assembly.contacts.add(built.assembly.disks, i, j, sim::ContactMode::bonded);
     return built;
 }
 
@@ -85,6 +126,7 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     curve.porosity = built.porosity;
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
+    curve.bonds = built.bonds;
     curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, solver,
                                      scenario.test.uniaxial, built.frame, observer.record);
     if (observer.finish) observer.finish(built.assembly);
@@ -145,6 +187,7 @@ json configuration_json(const AssemblyCurve& c, double sign) {
         {"contacts", c.contacts},
         {"contacts_by_kind", {{"bonded", c.bonded}, {"frictional", c.frictional}}},
         {"coordination_number", c.coordination},
+        {"bonds", {{"lattice", c.bonds.lattice}, {"lost", c.bonds.lost}, {"gained", c.bonds.gained}}},
         {"porosity", c.porosity},
         {"time_step_s", c.result.time_step},
         {"newton_iterations", c.result.newton_iterations},
@@ -158,6 +201,9 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 }  // namespace
 
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) {
+    // Every configuration's packing is checked before the first one runs.
+    if (scenario.specimen.kind == "irregular")
+        for (int k = 1; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     for (int k = 0; k < scenario.specimen.configurations; ++k)
@@ -167,6 +213,10 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) 
     if (scenario.solver.compare) {
         run.comparison.push_back(run_configuration(scenario, 0, RunObserver{}, solver_choice(scenario, true)));
         run.comparison_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - end).count();
+    }
+    if (scenario.output.post_peak_branches) {
+        run.other_branch.push_back(other_post_peak_branch(scenario));
+        run.micromodel = micromodel_of_square_packing(scenario);
     }
     return run;
 }
@@ -186,16 +236,20 @@ CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCur
     const double peak = reference.metrics.peak_stress;
     for (const sim::MacroRow& r : reference.result.rows) {
         if (r.step > reference.result.peak.step) break;
-        const double e = sign * r.strain;
-        const auto above = std::upper_bound(strain.begin(), strain.end(), e);
-        if (above == strain.begin() || above == strain.end()) continue;
-        const std::size_t k = std::size_t(above - strain.begin());
-        const double w = (e - strain[k - 1]) / (strain[k] - strain[k - 1]);
-        const double interpolated = stress[k - 1] + w * (stress[k] - stress[k - 1]);
-        out.max_pre_peak_difference = std::max(out.max_pre_peak_difference, std::abs(interpolated - sign * r.stress) / peak);
+        const std::optional<double> interpolated = interpolate(strain, stress, sign * r.strain);
+        if (!interpolated) continue;
+        out.max_pre_peak_difference = std::max(out.max_pre_peak_difference, std::abs(*interpolated - sign * r.stress) / peak);
         ++out.compared_rows;
     }
     return out;
+}
+
+std::optional<double> interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
+    const auto above = std::upper_bound(x.begin(), x.end(), at);
+    if (above == x.begin() || above == x.end()) return std::nullopt;
+    const std::size_t k = std::size_t(above - x.begin());
+    const double w = (at - x[k - 1]) / (x[k] - x[k - 1]);
+    return y[k - 1] + w * (y[k] - y[k - 1]);
 }
 
 std::string assembly_curve_csv(const AssemblyRun& run) {
@@ -223,7 +277,7 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     if (run.configurations.size() > 1) {
         json list = json::array();
         json stats = json::object();
-        for (const char* key : {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "poisson_ratio"}) {
+        for (const char* key : {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "poisson_ratio", "coordination_number"}) {
             std::vector<double> values;
             for (const AssemblyCurve& c : run.configurations) {
                 const json v = configuration_json(c, sign)[key];
@@ -259,6 +313,29 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
             c["young_modulus_ratio"] = *mine.metrics.young_modulus / *other.metrics.young_modulus;
         c["max_pre_peak_difference_pct"] = 100.0 * compare_curves(other, mine, sign).max_pre_peak_difference;
         result["comparison"] = c;
+    }
+    if (!run.micromodel.empty()) {
+        // Which branch follows the micromodel: the paper's fig. 15 is the homogeneous one.
+        std::vector<double> strain, stress;
+        for (const sim::MicroRow& r : run.micromodel) {
+            strain.push_back(sign * r.strain);
+            stress.push_back(sign * r.stress);
+        }
+        const sim::CurveMetrics micro = sim::measure_curve(strain, stress, {});
+        json branches = {{"paper_shows", "homogeneous"},
+                         {"micromodel", {{"peak_stress_pa", micro.peak_stress}, {"post_peak_drop_fraction", optional_number(micro.drop_fraction)}}}};
+        const auto branch = [&](const AssemblyCurve& c) {
+            return json{{"peak_stress_pa", c.metrics.peak_stress},
+                        {"post_peak_drop_fraction", optional_number(c.metrics.drop_fraction)},
+                        {"final_stress_fraction", c.metrics.final_fraction},
+                        {"max_difference_to_micromodel_pct", 100.0 * max_difference_to_micromodel(c.result.rows, run.micromodel, sign)},
+                        {"broken_tension", c.result.rows.back().broken_tension}};
+        };
+        branches[scenario.test.post_peak] = branch(run.configurations.front());
+        branches[scenario.test.post_peak]["solver"] = scenario.solver.kind;
+        branches[other_post_peak_branch_name(scenario)] = branch(run.other_branch.front());
+        branches[other_post_peak_branch_name(scenario)]["solver"] = "implicit";
+        result["post_peak_branches"] = branches;
     }
     add_targets_and_provenance(result, scenario, scenario.solver.threads());
     return result.dump(2) + "\n";

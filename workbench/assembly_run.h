@@ -4,6 +4,7 @@
 
 #include "scenario.h"
 #include "sim/curve_metrics.h"
+#include "sim/micromodel.h"
 #include "sim/uniaxial_test.h"
 
 #include <filesystem>
@@ -14,14 +15,24 @@
 
 namespace rockdem::workbench {
 
+// How the bonds of an irregular packing differ from those of the lattice it perturbs.
+struct BondChange {
+    std::size_t lattice = 0;  // bonds the unperturbed lattice has with the same tolerance
+    std::size_t lost = 0;     // of those, not bonded after the perturbation
+    std::size_t gained = 0;   // bonded pairs that are not lattice bonds
+};
+
 struct BuiltSpecimen {
     sim::Assembly assembly;
     sim::SpecimenFrame frame;
     std::vector<std::int32_t> row;  // lattice row of each disk
     double porosity = 0.0;
+    BondChange bonds;
 };
 
-// The packing of `scenario` for configuration `index` (seed + index), bonded.
+// The packing of `scenario` for configuration `index` (seed + index), bonded. An irregular
+// packing whose perturbation makes two disks overlap by more than the mean radius is refused
+// (PresetError on specimen.amplitude).
 BuiltSpecimen build_specimen(const Scenario& scenario, int index);
 
 struct AssemblyCurve {
@@ -31,6 +42,7 @@ struct AssemblyCurve {
     double max_kinetic_ratio_to_peak = 0;  // from 10 % of peak up to the peak
     std::size_t disks = 0, contacts = 0, bonded = 0, frictional = 0;
     double coordination = 0.0, porosity = 0.0;
+    BondChange bonds;
     std::int32_t first_crack_row = -1;     // the lower row of the first broken contact
 };
 
@@ -40,6 +52,10 @@ struct AssemblyRun {
     // solver.compare: configuration 0 again with the other solver.
     std::vector<AssemblyCurve> comparison;
     double comparison_wall_time_s = 0.0;
+    // output.post_peak_branches: configuration 0 on the other post-peak branch, and the
+    // micromodel of the square packing's law taken back (post_peak.h).
+    std::vector<AssemblyCurve> other_branch;
+    std::vector<sim::MicroRow> micromodel;
 };
 
 // Sees configuration 0 as it runs: every recorded row with the assembly, then the final state.
@@ -65,6 +81,9 @@ struct CurveComparison {
     std::size_t compared_rows = 0;
 };
 CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCurve& other, double sign);
+
+// y at `at` on the polyline (x ascending), linear between its points; none outside [x0, x_last).
+std::optional<double> interpolate(const std::vector<double>& x, const std::vector<double>& y, double at);
 
 std::string assembly_curve_csv(const AssemblyRun& run);
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);

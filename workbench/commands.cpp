@@ -121,7 +121,7 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
     }
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;
-    for (const char* name : {"curve.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
+    for (const char* name : {"curve.png", "post_peak.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
         if (fs::exists(folder / name)) images.push_back(name);
     write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(outcome.result), images));
     return outcome;

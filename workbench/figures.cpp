@@ -1,5 +1,7 @@
 #include "figures.h"
 
+#include "post_peak.h"
+
 #include "output_files.h"
 #include "render/animation.h"
 #include "render/png.h"
@@ -200,6 +202,35 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     add_peak_fit_and_target(plot, scenario, run.configurations.front().metrics);
     render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
     write_png(folder / "curve.png", canvas.finish());
+    if (!run.micromodel.empty()) write_post_peak_plot(scenario, run, folder);
+}
+
+void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, const fs::path& folder) {
+    render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
+    ImDrawList* list = canvas.begin();
+    render::PlotSpec plot;
+    plot.title = scenario.name + ": post-peak branches (the paper's fig. 15 is the homogeneous one)";
+    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    const double sign = loading_sign(scenario);
+    render::Series micro;
+    micro.label = "micromodel, the packing's law taken back";
+    micro.color = IM_COL32(40, 40, 40, 255);
+    micro.thickness = 4.0f;
+    for (const sim::MicroRow& r : run.micromodel) {
+        micro.x.push_back(sign * r.strain * 1e3);
+        micro.y.push_back(sign * r.stress / 1e6);
+    }
+    plot.series.push_back(micro);
+    plot.series.push_back(curve_series(run.configurations.front().result.rows, sign,
+                                       scenario.test.post_peak + " (" + scenario.solver.kind + " solver)", render::series_color(0)));
+    render::Series other = curve_series(run.other_branch.front().result.rows, sign,
+                                        std::string(other_post_peak_branch_name(scenario)) + " (implicit solver)", render::series_color(1));
+    other.dashed = true;
+    plot.series.push_back(other);
+    add_target(plot, scenario);
+    render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
+    write_png(folder / "post_peak.png", canvas.finish());
 }
 
 namespace {

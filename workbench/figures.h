@@ -48,6 +48,8 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
 
 // curve.png of an assembly run (all configurations, the peak, the E fit, the target).
 void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+// post_peak.png: both post-peak branches and the micromodel (output.post_peak_branches).
+void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
 // curve.png of a micromodel run.
 void write_micro_plots(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
 // family_<name>.png (the members' curves, paper figs. 5, 7, 8) and surface_<name>.png

@@ -93,7 +93,7 @@ json curve_json(const Scenario& s, const MicroCurve& c) {
     if (s.test.protocol.kind == sim::MicroTestKind::shear) {
         const sim::ContactParams& p = s.material.contact;
         j["normal_stress_pa"] = c.normal_stress;
-        j["shear_limit_pa"] = sim::shear_limit(p, c.normal_stress);  // ñ(p)
+        j["shear_limit_pa"] = sim::shear_limit(p, -c.normal_stress);  // ñ(p), p applied in compression
         j["coulomb_sliding_pa"] = p.friction * c.normal_stress;       // η p
         j["final_shear_stress_pa"] = std::abs(c.rows.back().stress);
     }

@@ -122,8 +122,31 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         html += "</table>\n";
     }
 
+    if (r.contains("post_peak_branches")) {
+        // output.post_peak_branches: which branch follows the micromodel (post_peak.png).
+        const json& b = r["post_peak_branches"];
+        html += "<h2>Post-peak branches</h2>\n<p>On a perfect lattice every row reaches its peak together. The <b>homogeneous</b> "
+                "branch keeps them together (every row softens as one contact does): it follows the micromodel of the packing's "
+                "law, and it is what the paper shows (fig. 15 ≈ fig. 11, “specially … for the softening branch”). The "
+                "<b>localized</b> branch is what a dynamic run does: one row softens and opens while the others unload.</p>\n<table>\n" +
+                row({"branch", "solver", "peak", "drop to", "final", "largest difference to the micromodel"}, true);
+        for (const char* name : {"homogeneous", "localized"}) {
+            const json& c = b[name];
+            html += row({name, escape(c["solver"].get<std::string>()), format_measure("peak_stress_pa", c["peak_stress_pa"].get<double>()),
+                         c["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", c["post_peak_drop_fraction"].get<double>()) : "—",
+                         format_measure("final_stress_fraction", c["final_stress_fraction"].get<double>()),
+                         number(c["max_difference_to_micromodel_pct"].get<double>(), "%.3g") + " % of peak"});
+        }
+        const json& m = b["micromodel"];
+        html += row({"micromodel (law taken back)", "exact", format_measure("peak_stress_pa", m["peak_stress_pa"].get<double>()),
+                     m["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", m["post_peak_drop_fraction"].get<double>()) : "—",
+                     "", ""});
+        html += "</table>\n";
+    }
+
     for (const std::string& image : images) {
         const std::string caption = image == "curve.png"         ? "Stress–strain curve with the peak, the modulus fit and the laboratory value"
+                                    : image == "post_peak.png"   ? "Both post-peak branches and the micromodel"
                                     : image == "key_initial.png" ? "At the start"
                                     : image == "key_peak.png"    ? "At the peak"
                                     : image == "key_final.png"   ? "At the end: open and broken contacts"
@@ -141,13 +164,17 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
     html += row({"E<sub>n</sub>, E<sub>t</sub>", number(p.normal_modulus / 1e9) + " GPa, " + number(p.tangential_modulus / 1e9) + " GPa"});
     html += row({"tension: σ<sub>T</sub>; H", mpa(p.tension_strength) + "; " + branch(p.tension)});
     html += row({"compression: σ<sub>C</sub>; H", mpa(p.compression_strength) + "; " + branch(p.compression)});
-    html += row({"shear: ñ(p) = η(c + p); H", "c " + mpa(p.cohesion) + ", η " + number(p.friction) + "; " + branch(p.shear)});
+    html += row({"shear: ñ(p) = η(c + p); H", "c " + mpa(p.cohesion) + ", η " + number(p.friction) + ", p read " +
+                                                  escape(shear_pressure_name(p.shear_pressure)) + "; " + branch(p.shear)});
     html += row({"cut-offs g<sub>n,crit</sub>, g<sub>t,crit</sub>", number(p.normal_cutoff * 1e3) + " mm, " + number(p.tangential_cutoff * 1e3) + " mm"});
     html += row({"density", number(s.material.density) + " kg/m³"});
     std::string specimen = escape(s.specimen.kind) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
     if (s.specimen.is_assembly())
         specimen += ", " + std::to_string(s.specimen.columns) + " × " + std::to_string(s.specimen.rows) + ", bond tolerance " +
                     number(s.specimen.bond_tolerance) + " R̄";
+    if (s.specimen.kind == "irregular")
+        specimen += ", " + number(s.specimen.perturbation.fraction * 100.0) + " % of the free disks moved by up to " +
+                    number(s.specimen.perturbation.amplitude) + " R" + (s.specimen.keep_lattice_bonds ? ", every lattice bond kept" : "");
     html += row({"specimen", specimen});
     std::string test = escape(s.test.kind) + ", strain rate " + number(s.test.strain_rate) + " /s";
     if (s.specimen.is_assembly())

@@ -30,6 +30,18 @@ const std::vector<std::string>& target_keys() {
     return keys;
 }
 
+const std::vector<std::string>& shear_pressure_names() {
+    static const std::vector<std::string> names = {"signed", "compression_only", "paper_sign", "magnitude"};
+    return names;
+}
+
+sim::ShearPressure shear_pressure_reading(const std::string& name) {
+    const auto& names = shear_pressure_names();
+    return sim::ShearPressure(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+const std::string& shear_pressure_name(sim::ShearPressure reading) { return shear_pressure_names().at(std::size_t(reading)); }
+
 namespace {
 
 constexpr int max_nesting = 64;
@@ -141,6 +153,7 @@ Material read_material(const ObjectReader& r) {
     c.shear = read_plastic_function(r.object("shear"));
     c.cohesion = r.number("cohesion", Range::non_negative("Pa"));
     c.friction = r.number("friction", Range::between(0.0, 10.0, ""));
+    c.shear_pressure = shear_pressure_reading(r.choice_or("shear_pressure", shear_pressure_names(), "compression_only"));
     c.normal_cutoff = r.number("normal_cutoff", Range::positive("m"));
     c.tangential_cutoff = r.number("tangential_cutoff", Range::positive("m"));
     r.finish();
@@ -160,7 +173,8 @@ Specimen read_specimen(const ObjectReader& r) {
     if (s.kind == "irregular") {
         s.lattice = r.choice("lattice", {"square", "hexagonal"});
         s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
-        s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 0.5, "× R"));
+        s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 1.0, "× R"));
+        s.keep_lattice_bonds = r.boolean_or("keep_lattice_bonds", s.keep_lattice_bonds);
         s.perturbation.fraction = r.number_or("fraction", 1.0, Range::between(0.0, 1.0, ""));
         s.perturbation.radius_scatter = r.number_or("radius_scatter", 0.0, Range::between(0.0, 0.5, "× R"));
         s.configurations = int(r.integer_or("configurations", 1, 1, 100));
@@ -249,6 +263,7 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
             r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
         t.platen_friction = r.number_or("platen_friction", material.contact.friction, Range::between(0.0, 10.0, ""));
         t.lateral = r.choice_or("lateral", {"free", "fixed"}, "free");
+        t.post_peak = r.choice_or("post_peak", {"localized", "homogeneous"}, t.post_peak);
         t.strain_rate = u.strain_rate;
         r.finish();
         return t;
@@ -293,6 +308,7 @@ Output read_output(const ObjectReader& r) {
     o.frame_width = int(r.integer_or("frame_width", o.frame_width, 320, 7680));
     o.frame_height = int(r.integer_or("frame_height", o.frame_height, 240, 4320));
     o.laboratory_curve = r.text_or("laboratory_curve", "");
+    o.post_peak_branches = r.boolean_or("post_peak_branches", o.post_peak_branches);
     r.finish();
     return o;
 }
@@ -327,6 +343,10 @@ Scenario read_scenario(const std::string& file, const json& document) {
         s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
         s.solver.implicit_settings.relaxation_strain_rate = s.test.strain_rate;
         s.solver.implicit_settings.wall_friction = s.test.platen_friction;
+        s.solver.implicit_settings.homogeneous_post_peak = s.test.post_peak == "homogeneous";
+        if (s.test.post_peak == "homogeneous" && s.solver.kind != "implicit")
+            throw PresetError(file, "test.post_peak", "\"homogeneous\" needs solver.kind \"implicit\" (the explicit solver's dynamics "
+                                                      "pick the row that localizes), found solver.kind \"" + s.solver.kind + "\"");
     } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
                            "found " + describe_json(top.raw("solver")));
@@ -343,6 +363,11 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (s.output.frames % s.output.record_every != 0)
         throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +
                                                      ": frames are drawn at recorded steps), found " + std::to_string(s.output.frames));
+    if (s.output.post_peak_branches && (s.specimen.kind != "square" || s.test.loading != "grips"))
+        throw PresetError(file, "output.post_peak_branches",
+                          "expected false unless the specimen is a square packing between grips (the micromodel it is drawn "
+                          "against is the square packing's law taken back), found true with specimen.kind \"" + s.specimen.kind +
+                              "\" and test.loading \"" + s.test.loading + "\"");
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document.dump(2);

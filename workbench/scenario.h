@@ -29,6 +29,7 @@ struct Specimen {
     int columns = 25, rows = 50;
     std::string lattice = "square";   // the regular packing an irregular one perturbs
     double bond_tolerance = 0.1;      // bond pairs whose gap is below this × R̄
+    bool keep_lattice_bonds = false;  // irregular: also every bond of the unperturbed lattice, whatever its new gap
     sim::Perturbation perturbation;   // irregular: amplitude, fraction, radius scatter, seed
     int configurations = 1;           // irregular, random: seeds seed, seed + 1, … (paper §7 uses five)
     double radius_spread = 0.3;       // random: radii uniform in R × [1 − spread, 1 + spread]
@@ -64,6 +65,7 @@ struct Test {
     sim::UniaxialProtocol uniaxial;          // assemblies: grips, displacement control
     std::string lateral = "free";            // grips free to move sideways (lubricated) or fixed
     std::string loading = "grips";           // grips (gripped end rows) | platens (rigid frictional walls)
+    std::string post_peak = "localized";     // localized (dynamics pick the crack) | homogeneous (implicit: the symmetric branch)
     double platen_friction = 0.7;            // Coulomb coefficient disk–platen (default: material.friction)
 };
 
@@ -74,6 +76,7 @@ struct Output {
     std::string field = "axial_stress";  // disk colour: none | axial_stress | displacement | rotation | damage
     int frame_width = 1280, frame_height = 960;  // pixels of frames, key frames and plots
     std::string laboratory_curve;  // CSV (strain,stress_pa; tension positive) drawn over the curve plots
+    bool post_peak_branches = false;  // square packings: also the other post-peak branch and the micromodel (post_peak.png)
 };
 
 struct Scenario {
@@ -106,5 +109,10 @@ double loading_sign(const Scenario& scenario);
 
 // The keys a preset's `targets` may use (those result.json reports).
 const std::vector<std::string>& target_keys();
+
+// material.shear_pressure: the preset names of the readings of ñ's pressure, in enum order.
+const std::vector<std::string>& shear_pressure_names();
+sim::ShearPressure shear_pressure_reading(const std::string& name);  // name from that list
+const std::string& shear_pressure_name(sim::ShearPressure reading);
 
 }  // namespace rockdem::workbench

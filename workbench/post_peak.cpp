@@ -1,0 +1,55 @@
+#include "post_peak.h"
+
+#include "upscaling.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem::workbench {
+
+std::vector<sim::MicroRow> micromodel_of_square_packing(const Scenario& packing) {
+    nlohmann::json d = nlohmann::json::parse(packing.document);
+    // The square packing's conversion (k_E = 1, k_σ = 2, cut-offs kept) the other way.
+    scale_contact_law(d["material"], 1.0, 0.5, 1.0);
+    const double max_strain = packing.test.uniaxial.max_strain;
+    d["specimen"] = {{"kind", "micromodel"}, {"radius", packing.specimen.radius}, {"thickness", packing.specimen.thickness}};
+    d["test"] = {{"kind", packing.test.kind}, {"strain_increment", max_strain / 20000.0}, {"max_strain", max_strain}};
+    d.erase("solver");
+    d.erase("output");
+    const Scenario micro = parse_scenario(packing.file + " (its micromodel)", d.dump());
+    sim::MicroSpecimen specimen;
+    specimen.radius_i = specimen.radius_j = micro.specimen.radius;
+    specimen.thickness = micro.specimen.thickness;
+    return sim::run_micromodel(micro.material.contact, specimen, micro.test.protocol);
+}
+
+const char* other_post_peak_branch_name(const Scenario& packing) {
+    return packing.test.post_peak == "homogeneous" ? "localized" : "homogeneous";
+}
+
+AssemblyCurve other_post_peak_branch(const Scenario& packing) {
+    const Scenario other = parse_scenario(packing.file, packing.document,
+                                          {"solver.kind=implicit", "solver.compare=false", "output.post_peak_branches=false",
+                                           "output.frames=0", std::string("test.post_peak=") + other_post_peak_branch_name(packing)});
+    return run_assembly(other).configurations.front();
+}
+
+double max_difference_to_micromodel(const std::vector<sim::MacroRow>& rows, const std::vector<sim::MicroRow>& micro, double sign) {
+    std::vector<double> strain, stress;
+    double peak = 0.0;
+    for (const sim::MicroRow& r : micro) {
+        strain.push_back(sign * r.strain);
+        stress.push_back(sign * r.stress);
+        peak = std::max(peak, sign * r.stress);
+    }
+    double largest = 0.0;
+    for (const sim::MacroRow& r : rows) {
+        if (const std::optional<double> expected = interpolate(strain, stress, sign * r.strain))
+            largest = std::max(largest, std::abs(sign * r.stress - *expected));
+    }
+    return peak > 0.0 ? largest / peak : 0.0;
+}
+
+}  // namespace rockdem::workbench

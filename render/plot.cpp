@@ -104,8 +104,13 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
         }
     for (const Level& l : plot.levels) { y_lo = std::min(y_lo, l.y); y_hi = std::max(y_hi, l.y); }
     if (x_lo > x_hi) { x_lo = 0; x_hi = 1; }
-    x_lo = std::min(x_lo, 0.0);
+    if (plot.x_from_zero) x_lo = std::min(x_lo, 0.0);
     if (!(x_hi > x_lo)) x_hi = x_lo + 1.0;  // a curve of one point (a key frame of the start)
+    if (!plot.x_from_zero) {  // points, not a curve from the origin: keep them off the frame
+        const double x_pad = 0.04 * (x_hi - x_lo);
+        x_lo -= x_pad;
+        x_hi += x_pad;
+    }
     if (!(y_hi > y_lo)) y_hi = y_lo + 1.0;
     const double y_pad = 0.06 * (y_hi - y_lo);
     y_hi += y_pad;
@@ -144,7 +149,9 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
         std::vector<ImVec2> points;
         points.reserve(s.x.size());
         for (std::size_t k = 0; k < s.x.size(); ++k) points.emplace_back(px(s.x[k]), py(s.y[k]));
-        if (s.dashed) {
+        if (s.points) {
+            for (const ImVec2& p : points) list->AddCircleFilled(p, 0.3f * body, s.color);
+        } else if (s.dashed) {
             for (std::size_t k = 0; k + 1 < points.size(); k += 2) list->AddLine(points[k], points[k + 1], s.color, s.thickness);
         } else if (points.size() > 1) {
             list->AddPolyline(points.data(), int(points.size()), s.color, 0, s.thickness);

@@ -18,6 +18,7 @@ struct Series {
     ImU32 color = IM_COL32(31, 119, 180, 255);
     float thickness = 2.0f;
     bool dashed = false;
+    bool points = false;  // a scatter: a dot at each point, no line
 };
 
 struct Marker {
@@ -34,6 +35,7 @@ struct Level {  // a horizontal reference line, e.g. a laboratory value
 
 struct PlotSpec {
     std::string title, x_label, y_label;
+    bool x_from_zero = true;  // the x axis starts at 0 (strain); false: at the data's smallest x
     std::vector<Series> series;
     std::vector<Marker> markers;
     std::vector<Level> levels;

@@ -272,6 +272,10 @@ ContactUpdate update_contact(const ContactParams& params, double length, const C
         if (is_bonded(u.state.mode)) return u;
         // Broken in this step: friction takes over from the bonded shear stress of this step
         // (which already holds the increment), capped by Coulomb on the geometric overlap.
+        // Crushing is permanent: the overlap counts from the compressive plastic strain, so
+        // the normal stress carries on from the bonded one instead of springing back to the
+        // elastic value (measured: a 333 MPa spike in an irregular compression test).
+        u.state.initial_gap_strain -= std::min(0.0, u.state.normal_plastic_strain);
         u.state.in_touch = true;
         u.unstable = false;
         frictional_increment = 0.0;

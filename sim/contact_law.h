@@ -92,7 +92,8 @@ struct ContactState {
     double alpha_tension = 0.0;
     double alpha_compression = 0.0;
     double alpha_shear = 0.0;
-    double initial_gap_strain = 0.0;     // (d0 − R_i − R_j)/ℓ at creation (a bond: the gap only, ≥ 0), for frictional contact
+    double initial_gap_strain = 0.0;     // (d0 − R_i − R_j)/ℓ at creation (a bond: the gap only, ≥ 0), for frictional contact;
+                                         // a broken bond adds the crushing −min(0, ε_n^p) it had
     double normal_stress = 0.0;          // σ_n, Pa, tension positive
     double tangential_stress = 0.0;      // σ_t, Pa
     // H(α) of each branch at its current α, kept so that an elastic step evaluates no power

@@ -590,8 +590,9 @@ LoadStep ImplicitSolver::advance() {
             ++out.attempts;
             // A load drop of over a tenth in one step that no contact's law snapped for is a
             // structural snap-back: the grip cannot follow it, the opening of a contact can.
+            // On the homogeneous branch the drop is the law's own softening, which the grip follows.
             const double force = grip_force();
-            if (o.converged && o.unstable == 0 && std::abs(force) < 0.9 * std::abs(last_force_) &&
+            if (o.converged && o.unstable == 0 && !settings_.homogeneous_post_peak && std::abs(force) < 0.9 * std::abs(last_force_) &&
                 (controlled_ = most_damaged_contact(&contacts_c_)) >= 0) {
                 restore_converged();
                 mode_ = PathControl::opening;

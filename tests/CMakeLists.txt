@@ -11,6 +11,7 @@ add_executable(rockdem_tests
   upscaling_test.cpp
   snapshot_test.cpp
   report_test.cpp
+  packing_results_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -186,3 +186,22 @@ TEST_CASE("cut-offs: traction and tangential breaks, then a unilateral Coulomb c
     CHECK((sheared.events & event_broken_shear) != 0);
     CHECK(std::abs(sheared.state.tangential_stress) <= p.friction * 1e6 * (1 + 1e-12));
 }
+
+TEST_CASE("a bond crushed in compression and then broken in shear keeps its normal stress: crushing is permanent") {
+    ContactParams p = rockdem::test::preset("akiyoshi-marble-micro-compression").material.contact;
+    p.tangential_cutoff = 1e-6;  // a shear break within reach of the compressed contact
+    ContactState s;
+    // Past the compression peak, on the linear softening branch: ε_n^p < 0.
+    s = update_contact(p, length, s, -1.2 * p.compression_strength / p.normal_modulus, 0.0).state;
+    REQUIRE(s.normal_plastic_strain < 0.0);
+    const double crushed_stress = s.normal_stress;
+    const ContactUpdate broken = update_contact(p, length, s, 0.0, 2.0 * p.tangential_cutoff / length);
+    REQUIRE(broken.state.mode == ContactMode::broken_shear);
+    // The frictional contact carries the bonded stress on, not E_n × the whole overlap.
+    CHECK(broken.state.normal_stress == doctest::Approx(crushed_stress).epsilon(1e-12));
+    CHECK(std::abs(broken.state.normal_stress) < p.compression_strength);
+    // Unloading opens it at the crushed length: ε_n = ε_n^p.
+    const double to_crushed = s.normal_plastic_strain - s.normal_strain;
+    CHECK(update_contact(p, length, broken.state, to_crushed * 0.999, 0.0).state.normal_stress < 0.0);
+    CHECK(update_contact(p, length, broken.state, to_crushed * 1.001, 0.0).state.normal_stress == 0.0);
+}

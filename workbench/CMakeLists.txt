@@ -16,6 +16,8 @@ add_library(rockdem_workbench
   report_common.cpp
   scenario.cpp
   session.cpp
+  study.cpp
+  sweep.cpp
   upscaling.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)

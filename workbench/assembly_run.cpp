@@ -35,7 +35,7 @@ void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks
         throw PresetError(scenario.file, "specimen.amplitude",
                           "expected a perturbation that leaves no two disks overlapping by more than R; configuration " +
                               std::to_string(index) + " (seed " + std::to_string(scenario.specimen.perturbation.seed + std::uint64_t(index)) +
-                              ") moves disks " + std::to_string(i) + " and " + std::to_string(j) + " " + format_number(overlap / mean_radius) +
+                              ") moves disks " + std::to_string(i) + " and " + std::to_string(j) + " " + format_number(std::round(overlap / mean_radius * 100.0) / 100.0) +
                               " R into each other (amplitude " + format_number(scenario.specimen.perturbation.amplitude) +
                               ", radius_scatter " + format_number(scenario.specimen.perturbation.radius_scatter) + "): lower them");
     }
@@ -203,7 +203,7 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) {
     // Every configuration's packing is checked before the first one runs.
     if (scenario.specimen.kind == "irregular")
-        for (int k = 1; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
+        for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     for (int k = 0; k < scenario.specimen.configurations; ++k)

@@ -10,6 +10,8 @@
 #include "preset_reader.h"
 #include "output_files.h"
 #include "scenario.h"
+#include "study.h"
+#include "sweep.h"
 
 #include <nlohmann/json.hpp>
 
@@ -84,51 +86,6 @@ double peak_rss_mb() {
 
 }  // namespace
 
-namespace {
-
-// One run into `folder`: outputs, report, and the curve in the loading sense for a family plot.
-struct RunOutcome {
-    std::string result;  // result.json
-    render::Series curve;
-};
-
-RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet) {
-    RunOutcome outcome;
-    const double sign = loading_sign(scenario);
-    const auto add_point = [&](double strain, double stress) {
-        outcome.curve.x.push_back(sign * strain * 1e3);
-        outcome.curve.y.push_back(sign * stress / 1e6);
-    };
-    if (scenario.specimen.is_assembly()) {
-        FrameRecorder frames(scenario, folder);
-        Progress progress(scenario.name, scenario.test.uniaxial.max_strain, quiet);
-        RunObserver observer;
-        observer.record = [&](const sim::MacroRow& row, const sim::Assembly& assembly) {
-            frames.record(row, assembly);
-            progress.update(row.step, row.strain, row.stress, row.broken_tension + row.broken_shear);
-        };
-        observer.finish = [&](const sim::Assembly& assembly) {
-            progress.finish();
-            frames.finish(assembly);
-        };
-        const AssemblyRun run = run_assembly(scenario, observer);
-        outcome.result = write_assembly_outputs(scenario, run, folder);
-        for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(r.strain, r.stress);
-    } else {
-        const MicroRun run = run_micro(scenario);
-        outcome.result = write_micro_outputs(scenario, run, folder);
-        for (const sim::MicroRow& r : run.curves.front().rows) add_point(r.strain, r.stress);
-    }
-    // The report last: it shows the pictures that are there.
-    std::vector<std::string> images;
-    for (const char* name : {"curve.png", "post_peak.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
-        if (fs::exists(folder / name)) images.push_back(name);
-    write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(outcome.result), images));
-    return outcome;
-}
-
-}  // namespace
-
 int run_command(const RunOptions& options) {
     const Scenario scenario = load_scenario(options.preset, options.overrides);
     const fs::path folder = output_folder(options.out, scenario.name, options.force);
@@ -140,108 +97,27 @@ int run_command(const RunOptions& options) {
 }
 
 int sweep_command(const SweepOptions& options) {
-    // The grid of --vary values; every member is validated before any work starts.
-    struct Axis {
-        std::string path;
-        std::vector<std::string> values;
-    };
-    std::vector<Axis> axes;
-    for (const std::string& vary : options.varies) {
-        const std::size_t eq = vary.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == vary.size())
-            throw PresetError("--vary " + vary, "", "expected PATH=V1,V2,…, e.g. material.tension.b2=-4e8,-2e8,0");
-        Axis axis{vary.substr(0, eq), {}};
-        std::string rest = vary.substr(eq + 1);
-        for (std::size_t start = 0;;) {
-            const std::size_t comma = rest.find(',', start);
-            axis.values.push_back(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
-        axes.push_back(axis);
-    }
-    struct Member {
-        std::string label;
-        std::vector<std::string> values;
-        Scenario scenario;
-    };
-    std::vector<Member> members;
-    std::vector<std::size_t> index(axes.size(), 0);
+    std::vector<SweepAxis> axes;
+    for (const std::string& vary : options.varies) axes.push_back(parse_vary(vary));
     const Scenario base = load_scenario(options.preset, options.overrides);
-    for (bool more = !axes.empty(); more;) {
-        std::vector<std::string> overrides = options.overrides, values;
-        std::string label;
-        for (std::size_t a = 0; a < axes.size(); ++a) {
-            overrides.push_back(axes[a].path + "=" + axes[a].values[index[a]]);
-            values.push_back(axes[a].values[index[a]]);
-            label += (label.empty() ? "" : ", ") + axes[a].path.substr(axes[a].path.rfind('.') + 1) + "=" + axes[a].values[index[a]];
-        }
-        try {
-            members.push_back({label, values, load_scenario(options.preset, overrides)});
-        } catch (const PresetError& e) {
-            // A bad value from --vary is reported as such.
-            for (std::size_t a = 0; a < axes.size(); ++a)
-                if (e.file() == "--set " + axes[a].path + "=" + axes[a].values[index[a]])
-                    throw PresetError("--vary " + axes[a].path + "=…" + axes[a].values[index[a]] + "…", e.path(), e.message());
-            throw;
-        }
-        more = false;
-        for (std::size_t a = axes.size(); a-- > 0;) {
-            if (++index[a] < axes[a].values.size()) { more = true; break; }
-            index[a] = 0;
-        }
-    }
-    if (members.empty()) throw PresetError("rockdem sweep", "", "expected at least one --vary PATH=V1,V2,…");
-
+    const std::vector<SweepMember> members = sweep_members(options.preset, axes, options.overrides);
     const fs::path folder = output_folder(options.out, base.name + "-sweep", options.force);
-    std::string combined = "member,strain,stress_pa\n";
-    std::string summary = "member,label";
-    for (const Axis& axis : axes) summary += "," + axis.path;
-    summary += ",young_modulus_pa,peak_stress_pa,strain_at_peak,post_peak_drop_fraction\n";
-    render::PlotSpec plot;
-    plot.title = base.name + ": sweep";
-    plot.x_label = "strain (‰)";
-    plot.y_label = base.test.kind == "compression" ? "compressive stress (MPa)" : "stress (MPa)";
-    std::string rows;
-    for (std::size_t m = 0; m < members.size(); ++m) {
-        const std::string name = "member_" + std::to_string(m);
-        if (!options.quiet) std::cout << "running " << name << ": " << members[m].label << "\n";
-        fs::create_directories(folder / name);
-        RunOutcome outcome = run_into(members[m].scenario, folder / name, options.quiet);
-        const nlohmann::json r = nlohmann::json::parse(outcome.result);
-        const double sign = loading_sign(base);
-        for (std::size_t k = 0; k < outcome.curve.x.size(); ++k)
-            combined += std::to_string(m) + "," + format_number(sign * outcome.curve.x[k] * 1e-3) + "," + format_number(sign * outcome.curve.y[k] * 1e6) + "\n";
-        const auto value = [&](const char* key) { return r.contains(key) && r[key].is_number() ? format_number(r[key].get<double>()) : std::string(); };
-        summary += std::to_string(m) + ",\"" + members[m].label + "\"";
-        for (const std::string& v : members[m].values) summary += "," + v;
-        summary += "," + value("young_modulus_pa") + "," + value("peak_stress_pa") + "," + value("strain_at_peak") + "," +
-                   value("post_peak_drop_fraction") + "\n";
-        outcome.curve.label = members[m].label;
-        outcome.curve.color = render::series_color(m);
-        plot.series.push_back(outcome.curve);
-        rows += "<tr><td><a href=\"" + name + "/report.html\">" + name + "</a></td><td>" + members[m].label + "</td><td>" +
-                (r["young_modulus_pa"].is_number() ? format_measure("young_modulus_pa", r["young_modulus_pa"].get<double>()) : "") +
-                "</td><td>" + format_measure("peak_stress_pa", r["peak_stress_pa"].get<double>()) + "</td><td>" +
-                format_measure("strain_at_peak", r["strain_at_peak"].get<double>()) + "</td><td>" +
-                (r["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", r["post_peak_drop_fraction"].get<double>()) : "—") +
-                "</td></tr>\n";
+    run_sweep(base, axes, members, folder, options.quiet);
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return 0;
+}
+
+int study_command(const StudyOptions& options) {
+    const Study study = load_study(options.file, options.overrides);
+    const fs::path folder = output_folder(options.out, study.name, options.force);
+    const StudyResult result = run_study(study, folder, options.quiet);
+    if (!options.quiet) {
+        for (std::size_t k = 0; k < study.cases.size(); ++k) {
+            const StudyPoint& p = result.points[k][result.shared];
+            std::printf("  %-44s at the shared setting: E %+.1f %%, peak %+.1f %% (coordination %.3f)\n", study.cases[k].label.c_str(),
+                        p.modulus_error_pct(), p.peak_error_pct(), p.coordination);
+        }
     }
-    write_file_atomically(folder / "sweep.csv", combined);
-    write_file_atomically(folder / "summary.csv", summary);
-    {
-        render::Canvas canvas(base.output.frame_width, base.output.frame_height);
-        ImDrawList* list = canvas.begin();
-        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
-        write_file_atomically(folder / "family.png", render::encode_png(canvas.finish()));
-    }
-    write_file_atomically(folder / "report.html",
-                          "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
-                              " sweep</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
-                              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style>"
-                              "</head><body>\n<h1>" + base.material.rock + ": sweep of " + base.name + "</h1>\n<img src=\"family.png\" alt=\"family\">\n"
-                              "<table><tr><th>member</th><th>values</th><th>E</th><th>peak</th><th>strain at peak</th><th>drop to</th></tr>\n" +
-                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p></body></html>\n");
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }
@@ -300,6 +176,29 @@ void bench_micromodels(const BenchOptions& options) {
     }
 }
 
+// A preset's whole run (every configuration, the post-peak branches it asks for), the median of `repeats`.
+void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int repeats) {
+    std::vector<double> times;
+    AssemblyRun run;
+    for (int k = 0; k < repeats; ++k) {
+        run = run_assembly(scenario);
+        times.push_back(run.wall_time_s);
+    }
+    std::int64_t steps = 0, disk_steps = 0, contact_steps = 0;
+    for (const AssemblyCurve& c : run.configurations) {
+        steps += c.result.steps;
+        disk_steps += c.result.steps * std::int64_t(c.disks);
+        contact_steps += c.result.steps * std::int64_t(c.contacts);
+    }
+    const AssemblyCurve& c = run.configurations.front();
+    const double t = median(times);
+    print_bench(options, {{"case", scenario.name + " (end to end)"}, {"disks", c.disks}, {"contacts", c.contacts},
+                          {"configurations", run.configurations.size()}, {"threads", scenario.solver.threads()}, {"steps", steps},
+                          {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", double(steps) / t},
+                          {"disk_steps_per_s", double(disk_steps) / t}, {"contact_updates_per_s", double(contact_steps) / t},
+                          {"peak_rss_mb", peak_rss_mb()}});
+}
+
 // Bonded square packings with the full elasto-plastic law (Kimachi, table 5), loaded in
 // traction in the elastic range: the steady cost of a step.
 void bench_assemblies(const BenchOptions& options) {
@@ -334,21 +233,12 @@ void bench_assemblies(const BenchOptions& options) {
                                   {"peak_rss_mb", peak_rss_mb()}});
         }
     }
-    // The 1250-disk Kimachi traction test end to end, as `rockdem run` does it.
-    std::vector<double> times;
-    AssemblyRun run;
-    for (int k = 0; k < (options.quick ? 1 : 3); ++k) {
-        run = run_assembly(base);
-        times.push_back(run.wall_time_s);
-    }
-    const AssemblyCurve& c = run.configurations.front();
-    const double t = median(times);
-    print_bench(options, {{"case", base.name + " (end to end)"}, {"disks", c.disks}, {"contacts", c.contacts},
-                          {"threads", base.solver.explicit_settings.threads}, {"steps", c.result.steps},
-                          {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", double(c.result.steps) / t},
-                          {"disk_steps_per_s", double(c.result.steps * std::int64_t(c.disks)) / t},
-                          {"contact_updates_per_s", double(c.result.steps * std::int64_t(c.contacts)) / t},
-                          {"peak_rss_mb", peak_rss_mb()}});
+    // The 1250-disk Kimachi traction test end to end, as `rockdem run` does it; the irregular
+    // presets (five configurations each, paper §7) too, but for the quick suite.
+    bench_end_to_end(options, base, options.quick ? 1 : 3);
+    if (options.quick) return;
+    for (const char* name : {"tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-traction"})
+        bench_end_to_end(options, load_scenario((fs::path(options.dir) / (std::string(name) + ".json")).string()), 3);
 }
 
 // The implicit solver against the explicit one on the same specimen and loading range (up to

@@ -48,7 +48,14 @@ struct CalibrateOptions {
     bool force = false, quiet = false;
 };
 
+struct StudyOptions {
+    std::string file, out;
+    std::vector<std::string> overrides;  // applied to every run after the study's own "set"
+    bool force = false, quiet = false;
+};
+
 int run_command(const RunOptions& options);
+int study_command(const StudyOptions& options);
 int calibrate_command(const CalibrateOptions& options);
 int sweep_command(const SweepOptions& options);
 int validate_command(const ValidateOptions& options);

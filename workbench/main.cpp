@@ -50,6 +50,14 @@ int main(int argc, char** argv) {
     sweep_cmd->add_flag("--force", sweep.force, "Write into an existing non-empty folder");
     sweep_cmd->add_flag("--quiet", sweep.quiet, "Print only the output folder");
 
+    StudyOptions study;
+    CLI::App* study_cmd = app.add_subcommand("study", "Run several presets over one grid against their laboratory targets (e.g. presets/studies/)");
+    study_cmd->add_option("file", study.file, "Study JSON file")->required();
+    study_cmd->add_option("--out", study.out, "Output folder (default out/<study name>)");
+    study_cmd->add_option("--set", study.overrides, "Override a preset field for every run: path=value");
+    study_cmd->add_flag("--force", study.force, "Write into an existing non-empty folder");
+    study_cmd->add_flag("--quiet", study.quiet, "Print only the output folder");
+
     WorkbenchOptions session;
     CLI::App* session_cmd = app.add_subcommand("workbench", "Interactive session: one command per line, a frame after each");
     session_cmd->add_option("preset", session.preset, "Preset JSON file to load first");
@@ -84,6 +92,7 @@ int main(int argc, char** argv) {
             return run_command(run);
         }
         if (*sweep_cmd) return sweep_command(sweep);
+        if (*study_cmd) return study_command(study);
         if (*calibrate_cmd) return calibrate_command(calibrate);
         if (*session_cmd) return workbench_command(session);
         if (*validate_cmd) return validate_command(validate);

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace rockdem::workbench {
+
+using nlohmann::json;
 
 PresetError::PresetError(const std::string& file, const std::string& path, const std::string& message)
     : std::runtime_error(file + (path.empty() ? "" : ": " + path) + ": " + message), file_(file), path_(path), message_(message) {}
@@ -188,6 +191,58 @@ void ObjectReader::finish() const {
         const std::string near = nearest_name(key, known);
         fail(key, "unknown field" + (near.empty() ? std::string() : " (did you mean \"" + path_of(near) + "\"?)"));
     }
+}
+
+namespace {
+
+constexpr int max_nesting = 64;
+
+// nlohmann-json has no depth limit: a deeply nested file could exhaust the stack.
+void check_nesting(const std::string& file, const std::string& text) {
+    int depth = 0, line = 1, column = 0;
+    bool in_string = false, escaped = false;
+    for (char c : text) {
+        ++column;
+        if (c == '\n') { ++line; column = 0; }
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+            continue;
+        }
+        if (c == '"') in_string = true;
+        else if (c == '{' || c == '[') {
+            if (++depth > max_nesting)
+                throw PresetError(file, "", "line " + std::to_string(line) + ", column " + std::to_string(column) +
+                                                ": nested deeper than " + std::to_string(max_nesting) + " levels");
+        } else if (c == '}' || c == ']') --depth;
+    }
+}
+
+}  // namespace
+
+nlohmann::json parse_json(const std::string& file, const std::string& text) {
+    check_nesting(file, text);
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: …".
+        std::string what = e.what();
+        const std::size_t at = what.find("at line");
+        throw PresetError(file, "", "not valid JSON: " + (at == std::string::npos ? what : what.substr(at)));
+    } catch (const json::exception& e) {
+        // e.g. "[json.exception.out_of_range.406] number overflow parsing '1e999'"
+        const std::string what = e.what();
+        throw PresetError(file, "", "not valid JSON: " + what.substr(what.find(']') + 2));
+    }
+}
+
+std::string read_text_file(const std::string& file, const std::string& what) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw PresetError(file, "", "cannot open " + what);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 }  // namespace rockdem::workbench

@@ -74,6 +74,11 @@ private:
     mutable std::set<std::string> read_;
 };
 
+// The JSON of `text` (from `file`), refusing malformed text and nesting deeper than 64 levels
+// with the place; the text of a file (PresetError "cannot open <what>").
+nlohmann::json parse_json(const std::string& file, const std::string& text);
+std::string read_text_file(const std::string& file, const std::string& what);
+
 std::string describe_json(const nlohmann::json& value);   // "the string \"abc\"", "the number 3" …
 std::string nearest_name(const std::string& name, const std::vector<std::string>& known);  // "" if none close
 

@@ -9,9 +9,7 @@ namespace rockdem::workbench {
 
 using nlohmann::json;
 
-namespace {
-
-std::string escape(const std::string& text) {
+std::string html_escape(const std::string& text) {
     std::string out;
     for (char c : text) {
         switch (c) {
@@ -25,11 +23,15 @@ std::string escape(const std::string& text) {
     return out;
 }
 
-std::string number(double v, const char* format = "%.4g") {
+std::string format_printf(double v, const char* format) {
     char b[64];
     std::snprintf(b, sizeof b, format, v);
     return b;
 }
+
+namespace {
+
+std::string number(double v, const char* format = "%.4g") { return format_printf(v, format); }
 
 struct Measure {
     const char* key;
@@ -66,13 +68,13 @@ std::string format_measure(const std::string& key, double value) {
 }
 
 std::string report_html(const Scenario& s, const json& r, const std::vector<std::string>& images) {
-    std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escape(s.name) +
+    std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + html_escape(s.name) +
                        "</title>\n<style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto;"
                        "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
                        "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
                        ".bad{color:#b00}.ok{color:#070}</style></head><body>\n";
-    html += "<h1>" + escape(s.material.rock) + ": " + escape(s.test.kind) + " (" + escape(s.specimen.kind) + ")</h1>\n";
-    html += "<p><b>" + escape(s.name) + "</b> — " + escape(s.description) + "<br>Parameters: " + escape(s.source) + "</p>\n";
+    html += "<h1>" + html_escape(s.material.rock) + ": " + html_escape(s.test.kind) + " (" + html_escape(s.specimen.kind) + ")</h1>\n";
+    html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
 
     html += "<h2>Measures against the laboratory</h2>\n<table>\n" + row({"measure", "rockdem", "target", "error"}, true);
     const json& targets = r.contains("targets") ? r["targets"] : json::object();
@@ -96,12 +98,12 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                                         number(c["strain"].get<double>() * 1e3) + " ‰",
                      "", ""});
     }
-    html += "</table>\n<p>Targets: " + escape(s.targets_source.empty() ? "none" : s.targets_source) + "</p>\n";
+    html += "</table>\n<p>Targets: " + html_escape(s.targets_source.empty() ? "none" : s.targets_source) + "</p>\n";
     if (r.contains("statistics")) {
         html += "<h3>Scatter over " + std::to_string(r["configurations"].size()) + " configurations</h3>\n<table>\n" +
                 row({"measure", "mean", "standard deviation", "min", "max"}, true);
         for (const auto& [key, st] : r["statistics"].items())
-            html += row({escape(key), format_measure(key, st["mean"].get<double>()), format_measure(key, st["standard_deviation"].get<double>()),
+            html += row({html_escape(key), format_measure(key, st["mean"].get<double>()), format_measure(key, st["standard_deviation"].get<double>()),
                          format_measure(key, st["min"].get<double>()), format_measure(key, st["max"].get<double>())});
         html += "</table>\n";
     }
@@ -110,8 +112,8 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         // solver.compare: the same specimen by the other solver (the curve plot shows both).
         const json& c = r["comparison"];
         const auto ratio = [&](const char* key) { return c.contains(key) && c[key].is_number() ? number(c[key].get<double>(), "%.4f") : std::string("—"); };
-        html += "<h2>" + escape(s.solver.kind) + " against the " + escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
-                row({"measure", escape(s.solver.kind), escape(c["solver"].get<std::string>()), "ratio"}, true);
+        html += "<h2>" + html_escape(s.solver.kind) + " against the " + html_escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
+                row({"measure", html_escape(s.solver.kind), html_escape(c["solver"].get<std::string>()), "ratio"}, true);
         for (const char* key : {"young_modulus_pa", "peak_stress_pa"}) {
             if (!r[key].is_number() || !c[key].is_number()) continue;
             html += row({key == std::string("peak_stress_pa") ? "peak stress" : "Young's modulus", format_measure(key, r[key].get<double>()),
@@ -132,7 +134,7 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                 row({"branch", "solver", "peak", "drop to", "final", "largest difference to the micromodel"}, true);
         for (const char* name : {"homogeneous", "localized"}) {
             const json& c = b[name];
-            html += row({name, escape(c["solver"].get<std::string>()), format_measure("peak_stress_pa", c["peak_stress_pa"].get<double>()),
+            html += row({name, html_escape(c["solver"].get<std::string>()), format_measure("peak_stress_pa", c["peak_stress_pa"].get<double>()),
                          c["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", c["post_peak_drop_fraction"].get<double>()) : "—",
                          format_measure("final_stress_fraction", c["final_stress_fraction"].get<double>()),
                          number(c["max_difference_to_micromodel_pct"].get<double>(), "%.3g") + " % of peak"});
@@ -152,7 +154,7 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                                     : image == "key_final.png"   ? "At the end: open and broken contacts"
                                     : image == "animation.gif"   ? "The run"
                                                                  : image;
-        html += "<h2>" + escape(caption) + "</h2>\n<img src=\"" + escape(image) + "\" alt=\"" + escape(caption) + "\">\n";
+        html += "<h2>" + html_escape(caption) + "</h2>\n<img src=\"" + html_escape(image) + "\" alt=\"" + html_escape(caption) + "\">\n";
     }
 
     const sim::ContactParams& p = s.material.contact;
@@ -165,10 +167,10 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
     html += row({"tension: σ<sub>T</sub>; H", mpa(p.tension_strength) + "; " + branch(p.tension)});
     html += row({"compression: σ<sub>C</sub>; H", mpa(p.compression_strength) + "; " + branch(p.compression)});
     html += row({"shear: ñ(p) = η(c + p); H", "c " + mpa(p.cohesion) + ", η " + number(p.friction) + ", p read " +
-                                                  escape(shear_pressure_name(p.shear_pressure)) + "; " + branch(p.shear)});
+                                                  html_escape(shear_pressure_name(p.shear_pressure)) + "; " + branch(p.shear)});
     html += row({"cut-offs g<sub>n,crit</sub>, g<sub>t,crit</sub>", number(p.normal_cutoff * 1e3) + " mm, " + number(p.tangential_cutoff * 1e3) + " mm"});
     html += row({"density", number(s.material.density) + " kg/m³"});
-    std::string specimen = escape(s.specimen.kind) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
+    std::string specimen = html_escape(s.specimen.kind) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
     if (s.specimen.is_assembly())
         specimen += ", " + std::to_string(s.specimen.columns) + " × " + std::to_string(s.specimen.rows) + ", bond tolerance " +
                     number(s.specimen.bond_tolerance) + " R̄";
@@ -176,9 +178,9 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         specimen += ", " + number(s.specimen.perturbation.fraction * 100.0) + " % of the free disks moved by up to " +
                     number(s.specimen.perturbation.amplitude) + " R" + (s.specimen.keep_lattice_bonds ? ", every lattice bond kept" : "");
     html += row({"specimen", specimen});
-    std::string test = escape(s.test.kind) + ", strain rate " + number(s.test.strain_rate) + " /s";
+    std::string test = html_escape(s.test.kind) + ", strain rate " + number(s.test.strain_rate) + " /s";
     if (s.specimen.is_assembly())
-        test += ", " + escape(s.test.loading) + " (lateral " + escape(s.test.lateral) + "), explicit solver: local damping " +
+        test += ", " + html_escape(s.test.loading) + " (lateral " + html_escape(s.test.lateral) + "), explicit solver: local damping " +
                 number(s.solver.explicit_settings.local_damping) + ", safety " + number(s.solver.explicit_settings.safety) +
                 ", time step " + (r.contains("time_step_s") ? number(r["time_step_s"].get<double>()) + " s" : std::string("—"));
     html += row({"test", test});
@@ -186,13 +188,13 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
 
     const json& v = r["provenance"];
     html += "<h2>Provenance</h2>\n<table>\n";
-    html += row({"rockdem", escape(v["rockdem_version"].get<std::string>()) + ", commit " + escape(v["git_commit"].get<std::string>())});
-    html += row({"preset", escape(v["preset_file"].get<std::string>()) + " (hash " + escape(v["preset_hash"].get<std::string>()) +
+    html += row({"rockdem", html_escape(v["rockdem_version"].get<std::string>()) + ", commit " + html_escape(v["git_commit"].get<std::string>())});
+    html += row({"preset", html_escape(v["preset_file"].get<std::string>()) + " (hash " + html_escape(v["preset_hash"].get<std::string>()) +
                                "); the exact preset that ran: <a href=\"preset.json\">preset.json</a>"});
     if (s.specimen.kind == "irregular" || s.specimen.kind == "random") html += row({"seed", std::to_string(s.specimen.perturbation.seed)});
     html += row({"threads", std::to_string(v["threads"].get<int>())});
     html += row({"run time", number(r["wall_time_s"].get<double>(), "%.3g") + " s, " + std::to_string(r["steps"].get<long long>()) + " steps"});
-    html += row({"machine", escape(v["machine"].get<std::string>())});
+    html += row({"machine", html_escape(v["machine"].get<std::string>())});
     html += "</table>\n<p>Data: <a href=\"curve.csv\">curve.csv</a>, <a href=\"result.json\">result.json</a></p>\n</body></html>\n";
     return html;
 }

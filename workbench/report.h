@@ -19,4 +19,7 @@ std::string report_html(const Scenario& scenario, const nlohmann::json& result, 
 // How a measure is shown in the report: "3.499 MPa", "4.82 GPa", "0.726 ‰", "23.6 %".
 std::string format_measure(const std::string& key, double value);
 
+std::string html_escape(const std::string& text);  // <, >, & and " as entities
+std::string format_printf(double value, const char* format);  // one number through a printf format
+
 }  // namespace rockdem::workbench

@@ -44,46 +44,7 @@ const std::string& shear_pressure_name(sim::ShearPressure reading) { return shea
 
 namespace {
 
-constexpr int max_nesting = 64;
 constexpr double max_steps = 5e7;
-
-// nlohmann-json has no depth limit: a deeply nested file could exhaust the stack.
-void check_nesting(const std::string& file, const std::string& text) {
-    int depth = 0, line = 1, column = 0;
-    bool in_string = false, escaped = false;
-    for (char c : text) {
-        ++column;
-        if (c == '\n') { ++line; column = 0; }
-        if (in_string) {
-            if (escaped) escaped = false;
-            else if (c == '\\') escaped = true;
-            else if (c == '"') in_string = false;
-            continue;
-        }
-        if (c == '"') in_string = true;
-        else if (c == '{' || c == '[') {
-            if (++depth > max_nesting)
-                throw PresetError(file, "", "line " + std::to_string(line) + ", column " + std::to_string(column) +
-                                                ": nested deeper than " + std::to_string(max_nesting) + " levels");
-        } else if (c == '}' || c == ']') --depth;
-    }
-}
-
-json parse_json(const std::string& file, const std::string& text) {
-    check_nesting(file, text);
-    try {
-        return json::parse(text);
-    } catch (const json::parse_error& e) {
-        // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: …".
-        std::string what = e.what();
-        const std::size_t at = what.find("at line");
-        throw PresetError(file, "", "not valid JSON: " + (at == std::string::npos ? what : what.substr(at)));
-    } catch (const json::exception& e) {
-        // e.g. "[json.exception.out_of_range.406] number overflow parsing '1e999'"
-        const std::string what = e.what();
-        throw PresetError(file, "", "not valid JSON: " + what.substr(what.find(']') + 2));
-    }
-}
 
 struct Override {
     std::string path;
@@ -396,11 +357,7 @@ Scenario parse_scenario(const std::string& name, const std::string& text, const 
 }
 
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw PresetError(file, "", "cannot open the preset file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_scenario(file, text.str(), overrides);
+    return parse_scenario(file, read_text_file(file, "the preset file"), overrides);
 }
 
 Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member) {

@@ -1,0 +1,46 @@
+// Runs into output folders: one preset (`rockdem run`), a grid of one preset's variants
+// (`rockdem sweep`), shared by the study of several presets over one grid (study.h).
+#pragma once
+
+#include "render/plot.h"
+#include "scenario.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+// One run into `folder`: outputs, report, and the curve in the loading sense for a family plot.
+struct RunOutcome {
+    std::string result;  // result.json
+    render::Series curve;
+};
+RunOutcome run_into(const Scenario& scenario, const std::filesystem::path& folder, bool quiet);
+
+// One axis of a grid: a preset path and its values (JSON text; a bare word is a string).
+struct SweepAxis {
+    std::string path;
+    std::vector<std::string> values;
+};
+SweepAxis parse_vary(const std::string& vary);  // PATH=V1,V2,…
+
+struct SweepMember {
+    std::string label;                // "b2=-8e8, b4=-5000"
+    std::vector<std::string> values;  // one per axis
+    Scenario scenario;
+};
+
+// Every point of the grid over `axes` (the last axis fastest), each validated before any work;
+// a bad value is reported as coming from --vary.
+std::vector<SweepMember> sweep_members(const std::string& preset, const std::vector<SweepAxis>& axes,
+                                       const std::vector<std::string>& overrides);
+
+// Runs every member into folder/member_N/ and writes summary.csv, sweep.csv, family.png and
+// report.html there; returns each member's result.json.
+std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
+                                      const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet);
+
+}  // namespace rockdem::workbench

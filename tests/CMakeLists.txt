@@ -113,8 +113,27 @@ add_test(NAME cli_sweep_refuses_bad_value
                  "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=1,0"
                  "-DEXPECT=--vary material.tension.b5=…0…: material.tension.b5: expected a number > 0"
                  -DOUT=${test_out}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+# The paper's §7 map made small: two rocks, two readings, two bond tolerances.
+add_test(NAME cli_study
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DSTUDY=${PROJECT_SOURCE_DIR}/tests/data/small-packing-study.json
+                 -DOUT=${test_out}/study -DROWS=8 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_study.cmake)
+add_test(NAME cli_study_refuses_bad_case
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=study;${PROJECT_SOURCE_DIR}/tests/data/bad-study.json;--out;${test_out}/study-refused"
+                 "-DEXPECT=bad-study.json: cases[0].preset: expected a preset file, found no file at"
+                 -DOUT=${test_out}/study-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_refuses_overlapping_packing
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-irregular-traction.json;--out;${test_out}/overlap-refused;--set;specimen.amplitude=0.9;--set;specimen.fraction=1"
+                 "-DEXPECT=specimen.amplitude: expected a perturbation that leaves no two disks overlapping by more than R; configuration 0"
+                 -DOUT=${test_out}/overlap-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+# A regular preset draws both post-peak branches beside the micromodel.
+add_test(NAME cli_run_post_peak_branches
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/tako-sandstone-regular-traction.json
+                 "-DSET=specimen.columns=6;specimen.rows=12;output.frames=0" "-DREPORT_HAS=post_peak.png"
+                 -DOUT=${test_out}/post-peak -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
 add_test(NAME cli_usage COMMAND rockdem)
-set_tests_properties(cli_usage PROPERTIES PASS_REGULAR_EXPRESSION "Subcommands:.*run.*sweep.*validate.*presets.*bench")
+set_tests_properties(cli_usage PROPERTIES PASS_REGULAR_EXPRESSION "Subcommands:.*run.*sweep.*study.*validate.*presets.*bench")
 # The interactive session from a script: a frame per command; the script's deliberate typo
 # makes the exit status 1 and is reported on stderr.
 add_test(NAME cli_workbench_script

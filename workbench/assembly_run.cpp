@@ -200,10 +200,13 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 
 }  // namespace
 
+void check_packings(const Scenario& scenario) {
+    if (scenario.specimen.kind != "irregular") return;
+    for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
+}
+
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) {
-    // Every configuration's packing is checked before the first one runs.
-    if (scenario.specimen.kind == "irregular")
-        for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
+    check_packings(scenario);
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     for (int k = 0; k < scenario.specimen.configurations; ++k)

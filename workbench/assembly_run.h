@@ -34,6 +34,8 @@ struct BuiltSpecimen {
 // packing whose perturbation makes two disks overlap by more than the mean radius is refused
 // (PresetError on specimen.amplitude).
 BuiltSpecimen build_specimen(const Scenario& scenario, int index);
+// Builds every configuration's packing, so that one that cannot be built is refused before any run.
+void check_packings(const Scenario& scenario);
 
 struct AssemblyCurve {
     sim::UniaxialResult result;

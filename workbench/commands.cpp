@@ -88,6 +88,7 @@ double peak_rss_mb() {
 
 int run_command(const RunOptions& options) {
     const Scenario scenario = load_scenario(options.preset, options.overrides);
+    if (scenario.specimen.is_assembly()) check_packings(scenario);
     const fs::path folder = output_folder(options.out, scenario.name, options.force);
     if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
     const RunOutcome outcome = run_into(scenario, folder, options.quiet);
@@ -109,8 +110,9 @@ int sweep_command(const SweepOptions& options) {
 
 int study_command(const StudyOptions& options) {
     const Study study = load_study(options.file, options.overrides);
+    const auto members = study_members(study);  // every grid point validated before any work
     const fs::path folder = output_folder(options.out, study.name, options.force);
-    const StudyResult result = run_study(study, folder, options.quiet);
+    const StudyResult result = run_study(study, members, folder, options.quiet);
     if (!options.quiet) {
         for (std::size_t k = 0; k < study.cases.size(); ++k) {
             const StudyPoint& p = result.points[k][result.shared];

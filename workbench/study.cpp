@@ -170,10 +170,14 @@ void write_map(const Study& study, std::size_t k, const std::vector<StudyPoint>&
 
 }  // namespace
 
-StudyResult run_study(const Study& study, const fs::path& folder, bool quiet) {
-    std::vector<std::vector<StudyPoint>> points;
+std::vector<std::vector<SweepMember>> study_members(const Study& study) {
     std::vector<std::vector<SweepMember>> members;
-    for (const StudyCase& c : study.cases) members.push_back(sweep_members(c.preset, study.axes, study.overrides));  // all validated first
+    for (const StudyCase& c : study.cases) members.push_back(sweep_members(c.preset, study.axes, study.overrides));
+    return members;
+}
+
+StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMember>>& members, const fs::path& folder, bool quiet) {
+    std::vector<std::vector<StudyPoint>> points;
     for (std::size_t k = 0; k < study.cases.size(); ++k) {
         if (!quiet) std::cout << "case " << k << ": " << study.cases[k].label << " (" << members[k].size() << " grid points)\n";
         const fs::path case_folder = folder / ("case_" + std::to_string(k));

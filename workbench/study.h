@@ -53,8 +53,12 @@ struct StudyResult {
 };
 StudyResult choose(const Study& study, std::vector<std::vector<StudyPoint>> points);
 
+// Every case's grid points, each a validated preset ([case][grid point]).
+std::vector<std::vector<SweepMember>> study_members(const Study& study);
+
 // Runs every case's grid into folder/case_K/ (a sweep each), then writes study.csv,
 // result.json, map_K.png per case and report.html into `folder`.
-StudyResult run_study(const Study& study, const std::filesystem::path& folder, bool quiet);
+StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMember>>& members,
+                      const std::filesystem::path& folder, bool quiet);
 
 }  // namespace rockdem::workbench

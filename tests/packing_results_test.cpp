@@ -5,6 +5,7 @@
 #include "paper_sets.h"
 #include "sim/contact_law.h"
 #include "workbench/preset_reader.h"
+#include "workbench/study.h"
 
 #include <doctest/doctest.h>
 
@@ -170,5 +171,52 @@ TEST_CASE("post-peak: the square lattice's homogeneous branch is the micromodel 
             const double strength = sign > 0 ? p.tension_strength : p.compression_strength;
             CHECK(localized.metrics.peak_stress == doctest::Approx(strength / 2).epsilon(solver == "explicit" ? 1e-3 : 1e-6));
         }
+    }
+}
+
+TEST_CASE("study: each case's best grid point, and the shared one that is best for every shared case at once") {
+    workbench::Study study;
+    study.cases = {{"a", "", true}, {"b", "", true}, {"c", "", false}};
+    study.axes = {{"specimen.amplitude", {"0.05", "0.15", "0.3"}}};
+    const auto point = [](double modulus_error_pct, double peak_error_pct) {
+        workbench::StudyPoint p;
+        p.modulus_target = p.peak_target = 100.0;
+        p.modulus = 100.0 + modulus_error_pct;
+        p.peak = 100.0 + peak_error_pct;
+        return p;
+    };
+    // Scores max(|E error|/10, |peak error|/5): a = 0.5, 2, 3; b = 4, 1.2, 0.2; c = 0.1, 9, 9.
+    const workbench::StudyResult r = workbench::choose(study, {{point(5, 0), point(20, 0), point(0, 15)},
+                                                               {point(40, 0), point(0, 6), point(2, 0)},
+                                                               {point(1, 0), point(90, 0), point(0, 45)}});
+    CHECK(r.best == std::vector<std::size_t>{0, 2, 0});
+    CHECK(r.shared == 1);  // worst of a and b: 4, 2, 3 — c does not count
+    CHECK(r.points[0][2].score(study) == doctest::Approx(3.0));
+    CHECK(r.points[1][1].peak_error_pct() == doctest::Approx(6.0));
+}
+
+TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak within 5 % of the laboratory, with the lattice's E") {
+    struct Case {
+        const char* preset;
+        double laboratory_peak;
+    };
+    for (const Case c : {Case{"tako-sandstone-irregular-traction", 3.0e6}, Case{"akiyoshi-marble-irregular-traction", 2.6e6},
+                         Case{"akiyoshi-marble-irregular-compression", 67e6}}) {
+        const std::string name = c.preset;
+        CAPTURE(name);
+        const workbench::Scenario s = preset(name, {"specimen.configurations=2", "output.frames=0"});
+        const workbench::AssemblyRun run = workbench::run_assembly(s);
+        double peak = 0.0, modulus = 0.0;
+        for (const auto& k : run.configurations) {
+            peak += k.metrics.peak_stress / double(run.configurations.size());
+            modulus += *k.metrics.young_modulus / double(run.configurations.size());
+            CHECK(k.bonds.lost == 0);
+        }
+        MESSAGE(name << ": peak " << peak / 1e6 << " MPa (" << 100 * (peak / c.laboratory_peak - 1) << " %), E " << modulus / 1e9
+                         << " GPa (" << 100 * (modulus / s.targets.at("young_modulus_pa") - 1) << " % of the laboratory's)");
+        CHECK(peak == doctest::Approx(c.laboratory_peak).epsilon(0.05));
+        // The stiffness the paper's lowered E_n reached is not: the packing is as stiff as the
+        // lattice (docs/packing-results.md). A generator that gets it must change this line.
+        CHECK(modulus == doctest::Approx(s.material.contact.normal_modulus).epsilon(0.01));
     }
 }

@@ -154,6 +154,9 @@ void print_bench(const BenchOptions& options, const nlohmann::json& line) {
     std::printf("\n");
 }
 
+// --case: a case runs when its name contains the given text (all of them without it).
+bool wanted(const BenchOptions& options, const std::string& name) { return name.find(options.only) != std::string::npos; }
+
 double median(std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
@@ -162,7 +165,7 @@ double median(std::vector<double> v) {
 void bench_micromodels(const BenchOptions& options) {
     for (const fs::path& file : preset_files(options.dir)) {
         const Scenario s = load_scenario(file.string());
-        if (s.specimen.kind != "micromodel" || !s.test.families.empty()) continue;
+        if (s.specimen.kind != "micromodel" || !s.test.families.empty() || !wanted(options, s.name)) continue;
         std::vector<double> times;
         MicroRun run;
         for (int k = 0; k < options.repeat; ++k) {
@@ -180,6 +183,8 @@ void bench_micromodels(const BenchOptions& options) {
 
 // A preset's whole run (every configuration, the post-peak branches it asks for), the median of `repeats`.
 void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int repeats) {
+    const std::string name = scenario.name + " (end to end)";
+    if (!wanted(options, name)) return;
     std::vector<double> times;
     AssemblyRun run;
     for (int k = 0; k < repeats; ++k) {
@@ -194,7 +199,7 @@ void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int
     }
     const AssemblyCurve& c = run.configurations.front();
     const double t = median(times);
-    print_bench(options, {{"case", scenario.name + " (end to end)"}, {"disks", c.disks}, {"contacts", c.contacts},
+    print_bench(options, {{"case", name}, {"disks", c.disks}, {"contacts", c.contacts},
                           {"configurations", run.configurations.size()}, {"threads", scenario.solver.threads()}, {"steps", steps},
                           {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", double(steps) / t},
                           {"disk_steps_per_s", double(disk_steps) / t}, {"contact_updates_per_s", double(contact_steps) / t},
@@ -209,6 +214,8 @@ void bench_assemblies(const BenchOptions& options) {
     std::vector<Case> cases = {{25, 50, 2000}, {100, 200, 300}, {316, 633, 100}};
     if (options.quick) cases = {{25, 50, 200}, {100, 200, 20}};
     for (const Case& c : cases) {
+        const std::string name = "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction";
+        if (!wanted(options, name)) continue;
         for (int threads : {1, 2}) {
             Scenario s = base;
             s.specimen.columns = c.columns;
@@ -227,7 +234,7 @@ void bench_assemblies(const BenchOptions& options) {
             }
             const double t = median(times);
             const double rate = double(c.steps) / t;
-            print_bench(options, {{"case", "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction"},
+            print_bench(options, {{"case", name},
                                   {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
                                   {"threads", threads}, {"steps", c.steps}, {"median_wall_s", t}, {"steps_per_s", rate},
                                   {"disk_steps_per_s", rate * double(built.assembly.disks.size())},
@@ -253,6 +260,8 @@ void bench_implicit(const BenchOptions& options) {
     if (options.quick) cases = {{"tako-sandstone-irregular-traction", 2.5e-4, 10, 20}};
     for (const Case& c : cases) {
         const std::string size = std::to_string(c.columns) + "x" + std::to_string(c.rows);
+        const std::string name = std::string(c.preset) + "-" + size + " implicit to " + format_number(c.max_strain * 1e3) + " permille";
+        if (!wanted(options, name)) continue;
         std::vector<std::string> overrides = {"specimen.columns=" + std::to_string(c.columns), "specimen.rows=" + std::to_string(c.rows),
                                               "test.max_strain=" + format_number(c.max_strain), "output.frames=0"};
         if (std::string(c.preset).find("irregular") != std::string::npos) overrides.push_back("specimen.configurations=1");
@@ -265,7 +274,7 @@ void bench_implicit(const BenchOptions& options) {
         const AssemblyCurve& i = implicit_run.configurations.front();
         const double t = implicit_run.wall_time_s;
         const double load_steps = double(i.result.steps);
-        print_bench(options, {{"case", std::string(c.preset) + "-" + size + " implicit to " + format_number(c.max_strain * 1e3) + " permille"},
+        print_bench(options, {{"case", name},
                               {"disks", i.disks}, {"contacts", i.contacts}, {"threads", 1}, {"steps", i.result.steps},
                               {"median_wall_s", t}, {"steps_per_s", load_steps / t},
                               {"contact_updates_per_s", double(i.result.evaluations) * double(i.contacts) / t},
@@ -288,6 +297,8 @@ void bench_rendering(const BenchOptions& options) {
     std::vector<Case> cases = {{25, 50}, {316, 316}};
     if (options.quick) cases = {{25, 50}};
     for (const Case& c : cases) {
+        const std::string name = "frame-1920x1080-" + std::to_string(c.columns * c.rows) + "-disks";
+        if (!wanted(options, name)) continue;
         Scenario s = base;
         s.specimen.columns = c.columns;
         s.specimen.rows = c.rows;
@@ -309,7 +320,7 @@ void bench_rendering(const BenchOptions& options) {
             if (k > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());  // k = 0 compiles shaders
         }
         const double t = median(times);
-        const nlohmann::json line = {{"case", "frame-1920x1080-" + std::to_string(built.assembly.disks.size()) + "-disks"},
+        const nlohmann::json line = {{"case", name},
                                      {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
                                      {"threads", 1}, {"steps", int(times.size())}, {"steps_per_s", 1.0 / t},
                                      {"contact_updates_per_s", 0.0}, {"ms_per_frame", t * 1e3}, {"png_bytes", bytes},

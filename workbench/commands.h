@@ -36,6 +36,7 @@ struct BenchOptions {
     bool json = false;
     bool quick = false;  // small cases only (for the test suite)
     int repeat = 21;
+    std::string only;    // --case: only the cases whose name contains this
     std::string dir = ROCKDEM_PRESET_DIR;
 };
 

@@ -131,8 +131,8 @@ std::string packing_template(const Scenario& micro, const std::string& kind, con
                                {"thickness", micro.specimen.thickness}, {"bond_tolerance", 0.1}};
     if (kind == "irregular") {
         // The paper's perturbed square lattice (as the bundled Tako and Akiyoshi presets).
-        specimen.update({{"lattice", "square"}, {"bond_tolerance", 0.2}, {"seed", 1}, {"amplitude", 0.15}, {"fraction", 0.5},
-                         {"configurations", 5}});
+        specimen.update({{"lattice", "square"}, {"bond_tolerance", 0.45}, {"keep_lattice_bonds", true}, {"seed", 1}, {"amplitude", 0.05},
+                         {"fraction", 0.5}, {"configurations", 5}});
     } else if (kind == "random") {
         specimen.update({{"radius_spread", 0.3}, {"seed", 1}, {"configurations", 5}});
     } else if (kind != "square" && kind != "hexagonal") {

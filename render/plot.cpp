@@ -117,7 +117,13 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
     if (y_lo < 0.0) y_lo -= y_pad;
 
     const float body = fonts.body->FontSize;
-    const ImVec2 a(min.x + 4.5f * body, min.y + 2.2f * body), b(max.x - 1.0f * body, max.y - 3.2f * body);
+    std::vector<std::pair<std::string, ImU32>> entries;
+    for (const Series& s : plot.series) if (!s.label.empty()) entries.emplace_back(s.label, s.color);
+    for (const Level& l : plot.levels) if (!l.label.empty()) entries.emplace_back(l.label, l.color);
+    float legend_width = 0.0f;
+    for (const auto& [label, color] : entries) legend_width = std::max(legend_width, fonts.body->CalcTextSizeA(body, 1e9f, 0.0f, label.c_str()).x);
+    const float right = plot.legend_outside && !entries.empty() ? legend_width + 4.5f * body : 1.0f * body;
+    const ImVec2 a(min.x + 4.5f * body, min.y + 2.2f * body), b(max.x - right, max.y - 3.2f * body);
     const auto px = [&](double x) { return a.x + float((x - x_lo) / (x_hi - x_lo)) * (b.x - a.x); };
     const auto py = [&](double y) { return b.y - float((y - y_lo) / (y_hi - y_lo)) * (b.y - a.y); };
 
@@ -150,7 +156,9 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
         points.reserve(s.x.size());
         for (std::size_t k = 0; k < s.x.size(); ++k) points.emplace_back(px(s.x[k]), py(s.y[k]));
         if (s.points) {
-            for (const ImVec2& p : points) list->AddCircleFilled(p, 0.3f * body, s.color);
+            // Each later series a smaller dot, so points that coincide show as rings.
+            const float radius = std::max(0.12f, 0.42f - 0.08f * float(&s - plot.series.data())) * body;
+            for (const ImVec2& p : points) list->AddCircleFilled(p, radius, s.color);
         } else if (s.dashed) {
             for (std::size_t k = 0; k + 1 < points.size(); k += 2) list->AddLine(points[k], points[k + 1], s.color, s.thickness);
         } else if (points.size() > 1) {
@@ -164,15 +172,11 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
     }
     list->PopClipRect();
 
-    // Legend, top right inside the axes.
-    float y = a.y + 0.5f * body, width = 0.0f;
-    std::vector<std::pair<std::string, ImU32>> entries;
-    for (const Series& s : plot.series) if (!s.label.empty()) entries.emplace_back(s.label, s.color);
-    for (const Level& l : plot.levels) if (!l.label.empty()) entries.emplace_back(l.label, l.color);
-    for (const auto& [label, color] : entries) width = std::max(width, fonts.body->CalcTextSizeA(body, 1e9f, 0.0f, label.c_str()).x);
+    // Legend, top right inside the axes (or right of them).
+    float y = a.y + 0.5f * body;
     if (!entries.empty()) {
-        const float x = b.x - width - 3.2f * body;
-        list->AddRectFilled(ImVec2(x - 0.4f * body, y - 0.3f * body), ImVec2(b.x - 0.4f * body, y + (float(entries.size()) * 1.3f) * body),
+        const float x = plot.legend_outside ? b.x + 1.2f * body : b.x - legend_width - 3.2f * body;
+        list->AddRectFilled(ImVec2(x - 0.4f * body, y - 0.3f * body), ImVec2(x + legend_width + 2.8f * body, y + (float(entries.size()) * 1.3f) * body),
                             IM_COL32(255, 255, 255, 230));
         for (const auto& [label, color] : entries) {
             list->AddLine(ImVec2(x, y + 0.55f * body), ImVec2(x + 1.8f * body, y + 0.55f * body), color, 3.0f);

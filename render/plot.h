@@ -36,6 +36,7 @@ struct Level {  // a horizontal reference line, e.g. a laboratory value
 struct PlotSpec {
     std::string title, x_label, y_label;
     bool x_from_zero = true;  // the x axis starts at 0 (strain); false: at the data's smallest x
+    bool legend_outside = false;  // the legend right of the axes instead of over them (scatter maps)
     std::vector<Series> series;
     std::vector<Marker> markers;
     std::vector<Level> levels;

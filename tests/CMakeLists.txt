@@ -15,7 +15,9 @@ add_executable(rockdem_tests
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(rockdem_tests)
+# Labels: the doctest cases of the "slow" suite (seconds each) carry `slow`, the command-line
+# tests `cli`: `ctest -LE slow` is the quick tier, `ctest -L cli` the program as users run it.
+doctest_discover_tests(rockdem_tests ADD_LABELS 1)
 
 # The program as a user runs it.
 set(test_out ${CMAKE_CURRENT_BINARY_DIR}/out)
@@ -141,3 +143,6 @@ add_test(NAME cli_workbench_script
                  "-DARGS=workbench;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json;--script;${PROJECT_SOURCE_DIR}/tests/data/session.txt;--frames;${test_out}/session"
                  "-DEXPECT=line 9: unknown command \"stpe\" (did you mean \"step\"?)" -DOUT=${test_out}/never
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+
+get_property(cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${cli_tests} PROPERTIES LABELS cli)

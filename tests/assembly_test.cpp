@@ -160,7 +160,7 @@ TEST_CASE("random dense packing by deposition: no overlaps, every disk supported
     CHECK(workbench::build_specimen(s, 0).assembly.disks.x == d.x);
 }
 
-TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1 %") {
+TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1 %" * doctest::test_suite("slow")) {
     for (const char* name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression-platens"}) {
         CAPTURE(name);
         const workbench::Scenario s = preset(name);

@@ -35,7 +35,7 @@ sim::Assembly two_disk_assembly(double radius) {
 
 }  // namespace
 
-TEST_CASE("implicit, square packing: E = E_n and nu = 0 to 0.1 %, the peak lands on sigma_T/2") {
+TEST_CASE("implicit on the square packing: E = E_n and nu = 0 to 0.1 % and the peak lands on sigma_T/2" * doctest::test_suite("slow")) {
     const workbench::Scenario s = preset("kimachi-sandstone-regular-traction", {"solver.kind=implicit", "test.max_strain=8e-4"});
     const auto run = only(workbench::run_assembly(s));
     CHECK(std::abs(*run.metrics.young_modulus / s.material.contact.normal_modulus - 1.0) < 1e-3);
@@ -151,7 +151,7 @@ TEST_CASE("implicit: a chain with one weak contact snaps back, and opening contr
     CHECK(worst < 1e-6 * exact_peak_delta);
 }
 
-TEST_CASE("implicit against explicit: E within 1 %, peak within 2 %, pre-peak curves within 1 % (10 x 20 specimens)") {
+TEST_CASE("implicit against explicit: E within 1 % and peak within 2 % and pre-peak curves within 1 % (10 x 20 specimens)" * doctest::test_suite("slow")) {
     for (const std::string name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression", "tako-sandstone-irregular-traction"}) {
         CAPTURE(name);
         const std::vector<std::string> small = {"specimen.columns=10", "specimen.rows=20", "output.frames=0"};

@@ -101,7 +101,7 @@ TEST_CASE("shear tangent: d sigma_t / d eps_n matches a finite difference under 
     }
 }
 
-TEST_CASE("both solvers agree on a small irregular packing under every reading of the shear limit") {
+TEST_CASE("both solvers agree on a small irregular packing under every reading of the shear limit" * doctest::test_suite("slow")) {
     for (const std::string reading : workbench::shear_pressure_names()) {
         CAPTURE(reading);
         const std::vector<std::string> small = {"specimen.columns=8", "specimen.rows=16", "specimen.configurations=1",
@@ -195,7 +195,7 @@ TEST_CASE("study: each case's best grid point, and the shared one that is best f
     CHECK(r.points[1][1].peak_error_pct() == doctest::Approx(6.0));
 }
 
-TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak within 5 % of the laboratory, with the lattice's E") {
+TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak within 5 % of the laboratory with the lattice's E" * doctest::test_suite("slow")) {
     struct Case {
         const char* preset;
         double laboratory_peak;

@@ -246,7 +246,7 @@ void bench_assemblies(const BenchOptions& options) {
     // presets (five configurations each, paper §7) too, but for the quick suite.
     bench_end_to_end(options, base, options.quick ? 1 : 3);
     if (options.quick) return;
-    for (const char* name : {"tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-traction"})
+    for (const char* name : {"tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-traction", "akiyoshi-marble-irregular-compression"})
         bench_end_to_end(options, load_scenario((fs::path(options.dir) / (std::string(name) + ".json")).string()), 3);
 }
 

@@ -143,7 +143,8 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         html += row({"micromodel (law taken back)", "exact", format_measure("peak_stress_pa", m["peak_stress_pa"].get<double>()),
                      m["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", m["post_peak_drop_fraction"].get<double>()) : "—",
                      "", ""});
-        html += "</table>\n";
+        html += "</table>\n<p>“Drop to” is the first recorded point after the fall: the lattice's load steps land further down the "
+                "softening branch than the micromodel's fine ones, so the levels differ where the curves do not.</p>\n";
     }
 
     for (const std::string& image : images) {

@@ -144,6 +144,7 @@ void write_map(const Study& study, std::size_t k, const std::vector<StudyPoint>&
         plot.x_label = "coordination number (bonded or touching contacts per disk × 2)";
         plot.y_label = std::string(keys[panel]) + " / laboratory";
         plot.x_from_zero = false;
+        plot.legend_outside = true;
         for (std::size_t v = 0; v < first.values.size(); ++v) {
             render::Series s;
             s.label = first.path.substr(first.path.rfind('.') + 1) + " " + first.values[v];

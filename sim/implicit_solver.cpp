@@ -693,6 +693,10 @@ void ImplicitSolver::accept(LoadStep& out) {
     if (search_.largest_move(a_) > search_.margin()) {
         out.events.new_contacts = search_.search(a_);
         if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
+        // The new contacts (and disk–wall contacts) start from their creation state: evaluate
+        // steps every contact from its converged state, which they need too.
+        contacts_c_.insert(contacts_c_.end(), a_.contacts.state.begin() + std::ptrdiff_t(contacts_c_.size()), a_.contacts.state.end());
+        walls_c_.insert(walls_c_.end(), a_.wall_contacts.state.begin() + std::ptrdiff_t(walls_c_.size()), a_.wall_contacts.state.end());
         evaluate(false, Control{}, nullptr);
     }
     save_converged();

@@ -93,6 +93,43 @@ std::string tick_label(double value, double step) {
     return buffer;
 }
 
+namespace {
+
+// A curve of more points than the plot has pixel columns: each run of consecutive points in one
+// column keeps its first, lowest, highest and last point, in their order, so peaks and drops stay
+// exact to a pixel and a 10⁶-row curve costs what a few thousand do.
+std::vector<ImVec2> decimate_to_columns(const std::vector<ImVec2>& points) {
+    std::vector<ImVec2> kept;
+    std::size_t last = points.size();  // the index last kept (none yet)
+    for (std::size_t start = 0; start < points.size();) {
+        const float column = std::floor(points[start].x);
+        std::size_t end = start, low = start, high = start;
+        for (; end < points.size() && std::floor(points[end].x) == column; ++end) {
+            if (points[end].y < points[low].y) low = end;
+            if (points[end].y > points[high].y) high = end;
+        }
+        for (const std::size_t k : {start, std::min(low, high), std::max(low, high), end - 1}) {
+            if (k == last) continue;
+            kept.push_back(points[k]);
+            last = k;
+        }
+        start = end;
+    }
+    return kept;
+}
+
+// ImGui's 16-bit indices hold a polyline of some thousands of points per call: longer ones go
+// in overlapping pieces.
+void add_long_polyline(ImDrawList* list, const std::vector<ImVec2>& points, ImU32 color, float thickness) {
+    constexpr std::size_t piece = 2000;
+    for (std::size_t start = 0; start + 1 < points.size(); start += piece - 1) {
+        const std::size_t count = std::min(piece, points.size() - start);
+        list->AddPolyline(points.data() + start, int(count), color, 0, thickness);
+    }
+}
+
+}  // namespace
+
 void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, const PlotSpec& plot) {
     double x_lo = 1e300, x_hi = -1e300, y_lo = 0.0, y_hi = -1e300;
     for (const Series& s : plot.series)
@@ -161,8 +198,8 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
             for (const ImVec2& p : points) list->AddCircleFilled(p, radius, s.color);
         } else if (s.dashed) {
             for (std::size_t k = 0; k + 1 < points.size(); k += 2) list->AddLine(points[k], points[k + 1], s.color, s.thickness);
-        } else if (points.size() > 1) {
-            list->AddPolyline(points.data(), int(points.size()), s.color, 0, s.thickness);
+        } else {
+            add_long_polyline(list, points.size() > std::size_t(4.0f * (b.x - a.x)) ? decimate_to_columns(points) : points, s.color, s.thickness);
         }
     }
     for (const Marker& m : plot.markers) {

@@ -186,3 +186,35 @@ TEST_CASE("snapshot: a scripted workbench session, frame by frame; a bad command
     CHECK_FALSE(session.execute("quit"));
     std::filesystem::remove_all(frames);
 }
+
+TEST_CASE("plots take any number of points: a 10^6-row curve is drawn with its one-point spike, the same bytes twice") {
+    render::PlotSpec plot;
+    plot.title = "10^6 rows";
+    render::Series s;
+    s.color = IM_COL32(200, 0, 200, 255);
+    const int n = 1000000;
+    for (int k = 0; k < n; ++k) {
+        s.x.push_back(double(k) / n);
+        s.y.push_back(k == 600000 ? 3.0 : k > 800000 ? 0.2 : double(k) / n);  // a ramp, a one-point spike, a drop
+    }
+    plot.series.push_back(s);
+    render::Canvas canvas(640, 480);
+    const auto draw = [&] {
+        ImDrawList* list = canvas.begin();
+        render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(640, 480), plot);
+        return canvas.finish();
+    };
+    const render::Image image = draw();
+    CHECK(render::encode_png(draw()) == render::encode_png(image));
+    // The rows the curve's colour reaches: the ramp alone spans a third of the height, the spike all of it.
+    int top = image.height, bottom = -1;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const std::uint8_t* p = &image.rgba[4 * (std::size_t(y) * std::size_t(image.width) + std::size_t(x))];
+            if (p[0] > 150 && p[1] < 60 && p[2] > 150) {
+                top = std::min(top, y);
+                bottom = std::max(bottom, y);
+            }
+        }
+    CHECK(bottom - top > int(0.6 * image.height));
+}

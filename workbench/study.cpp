@@ -180,10 +180,13 @@ std::vector<std::vector<SweepMember>> study_members(const Study& study) {
 StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMember>>& members, const fs::path& folder, bool quiet) {
     std::vector<std::vector<StudyPoint>> points;
     for (std::size_t k = 0; k < study.cases.size(); ++k) {
-        if (!quiet) std::cout << "case " << k << ": " << study.cases[k].label << " (" << members[k].size() << " grid points)\n";
+        if (!quiet) std::cout << "case " << k << ": " << study.cases[k].label << " (" << members[k].size() << " grid points)" << std::endl;
         const fs::path case_folder = folder / ("case_" + std::to_string(k));
         fs::create_directories(case_folder);
-        const std::vector<json> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true);
+        const auto starting = [&](std::size_t m) {
+            if (!quiet) std::cout << "  case " << k << ", point " << m + 1 << " of " << members[k].size() << ": " << members[k][m].label << std::endl;
+        };
+        const std::vector<json> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true, starting);
         std::vector<StudyPoint> case_points;
         for (std::size_t m = 0; m < results.size(); ++m) case_points.push_back(study_point(members[k][m].values, results[m]));
         points.push_back(std::move(case_points));

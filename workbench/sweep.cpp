@@ -98,7 +98,8 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
 }
 
 std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
-                                      const std::vector<SweepMember>& members, const fs::path& folder, bool quiet) {
+                                      const std::vector<SweepMember>& members, const fs::path& folder, bool quiet,
+                                      const std::function<void(std::size_t member)>& starting) {
     std::vector<nlohmann::json> results;
     std::string combined = "member,strain,stress_pa\n";
     std::string summary = "member,label";
@@ -113,7 +114,8 @@ std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<Sw
     std::string rows;
     for (std::size_t m = 0; m < members.size(); ++m) {
         const std::string name = "member_" + std::to_string(m);
-        if (!quiet) std::cout << "running " << name << ": " << members[m].label << "\n";
+        if (starting) starting(m);
+        if (!quiet) std::cout << "running " << name << ": " << members[m].label << std::endl;
         fs::create_directories(folder / name);
         RunOutcome outcome = run_into(members[m].scenario, folder / name, quiet);
         const nlohmann::json r = nlohmann::json::parse(outcome.result);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,9 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
                                        const std::vector<std::string>& overrides);
 
 // Runs every member into folder/member_N/ and writes summary.csv, sweep.csv, family.png and
-// report.html there; returns each member's result.json.
+// report.html there; returns each member's result.json. `starting` hears of each member first.
 std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
-                                      const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet);
+                                      const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet,
+                                      const std::function<void(std::size_t member)>& starting = {});
 
 }  // namespace rockdem::workbench

@@ -181,7 +181,7 @@ void bench_micromodels(const BenchOptions& options) {
     }
 }
 
-// A preset's whole run (every configuration, the post-peak branches it asks for), the median of `repeats`.
+// A preset's run of every configuration (run_assembly's wall time: not the comparison or branches it may add), the median of `repeats`.
 void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int repeats) {
     const std::string name = scenario.name + " (end to end)";
     if (!wanted(options, name)) return;

@@ -1,5 +1,6 @@
 #include "post_peak.h"
 
+#include "micro_run.h"
 #include "upscaling.h"
 
 #include <nlohmann/json.hpp>
@@ -18,11 +19,7 @@ std::vector<sim::MicroRow> micromodel_of_square_packing(const Scenario& packing)
     d["test"] = {{"kind", packing.test.kind}, {"strain_increment", max_strain / 20000.0}, {"max_strain", max_strain}};
     d.erase("solver");
     d.erase("output");
-    const Scenario micro = parse_scenario(packing.file + " (its micromodel)", d.dump());
-    sim::MicroSpecimen specimen;
-    specimen.radius_i = specimen.radius_j = micro.specimen.radius;
-    specimen.thickness = micro.specimen.thickness;
-    return sim::run_micromodel(micro.material.contact, specimen, micro.test.protocol);
+    return run_micro(parse_scenario(packing.file + " (its micromodel)", d.dump())).curves.front().rows;
 }
 
 const char* other_post_peak_branch_name(const Scenario& packing) {

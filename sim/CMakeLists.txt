@@ -1,6 +1,7 @@
 # The DEM core: no rendering, no JSON, no files.
 add_library(rockdem_sim
   assembly.cpp
+  contact_events.cpp
   contact_law.cpp
   contact_search.cpp
   curve_metrics.cpp
@@ -8,7 +9,10 @@ add_library(rockdem_sim
   explicit_solver.cpp
   implicit_solver.cpp
   micromodel.cpp
+  model_check.cpp
   packing.cpp
+  run_state.cpp
+  serialize.cpp
   uniaxial_test.cpp
 )
 add_library(rockdem::sim ALIAS rockdem_sim)

@@ -20,16 +20,16 @@ ContactSearch::ContactSearch(Assembly& a) {
     const std::size_t n = d.size();
     double radius_sum = 0.0;
     for (double r : d.radius) radius_sum += r;
-    margin_ = 0.1 * radius_sum / double(std::max<std::size_t>(n, 1));
-    x_searched_ = d.x;
-    y_searched_ = d.y;
-    for (std::size_t c = 0; c < a.contacts.size(); ++c) pair_keys_.push_back(pair_key(a.contacts.i[c], a.contacts.j[c], n));
-    std::sort(pair_keys_.begin(), pair_keys_.end());
-    wall_contact_of_.assign(a.walls.size() * n, -1);
+    s_.margin = 0.1 * radius_sum / double(std::max<std::size_t>(n, 1));
+    s_.x_searched = d.x;
+    s_.y_searched = d.y;
+    for (std::size_t c = 0; c < a.contacts.size(); ++c) s_.pair_keys.push_back(pair_key(a.contacts.i[c], a.contacts.j[c], n));
+    std::sort(s_.pair_keys.begin(), s_.pair_keys.end());
+    s_.wall_contact_of.assign(a.walls.size() * n, -1);
     for (std::size_t c = 0; c < a.wall_contacts.size(); ++c)
-        wall_contact_of_[a.wall_contacts.wall[c] * n + a.wall_contacts.disk[c]] = std::int32_t(c);
+        s_.wall_contact_of[a.wall_contacts.wall[c] * n + a.wall_contacts.disk[c]] = std::int32_t(c);
     add_wall_contacts(a);
-    if (a.walls.size() == 2) top_wall_searched_ = a.walls[1].y;
+    if (a.walls.size() == 2) s_.top_wall_searched = a.walls[1].y;
 }
 
 void ContactSearch::add_wall_contacts(Assembly& a) {
@@ -37,21 +37,21 @@ void ContactSearch::add_wall_contacts(Assembly& a) {
     const std::size_t n = d.size();
     for (std::size_t w = 0; w < a.walls.size(); ++w)
         for (std::size_t k = 0; k < n; ++k)
-            if (wall_contact_of_[w * n + k] < 0 && wall_gap(d, a.walls[w], std::int32_t(k)) < 2.0 * margin_) {
-                wall_contact_of_[w * n + k] = std::int32_t(a.wall_contacts.size());
+            if (s_.wall_contact_of[w * n + k] < 0 && wall_gap(d, a.walls[w], std::int32_t(k)) < 2.0 * s_.margin) {
+                s_.wall_contact_of[w * n + k] = std::int32_t(a.wall_contacts.size());
                 a.wall_contacts.add(d, a.walls, std::int32_t(k), std::int32_t(w));
             }
 }
 
 double ContactSearch::platen_moved(const Assembly& a) const {
-    return a.walls.size() == 2 ? std::abs(a.walls[1].y - top_wall_searched_) : 0.0;
+    return a.walls.size() == 2 ? std::abs(a.walls[1].y - s_.top_wall_searched) : 0.0;
 }
 
 double ContactSearch::largest_move(const Assembly& a) const {
     const Disks& d = a.disks;
     double moved = platen_moved(a);
     for (std::size_t k = 0; k < d.size(); ++k)
-        moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched_[k]), std::abs(d.y[k] - y_searched_[k])));
+        moved = std::max(moved, std::max(std::abs(d.x[k] - s_.x_searched[k]), std::abs(d.y[k] - s_.y_searched[k])));
     return moved;
 }
 
@@ -65,16 +65,16 @@ std::int32_t ContactSearch::search(Assembly& a) {
     const std::size_t before = c.size();
     // Each disk moves at most one margin between searches, so pairs closer than two margins
     // can touch before the next one (twice that again covers R̄ below the mean radius).
-    for (const auto& [i, j] : find_bond_pairs(d, 4.0 * margin_ / mean_radius)) {
-        if (std::binary_search(pair_keys_.begin(), pair_keys_.end(), pair_key(i, j, n))) continue;
+    for (const auto& [i, j] : find_bond_pairs(d, 4.0 * s_.margin / mean_radius)) {
+        if (std::binary_search(s_.pair_keys.begin(), s_.pair_keys.end(), pair_key(i, j, n))) continue;
         c.add(d, i, j, ContactMode::frictional);
     }
-    for (std::size_t k = before; k < c.size(); ++k) pair_keys_.push_back(pair_key(c.i[k], c.j[k], n));
-    std::sort(pair_keys_.begin(), pair_keys_.end());
+    for (std::size_t k = before; k < c.size(); ++k) s_.pair_keys.push_back(pair_key(c.i[k], c.j[k], n));
+    std::sort(s_.pair_keys.begin(), s_.pair_keys.end());
     add_wall_contacts(a);
-    if (a.walls.size() == 2) top_wall_searched_ = a.walls[1].y;
-    x_searched_ = d.x;
-    y_searched_ = d.y;
+    if (a.walls.size() == 2) s_.top_wall_searched = a.walls[1].y;
+    s_.x_searched = d.x;
+    s_.y_searched = d.y;
     return std::int32_t(c.size() - before);
 }
 

@@ -6,20 +6,33 @@
 #include "assembly.h"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace rockdem::sim {
+
+// What the search remembers between searches: part of a run's state (a checkpoint holds it).
+struct SearchState {
+    double margin = 0.0;
+    std::vector<double> x_searched, y_searched;  // positions at the last search
+    std::vector<std::uint64_t> pair_keys;        // sorted i × disks + j of every contact
+    std::vector<std::int32_t> wall_contact_of;   // [wall × disks + disk]: its wall contact, or −1
+    double top_wall_searched = 0.0;
+};
 
 class ContactSearch {
 public:
     // Notes the pairs already in contact and adds the disk–wall contacts within reach.
     explicit ContactSearch(Assembly& a);
+    // Continues from a saved state (the assembly already holds the contacts it lists).
+    explicit ContactSearch(SearchState resumed) : s_(std::move(resumed)) {}
+    const SearchState& state() const { return s_; }
 
     // Every pair closer than 2 × margin is a contact element; a new search is due once some
     // disk (or the top platen) has moved a margin since the last one.
-    double margin() const { return margin_; }
-    const std::vector<double>& x_searched() const { return x_searched_; }
-    const std::vector<double>& y_searched() const { return y_searched_; }
+    double margin() const { return s_.margin; }
+    const std::vector<double>& x_searched() const { return s_.x_searched; }
+    const std::vector<double>& y_searched() const { return s_.y_searched; }
     double platen_moved(const Assembly& a) const;        // m, since the last search
     double largest_move(const Assembly& a) const;        // m, any disk or the top platen
 
@@ -30,11 +43,7 @@ public:
 private:
     void add_wall_contacts(Assembly& a);
 
-    double margin_ = 0.0;
-    std::vector<double> x_searched_, y_searched_;
-    std::vector<std::uint64_t> pair_keys_;       // sorted i × disks + j of every contact
-    std::vector<std::int32_t> wall_contact_of_;  // [wall × disks + disk]: its wall contact, or −1
-    double top_wall_searched_ = 0.0;
+    SearchState s_;
 };
 
 }  // namespace rockdem::sim

@@ -1,10 +1,10 @@
 #include "explicit_solver.h"
 
+#include "contact_geometry.h"
 #include "random.h"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace rockdem::sim {
 
@@ -14,8 +14,9 @@ double sign(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
 
 }  // namespace
 
-ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings)
-    : a_(assembly), params_(params), settings_(settings), search_(assembly) {
+ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                               const ExplicitState* resumed)
+    : a_(assembly), params_(params), settings_(settings), search_(resumed ? ContactSearch(resumed->search) : ContactSearch(assembly)) {
     const Disks& d = a_.disks;
     const std::size_t n = d.size();
     inverse_mass_.resize(n);
@@ -43,12 +44,21 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
     if (top > bottom)
         for (std::size_t k = 0; k < n; ++k) reference_height_[k] = (d.y0[k] - bottom) / (top - bottom);
 
-    dt_ = settings_.safety * critical_time_step();
+    if (resumed) {
+        dt_ = resumed->time_step;
+        top_velocity_ = resumed->top_velocity;
+        bottom_velocity_ = resumed->bottom_velocity;
+        moved_since_search_ = resumed->moved_since_search;
+    } else {
+        dt_ = settings_.safety * critical_time_step();
+    }
 
     set_dashpots(0);
     wall_params_ = params_;
     wall_params_.friction = settings_.wall_friction;
 }
+
+ExplicitState ExplicitSolver::state() const { return {dt_, top_velocity_, bottom_velocity_, moved_since_search_, search_.state()}; }
 
 // Disk–wall contacts, in contact order: few (one row per platen), so not worth threads.
 void ExplicitSolver::wall_forces() {
@@ -58,13 +68,12 @@ void ExplicitSolver::wall_forces() {
         const std::int32_t i = c.disk[k];
         const Wall& wall = a_.walls[c.wall[k]];
         const double length = c.length[k];
-        // The normal points from the disk to the wall; the wall's material point does not spin.
         const double nx = 0.0, ny = -wall.facing, sx = -ny, sy = nx;
         const double wall_velocity = c.wall[k] == 0 ? bottom_velocity_ : top_velocity_;
-        const double normal_strain = (wall_gap(d, wall, i) - c.rest_gap[k]) / length;
-        const double slip_rate = (0.0 - d.vx[i]) * sx + (wall_velocity - d.vy[i]) * sy - d.radius[i] * d.omega[i];
+        const double strain = normal_strain(wall_gap(d, wall, i) - c.rest_gap[k], length);
+        const double slip_rate = wall_slip_rate(d, i, wall.facing, wall_velocity);
         ContactState& state = c.state[k];
-        state = update_contact(wall_params_, length, state, normal_strain - state.normal_strain, slip_rate * dt_ / length).state;
+        state = update_contact(wall_params_, length, state, strain - state.normal_strain, slip_rate * dt_ / length).state;
         const double area = length * a_.thickness;
         const double fn = state.normal_stress * area, ft = state.tangential_stress * area;
         c.fx[k] = fn * nx + ft * sx;
@@ -96,9 +105,7 @@ double ExplicitSolver::critical_time_step() const {
         // w = M^-1/2 K M^-1/2 v, contact by contact.
         for (std::size_t k = 0; k < c.size(); ++k) {
             const std::int32_t i = c.i[k], j = c.j[k];
-            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
-            const double distance = std::sqrt(dx * dx + dy * dy);
-            const double nx = dx / distance, ny = dy / distance, sx = -ny, sy = nx;
+            const auto [dx, dy, distance, nx, ny, sx, sy] = pair_frame(d, i, j);
             const double si = std::sqrt(inverse_mass_[i]), sj = std::sqrt(inverse_mass_[j]);
             const double ri = std::sqrt(inverse_inertia_[i]), rj = std::sqrt(inverse_inertia_[j]);
             const double ux = v[3 * j] * sj - v[3 * i] * si, uy = v[3 * j + 1] * sj - v[3 * i + 1] * si;
@@ -152,55 +159,33 @@ void ExplicitSolver::contact_forces(StepReport& report) {
     Contacts& c = a_.contacts;
     const double dt = dt_, thickness = a_.thickness;
     const std::int64_t count = std::int64_t(c.size());
-    std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0;
-    std::int32_t first_broken = std::numeric_limits<std::int32_t>::max();
-    const std::uint32_t yield_events = event_yield_tension | event_yield_compression | event_yield_shear;
-    const std::uint32_t softened_events = event_softened_tension | event_softened_compression | event_softened_shear;
-#pragma omp parallel for schedule(static) num_threads(settings_.threads) \
-    reduction(+ : yielded, softened, broken_t, broken_s, reclosed, unstable) reduction(min : first_broken)
+    StepReport events;
+#pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(merge : events)
     for (std::int64_t k = 0; k < count; ++k) {
         const std::int32_t i = c.i[k], j = c.j[k];
-        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
-        const double distance = std::sqrt(dx * dx + dy * dy);
-        const double nx = dx / distance, ny = dy / distance;
-        const double sx = -ny, sy = nx;
+        const PairFrame f = pair_frame(d, i, j);
         const double length = c.length[k];
         ContactState& state = c.state[k];
         // model.md §2: g_n from the creation distance, Δg_t from the contact points' velocities.
-        const double normal_strain = (distance - c.rest_distance[k]) / length;
-        const double dvx = d.vx[j] - d.vx[i], dvy = d.vy[j] - d.vy[i];
-        const double slip_rate = dvx * sx + dvy * sy - (d.radius[i] * d.omega[i] + d.radius[j] * d.omega[j]);
-        const ContactUpdate u = update_contact(params_, length, state, normal_strain - state.normal_strain, slip_rate * dt / length);
+        const double strain = normal_strain(f.distance - c.rest_distance[k], length);
+        const PairRates rate = pair_rates(d, i, j, f);
+        const ContactUpdate u = update_contact(params_, length, state, strain - state.normal_strain, rate.slip * dt / length);
         state = u.state;
-
-        const std::uint32_t e = u.events;
-        yielded += (e & yield_events) != 0;
-        softened += (e & softened_events) != 0;
-        broken_t += (e & event_broken_tension) != 0;
-        broken_s += (e & event_broken_shear) != 0;
-        reclosed += (e & event_reclosed) != 0;
-        unstable += u.unstable;
-        if (e & (event_broken_tension | event_broken_shear)) first_broken = std::min(first_broken, std::int32_t(k));
+        events.count(u, std::int32_t(k));
 
         const double area = length * thickness;  // w t
         double fn = state.normal_stress * area;  // positive pulls the disks together
         double ft = state.tangential_stress * area;
         if (is_bonded(state.mode) || state.in_touch) {
-            fn += normal_dashpot_[k] * (dvx * nx + dvy * ny);
-            ft += tangential_dashpot_[k] * slip_rate;
+            fn += normal_dashpot_[k] * rate.normal;
+            ft += tangential_dashpot_[k] * rate.slip;
         }
-        c.fx[k] = fn * nx + ft * sx;
-        c.fy[k] = fn * ny + ft * sy;
+        c.fx[k] = fn * f.nx + ft * f.sx;
+        c.fy[k] = fn * f.ny + ft * f.sy;
         c.moment_i[k] = d.radius[i] * ft;
         c.moment_j[k] = d.radius[j] * ft;
     }
-    report.yielded = yielded;
-    report.softened = softened;
-    report.broken_tension = broken_t;
-    report.broken_shear = broken_s;
-    report.reclosed = reclosed;
-    report.unstable = unstable;
-    report.first_broken_contact = first_broken == std::numeric_limits<std::int32_t>::max() ? -1 : first_broken;
+    report += events;
 }
 
 void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {

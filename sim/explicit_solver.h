@@ -12,6 +12,7 @@
 #pragma once
 
 #include "assembly.h"
+#include "contact_events.h"
 #include "contact_law.h"
 #include "contact_search.h"
 
@@ -35,16 +36,22 @@ struct ExplicitSettings {
     double wall_friction = 0.5;        // Coulomb coefficient of disk–platen contacts
 };
 
-// Counts of this step's contact events, and where the first break was.
-struct StepReport {
-    std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0, unstable = 0;
-    std::int32_t first_broken_contact = -1;  // the lowest index that broke this step
-    std::int32_t new_contacts = 0;
+// What an explicit run carries from step to step besides the assembly: with it (and the
+// assembly) a run continues bit for bit (a checkpoint holds both).
+struct ExplicitState {
+    double time_step = 0.0;  // s, fixed at the start from the stiffness and masses then
+    double top_velocity = 0.0, bottom_velocity = 0.0;  // the grips' velocities of the last step
+    double moved_since_search = 0.0;  // m, the largest displacement since the last search
+    SearchState search;
 };
 
 class ExplicitSolver {
 public:
-    ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings);
+    // A fresh start: the critical time step and the contact search from the assembly as it is;
+    // or, with `resumed`, the state a run had (the assembly restored with it).
+    ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                   const ExplicitState* resumed = nullptr);
+    ExplicitState state() const;
 
     double time_step() const { return dt_; }
 

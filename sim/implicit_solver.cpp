@@ -1,5 +1,7 @@
 #include "implicit_solver.h"
 
+#include "contact_geometry.h"
+
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 
@@ -36,17 +38,6 @@ constexpr int disk_dofs = 3;
 // the tangent, so that Newton sees a support that the next iterate will press on.
 constexpr double touch_tolerance = 1e-9;
 
-std::uint32_t count_events(StepReport& r, const ContactUpdate& u) {
-    const std::uint32_t e = u.events;
-    r.yielded += (e & (event_yield_tension | event_yield_compression | event_yield_shear)) != 0;
-    r.softened += (e & (event_softened_tension | event_softened_compression | event_softened_shear)) != 0;
-    r.broken_tension += (e & event_broken_tension) != 0;
-    r.broken_shear += (e & event_broken_shear) != 0;
-    r.reclosed += (e & event_reclosed) != 0;
-    r.unstable += u.unstable;
-    return e;
-}
-
 // The law's tangent, or the closed-contact stiffness of a frictional contact just touching.
 ContactTangent newton_tangent(const ContactParams& p, const ContactUpdate& u) {
     const ContactState& s = u.state;
@@ -65,9 +56,9 @@ void add_material_stiffness(double* k, int m, const double* gn, const double* gt
 }  // namespace
 
 ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, const ImplicitSettings& settings,
-                               double height, double loading_sign)
-    : a_(assembly), params_(params), settings_(settings), height_(height), sign_(loading_sign), search_(assembly),
-      linear_(std::make_unique<Linear>()) {
+                               double height, double loading_sign, const ImplicitState* resumed)
+    : a_(assembly), params_(params), settings_(settings), height_(height), sign_(loading_sign),
+      search_(resumed ? ContactSearch(resumed->search) : ContactSearch(assembly)), linear_(std::make_unique<Linear>()) {
     wall_params_ = params_;
     wall_params_.friction = settings_.wall_friction;
     number_unknowns();
@@ -91,10 +82,23 @@ ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, 
     // equilibrium itself unchanged.
     regularization_ = 1e-9 * params_.normal_modulus * a_.thickness;
     rotational_regularization_ = regularization_ * mean_radius * mean_radius;
-    step_ = settings_.initial_step;
+    if (resumed) {
+        lambda_ = resumed->lambda;
+        converged_ = resumed->converged;
+        path_ = resumed->path;
+        factorizations_ = resumed->factorizations;
+        evaluations_ = resumed->evaluations;
+        softening_contacts_ = resumed->softening_contacts;
+        return;  // the assembly holds the forces of the converged state
+    }
+    path_.step = settings_.initial_step;
     save_converged();
     Control none;
     evaluate(false, none, nullptr);
+}
+
+ImplicitState ImplicitSolver::state() const {
+    return {lambda_, converged_, path_, factorizations_, evaluations_, softening_contacts_, search_.state()};
 }
 
 ImplicitSolver::~ImplicitSolver() = default;
@@ -131,24 +135,24 @@ void ImplicitSolver::number_unknowns() {
 }
 
 void ImplicitSolver::save_converged() {
-    x_c_ = a_.disks.x;
-    y_c_ = a_.disks.y;
-    theta_c_ = a_.disks.theta;
-    wall_y_c_.clear();
-    for (const Wall& w : a_.walls) wall_y_c_.push_back(w.y);
-    contacts_c_ = a_.contacts.state;
-    walls_c_ = a_.wall_contacts.state;
-    lambda_c_ = lambda_;
+    converged_.x = a_.disks.x;
+    converged_.y = a_.disks.y;
+    converged_.theta = a_.disks.theta;
+    converged_.wall_y.clear();
+    for (const Wall& w : a_.walls) converged_.wall_y.push_back(w.y);
+    converged_.contacts = a_.contacts.state;
+    converged_.walls = a_.wall_contacts.state;
+    converged_.lambda = lambda_;
 }
 
 void ImplicitSolver::restore_converged() {
-    a_.disks.x = x_c_;
-    a_.disks.y = y_c_;
-    a_.disks.theta = theta_c_;
-    for (std::size_t w = 0; w < a_.walls.size(); ++w) a_.walls[w].y = wall_y_c_[w];
-    a_.contacts.state = contacts_c_;
-    a_.wall_contacts.state = walls_c_;
-    lambda_ = lambda_c_;
+    a_.disks.x = converged_.x;
+    a_.disks.y = converged_.y;
+    a_.disks.theta = converged_.theta;
+    for (std::size_t w = 0; w < a_.walls.size(); ++w) a_.walls[w].y = converged_.wall_y[w];
+    a_.contacts.state = converged_.contacts;
+    a_.wall_contacts.state = converged_.walls;
+    lambda_ = converged_.lambda;
     evaluate(false, Control{}, nullptr);
 }
 
@@ -205,39 +209,24 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     local_stiffness_.resize(36 * c.size());
     ++evaluations_;
     StepReport report;
-    std::int64_t yielded = 0, softened = 0, broken_t = 0, broken_s = 0, reclosed = 0, unstable = 0, softening = 0;
-    std::int32_t first_broken = std::numeric_limits<std::int32_t>::max();
-#pragma omp parallel for schedule(static) num_threads(settings_.threads) \
-    reduction(+ : yielded, softened, broken_t, broken_s, reclosed, unstable, softening) reduction(min : first_broken)
+    std::int64_t softening = 0;
+#pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(merge : report) reduction(+ : softening)
     for (std::int64_t k = 0; k < count; ++k) {
         const std::int32_t i = c.i[k], j = c.j[k];
-        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
-        const double distance = std::sqrt(dx * dx + dy * dy);
-        const double nx = dx / distance, ny = dy / distance, sx = -ny, sy = nx;
-        const double dx0 = x_c_[j] - x_c_[i], dy0 = y_c_[j] - y_c_[i];
-        const double distance0 = std::sqrt(dx0 * dx0 + dy0 * dy0);
-        const double turn = std::atan2(dx0 * dy - dy0 * dx, dx0 * dx + dy0 * dy);  // Δφ of the line of centres
+        const PairFrame now = pair_frame(d, i, j), before_step = pair_frame(converged_.x, converged_.y, i, j);
         const double ri = d.radius[i], rj = d.radius[j], length = c.length[k];
-        const double normal_strain = (distance - c.rest_distance[k]) / length;
-        const double slip = distance0 * turn - (ri * (d.theta[i] - theta_c_[i]) + rj * (d.theta[j] - theta_c_[j]));
-        const ContactState& before = contacts_c_[k];
-        const ContactUpdate u = update_contact(params_, length, before, normal_strain - before.normal_strain, slip / length);
+        const double strain = normal_strain(now.distance - c.rest_distance[k], length);
+        const double slip = pair_step_slip(now, before_step, ri, rj, d.theta[i] - converged_.theta[i], d.theta[j] - converged_.theta[j]);
+        const ContactState& before = converged_.contacts[k];
+        const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
         c.state[k] = u.state;
         softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
-        StepReport mine;
-        if (count_events(mine, u) & (event_broken_tension | event_broken_shear)) first_broken = std::min(first_broken, std::int32_t(k));
-        yielded += mine.yielded;
-        softened += mine.softened;
-        broken_t += mine.broken_tension;
-        broken_s += mine.broken_shear;
-        reclosed += mine.reclosed;
-        unstable += mine.unstable;
+        report.count(u, std::int32_t(k));
 
         const double area = length * thickness;
         const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
-        const double a = distance0 / distance;  // ∂g_t/∂d = d0 ∂φ/∂d = (d0/d) s
-        const double gn[6] = {-nx, -ny, 0.0, nx, ny, 0.0};
-        const double gt[6] = {-a * sx, -a * sy, -ri, a * sx, a * sy, -rj};
+        double gn[6], gt[6];
+        pair_gradients(now, before_step.distance, ri, rj, gn, gt);
         double f[6];
         for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
         c.fx[k] = -f[0];
@@ -250,7 +239,8 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         add_material_stiffness(s, 6, gn, gt, newton_tangent(params_, u), area / length);
         // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
         // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
-        const double g = fn / distance, h = -ft * distance0 / (distance * distance);
+        const auto [dx, dy, distance, nx, ny, sx, sy] = now;
+        const double g = fn / distance, h = -ft * before_step.distance / (distance * distance);
         const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
                                     {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
         constexpr int translation[4] = {0, 1, 3, 4};
@@ -260,13 +250,6 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
                 s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
             }
     }
-    report.yielded = yielded;
-    report.softened = softened;
-    report.broken_tension = broken_t;
-    report.broken_shear = broken_s;
-    report.reclosed = reclosed;
-    report.unstable = unstable;
-    report.first_broken_contact = first_broken == std::numeric_limits<std::int32_t>::max() ? -1 : first_broken;
     softening_contacts_ = softening;
 
     // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
@@ -276,16 +259,16 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         const std::int32_t i = w.disk[k];
         const Wall& wall = a_.walls[w.wall[k]];
         const double facing = wall.facing, length = w.length[k], r = d.radius[i];
-        const double normal_strain = (wall_gap(d, wall, i) - w.rest_gap[k]) / length;
-        const double slip = -facing * (d.x[i] - x_c_[i]) - r * (d.theta[i] - theta_c_[i]);
-        const ContactState& before = walls_c_[k];
-        const ContactUpdate u = update_contact(wall_params_, length, before, normal_strain - before.normal_strain, slip / length);
+        const double strain = normal_strain(wall_gap(d, wall, i) - w.rest_gap[k], length);
+        const double slip = wall_step_slip(d, i, facing, converged_.x[i], converged_.theta[i]);
+        const ContactState& before = converged_.walls[k];
+        const ContactUpdate u = update_contact(wall_params_, length, before, strain - before.normal_strain, slip / length);
         w.state[k] = u.state;
-        count_events(report, u);
+        report.count(u, -1);  // frictional: a wall contact never breaks, so it names no break
         const double area = length * thickness;
         const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
-        const double gn[4] = {0.0, facing, 0.0, -facing};
-        const double gt[4] = {-facing, 0.0, -r, 0.0};
+        double gn[4], gt[4];
+        wall_gradients(facing, r, gn, gt);
         double f[4];
         for (int q = 0; q < 4; ++q) f[q] = fn * gn[q] + ft * gt[q];
         w.fx[k] = -f[0];
@@ -372,7 +355,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     const double constraint_tolerance = control.opening
         ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
         : 0.0;
-    const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : lambda_c_));
+    const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
     double norm = evaluate(true, control, &events);
     double first_work = -1.0, work = 0.0;
     for (;;) {
@@ -429,9 +412,9 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
 // and the law could snap them before Newton has spread the strain.
 std::vector<double> ImplicitSolver::predictor(double grip_step) const {
     std::vector<double> move(unknowns_, 0.0);
-    const double last = last_increment_.empty() ? 0.0 : last_increment_.back();
+    const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
     if (last != 0.0) {
-        for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = last_increment_[u] * (grip_step / last);
+        for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * (grip_step / last);
         return move;
     }
     const Disks& d = a_.disks;
@@ -502,7 +485,7 @@ double ImplicitSolver::steps_to_next_limit(double at_least) const {
     const Contacts& c = a_.contacts;
     double fraction = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState &now = c.state[k], &before = contacts_c_[k];
+        const ContactState &now = c.state[k], &before = converged_.contacts[k];
         if (!is_bonded(now.mode) || now.alpha_tension != before.alpha_tension ||
             now.alpha_compression != before.alpha_compression || now.alpha_shear != before.alpha_shear)
             continue;
@@ -556,13 +539,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
             const StepReport r = solver.step(driving ? velocity : 0.0, 0.0);
             if (driving) lambda_ += velocity * solver.time_step();
             ++steps;
-            step.events.yielded += r.yielded;
-            step.events.softened += r.softened;
-            step.events.broken_tension += r.broken_tension;
-            step.events.broken_shear += r.broken_shear;
-            step.events.reclosed += r.reclosed;
-            step.events.unstable += r.unstable;
-            if (r.first_broken_contact >= 0 && step.events.first_broken_contact < 0) step.events.first_broken_contact = r.first_broken_contact;
+            step.events.then(r);
             if (steps % 50 == 0 && steps >= moving + 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
             if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
         }
@@ -581,10 +558,10 @@ LoadStep ImplicitSolver::advance() {
     LoadStep out;
     const double opening_scale = params_.tension_strength / params_.normal_modulus;  // elastic-limit strain
     for (;;) {
-        if (mode_ == PathControl::displacement) {
-            double h = step_;
+        if (path_.mode == PathControl::displacement) {
+            double h = path_.step;
             // A hair short of the limit, so that round-off cannot carry it over.
-            const double limit = limit_fraction_ * std::abs(last_increment_.empty() ? 0.0 : last_increment_.back()) / height_ * (1.0 - 1e-9);
+            const double limit = path_.limit_fraction * std::abs(path_.last_increment.empty() ? 0.0 : path_.last_increment.back()) / height_ * (1.0 - 1e-9);
             if (limit >= settings_.min_step && limit < h) h = limit;
             const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
             ++out.attempts;
@@ -592,64 +569,64 @@ LoadStep ImplicitSolver::advance() {
             // structural snap-back: the grip cannot follow it, the opening of a contact can.
             // On the homogeneous branch the drop is the law's own softening, which the grip follows.
             const double force = grip_force();
-            if (o.converged && o.unstable == 0 && !settings_.homogeneous_post_peak && std::abs(force) < 0.9 * std::abs(last_force_) &&
-                (controlled_ = most_damaged_contact(&contacts_c_)) >= 0) {
+            if (o.converged && o.unstable == 0 && !settings_.homogeneous_post_peak && std::abs(force) < 0.9 * std::abs(path_.last_force) &&
+                (path_.controlled = most_damaged_contact(&converged_.contacts)) >= 0) {
                 restore_converged();
-                mode_ = PathControl::opening;
-                opening_step_ = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
+                path_.mode = PathControl::opening;
+                path_.opening_step = settings_.opening_step * opening_scale * a_.contacts.length[path_.controlled];
                 continue;
             }
             if (o.converged) {
-                after_relaxation_ = false;
+                path_.after_relaxation = false;
                 out.control = PathControl::displacement;
                 out.iterations = o.iterations;
                 out.residual_ratio = o.residual_ratio;
-                if (o.iterations <= 3) step_ = std::min(settings_.max_step, 1.5 * step_);
-                else if (o.iterations > 8) step_ = std::max(settings_.min_step, 0.5 * step_);
+                if (o.iterations <= 3) path_.step = std::min(settings_.max_step, 1.5 * path_.step);
+                else if (o.iterations > 8) path_.step = std::max(settings_.min_step, 0.5 * path_.step);
                 break;
             }
-            step_ *= 0.25;
+            path_.step *= 0.25;
             // Just after a relaxation jump Newton gets one try: where it failed it fails again.
-            if (after_relaxation_) {
-                mode_ = PathControl::relaxation;
+            if (path_.after_relaxation) {
+                path_.mode = PathControl::relaxation;
                 continue;
             }
-            if (step_ >= settings_.min_step) continue;
-            step_ = settings_.initial_step;
-            controlled_ = most_damaged_contact();
-            if (controlled_ < 0) {
-                mode_ = PathControl::relaxation;
+            if (path_.step >= settings_.min_step) continue;
+            path_.step = settings_.initial_step;
+            path_.controlled = most_damaged_contact();
+            if (path_.controlled < 0) {
+                path_.mode = PathControl::relaxation;
                 continue;
             }
-            mode_ = PathControl::opening;
-            opening_step_ = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
-        } else if (mode_ == PathControl::opening) {
-            const NewtonOutcome o = attempt_opening(controlled_, opening_of(controlled_) + sign_ * opening_step_);
+            path_.mode = PathControl::opening;
+            path_.opening_step = settings_.opening_step * opening_scale * a_.contacts.length[path_.controlled];
+        } else if (path_.mode == PathControl::opening) {
+            const NewtonOutcome o = attempt_opening(path_.controlled, opening_of(path_.controlled) + sign_ * path_.opening_step);
             ++out.attempts;
             if (o.converged) {
                 out.control = PathControl::opening;
-                out.controlled_contact = controlled_;
+                out.controlled_contact = path_.controlled;
                 out.iterations = o.iterations;
                 out.residual_ratio = o.residual_ratio;
-                const double full = settings_.opening_step * opening_scale * a_.contacts.length[controlled_];
-                if (o.iterations <= 3) opening_step_ = std::min(20.0 * full, 1.5 * opening_step_);
+                const double full = settings_.opening_step * opening_scale * a_.contacts.length[path_.controlled];
+                if (o.iterations <= 3) path_.opening_step = std::min(20.0 * full, 1.5 * path_.opening_step);
                 // Back to driving the grip once the controlled contact carries nothing more.
-                const ContactState& s = a_.contacts.state[controlled_];
+                const ContactState& s = a_.contacts.state[path_.controlled];
                 const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
-                if (!is_bonded(s.mode) || strength == 0.0) mode_ = PathControl::displacement;
+                if (!is_bonded(s.mode) || strength == 0.0) path_.mode = PathControl::displacement;
                 break;
             }
-            opening_step_ *= 0.25;
-            const double smallest = settings_.min_opening_step * opening_scale * a_.contacts.length[controlled_];
-            if (opening_step_ < smallest) mode_ = PathControl::relaxation;
+            path_.opening_step *= 0.25;
+            const double smallest = settings_.min_opening_step * opening_scale * a_.contacts.length[path_.controlled];
+            if (path_.opening_step < smallest) path_.mode = PathControl::relaxation;
         } else {
             // Newton found no path here: the explicit solver carries the grip on by a step
             // and lets the specimen settle, the dynamics choosing the branch (the crack).
             out.control = PathControl::relaxation;
             out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
-            after_relaxation_ = true;
-            mode_ = PathControl::displacement;
-            step_ = settings_.initial_step;
+            path_.after_relaxation = true;
+            path_.mode = PathControl::displacement;
+            path_.step = settings_.initial_step;
             // Polish the relaxed state into an equilibrium at the held grip displacement,
             // unless contacts still compete: Newton would not settle that either.
             evaluate(false, Control{}, nullptr);
@@ -665,7 +642,7 @@ LoadStep ImplicitSolver::advance() {
     // Several contacts softening at once: the path branches (a homogeneous state that would
     // localize, contacts that compete). The static solution alone cannot tell which branch is
     // stable; the explicit solver carries the next step and its dynamics choose.
-    if (softening_contacts_ > 1 && mode_ != PathControl::opening && !settings_.homogeneous_post_peak) mode_ = PathControl::relaxation;
+    if (softening_contacts_ > 1 && path_.mode != PathControl::opening && !settings_.homogeneous_post_peak) path_.mode = PathControl::relaxation;
     return out;
 }
 
@@ -675,28 +652,28 @@ void ImplicitSolver::accept(LoadStep& out) {
     StepReport events;
     evaluate(false, Control{}, &events);
     if (out.control != PathControl::relaxation) out.events = events;
-    last_force_ = grip_force();
+    path_.last_force = grip_force();
     const bool driven = out.control == PathControl::displacement;
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
-    const double last = std::abs(lambda_ - lambda_c_) / height_;
-    limit_fraction_ = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
-    last_increment_.assign(driven ? unknowns_ : 0, 0.0);
+    const double last = std::abs(lambda_ - converged_.lambda) / height_;
+    path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
+    path_.last_increment.assign(driven ? unknowns_ : 0, 0.0);
     if (driven) {
         const Disks& d = a_.disks;
         const std::vector<double>* now[disk_dofs] = {&d.x, &d.y, &d.theta};
-        const std::vector<double>* before[disk_dofs] = {&x_c_, &y_c_, &theta_c_};
+        const std::vector<double>* before[disk_dofs] = {&converged_.x, &converged_.y, &converged_.theta};
         for (std::size_t k = 0; k < d.size(); ++k)
             for (int q = 0; q < disk_dofs; ++q)
-                if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) last_increment_[u] = (*now[q])[k] - (*before[q])[k];
-        last_increment_.back() = lambda_ - lambda_c_;
+                if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) path_.last_increment[u] = (*now[q])[k] - (*before[q])[k];
+        path_.last_increment.back() = lambda_ - converged_.lambda;
     }
     if (search_.largest_move(a_) > search_.margin()) {
         out.events.new_contacts = search_.search(a_);
         if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
         // The new contacts (and disk–wall contacts) start from their creation state: evaluate
         // steps every contact from its converged state, which they need too.
-        contacts_c_.insert(contacts_c_.end(), a_.contacts.state.begin() + std::ptrdiff_t(contacts_c_.size()), a_.contacts.state.end());
-        walls_c_.insert(walls_c_.end(), a_.wall_contacts.state.begin() + std::ptrdiff_t(walls_c_.size()), a_.wall_contacts.state.end());
+        converged_.contacts.insert(converged_.contacts.end(), a_.contacts.state.begin() + std::ptrdiff_t(converged_.contacts.size()), a_.contacts.state.end());
+        converged_.walls.insert(converged_.walls.end(), a_.wall_contacts.state.begin() + std::ptrdiff_t(converged_.walls.size()), a_.wall_contacts.state.end());
         evaluate(false, Control{}, nullptr);
     }
     save_converged();

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "assembly.h"
+#include "contact_events.h"
 #include "contact_law.h"
 #include "contact_search.h"
 #include "explicit_solver.h"
@@ -81,6 +82,36 @@ struct LoadStep {
     double residual_ratio = 0.0;  // ‖r‖ / ‖contact forces‖ at the accepted state
 };
 
+// The last converged state: a failed Newton solve returns to it, and each iterate's law is
+// evaluated from its contact states (backward Euler per step).
+struct ConvergedState {
+    std::vector<double> x, y, theta, wall_y;
+    std::vector<ContactState> contacts, walls;
+    double lambda = 0.0;
+};
+
+// The path controller's state: how the next load step is taken.
+struct PathState {
+    PathControl mode = PathControl::displacement;
+    double step = 0.0;             // strain of the next displacement step
+    bool after_relaxation = false;
+    double opening_step = 0.0;     // m, the next opening step
+    std::int32_t controlled = -1;  // the contact of opening control
+    std::vector<double> last_increment;  // unknowns' change in the last displacement step (empty: none)
+    double last_force = 0.0;       // grip force of the last accepted step
+    double limit_fraction = 0.0;   // steps like the last until the next elastic limit (0: none known)
+};
+
+// Everything an implicit run carries from one load step to the next besides the assembly:
+// with it (and the assembly) a run continues bit for bit (a checkpoint holds both).
+struct ImplicitState {
+    double lambda = 0.0;  // m, the grip's displacement
+    ConvergedState converged;
+    PathState path;
+    std::int64_t factorizations = 0, evaluations = 0, softening_contacts = 0;
+    SearchState search;
+};
+
 struct NewtonOutcome {
     bool converged = false;
     std::int64_t unstable = 0;      // contacts whose law snapped at the converged state
@@ -92,9 +123,11 @@ class ImplicitSolver {
 public:
     // `height`: H, to turn the step sizes (strains) into grip displacements; `loading_sign`:
     // +1 to pull the grips apart, −1 to push them together.
+    // With `resumed`, continues the state a run had (the assembly restored with it).
     ImplicitSolver(Assembly& assembly, const ContactParams& params, const ImplicitSettings& settings, double height,
-                   double loading_sign);
+                   double loading_sign, const ImplicitState* resumed = nullptr);
     ~ImplicitSolver();
+    ImplicitState state() const;
 
     // One accepted load step along the path: displacement control with adaptive steps that
     // land on the next elastic limit; where Newton fails at the smallest step, opening control
@@ -150,10 +183,7 @@ private:
     std::int32_t unknowns_ = 0;
     double lambda_ = 0.0;
 
-    // The last converged state.
-    std::vector<double> x_c_, y_c_, theta_c_, wall_y_c_;
-    std::vector<ContactState> contacts_c_, walls_c_;
-    double lambda_c_ = 0.0;
+    ConvergedState converged_;
 
     // Per contact: the 6 × 6 (disk–disk) or 4 × 4 (disk–wall) local stiffness of the last
     // evaluation, filled in parallel and assembled in contact order.
@@ -166,16 +196,8 @@ private:
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
     std::int64_t factorizations_ = 0, evaluations_ = 0;
 
-    // Path following.
-    PathControl mode_ = PathControl::displacement;
-    double step_ = 0.0;          // strain of the next displacement step
-    bool after_relaxation_ = false;
-    double opening_step_ = 0.0;  // m, the next opening step
-    std::int32_t controlled_ = -1;
-    std::vector<double> affine_;          // per disk: (y0 − y0 of the bottom grip) / H
-    std::vector<double> last_increment_;  // unknowns' change in the last displacement step (empty: none)
-    double last_force_ = 0.0;      // grip force of the last accepted step
-    double limit_fraction_ = 0.0;  // steps like the last until the next elastic limit (0: none known)
+    PathState path_;
+    std::vector<double> affine_;  // per disk: (y0 − y0 of the bottom grip) / H
 };
 
 }  // namespace rockdem::sim

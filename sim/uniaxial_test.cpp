@@ -1,7 +1,10 @@
 #include "uniaxial_test.h"
 
+#include "model_check.h"
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace rockdem::sim {
 
@@ -35,6 +38,15 @@ double mean_of(const std::vector<double>& v, const std::vector<std::int32_t>& id
     return ids.empty() ? 0.0 : s / double(ids.size());
 }
 
+// The step's events added to the row's running totals.
+void add_events(MacroRow& row, const StepReport& r) {
+    row.yielded += r.yielded;
+    row.softened += r.softened;
+    row.broken_tension += r.broken_tension;
+    row.broken_shear += r.broken_shear;
+    row.reclosed += r.reclosed;
+}
+
 double sum_of(const std::vector<double>& v, const std::vector<std::int32_t>& ids) {
     double s = 0.0;
     for (std::int32_t k : ids) s += v[k];
@@ -44,12 +56,24 @@ double sum_of(const std::vector<double>& v, const std::vector<std::int32_t>& ids
 }  // namespace
 
 UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
-                           const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record)
+                           const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record,
+                           const RunState* resumed)
     : a_(assembly), params_(params), protocol_(protocol), frame_(frame), on_record_(std::move(on_record)) {
+    if (const auto problems = model_problems(resumed ? resumed->assembly : assembly, params); !problems.empty())
+        throw std::invalid_argument(describe_problems(problems));
+    if (resumed) {
+        if (resumed->implicit != solver.implicit) throw std::invalid_argument("the saved run state is of the other solver");
+        a_ = resumed->assembly;
+        running_ = resumed->test.running;
+        below_since_ = resumed->test.below_since;
+        path_length_ = resumed->test.path_length;
+        result_ = resumed->test.result;
+    }
     if (solver.implicit)
-        implicit_ = std::make_unique<ImplicitSolver>(assembly, params, solver.implicit_settings, frame.height, protocol.tension ? 1.0 : -1.0);
+        implicit_ = std::make_unique<ImplicitSolver>(assembly, params, solver.implicit_settings, frame.height, protocol.tension ? 1.0 : -1.0,
+                                                     resumed ? &resumed->implicit_state : nullptr);
     else
-        explicit_ = std::make_unique<ExplicitSolver>(assembly, params, solver.explicit_settings);
+        explicit_ = std::make_unique<ExplicitSolver>(assembly, params, solver.explicit_settings, resumed ? &resumed->explicit_state : nullptr);
     const Groups g = find_groups(a_.disks);
     top_ = g.top;
     bottom_ = g.bottom;
@@ -61,6 +85,7 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
     top0_ = platens_ ? a_.walls[1].y0 : mean_of(d.y0, top_);
     bottom0_ = platens_ ? a_.walls[0].y0 : mean_of(d.y0, bottom_);
     width0_ = mean_of(d.x0, right_) - mean_of(d.x0, left_);
+    if (resumed) return;
     if (explicit_ && protocol_.affine_start) {
         Disks& moving = a_.disks;
         for (std::size_t k = 0; k < moving.size(); ++k)
@@ -71,6 +96,23 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
 }
 
 UniaxialTest::~UniaxialTest() = default;
+
+RunState UniaxialTest::checkpoint() const {
+    RunState s;
+    s.assembly = a_;
+    s.implicit = implicit_ != nullptr;
+    if (implicit_) s.implicit_state = implicit_->state();
+    else s.explicit_state = explicit_->state();
+    s.test = {running_, below_since_, path_length_, result_};
+    return s;
+}
+
+void UniaxialTest::interrupt() {
+    if (stopped()) return;
+    if (result_.rows.empty() || result_.rows.back().step != running_.step) record(running_);
+    result_.stopped_because = "interrupted";
+    result_.steps = running_.step;
+}
 
 void UniaxialTest::measure(MacroRow& row) const {
     const Disks& d = a_.disks;
@@ -114,11 +156,7 @@ bool UniaxialTest::step() {
         running_.time = double(step) * result_.time_step;
     }
     running_.unstable = report.unstable;
-    running_.yielded += report.yielded;
-    running_.softened += report.softened;
-    running_.broken_tension += report.broken_tension;
-    running_.broken_shear += report.broken_shear;
-    running_.reclosed += report.reclosed;
+    add_events(running_, report);
     measure(running_);
     if (implicit_) {
         path_length_ += std::abs(running_.strain - strain_before);

@@ -80,17 +80,43 @@ struct SolverChoice {
 
 using RecordCallback = std::function<void(const MacroRow&, const Assembly&)>;
 
+// What the test itself carries from step to step.
+struct TestState {
+    MacroRow running;               // cumulative counts and the light measures of every step
+    std::int64_t below_since = -1;  // first step of the current run below stop_fraction past the peak
+    double path_length = 0.0;       // implicit: Σ |Δε| of the load steps
+    UniaxialResult result;          // rows so far
+};
+
+// A run's whole state between two steps: the assembly, its solver's state and the test's.
+// A test built from it continues bit for bit as the run it was taken from would have
+// (run_state.h writes and reads it).
+struct RunState {
+    Assembly assembly;
+    bool implicit = false;
+    ExplicitState explicit_state;  // when !implicit
+    ImplicitState implicit_state;  // when implicit
+    TestState test;
+};
+
 // The test step by step (the interactive session advances it command by command).
 class UniaxialTest {
 public:
+    // With `resumed` (taken by checkpoint() of a test of the same assembly, parameters, solver,
+    // protocol and frame), `assembly` becomes its assembly and the test goes on from there.
     UniaxialTest(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
-                 const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record = {});
+                 const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record = {},
+                 const RunState* resumed = nullptr);
     ~UniaxialTest();
 
     bool step();                                   // one step; false once the test has stopped
     bool stopped() const { return !result_.stopped_because.empty(); }
     const MacroRow& current() const { return running_; }
     const UniaxialResult& so_far() const { return result_; }  // rows recorded so far
+    RunState checkpoint() const;                   // between steps: everything to go on from here
+    // Stops the test here ("interrupted"), the current step recorded: finish() then gives
+    // what the run has so far.
+    void interrupt();
     UniaxialResult finish();                       // the result, the peak among its rows
 
 private:
@@ -107,9 +133,9 @@ private:
     std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
     double full_speed_ = 0.0, top0_ = 0.0, bottom0_ = 0.0, width0_ = 0.0;
     bool platens_ = false;
-    MacroRow running_;            // cumulative counts and the light measures of every step
-    std::int64_t below_since_ = -1;  // first step of the current run below stop_fraction past the peak
-    double path_length_ = 0.0;       // implicit: Σ |Δε| of the load steps
+    MacroRow running_;
+    std::int64_t below_since_ = -1;
+    double path_length_ = 0.0;
     UniaxialResult result_;
 };
 

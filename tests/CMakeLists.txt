@@ -1,11 +1,19 @@
 include(doctest)
-add_executable(rockdem_tests
+# The DEM core alone: these tests link sim/ and nothing above it.
+add_executable(rockdem_sim_tests
   main_test.cpp
   contact_law_test.cpp
+  explicit_solver_test.cpp
+  run_state_test.cpp
+)
+target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim doctest::doctest rockdem_options)
+doctest_discover_tests(rockdem_sim_tests TEST_PREFIX "sim." ADD_LABELS 1 PROPERTIES TIMEOUT 600)
+
+add_executable(rockdem_tests
+  main_test.cpp
   micromodel_test.cpp
   scenario_test.cpp
   assembly_test.cpp
-  explicit_solver_test.cpp
   implicit_solver_test.cpp
   calibration_test.cpp
   upscaling_test.cpp
@@ -15,9 +23,11 @@ add_executable(rockdem_tests
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Labels: the doctest cases of the "slow" suite (seconds each) carry `slow`, the command-line
-# tests `cli`: `ctest -LE slow` is the quick tier, `ctest -L cli` the program as users run it.
-doctest_discover_tests(rockdem_tests ADD_LABELS 1)
+# Labels are the doctest suites: unit (pure checks, fast), physics (solver results against exact
+# ones and the paper; physics_slow: seconds each), snapshot (golden pictures), and cli for the
+# program as users run it. `ctest -L unit` is the fast tier. Timeouts leave room for the
+# sanitizer build.
+doctest_discover_tests(rockdem_tests ADD_LABELS 1 PROPERTIES TIMEOUT 900)
 
 # The program as a user runs it.
 set(test_out ${CMAKE_CURRENT_BINARY_DIR}/out)
@@ -145,4 +155,4 @@ add_test(NAME cli_workbench_script
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
-set_tests_properties(${cli_tests} PROPERTIES LABELS cli)
+set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)

@@ -19,7 +19,9 @@ const std::vector<std::string> elastic = with(test::elastic_contacts, {"test.str
 
 }  // namespace
 
-TEST_CASE("Configuration O: 25 x 50 square packing, porosity 21.5 %, bonds to the four lattice neighbours only") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("Configuration O: 25 x 50 square packing – porosity 21.5 % – bonds to the four lattice neighbours only") {
     const workbench::Scenario s = preset("kimachi-sandstone-regular-traction");
     const workbench::BuiltSpecimen b = workbench::build_specimen(s, 0);
     CHECK(b.assembly.disks.size() == 1250);
@@ -32,7 +34,7 @@ TEST_CASE("Configuration O: 25 x 50 square packing, porosity 21.5 %, bonds to th
     CHECK(b.frame.height == doctest::Approx(49e-3));
 }
 
-TEST_CASE("square packing, exact results: E = E_n, nu = 0, peak tension sigma_T/2 and compression sigma_C/2") {
+TEST_CASE("square packing – exact results: E = E_n – nu = 0 – peak tension sigma_T/2 and compression sigma_C/2") {
     const workbench::Scenario t = preset("kimachi-sandstone-regular-traction");
     const auto traction = only(workbench::run_assembly(t));
     CHECK(*traction.metrics.young_modulus == doctest::Approx(t.material.contact.normal_modulus).epsilon(0.01));
@@ -53,7 +55,7 @@ TEST_CASE("square packing, exact results: E = E_n, nu = 0, peak tension sigma_T/
     CHECK(compression.metrics.peak_stress == doctest::Approx(67e6).epsilon(0.03));
 }
 
-TEST_CASE("Tako and Akiyoshi regular traction: the paper's peaks, moduli from tables 4 and 6, a sudden drop") {
+TEST_CASE("Tako and Akiyoshi regular traction: the paper's peaks – moduli from tables 4 and 6 – a sudden drop") {
     const auto tako = only(workbench::run_assembly(preset("tako-sandstone-regular-traction")));
     CHECK(*tako.metrics.young_modulus == doctest::Approx(4.0e9).epsilon(0.03));
     CHECK(tako.metrics.peak_stress == doctest::Approx(3.0e6).epsilon(0.03));
@@ -66,7 +68,7 @@ TEST_CASE("Tako and Akiyoshi regular traction: the paper's peaks, moduli from ta
     CHECK(akiyoshi.metrics.drop_fraction.has_value());
 }
 
-TEST_CASE("hexagonal packing against lattice homogenization, with the finite-width softening of model.md §6") {
+TEST_CASE("hexagonal packing against lattice homogenization – with the finite-width softening of model.md §6") {
     const workbench::Scenario s = preset("kimachi-sandstone-hexagonal-traction", elastic);
     const double en = s.material.contact.normal_modulus, et = s.material.contact.tangential_modulus;
     const double e_lattice = 2.0 * std::sqrt(3.0) * en * (en + et) / (3.0 * en + et);
@@ -99,7 +101,7 @@ TEST_CASE("micro and macro: the regular packing (table 5) follows the micromodel
     CHECK(compared > 20);
 }
 
-TEST_CASE("determinism: the same preset twice, and on 1 and 2 threads, gives identical curve.csv") {
+TEST_CASE("determinism: the same preset twice – and on 1 and 2 threads – gives identical curve.csv") {
     const std::vector<std::string> one = {"specimen.configurations=1", "test.max_strain=4e-4"};
     const auto a = workbench::assembly_curve_csv(workbench::run_assembly(preset("tako-sandstone-irregular-traction", one)));
     const auto b = workbench::assembly_curve_csv(workbench::run_assembly(preset("tako-sandstone-irregular-traction", one)));
@@ -110,7 +112,7 @@ TEST_CASE("determinism: the same preset twice, and on 1 and 2 threads, gives ide
     CHECK(a.size() > 1000);
 }
 
-TEST_CASE("irregular packings: five seeded configurations, their scatter reported") {
+TEST_CASE("irregular packings: five seeded configurations – their scatter reported") {
     const workbench::Scenario s = preset("akiyoshi-marble-irregular-traction", {"test.max_strain=3e-4"});
     const workbench::AssemblyRun run = workbench::run_assembly(s);
     REQUIRE(run.configurations.size() == 5);
@@ -126,7 +128,7 @@ TEST_CASE("irregular packings: five seeded configurations, their scatter reporte
     CHECK(result["young_modulus_pa"].get<double>() == doctest::Approx(result["statistics"]["young_modulus_pa"]["mean"].get<double>()));
 }
 
-TEST_CASE("platens: compression between rigid frictional walls; two disk-wall springs in the chain") {
+TEST_CASE("platens: compression between rigid frictional walls – two disk-wall springs in the chain") {
     const workbench::Scenario s = preset("akiyoshi-marble-regular-compression-platens");
     const auto c = only(workbench::run_assembly(s));
     // 49 disk–disk and 2 disk–wall springs of stiffness E_n t over 50 rows of 2R: E = E_n × 50/51.
@@ -135,7 +137,7 @@ TEST_CASE("platens: compression between rigid frictional walls; two disk-wall sp
     CHECK(c.max_kinetic_ratio_to_peak < 1e-3);
 }
 
-TEST_CASE("random dense packing by deposition: no overlaps, every disk supported, measured porosity and coordination") {
+TEST_CASE("random dense packing by deposition: no overlaps – every disk supported – measured porosity and coordination") {
     const workbench::Scenario s = preset("kimachi-sandstone-random-traction");
     const workbench::BuiltSpecimen b = workbench::build_specimen(s, 0);
     const sim::Disks& d = b.assembly.disks;
@@ -160,7 +162,7 @@ TEST_CASE("random dense packing by deposition: no overlaps, every disk supported
     CHECK(workbench::build_specimen(s, 0).assembly.disks.x == d.x);
 }
 
-TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1 %" * doctest::test_suite("slow")) {
+TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1 %" * doctest::test_suite("physics_slow")) {
     for (const char* name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression-platens"}) {
         CAPTURE(name);
         const workbench::Scenario s = preset(name);
@@ -171,3 +173,5 @@ TEST_CASE("quasi-static: halving the strain rate changes the peak by less than 1
         CHECK(fast.max_kinetic_ratio_to_peak < 1e-3);
     }
 }
+
+TEST_SUITE_END();

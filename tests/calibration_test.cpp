@@ -13,7 +13,9 @@
 
 using namespace rockdem;
 
-TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and sigma_T within 1 %, the curve within 2 % of peak") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and sigma_T within 1 % – the curve within 2 % of peak") {
     const workbench::Scenario truth = test::preset("kimachi-sandstone-micro-traction");
     const sim::ContactParams& p = truth.material.contact;
     // The "laboratory" curve: the true model sampled every 0.01 ‰ up to 2 ‰.
@@ -48,7 +50,7 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
     CHECK(workbench::micro_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
 }
 
-TEST_CASE("calibration curves: strains move one way, increasing for traction and decreasing for compression") {
+TEST_CASE("calibration curves: strains move one way – increasing for traction and decreasing for compression") {
     const std::string file = (std::filesystem::temp_directory_path() / "rockdem-test-curve-direction.csv").string();
     const auto write = [&](const std::string& text) {
         std::ofstream(file) << text;
@@ -61,3 +63,5 @@ TEST_CASE("calibration curves: strains move one way, increasing for traction and
     CHECK_THROWS_WITH(workbench::read_curve_csv(file), doctest::Contains("line 3: expected the strain to keep decreasing"));
     std::remove(file.c_str());
 }
+
+TEST_SUITE_END();

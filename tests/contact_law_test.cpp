@@ -1,6 +1,6 @@
 #include "sim/contact_law.h"
 
-#include "paper_sets.h"
+#include "sim_params.h"
 
 #include <doctest/doctest.h>
 
@@ -41,6 +41,8 @@ void check_consistent(const ContactParams& p, const ContactState& s) {
 
 }  // namespace
 
+TEST_SUITE_BEGIN("unit");
+
 TEST_CASE("plastic function and its slope match the formula and a finite difference") {
     for (const ContactParams& p : {kimachi(), tako(), akiyoshi()}) {
         const PlasticFunction& h = p.tension;
@@ -57,7 +59,7 @@ TEST_CASE("plastic function and its slope match the formula and a finite differe
     CHECK(plastic_function_slope(flat, 0.0) == 3.0);
 }
 
-TEST_CASE("return mapping: consistency |sigma| = Y(alpha) after every plastic step, to 1e-9") {
+TEST_CASE("return mapping: consistency |sigma| = Y(alpha) after every plastic step – to 1e-9") {
     std::mt19937_64 random(12345);
     std::uniform_real_distribution<double> normal_step(-2e-5, 4e-5);
     std::uniform_real_distribution<double> shear_step(-2e-5, 4e-5);
@@ -87,7 +89,7 @@ TEST_CASE("return mapping: consistency |sigma| = Y(alpha) after every plastic st
     CHECK(plastic_steps > 100);  // the walk really exercised the plastic branches
 }
 
-TEST_CASE("return mapping finds the smallest positive root when E + H' < 0, where plain Newton fails") {
+TEST_CASE("return mapping finds the smallest positive root when E + H' < 0 – where plain Newton fails") {
     const ContactParams p = kimachi();
     const double e = p.normal_modulus;
     REQUIRE(e + plastic_function_slope(p.tension, 0.0) < 0.0);  // the snap case of model.md §3
@@ -118,8 +120,8 @@ TEST_CASE("return mapping takes the first root when the residual has several (no
     CHECK(rm.plastic_multiplier < 1e-4);
 }
 
-TEST_CASE("algorithmic tangent: E H'/(E + H') matches a finite difference; the snap is flagged unstable") {
-    const ContactParams p = rockdem::test::preset("akiyoshi-marble-micro-compression").material.contact;
+TEST_CASE("algorithmic tangent: E H'/(E + H') matches a finite difference – the snap is flagged unstable") {
+    const ContactParams p = rockdem::test::akiyoshi();
     // Past the compression peak on the linear softening branch (E + b2 > 0).
     ContactState s;
     s = update_contact(p, length, s, -7.5e-3, 0.0).state;
@@ -156,7 +158,7 @@ TEST_CASE("shear tangent: d sigma_t / d eps_n from the pressure dependence of n(
     CHECK(u.tangent.tn == doctest::Approx(fd_n).epsilon(1e-5));
 }
 
-TEST_CASE("cut-offs: traction and tangential breaks, then a unilateral Coulomb contact") {
+TEST_CASE("cut-offs: traction and tangential breaks – then a unilateral Coulomb contact") {
     const ContactParams p = tako();
     const double crit_n = p.normal_cutoff / length;
     ContactState s;
@@ -188,7 +190,7 @@ TEST_CASE("cut-offs: traction and tangential breaks, then a unilateral Coulomb c
 }
 
 TEST_CASE("a bond crushed in compression and then broken in shear keeps its normal stress: crushing is permanent") {
-    ContactParams p = rockdem::test::preset("akiyoshi-marble-micro-compression").material.contact;
+    ContactParams p = rockdem::test::akiyoshi();
     p.tangential_cutoff = 1e-6;  // a shear break within reach of the compressed contact
     ContactState s;
     // Past the compression peak, on the linear softening branch: ε_n^p < 0.
@@ -205,3 +207,5 @@ TEST_CASE("a bond crushed in compression and then broken in shear keeps its norm
     CHECK(update_contact(p, length, broken.state, to_crushed * 0.999, 0.0).state.normal_stress < 0.0);
     CHECK(update_contact(p, length, broken.state, to_crushed * 1.001, 0.0).state.normal_stress == 0.0);
 }
+
+TEST_SUITE_END();

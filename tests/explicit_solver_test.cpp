@@ -1,6 +1,6 @@
 #include "sim/explicit_solver.h"
 
-#include "paper_sets.h"
+#include "sim_params.h"
 
 #include <doctest/doctest.h>
 
@@ -21,7 +21,9 @@ Assembly two_free_disks(double gap) {
 
 }  // namespace
 
-TEST_CASE("new contacts: disks that were never bonded meet, get a frictional contact and repel") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("new contacts: disks that were never bonded meet – get a frictional contact and repel") {
     Assembly a = two_free_disks(0.2e-3);
     REQUIRE(a.contacts.size() == 0);
     // One bonded dummy pair far away gives the solver a stiffness for its time step.
@@ -103,3 +105,5 @@ TEST_CASE("viscous contact damping dissipates a free oscillation that undamped c
     CHECK(energy_after(0.0) == doctest::Approx(initial).epsilon(0.05));
     CHECK(energy_after(0.1) == doctest::Approx(0.5 * initial).epsilon(0.01));
 }
+
+TEST_SUITE_END();

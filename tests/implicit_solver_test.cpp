@@ -35,7 +35,9 @@ sim::Assembly two_disk_assembly(double radius) {
 
 }  // namespace
 
-TEST_CASE("implicit on the square packing: E = E_n and nu = 0 to 0.1 % and the peak lands on sigma_T/2" * doctest::test_suite("slow")) {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("implicit on the square packing: E = E_n and nu = 0 to 0.1 % and the peak lands on sigma_T/2" * doctest::test_suite("physics_slow")) {
     const workbench::Scenario s = preset("kimachi-sandstone-regular-traction", {"solver.kind=implicit", "test.max_strain=8e-4"});
     const auto run = only(workbench::run_assembly(s));
     CHECK(std::abs(*run.metrics.young_modulus / s.material.contact.normal_modulus - 1.0) < 1e-3);
@@ -45,7 +47,7 @@ TEST_CASE("implicit on the square packing: E = E_n and nu = 0 to 0.1 % and the p
     CHECK(run.result.rows.size() > 20);
 }
 
-TEST_CASE("implicit, hexagonal packing: E and nu of the finite specimen's linear solve to 0.5 %") {
+TEST_CASE("implicit – hexagonal packing: E and nu of the finite specimen's linear solve to 0.5 %") {
     const workbench::Scenario s = preset("kimachi-sandstone-hexagonal-traction", elastic);
     const double en = s.material.contact.normal_modulus, et = s.material.contact.tangential_modulus;
     const double e_lattice = 2.0 * std::sqrt(3.0) * en * (en + et) / (3.0 * en + et);
@@ -57,7 +59,7 @@ TEST_CASE("implicit, hexagonal packing: E and nu of the finite specimen's linear
     CHECK(std::abs(*run.poisson_ratio / 0.192 - 1.0) < 0.015);
 }
 
-TEST_CASE("implicit: the two-disk micromodel through the general solver, exactly") {
+TEST_CASE("implicit: the two-disk micromodel through the general solver – exactly") {
     for (const std::string name : {"kimachi-sandstone-micro-traction", "tako-sandstone-micro-traction", "akiyoshi-marble-micro-traction",
                              "akiyoshi-marble-micro-cyclic-traction", "akiyoshi-marble-micro-compression"}) {
         CAPTURE(name);
@@ -81,7 +83,7 @@ TEST_CASE("implicit: the two-disk micromodel through the general solver, exactly
     }
 }
 
-TEST_CASE("implicit: a chain with one weak contact snaps back, and opening control follows the branch exactly") {
+TEST_CASE("implicit: a chain with one weak contact snaps back – and opening control follows the branch exactly") {
     // A column of disks; disks 1 and 2 are smaller, so contact 1–2 has the smallest R̄ and the
     // least strength (F = σ w t). Its linear softening (E + b2 > 0, stable in itself) with 12
     // contacts in series snaps back: the others unload faster than it opens.
@@ -151,7 +153,7 @@ TEST_CASE("implicit: a chain with one weak contact snaps back, and opening contr
     CHECK(worst < 1e-6 * exact_peak_delta);
 }
 
-TEST_CASE("implicit against explicit: E within 1 % and peak within 2 % and pre-peak curves within 1 % (10 x 20 specimens)" * doctest::test_suite("slow")) {
+TEST_CASE("implicit against explicit: E within 1 % and peak within 2 % and pre-peak curves within 1 % (10 x 20 specimens)" * doctest::test_suite("physics_slow")) {
     for (const std::string name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression", "tako-sandstone-irregular-traction"}) {
         CAPTURE(name);
         const std::vector<std::string> small = {"specimen.columns=10", "specimen.rows=20", "output.frames=0"};
@@ -181,7 +183,7 @@ TEST_CASE("implicit determinism: 1 and 2 threads give identical curve.csv") {
     CHECK(a.find(",displacement,") != std::string::npos);
 }
 
-TEST_CASE("implicit post-peak: where several contacts soften at once the explicit solver carries the step, and a row breaks") {
+TEST_CASE("implicit post-peak: where several contacts soften at once the explicit solver carries the step – and a row breaks") {
     const workbench::Scenario s = preset("kimachi-sandstone-regular-traction",
                                          {"specimen.columns=10", "specimen.rows=20", "solver.kind=implicit", "output.frames=0"});
     const auto run = only(workbench::run_assembly(s));
@@ -192,3 +194,5 @@ TEST_CASE("implicit post-peak: where several contacts soften at once the explici
     CHECK(relaxed);
     CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
 }
+
+TEST_SUITE_END();

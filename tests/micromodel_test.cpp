@@ -50,7 +50,9 @@ double step_dependence(const std::string& name, double sign) {
 
 }  // namespace
 
-TEST_CASE("Kimachi micro traction: peak 3.5 MPa, sudden drop to 20 % of peak") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("Kimachi micro traction: peak 3.5 MPa – sudden drop to 20 % of peak") {
     const auto c = run("kimachi-sandstone-micro-traction").curves.front();
     CHECK(c.metrics.peak_stress == doctest::Approx(3.5e6).epsilon(0.005));
     REQUIRE(c.metrics.drop_fraction);
@@ -58,7 +60,7 @@ TEST_CASE("Kimachi micro traction: peak 3.5 MPa, sudden drop to 20 % of peak") {
     CHECK(*c.metrics.young_modulus == doctest::Approx(4.9e9).epsilon(1e-9));
 }
 
-TEST_CASE("Tako micro traction: peak 3.0 MPa, sudden drop to 23 % of peak") {
+TEST_CASE("Tako micro traction: peak 3.0 MPa – sudden drop to 23 % of peak") {
     const auto c = run("tako-sandstone-micro-traction").curves.front();
     CHECK(c.metrics.peak_stress == doctest::Approx(3.0e6).epsilon(0.005));
     REQUIRE(c.metrics.drop_fraction);
@@ -81,7 +83,7 @@ TEST_CASE("Akiyoshi micro traction: residual (sigma_T + b3)/sigma_T = 5.8 % befo
     CHECK(broken->stress == 0.0);
 }
 
-TEST_CASE("Akiyoshi micro compression: peak 67 MPa, post-peak slope E b2/(E + b2)") {
+TEST_CASE("Akiyoshi micro compression: peak 67 MPa – post-peak slope E b2/(E + b2)") {
     const workbench::Scenario s = preset("akiyoshi-marble-micro-compression");
     const auto c = workbench::run_micro(s).curves.front();
     const double e = s.material.contact.normal_modulus, b2 = s.material.contact.compression.b2;
@@ -91,7 +93,7 @@ TEST_CASE("Akiyoshi micro compression: peak 67 MPa, post-peak slope E b2/(E + b2
     CHECK(c.rows.back().stress < 0.0);  // compression is negative in the tension-positive convention
 }
 
-TEST_CASE("shear at constant p: yield at n(p) = eta (c + p), Coulomb sliding at eta p after g_t,crit") {
+TEST_CASE("shear at constant p: yield at n(p) = eta (c + p) – Coulomb sliding at eta p after g_t – crit") {
     const workbench::Scenario s = preset("kimachi-sandstone-micro-shear");
     const workbench::MicroRun r = workbench::run_micro(s);
     const sim::ContactParams& p = s.material.contact;
@@ -108,7 +110,7 @@ TEST_CASE("shear at constant p: yield at n(p) = eta (c + p), Coulomb sliding at 
     }
 }
 
-TEST_CASE("cyclic traction: elastic unloading with slope E, plastic strain kept, reloading rejoins the curve") {
+TEST_CASE("cyclic traction: elastic unloading with slope E – plastic strain kept – reloading rejoins the curve") {
     const workbench::Scenario s = preset("akiyoshi-marble-micro-cyclic-traction");
     const auto rows = workbench::run_micro(s).curves.front().rows;
     const double e = s.material.contact.normal_modulus;
@@ -140,7 +142,7 @@ TEST_CASE("curves do not depend on the strain step beyond 0.5 % of peak") {
     CHECK(step_dependence("akiyoshi-marble-micro-compression", -1.0) < 0.005);
 }
 
-TEST_CASE("sensitivity families behave as paper §3 says, and are written one CSV per family") {
+TEST_CASE("sensitivity families behave as paper §3 says – and are written one CSV per family") {
     const workbench::Scenario base = preset("ideal-material-micro-sensitivity");
     REQUIRE(base.test.families.size() == 3);
     const auto final_stress = [&](const workbench::Family& f, std::size_t m) {
@@ -182,3 +184,5 @@ TEST_CASE("sensitivity families behave as paper §3 says, and are written one CS
     }
     std::filesystem::remove_all(folder);
 }
+
+TEST_SUITE_END();

@@ -45,7 +45,9 @@ sim::ContactParams tako_reading(sim::ShearPressure reading) {
 
 }  // namespace
 
-TEST_CASE("shear limit: each reading of p yields at n = eta (c + p(sigma_n)), in tension and in compression") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("shear limit: each reading of p yields at n = eta (c + p(sigma_n)) – in tension and in compression") {
     for (const sim::ShearPressure reading : readings) {
         const sim::ContactParams p = tako_reading(reading);
         CAPTURE(workbench::shear_pressure_name(reading));
@@ -73,7 +75,7 @@ TEST_CASE("shear limit: each reading of p yields at n = eta (c + p(sigma_n)), in
     }
 }
 
-TEST_CASE("shear tangent: d sigma_t / d eps_n matches a finite difference under every reading, in tension and compression") {
+TEST_CASE("shear tangent: d sigma_t / d eps_n matches a finite difference under every reading – in tension and compression") {
     for (const sim::ShearPressure reading : readings) {
         sim::ContactParams p = tako_reading(reading);
         p.cohesion = 3e6;                     // room for shear strength under tension for every reading
@@ -101,7 +103,7 @@ TEST_CASE("shear tangent: d sigma_t / d eps_n matches a finite difference under 
     }
 }
 
-TEST_CASE("both solvers agree on a small irregular packing under every reading of the shear limit" * doctest::test_suite("slow")) {
+TEST_CASE("both solvers agree on a small irregular packing under every reading of the shear limit" * doctest::test_suite("physics_slow")) {
     for (const std::string reading : workbench::shear_pressure_names()) {
         CAPTURE(reading);
         const std::vector<std::string> small = {"specimen.columns=8", "specimen.rows=16", "specimen.configurations=1",
@@ -118,7 +120,7 @@ TEST_CASE("both solvers agree on a small irregular packing under every reading o
     }
 }
 
-TEST_CASE("irregular packing: lattice bonds kept or lost, new pairs gained within the tolerance, reported") {
+TEST_CASE("irregular packing: lattice bonds kept or lost – new pairs gained within the tolerance – reported") {
     const std::vector<std::string> base = {"specimen.columns=10", "specimen.rows=20", "specimen.amplitude=0.4", "specimen.fraction=1"};
     const workbench::BuiltSpecimen loose = workbench::build_specimen(preset("tako-sandstone-irregular-traction", with(base, {"specimen.bond_tolerance=0.2", "specimen.keep_lattice_bonds=false"})), 0);
     // 10 × 20: 9 × 20 horizontal and 10 × 19 vertical lattice bonds.
@@ -147,7 +149,7 @@ TEST_CASE("irregular packing: a perturbation that overlaps two disks by more tha
     }
 }
 
-TEST_CASE("post-peak: the square lattice's homogeneous branch is the micromodel of its law taken back, within 0.5 % of peak") {
+TEST_CASE("post-peak: the square lattice's homogeneous branch is the micromodel of its law taken back – within 0.5 % of peak") {
     for (const std::string name : {"kimachi-sandstone-regular-traction", "tako-sandstone-regular-traction", "akiyoshi-marble-regular-traction",
                              "akiyoshi-marble-regular-compression"}) {
         CAPTURE(name);
@@ -174,7 +176,7 @@ TEST_CASE("post-peak: the square lattice's homogeneous branch is the micromodel 
     }
 }
 
-TEST_CASE("study: each case's best grid point, and the shared one that is best for every shared case at once") {
+TEST_CASE("study: each case's best grid point – and the shared one that is best for every shared case at once") {
     workbench::Study study;
     study.cases = {{"a", "", true}, {"b", "", true}, {"c", "", false}};
     study.axes = {{"specimen.amplitude", {"0.05", "0.15", "0.3"}}};
@@ -195,7 +197,7 @@ TEST_CASE("study: each case's best grid point, and the shared one that is best f
     CHECK(r.points[1][1].peak_error_pct() == doctest::Approx(6.0));
 }
 
-TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak within 5 % of the laboratory with the lattice's E" * doctest::test_suite("slow")) {
+TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak within 5 % of the laboratory with the lattice's E" * doctest::test_suite("physics_slow")) {
     struct Case {
         const char* preset;
         double laboratory_peak;
@@ -220,3 +222,5 @@ TEST_CASE("paper §7 with tables 7 and 8 as printed: the irregular presets peak 
         CHECK(modulus == doctest::Approx(s.material.contact.normal_modulus).epsilon(0.01));
     }
 }
+
+TEST_SUITE_END();

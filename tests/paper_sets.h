@@ -1,9 +1,11 @@
-// The paper's contact parameter sets (model.md §4, tables 1–3) for tests, read from the
-// bundled presets so that tests and presets cannot drift apart.
+// The bundled presets for the workbench tests, and the paper's contact parameter sets
+// (sim_params.h, checked against the presets in scenario_test.cpp).
 #pragma once
 
 #include "workbench/assembly_run.h"
 #include "workbench/scenario.h"
+
+#include "sim_params.h"
 
 #include <string>
 
@@ -31,8 +33,5 @@ inline std::vector<std::string> with(std::vector<std::string> base, const std::v
 // The first (usually the only) configuration of an assembly run.
 inline const workbench::AssemblyCurve& only(const workbench::AssemblyRun& run) { return run.configurations.front(); }
 
-inline sim::ContactParams kimachi() { return preset("kimachi-sandstone-micro-traction").material.contact; }
-inline sim::ContactParams tako() { return preset("tako-sandstone-micro-traction").material.contact; }
-inline sim::ContactParams akiyoshi() { return preset("akiyoshi-marble-micro-traction").material.contact; }
 
 }  // namespace rockdem::test

@@ -46,9 +46,13 @@ void check_report(const workbench::Scenario& s, const std::string& result_text) 
 
 }  // namespace
 
-TEST_CASE("report.html: the measures of result.json, the targets' errors, provenance, only local files") {
+TEST_SUITE_BEGIN("unit");
+
+TEST_CASE("report.html: the measures of result.json – the targets' errors – provenance – only local files") {
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction");
     check_report(micro, workbench::micro_result_json(micro, workbench::run_micro(micro)));
     const workbench::Scenario lattice = test::preset("kimachi-sandstone-regular-traction", {"specimen.columns=10", "specimen.rows=20"});
     check_report(lattice, workbench::assembly_result_json(lattice, workbench::run_assembly(lattice)));
 }
+
+TEST_SUITE_END();

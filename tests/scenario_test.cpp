@@ -11,6 +11,26 @@
 
 using namespace rockdem;
 
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+std::vector<double> fields(const sim::ContactParams& p) {
+    std::vector<double> v = {p.normal_modulus, p.tangential_modulus, p.tension_strength, p.compression_strength,
+                             p.cohesion, p.friction, p.normal_cutoff, p.tangential_cutoff, double(p.shear_pressure)};
+    for (const sim::PlasticFunction& h : {p.tension, p.compression, p.shear}) v.insert(v.end(), {h.b1, h.b2, h.b3, h.b4, h.b5});
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("the sim tests' paper sets (sim_params.h) are the bundled presets' contact parameters") {
+    CHECK(fields(test::kimachi()) == fields(test::preset("kimachi-sandstone-micro-traction").material.contact));
+    CHECK(fields(test::tako()) == fields(test::preset("tako-sandstone-micro-traction").material.contact));
+    CHECK(fields(test::akiyoshi()) == fields(test::preset("akiyoshi-marble-micro-traction").material.contact));
+    CHECK(fields(test::akiyoshi()) == fields(test::preset("akiyoshi-marble-micro-compression").material.contact));
+}
+
 TEST_CASE("every bundled preset validates") {
     int count = 0;
     for (const auto& entry : std::filesystem::directory_iterator(std::string(ROCKDEM_SOURCE_DIR) + "/presets")) {
@@ -58,7 +78,7 @@ void check_refusals(const std::string& good, const BadInput (&cases)[N]) {
 
 }  // namespace
 
-TEST_CASE("bad presets are refused with the file, the JSON path, what was expected and what was found") {
+TEST_CASE("bad presets are refused with the file – the JSON path – what was expected and what was found") {
     const std::string good = preset_text("kimachi-sandstone-micro-traction");
     REQUIRE(refusal(good).empty());
     const BadInput cases[] = {
@@ -121,7 +141,7 @@ TEST_CASE("bad assembly presets are refused the same way") {
     check_refusals(good, cases);
 }
 
-TEST_CASE("malformed JSON, missing fields and deep nesting are refused with their place") {
+TEST_CASE("malformed JSON – missing fields and deep nesting are refused with their place") {
     const std::string malformed = refusal("{\"name\": \"x\",\n \"material\": {,}}");
     CHECK(malformed.find("bad.json: not valid JSON: at line 2, column 15") != std::string::npos);
     CHECK(refusal("{\"name\": \"x\"}").find("bad.json: material: missing") != std::string::npos);
@@ -132,3 +152,5 @@ TEST_CASE("malformed JSON, missing fields and deep nesting are refused with thei
     infinite.replace(infinite.find("4900000000.0"), 12, "1e999");
     CHECK(refusal(infinite).find("bad.json: not valid JSON: number overflow parsing '1e999'") != std::string::npos);
 }
+
+TEST_SUITE_END();

@@ -120,7 +120,9 @@ render::PlotSpec sample_plot() {
 
 }  // namespace
 
-TEST_CASE("snapshot: a run frame of a 10 x 20 lattice after its crack, 640 x 480") {
+TEST_SUITE_BEGIN("snapshot");
+
+TEST_CASE("snapshot: a run frame of a 10 x 20 lattice after its crack – 640 x 480") {
     const workbench::Scenario s = small_lattice();
     workbench::BuiltSpecimen b = workbench::build_specimen(s, 0);
     const sim::UniaxialResult r = sim::run_uniaxial(b.assembly, s.material.contact, s.solver.explicit_settings, s.test.uniaxial, b.frame);
@@ -134,7 +136,7 @@ TEST_CASE("snapshot: a run frame of a 10 x 20 lattice after its crack, 640 x 480
     CHECK(render::encode_png(workbench::render_frame(canvas, s, b.assembly, r.rows, r.rows.back(), style)) == png);
 }
 
-TEST_CASE("snapshot: a curve plot and a shaded map, 640 x 480") {
+TEST_CASE("snapshot: a curve plot and a shaded map – 640 x 480") {
     render::Canvas canvas(640, 480);
     ImDrawList* list = canvas.begin();
     render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(640, 480), sample_plot());
@@ -158,7 +160,7 @@ TEST_CASE("snapshot: a curve plot and a shaded map, 640 x 480") {
     check_image("map.png", render::encode_png(canvas.finish()));
 }
 
-TEST_CASE("snapshot: curves as CSV, the micromodel exactly and a lattice run within 1e-6") {
+TEST_CASE("snapshot: curves as CSV – the micromodel exactly and a lattice run within 1e-6") {
     workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", {"output.record_every=50"});
     check_csv("curve_kimachi_micro.csv", workbench::micro_curve_csv(micro, workbench::run_micro(micro)), 1e-9);
     const workbench::Scenario lattice = small_lattice();
@@ -166,7 +168,7 @@ TEST_CASE("snapshot: curves as CSV, the micromodel exactly and a lattice run wit
     check_csv("curve_lattice_10x20.csv", workbench::assembly_curve_csv(run), 1e-6);
 }
 
-TEST_CASE("snapshot: a scripted workbench session, frame by frame; a bad command is reported and the session goes on") {
+TEST_CASE("snapshot: a scripted workbench session – frame by frame – a bad command is reported and the session goes on") {
     const std::filesystem::path frames = std::filesystem::temp_directory_path() / ("rockdem-session-" + std::to_string(::getpid()));
     std::filesystem::remove_all(frames);
     std::ostringstream out, err;
@@ -187,7 +189,7 @@ TEST_CASE("snapshot: a scripted workbench session, frame by frame; a bad command
     std::filesystem::remove_all(frames);
 }
 
-TEST_CASE("plots take any number of points: a 10^6-row curve is drawn with its one-point spike, the same bytes twice") {
+TEST_CASE("plots take any number of points: a 10^6-row curve is drawn with its one-point spike – the same bytes twice") {
     render::PlotSpec plot;
     plot.title = "10^6 rows";
     render::Series s;
@@ -218,3 +220,5 @@ TEST_CASE("plots take any number of points: a 10^6-row curve is drawn with its o
         }
     CHECK(bottom - top > int(0.6 * image.height));
 }
+
+TEST_SUITE_END();

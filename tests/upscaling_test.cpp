@@ -13,7 +13,9 @@
 
 using namespace rockdem;
 
-TEST_CASE("scaling law: y = A exp(-C x) + B fitted back from the paper's modulus law, with honest standard errors") {
+TEST_SUITE_BEGIN("physics");
+
+TEST_CASE("scaling law: y = A exp(-C x) + B fitted back from the paper's modulus law – with honest standard errors") {
     std::vector<double> x, exact, noisy;
     for (double v : {5.0, 8.0, 12.0, 18.0, 25.0, 35.0, 50.0}) {
         x.push_back(v);
@@ -103,7 +105,7 @@ TEST_CASE("upscaling: a hexagonal packing converted and corrected reproduces the
     CHECK(converted_modulus == doctest::Approx(micro.material.contact.normal_modulus / c.modulus_factor));
 }
 
-TEST_CASE("upscaling: the scaling study on an elastic hexagonal lattice levels off at the lattice homogenization, every E_t/E_n") {
+TEST_CASE("upscaling: the scaling study on an elastic hexagonal lattice levels off at the lattice homogenization – every E_t/E_n") {
     // Elastic contacts: the study's Φ_E = E/E_n against 2√3 (1 + r)/(3 + r), the infinite
     // lattice (model.md §6), which a free-sided specimen approaches from below as it widens.
     // The edge layers cost ∝ 1/L (the error halves as the width doubles), which the paper's
@@ -125,3 +127,5 @@ TEST_CASE("upscaling: the scaling study on an elastic hexagonal lattice levels o
         CHECK(law.at(study.target_size) < law.b);
     }
 }
+
+TEST_SUITE_END();

@@ -1,0 +1,29 @@
+// The contact events of a step, counted the one way both solvers (and the test that sums
+// their steps) use.
+#pragma once
+
+#include "contact_law.h"
+
+#include <cstdint>
+
+namespace rockdem::sim {
+
+// Counts of one step's contact events, and where the first break was.
+struct StepReport {
+    std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0, unstable = 0;
+    std::int32_t first_broken_contact = -1;  // the lowest index that broke this step
+    std::int32_t new_contacts = 0;
+
+    // Adds the events of contact `contact`'s update; returns its event flags.
+    std::uint32_t count(const ContactUpdate& update, std::int32_t contact);
+    // Another part of the same step (another thread's contacts): the lowest broken index wins.
+    StepReport& operator+=(const StepReport& other);
+    // A later step of the same load step: its counts added, the earlier step's break kept.
+    StepReport& then(const StepReport& later);
+};
+
+// Per-thread reports merged with +=: counts add and the lowest broken index wins, so the sum
+// is the same on any number of threads.
+#pragma omp declare reduction(merge : StepReport : omp_out += omp_in)
+
+}  // namespace rockdem::sim

@@ -113,6 +113,12 @@ void GifAnimation::add(const Image& frame) {
         if (EGifPutLine(state_->gif, indices.data() + std::size_t(y) * w, w) == GIF_ERROR) throw std::runtime_error("giflib: line");
 }
 
+const std::string& GifAnimation::bytes_so_far() const { return state_->bytes; }
+
+// giflib keeps no state across frames but the file's header, which is the same bytes for the
+// same size and delay: the saved bytes take the place of the new header.
+void GifAnimation::continue_from(std::string bytes) { state_->bytes = std::move(bytes); }
+
 std::string GifAnimation::finish() {
     int error = 0;
     EGifCloseFile(state_->gif, &error);

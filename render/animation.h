@@ -17,6 +17,10 @@ public:
     GifAnimation& operator=(const GifAnimation&) = delete;
 
     void add(const Image& frame);  // frames are scaled down by an integer factor to width × height
+    // The bytes so far (header and whole frames), and going on from those of an animation of
+    // the same size and delay: a resumed run's GIF is the one it would have made unbroken.
+    const std::string& bytes_so_far() const;
+    void continue_from(std::string bytes);
     std::string finish();          // the GIF bytes
 
 private:

@@ -5,8 +5,10 @@ add_library(rockdem_workbench
   assembly_run.cpp
   calibrate_command.cpp
   calibration.cpp
+  checkpoint.cpp
   commands.cpp
   figures.cpp
+  interrupt.cpp
   micro_run.cpp
   output_files.cpp
   post_peak.cpp

@@ -1,5 +1,9 @@
 #include "assembly_run.h"
 
+#include "checkpoint.h"
+#include "interrupt.h"
+#include "version.h"
+
 #include "figures.h"
 #include "output_files.h"
 #include "post_peak.h"
@@ -120,24 +124,9 @@ Statistics statistics(const std::vector<double>& v) {
 
 namespace {
 
-AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer, const sim::SolverChoice& solver) {
-    BuiltSpecimen built = build_specimen(scenario, index);
-    AssemblyCurve curve;
-    curve.porosity = built.porosity;
-    curve.disks = built.assembly.disks.size();
-    curve.coordination = sim::coordination_number(built.assembly);
-    curve.bonds = built.bonds;
-    curve.result = sim::run_uniaxial(built.assembly, scenario.material.contact, solver,
-                                     scenario.test.uniaxial, built.frame, observer.record);
-    if (observer.finish) observer.finish(built.assembly);
-    const sim::Contacts& contacts = built.assembly.contacts;
-    curve.contacts = contacts.size();
-    for (const sim::ContactState& s : contacts.state) (s.mode == sim::ContactMode::frictional ? curve.frictional : curve.bonded)++;
-    if (curve.result.first_crack.contact >= 0) {
-        const std::int32_t c = curve.result.first_crack.contact;
-        curve.first_crack_row = std::min(built.row[contacts.i[c]], built.row[contacts.j[c]]);
-    }
-
+// The curve's measures in the loading sense, from its rows: E, the peak, the drop, Poisson's
+// ratio over the modulus window, the largest kinetic ratio up to the peak.
+void measure(AssemblyCurve& curve, const Scenario& scenario) {
     const double sign = loading_sign(scenario);
     std::vector<double> strain, stress;
     for (const sim::MacroRow& r : curve.result.rows) {
@@ -150,6 +139,7 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     // Poisson's ratio over the modulus window: −dε_lat/dε_axial.
     const double peak = curve.metrics.peak_stress;
     std::vector<double> axial, lateral;
+    curve.max_kinetic_ratio_to_peak = 0.0;
     for (std::size_t k = 0; k <= curve.metrics.peak_index && k < stress.size(); ++k) {
         if (stress[k] >= 0.1 * peak && stress[k] <= 0.4 * peak) {
             axial.push_back(strain[k]);
@@ -158,6 +148,76 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
         if (stress[k] >= 0.1 * peak) curve.max_kinetic_ratio_to_peak = std::max(curve.max_kinetic_ratio_to_peak, curve.result.rows[k].kinetic_ratio);
     }
     curve.poisson_ratio = sim::least_squares_slope(axial, lateral);
+}
+
+// Checkpoints between the steps of a run's tests, and the stop when it is interrupted.
+class Checkpointing {
+public:
+    Checkpointing(const Scenario& scenario, const RunControl& control, const std::vector<AssemblyCurve>& done)
+        : scenario_(scenario), control_(control), done_(done) {}
+
+    // The saved state of configuration `index`, if the run resumes in it; it must be of the
+    // specimen its preset builds.
+    const sim::RunState* resumed(int index, const sim::Assembly& built) const {
+        const AssemblyCheckpoint* c = control_.resume;
+        if (!c || c->configuration != index) return nullptr;
+        if (c->state.assembly.disks.radius != built.disks.radius)
+            throw std::runtime_error((control_.folder / checkpoint_file_name).string() +
+                                     ": its state is not of the specimen its preset builds: it cannot be resumed");
+        return &c->state;
+    }
+
+    // After each step: a checkpoint when one is due; true (the checkpoint written, the test
+    // stopped) when the run is to stop here.
+    bool after_step(sim::UniaxialTest& test, int index, const RunObserver& observer) {
+        if (control_.folder.empty()) return false;
+        const std::int64_t step = test.current().step;
+        std::int64_t total = step;  // over the run's configurations
+        for (const AssemblyCurve& c : done_) total += c.result.steps;
+        const bool stop = interrupt_requested() || (control_.stop_after_steps > 0 && total >= control_.stop_after_steps);
+        if (stop || (control_.checkpoint_every > 0 && step % control_.checkpoint_every == 0)) {
+            AssemblyCheckpoint c{ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario_.file, scenario_.document, control_.checkpoint_every,
+                                 index, done_, test.checkpoint(), observer.save && index == 0 ? observer.save() : std::string()};
+            write_checkpoint(control_.folder, c);
+        }
+        if (!stop) return false;
+        test.interrupt();
+        interrupted_ = true;
+        return true;
+    }
+    bool interrupted() const { return interrupted_; }
+    const std::string& observer_state() const { return control_.resume->observer; }
+
+private:
+    const Scenario& scenario_;
+    const RunControl& control_;
+    const std::vector<AssemblyCurve>& done_;
+    bool interrupted_ = false;
+};
+
+AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunObserver& observer, const sim::SolverChoice& solver,
+                                Checkpointing* checkpointing = nullptr) {
+    BuiltSpecimen built = build_specimen(scenario, index);
+    AssemblyCurve curve;
+    curve.porosity = built.porosity;
+    curve.disks = built.assembly.disks.size();
+    curve.coordination = sim::coordination_number(built.assembly);
+    curve.bonds = built.bonds;
+    const sim::RunState* resumed = checkpointing ? checkpointing->resumed(index, built.assembly) : nullptr;
+    if (resumed && observer.restore) observer.restore(checkpointing->observer_state());
+    sim::UniaxialTest test(built.assembly, scenario.material.contact, solver, scenario.test.uniaxial, built.frame, observer.record, resumed);
+    while (test.step())
+        if (checkpointing && checkpointing->after_step(test, index, observer)) break;
+    curve.result = test.finish();
+    if (observer.finish) observer.finish(built.assembly);
+    const sim::Contacts& contacts = built.assembly.contacts;
+    curve.contacts = contacts.size();
+    for (const sim::ContactState& s : contacts.state) (s.mode == sim::ContactMode::frictional ? curve.frictional : curve.bonded)++;
+    if (curve.result.first_crack.contact >= 0) {
+        const std::int32_t c = curve.result.first_crack.contact;
+        curve.first_crack_row = std::min(built.row[contacts.i[c]], built.row[contacts.j[c]]);
+    }
+    measure(curve, scenario);
     return curve;
 }
 
@@ -205,14 +265,24 @@ void check_packings(const Scenario& scenario) {
     for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
 }
 
-AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer) {
+AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer, const RunControl& control) {
     check_packings(scenario);
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
-    for (int k = 0; k < scenario.specimen.configurations; ++k)
-        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? observer : RunObserver{}, solver_choice(scenario)));
+    run.folder = control.folder.string();
+    int first = 0;
+    if (control.resume) {
+        run.configurations = control.resume->done;
+        for (AssemblyCurve& c : run.configurations) measure(c, scenario);
+        first = control.resume->configuration;
+    }
+    Checkpointing checkpointing(scenario, control, run.configurations);
+    for (int k = first; k < scenario.specimen.configurations && !checkpointing.interrupted(); ++k)
+        run.configurations.push_back(run_configuration(scenario, k, k == 0 ? observer : RunObserver{}, solver_choice(scenario), &checkpointing));
+    run.interrupted = checkpointing.interrupted();
     const auto end = std::chrono::steady_clock::now();
     run.wall_time_s = std::chrono::duration<double>(end - start).count();
+    if (run.interrupted) return run;  // the comparison and the other branch need the whole run
     if (scenario.solver.compare) {
         run.comparison.push_back(run_configuration(scenario, 0, RunObserver{}, solver_choice(scenario, true)));
         run.comparison_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - end).count();
@@ -339,6 +409,10 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
         branches[other_post_peak_branch_name(scenario)] = branch(run.other_branch.front());
         branches[other_post_peak_branch_name(scenario)]["solver"] = "implicit";
         result["post_peak_branches"] = branches;
+    }
+    if (run.interrupted) {
+        result["interrupted"] = true;
+        result["resume_with"] = "rockdem resume " + run.folder;
     }
     add_targets_and_provenance(result, scenario, scenario.solver.threads());
     return result.dump(2) + "\n";

@@ -58,15 +58,33 @@ struct AssemblyRun {
     // micromodel of the square packing's law taken back (post_peak.h).
     std::vector<AssemblyCurve> other_branch;
     std::vector<sim::MicroRow> micromodel;
+    // Stopped early (Ctrl-C, kill, --stop-after-steps): the configurations so far, the last
+    // one partial, and a checkpoint in `folder` to resume from.
+    bool interrupted = false;
+    std::string folder;
 };
 
-// Sees configuration 0 as it runs: every recorded row with the assembly, then the final state.
+// Sees configuration 0 as it runs: every recorded row with the assembly, then the final state;
+// its own state goes into checkpoints and comes back from them.
 struct RunObserver {
     std::function<void(const sim::MacroRow&, const sim::Assembly&)> record;
     std::function<void(const sim::Assembly&)> finish;
+    std::function<std::string()> save;
+    std::function<void(const std::string&)> restore;
 };
 
-AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {});
+struct AssemblyCheckpoint;
+
+// Checkpoints and interrupts of a run (rockdem run --checkpoint-every, --stop-after-steps,
+// Ctrl-C; rockdem resume).
+struct RunControl {
+    std::filesystem::path folder;       // the run's folder, for checkpoint.rdck (empty: neither checkpoints nor interrupts)
+    std::int64_t checkpoint_every = 0;  // steps of a configuration's test (0: only when interrupted)
+    std::int64_t stop_after_steps = 0;  // stop as if interrupted after this many steps of all configurations (0: never)
+    const AssemblyCheckpoint* resume = nullptr;
+};
+
+AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {}, const RunControl& control = {});
 
 // Mean, sample standard deviation and range of one measure over a packing's configurations.
 struct Statistics {

@@ -1,6 +1,8 @@
 #include "commands.h"
 
 #include "assembly_run.h"
+#include "checkpoint.h"
+#include "interrupt.h"
 #include "figures.h"
 #include "render/png.h"
 #include "micro_run.h"
@@ -86,15 +88,51 @@ double peak_rss_mb() {
 
 }  // namespace
 
+namespace {
+
+// Runs `scenario` into `folder` with checkpoints and Ctrl-C handled; 130 when interrupted by a
+// signal (the shell's code for SIGINT), 0 otherwise.
+int checkpointed_run(const Scenario& scenario, const fs::path& folder, bool quiet, const RunControl& control) {
+    const InterruptHandlers handlers;
+    const RunOutcome outcome = run_into(scenario, folder, quiet, control);
+    if (!quiet) print_summary(outcome.result);
+    if (outcome.interrupted)
+        std::cerr << "rockdem: interrupted: the run so far is in " << folder.string() << "; rockdem resume " << folder.string()
+                  << " continues it\n";
+    std::cout << (quiet ? "" : "report: ") << (quiet ? folder : folder / "report.html").string() << "\n";
+    return outcome.interrupted && interrupt_requested() ? 130 : 0;
+}
+
+}  // namespace
+
 int run_command(const RunOptions& options) {
     const Scenario scenario = load_scenario(options.preset, options.overrides);
+    if (!scenario.specimen.is_assembly() && (options.checkpoint_every > 0 || options.stop_after_steps > 0))
+        throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps are for packing runs; a micromodel "
+                                 "(specimen.kind micromodel) runs in milliseconds");
     if (scenario.specimen.is_assembly()) check_packings(scenario);
     const fs::path folder = output_folder(options.out, scenario.name, options.force);
     if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
-    const RunOutcome outcome = run_into(scenario, folder, options.quiet);
-    if (!options.quiet) print_summary(outcome.result);
-    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
-    return 0;
+    RunControl control;
+    if (scenario.specimen.is_assembly()) control.folder = folder;
+    control.checkpoint_every = options.checkpoint_every;
+    control.stop_after_steps = options.stop_after_steps;
+    return checkpointed_run(scenario, folder, options.quiet, control);
+}
+
+int resume_command(const ResumeOptions& options) {
+    const fs::path folder = options.folder;
+    const AssemblyCheckpoint checkpoint = read_checkpoint(folder);
+    Scenario scenario = parse_scenario((folder / "preset.json").string(), checkpoint.document);
+    scenario.file = checkpoint.preset_file;
+    if (!options.quiet)
+        std::cout << "resuming " << scenario.name << " at step " << checkpoint.state.test.running.step << " of configuration "
+                  << checkpoint.configuration << "\n";
+    RunControl control;
+    control.folder = folder;
+    control.checkpoint_every = checkpoint.checkpoint_every;
+    control.resume = &checkpoint;
+    return checkpointed_run(scenario, folder, options.quiet, control);
 }
 
 int sweep_command(const SweepOptions& options) {

@@ -14,6 +14,13 @@ struct RunOptions {
     std::string preset, out;
     std::vector<std::string> overrides;
     bool force = false, quiet = false;
+    long long checkpoint_every = 0;  // steps (0: a checkpoint only when interrupted)
+    long long stop_after_steps = 0;  // stop as if interrupted at this step (0: never)
+};
+
+struct ResumeOptions {
+    std::string folder;
+    bool quiet = false;
 };
 
 struct SweepOptions {
@@ -56,6 +63,7 @@ struct StudyOptions {
 };
 
 int run_command(const RunOptions& options);
+int resume_command(const ResumeOptions& options);
 int study_command(const StudyOptions& options);
 int calibrate_command(const CalibrateOptions& options);
 int sweep_command(const SweepOptions& options);

@@ -1,5 +1,7 @@
 #include "figures.h"
 
+#include "sim/run_state.h"
+
 #include "post_peak.h"
 
 #include "output_files.h"
@@ -166,6 +168,40 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     std::snprintf(name, sizeof name, "frame_%05d.png", written_++);
     write_png(folder_ / "frames" / name, image);
     gif_->animation.add(image);
+}
+
+std::string FrameRecorder::save() const {
+    sim::ByteWriter out;
+    sim::UniaxialResult rows;
+    rows.rows = rows_;
+    rows.peak = peak_row_;
+    sim::write(out, rows);
+    out.put(std::uint8_t(initial_ != nullptr));
+    if (initial_) {
+        sim::write(out, *initial_);
+        sim::write(out, *peak_);
+    }
+    out.put(std::int32_t(written_));
+    out.put(std::string_view(gif_->animation.bytes_so_far()));
+    return out.bytes();
+}
+
+void FrameRecorder::restore(const std::string& saved) {
+    sim::ByteReader in(saved);
+    sim::UniaxialResult rows;
+    sim::read(in, rows);
+    rows_ = rows.rows;
+    peak_row_ = rows.peak;
+    if (in.get<std::uint8_t>()) {
+        initial_ = std::make_unique<sim::Assembly>();
+        peak_ = std::make_unique<sim::Assembly>();
+        sim::read(in, *initial_);
+        sim::read(in, *peak_);
+    }
+    written_ = in.get<std::int32_t>();
+    std::string gif;
+    in.get(gif);
+    gif_->animation.continue_from(std::move(gif));
 }
 
 void FrameRecorder::finish(const sim::Assembly& final_state) {

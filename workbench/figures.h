@@ -26,6 +26,9 @@ public:
     void record(const sim::MacroRow& row, const sim::Assembly& assembly);
     // Writes key_initial.png, key_peak.png, key_final.png and animation.gif.
     void finish(const sim::Assembly& final_state);
+    // What it holds so far (rows, key states, frame count, the animation), for a checkpoint.
+    std::string save() const;
+    void restore(const std::string& saved);
 
 private:
     render::Image frame(const sim::Assembly& assembly, const sim::MacroRow& row);

@@ -25,6 +25,17 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set solver.threads=N)")->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
+    run_cmd->add_option("--checkpoint-every", run.checkpoint_every,
+                        "Write FOLDER/checkpoint.rdck every N steps (packings; one is written on Ctrl-C anyway)")
+        ->check(CLI::Range(1LL, 1LL << 62));
+    run_cmd->add_option("--stop-after-steps", run.stop_after_steps,
+                        "Stop as if interrupted after N steps (all configurations): outputs so far and a checkpoint (a time-sliced run)")
+        ->check(CLI::Range(1LL, 1LL << 62));
+
+    ResumeOptions resume;
+    CLI::App* resume_cmd = app.add_subcommand("resume", "Continue an interrupted run from its folder's checkpoint");
+    resume_cmd->add_option("folder", resume.folder, "The run's output folder (holding checkpoint.rdck)")->required();
+    resume_cmd->add_flag("--quiet", resume.quiet, "Print only the output folder");
 
     CalibrateOptions calibrate;
     CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to laboratory targets, and upscale them to a packing");
@@ -92,6 +103,7 @@ int main(int argc, char** argv) {
             if (threads > 0) run.overrides.push_back("solver.threads=" + std::to_string(threads));
             return run_command(run);
         }
+        if (*resume_cmd) return resume_command(resume);
         if (*sweep_cmd) return sweep_command(sweep);
         if (*study_cmd) return study_command(study);
         if (*calibrate_cmd) return calibrate_command(calibrate);

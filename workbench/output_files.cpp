@@ -1,6 +1,11 @@
 #include "output_files.h"
 
+#include "interrupt.h"
+
+#include <cerrno>
+#include <fcntl.h>
 #include <fstream>
+#include <unistd.h>
 #include <iostream>
 #include <stdexcept>
 
@@ -10,6 +15,7 @@ namespace fs = std::filesystem;
 
 void write_file_atomically(const fs::path& path, const std::string& content) {
     const fs::path temporary = path.string() + ".tmp";
+    set_file_in_progress(temporary);
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) throw std::runtime_error("cannot write " + temporary.string());
@@ -18,21 +24,36 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
         if (!out) throw std::runtime_error("cannot write " + temporary.string() + " (disk full?)");
     }
     fs::rename(temporary, path);
+    set_file_in_progress({});
 }
 
+namespace {
+
+// Takes an empty (or new) `folder` for this run by the exclusive create of its claim file:
+// of two runs started at once, exactly one creates it, and the other goes on to the next name.
+bool claim(const fs::path& folder) {
+    std::error_code error;
+    fs::create_directory(folder, error);
+    if (!fs::is_directory(folder, error) || !fs::is_empty(folder, error)) return false;
+    const int fd = open((folder / ".rockdem-claim").c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+    if (fd < 0) return false;
+    close(fd);
+    return true;
+}
+
+}  // namespace
+
 fs::path prepare_output_folder(const fs::path& requested, bool force) {
-    const auto usable = [&](const fs::path& p) { return !fs::exists(p) || (fs::is_directory(p) && fs::is_empty(p)); };
-    fs::path chosen = requested;
-    if (!force && !usable(chosen)) {
-        for (int suffix = 2;; ++suffix) {
-            chosen = requested.string() + "-" + std::to_string(suffix);
-            if (usable(chosen)) break;
-        }
+    if (fs::exists(requested) && !fs::is_directory(requested)) throw std::runtime_error(requested.string() + " exists and is not a folder");
+    if (!requested.parent_path().empty()) fs::create_directories(requested.parent_path());
+    if (force) {
+        fs::create_directories(requested);
+        return requested;
     }
-    if (fs::exists(chosen) && !fs::is_directory(chosen))
-        throw std::runtime_error(chosen.string() + " exists and is not a folder");
-    fs::create_directories(chosen);
-    return chosen;
+    for (int suffix = 1;; ++suffix) {
+        const fs::path chosen = suffix == 1 ? requested : fs::path(requested.string() + "-" + std::to_string(suffix));
+        if (claim(chosen)) return chosen;
+    }
 }
 
 fs::path output_folder(const std::string& out, const std::string& name, bool force) {

@@ -72,9 +72,13 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                        "</title>\n<style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto;"
                        "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
                        "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
-                       ".bad{color:#b00}.ok{color:#070}</style></head><body>\n";
+                       ".bad{color:#b00}code{background:#f2f2f2;padding:0 3px}.ok{color:#070}</style></head><body>\n";
     html += "<h1>" + html_escape(s.material.rock) + ": " + html_escape(s.test.kind) + " (" + html_escape(s.specimen.kind) + ")</h1>\n";
     html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
+    if (r.value("interrupted", false))
+        html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r["steps"].get<long long>()) +
+                ": what follows is the run so far; <code>" + html_escape(r.value("resume_with", std::string())) +
+                "</code> continues it from its checkpoint.</p>\n";
 
     html += "<h2>Measures against the laboratory</h2>\n<table>\n" + row({"measure", "rockdem", "target", "error"}, true);
     const json& targets = r.contains("targets") ? r["targets"] : json::object();

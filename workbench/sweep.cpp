@@ -1,6 +1,7 @@
 #include "sweep.h"
 
 #include "assembly_run.h"
+#include "checkpoint.h"
 #include "figures.h"
 #include "micro_run.h"
 #include "output_files.h"
@@ -16,7 +17,7 @@ namespace rockdem::workbench {
 
 namespace fs = std::filesystem;
 
-RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet) {
+RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet, const RunControl& control) {
     RunOutcome outcome;
     const double sign = loading_sign(scenario);
     const auto add_point = [&](double strain, double stress) {
@@ -35,8 +36,14 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
             progress.finish();
             frames.finish(assembly);
         };
-        const AssemblyRun run = run_assembly(scenario, observer);
+        observer.save = [&] { return frames.save(); };
+        observer.restore = [&](const std::string& saved) { frames.restore(saved); };
+        // A checkpoint is resumed only beside the preset that wrote it.
+        if (!control.folder.empty()) write_file_atomically(folder / "preset.json", scenario.document + "\n");
+        const AssemblyRun run = run_assembly(scenario, observer, control);
+        outcome.interrupted = run.interrupted;
         outcome.result = write_assembly_outputs(scenario, run, folder);
+        if (!run.interrupted && !control.folder.empty()) fs::remove(folder / checkpoint_file_name);
         for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(r.strain, r.stress);
     } else {
         const MicroRun run = run_micro(scenario);

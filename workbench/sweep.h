@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "assembly_run.h"
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -14,12 +16,14 @@
 
 namespace rockdem::workbench {
 
-// One run into `folder`: outputs, report, and the curve in the loading sense for a family plot.
+// One run into `folder`: outputs, report, and the curve in the loading sense for a family plot;
+// `control` checkpoints an assembly run, stops it when interrupted, or resumes it.
 struct RunOutcome {
     std::string result;  // result.json
     render::Series curve;
+    bool interrupted = false;
 };
-RunOutcome run_into(const Scenario& scenario, const std::filesystem::path& folder, bool quiet);
+RunOutcome run_into(const Scenario& scenario, const std::filesystem::path& folder, bool quiet, const RunControl& control = {});
 
 // One axis of a grid: a preset path and its values (JSON text; a bare word is a string).
 struct SweepAxis {

@@ -1,0 +1,86 @@
+#include "checkpoint.h"
+
+#include "output_files.h"
+#include "preset_reader.h"
+#include "sim/run_state.h"
+#include "version.h"
+
+#include <iostream>
+#include <stdexcept>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* magic = "RDMCKPT";
+constexpr std::uint32_t format_version = 1;
+
+void write_curve(sim::ByteWriter& out, const AssemblyCurve& c) {
+    sim::write(out, c.result);
+    for (std::size_t n : {c.disks, c.contacts, c.bonded, c.frictional, c.bonds.lattice, c.bonds.lost, c.bonds.gained})
+        out.put(std::uint64_t(n));
+    out.put(c.coordination);
+    out.put(c.porosity);
+    out.put(c.first_crack_row);
+}
+
+AssemblyCurve read_curve(sim::ByteReader& in) {
+    AssemblyCurve c;
+    sim::read(in, c.result);
+    for (std::size_t* n : {&c.disks, &c.contacts, &c.bonded, &c.frictional, &c.bonds.lattice, &c.bonds.lost, &c.bonds.gained})
+        *n = std::size_t(in.get<std::uint64_t>());
+    in.get(c.coordination);
+    in.get(c.porosity);
+    in.get(c.first_crack_row);
+    return c;
+}
+
+}  // namespace
+
+void write_checkpoint(const fs::path& folder, const AssemblyCheckpoint& c) {
+    sim::ByteWriter out;
+    for (const std::string* text : {&c.rockdem_version, &c.git_commit, &c.preset_file, &c.document}) out.put(std::string_view(*text));
+    out.put(c.checkpoint_every);
+    out.put(c.configuration);
+    out.put(std::uint64_t(c.done.size()));
+    for (const AssemblyCurve& curve : c.done) write_curve(out, curve);
+    sim::write(out, c.state);
+    out.put(std::string_view(c.observer));
+    write_file_atomically(folder / checkpoint_file_name, sim::seal(magic, format_version, out.bytes()));
+}
+
+AssemblyCheckpoint read_checkpoint(const fs::path& folder) {
+    const fs::path file = folder / checkpoint_file_name;
+    if (!fs::exists(file))
+        throw std::runtime_error(file.string() + ": no checkpoint here (a run writes one with --checkpoint-every N or when interrupted; a finished run removes it)");
+    AssemblyCheckpoint c;
+    try {
+        const std::string payload = sim::unseal(magic, format_version, read_text_file(file.string(), "the checkpoint"));
+        sim::ByteReader in(payload);
+        for (std::string* text : {&c.rockdem_version, &c.git_commit, &c.preset_file, &c.document}) in.get(*text);
+        in.get(c.checkpoint_every);
+        in.get(c.configuration);
+        c.done.resize(in.count(1));
+        for (AssemblyCurve& curve : c.done) curve = read_curve(in);
+        sim::read(in, c.state);
+        in.get(c.observer);
+        if (!in.done()) throw sim::StateFileError("corrupted: bytes left over after the state");
+    } catch (const sim::StateFileError& e) {
+        throw std::runtime_error(file.string() + ": " + e.what() + "; it cannot be resumed");
+    }
+    if (c.rockdem_version != ROCKDEM_VERSION)
+        throw std::runtime_error(file.string() + ": written by rockdem " + c.rockdem_version + ", this is rockdem " + ROCKDEM_VERSION +
+                                 ": a run resumes only with the version that started it");
+    if (c.git_commit != ROCKDEM_GIT_COMMIT)
+        std::cerr << "rockdem: " << file.string() << " was written by build " << c.git_commit << ", this is " << ROCKDEM_GIT_COMMIT
+                  << ": the resumed run may differ from an unbroken one\n";
+    const fs::path preset = folder / "preset.json";
+    if (!fs::exists(preset) || read_text_file(preset.string(), "the preset") != c.document + "\n")
+        throw std::runtime_error(file.string() + ": it was written by a run of another preset than " + preset.string() +
+                                 " (or that file was changed): it cannot be resumed here");
+    return c;
+}
+
+}  // namespace rockdem::workbench

@@ -8,8 +8,12 @@ scripts/build.sh
 main=""
 for preset in kimachi-sandstone-regular-traction kimachi-sandstone-micro-traction akiyoshi-marble-micro-traction \
               akiyoshi-marble-micro-compression tako-sandstone-micro-traction; do
-  # rockdem prints "report: PATH" last (a new suffixed folder if out/<preset> is taken).
-  report=$(build/rockdem run "presets/$preset.json" --out "out/$preset" | tee /dev/stderr | sed -n 's/^report: //p')
+  # rockdem prints "report: PATH" last (a new suffixed folder if out/<preset> is taken). The
+  # summary is echoed from a variable: `tee /dev/stderr` would reopen (and truncate) a log
+  # that stderr is redirected to.
+  summary=$(build/rockdem run "presets/$preset.json" --out "out/$preset")
+  printf '%s\n' "$summary"
+  report=$(sed -n 's/^report: //p' <<<"$summary")
   [ -z "$main" ] && main=$report
   echo >&2
 done

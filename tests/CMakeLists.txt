@@ -103,23 +103,18 @@ set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_upd
 
 # A run with frames, key frames, the animation and a laboratory curve overlay, as a user runs it.
 add_test(NAME cli_run_with_frames
-         COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json --out ${test_out}/frames --force --quiet
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_same_twice.sh ${test_out}/frames
+                 "animation.gif key_initial.png key_peak.png key_final.png curve.png frames/frame_00000.png curve.csv"
+                 $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json
                  --set specimen.columns=10 --set specimen.rows=20 --set output.frames=400 --set output.frame_width=640
                  --set output.frame_height=480 --set output.laboratory_curve=${PROJECT_SOURCE_DIR}/tests/data/test-laboratory-curve.csv)
-add_test(NAME cli_run_with_frames_files
-         COMMAND ${CMAKE_COMMAND} -E sha256sum ${test_out}/frames/animation.gif ${test_out}/frames/key_initial.png
-                 ${test_out}/frames/key_peak.png ${test_out}/frames/key_final.png ${test_out}/frames/curve.png
-                 ${test_out}/frames/frames/frame_00000.png)
-set_tests_properties(cli_run_with_frames_files PROPERTIES DEPENDS cli_run_with_frames)
 
 # A sweep: one folder per member, the combined CSV, the summary, the family plot and report.
 add_test(NAME cli_sweep
-         COMMAND rockdem sweep ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json --out ${test_out}/sweep --force
-                 --quiet --vary material.tension.b2=-8e8,0 --vary material.tension.b4=-5000,-2000)
-add_test(NAME cli_sweep_files
-         COMMAND ${CMAKE_COMMAND} -E sha256sum ${test_out}/sweep/summary.csv ${test_out}/sweep/sweep.csv ${test_out}/sweep/family.png
-                 ${test_out}/sweep/report.html ${test_out}/sweep/member_3/report.html ${test_out}/sweep/member_3/curve.csv)
-set_tests_properties(cli_sweep_files PROPERTIES DEPENDS cli_sweep)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_same_twice.sh ${test_out}/sweep
+                 "summary.csv sweep.csv family.png report.html member_3/report.html member_3/curve.csv"
+                 $<TARGET_FILE:rockdem> sweep ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json
+                 --vary material.tension.b2=-8e8,0 --vary material.tension.b4=-5000,-2000)
 add_test(NAME cli_sweep_refuses_bad_value
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=1,0"
@@ -153,6 +148,30 @@ add_test(NAME cli_workbench_script
                  "-DARGS=workbench;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json;--script;${PROJECT_SOURCE_DIR}/tests/data/session.txt;--frames;${test_out}/session"
                  "-DEXPECT=line 9: unknown command \"stpe\" (did you mean \"step\"?)" -DOUT=${test_out}/never
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+
+# Checkpoint and resume: stopped part-way and resumed, the bytes of the run never stopped, for
+# both solvers on 1 and 2 threads, within a configuration and in the second of two; bad
+# checkpoints refused.
+set(small specimen.columns=8 specimen.rows=16 output.frames=0)
+function(resume_test name preset stop)
+  set(sets "")
+  foreach(s ${small} ${ARGN})
+    list(APPEND sets --set ${s})
+  endforeach()
+  add_test(NAME cli_resume_${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh $<TARGET_FILE:rockdem>
+           ${PROJECT_SOURCE_DIR}/presets/${preset}.json ${test_out}/resume-${name} ${stop} ${sets})
+endfunction()
+resume_test(explicit_frames kimachi-sandstone-regular-traction 1000 specimen.columns=10 specimen.rows=20 output.frames=200
+            output.frame_width=320 output.frame_height=240)
+resume_test(explicit_2_threads_second_configuration tako-sandstone-irregular-traction 32000 specimen.configurations=2 solver.threads=2)
+resume_test(implicit_1_thread kimachi-sandstone-regular-traction 6 solver.kind=implicit)
+resume_test(implicit_2_threads kimachi-sandstone-regular-traction 5 solver.kind=implicit solver.threads=2)
+# Ctrl-C and SIGTERM from a test, and a second Ctrl-C.
+add_test(NAME cli_interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh $<TARGET_FILE:rockdem>
+         ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/interrupt --set output.frames=0)
+# Six runs at once into the same --out.
+add_test(NAME cli_concurrent_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_concurrent_runs.sh $<TARGET_FILE:rockdem>
+         ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json ${test_out}/concurrent/out 6)
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)

@@ -104,7 +104,7 @@ TEST_CASE("shear tangent: d sigma_t / d eps_n matches a finite difference under 
 }
 
 TEST_CASE("both solvers agree on a small irregular packing under every reading of the shear limit" * doctest::test_suite("physics_slow")) {
-    for (const std::string reading : workbench::shear_pressure_names()) {
+    for (const std::string& reading : workbench::shear_pressure_names()) {
         CAPTURE(reading);
         const std::vector<std::string> small = {"specimen.columns=8", "specimen.rows=16", "specimen.configurations=1",
                                                 "output.frames=0", "material.shear_pressure=" + reading};

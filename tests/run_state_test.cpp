@@ -46,7 +46,7 @@ SolverChoice solver(bool implicit, int threads) {
     return SolverChoice(s);
 }
 
-UniaxialProtocol traction(bool implicit) {
+UniaxialProtocol traction() {
     UniaxialProtocol p;
     p.max_strain = 2e-3;
     p.strain_rate = 1.0;
@@ -67,7 +67,7 @@ UniaxialResult run(bool implicit, int threads, std::optional<std::int64_t> stop_
     const ContactParams params = rockdem::test::kimachi();
     Assembly assembly = b.assembly, elsewhere;
     std::optional<UniaxialTest> test;
-    test.emplace(assembly, params, solver(implicit, threads), traction(implicit), b.frame);
+    test.emplace(assembly, params, solver(implicit, threads), traction(), b.frame);
     for (std::int64_t k = 0; test->step(); ++k) {
         if (!stop_after || k + 1 != *stop_after) continue;
         const std::string bytes = state_bytes(test->checkpoint());
@@ -77,7 +77,7 @@ UniaxialResult run(bool implicit, int threads, std::optional<std::int64_t> stop_
         read(in, resumed);
         REQUIRE(in.done());
         CHECK(state_bytes(resumed) == bytes);
-        test.emplace(elsewhere, params, solver(implicit, threads), traction(implicit), b.frame, RecordCallback{}, &resumed);
+        test.emplace(elsewhere, params, solver(implicit, threads), traction(), b.frame, RecordCallback{}, &resumed);
         stop_after.reset();
     }
     return test->finish();
@@ -117,7 +117,7 @@ TEST_CASE("implicit run: stopped at a checkpoint and resumed from its bytes – 
 
 TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on without changing it") {
     Bonded b = small_packing(4, 8);
-    UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(false), b.frame);
+    UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 50; ++k) test.step();
     const RunState saved = test.checkpoint();
     const std::string bytes = state_bytes(saved);
@@ -155,7 +155,7 @@ TEST_CASE("model check: E_n = 0 is refused with the list of problems – before 
     REQUIRE(problems.size() == 2);
     CHECK(problems[0] == "contact parameters: normal_modulus (E_n) is 0; expected a finite number > 0");
     CHECK(problems[1] == "contact parameters: friction is -1; expected a finite number >= 0");
-    CHECK_THROWS_WITH_AS(UniaxialTest(b.assembly, p, solver(false, 1), traction(false), b.frame),
+    CHECK_THROWS_WITH_AS(UniaxialTest(b.assembly, p, solver(false, 1), traction(), b.frame),
                          doctest::Contains("the model cannot be run:\n  - contact parameters: normal_modulus (E_n) is 0"),
                          std::invalid_argument);
     Assembly massless = b.assembly;

@@ -60,7 +60,7 @@ void check_image(const std::string& name, const std::string& png) {
     CHECK(fraction <= 0.005);
 }
 
-// Columns of numbers, compared within `tolerance` (absolute).
+// Columns of numbers, compared within `tolerance` (absolute); a column more or less fails.
 void check_csv(const std::string& name, const std::string& csv, double tolerance) {
     const std::string path = golden_dir + name;
     if (updating()) {
@@ -87,6 +87,8 @@ void check_csv(const std::string& name, const std::string& csv, double tolerance
                 CHECK(std::abs(vx - vy) <= tolerance * std::max(1.0, std::abs(vx)));
             }
         }
+        CAPTURE(lines);
+        CHECK_MESSAGE(!std::getline(fb, y, ','), "more columns than the golden");
     }
     CHECK_FALSE(std::getline(got, b));
     CHECK(lines > 10);

@@ -125,8 +125,8 @@ void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int wid
     };
     ExponentialLaw paper;
     paper.a = -2.0, paper.b = 0.98, paper.c = 0.26, paper.size_effect = true;
-    render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", {}, {}, {}};
-    render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", {}, {}, {}};
+    render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", false, false, {}, {}, {}};
+    render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", false, false, {}, {}, {}};
     for (std::size_t k = 0; k < study.ratios.size(); ++k)
         modulus.series.push_back(series_of("fit, E_t/E_n " + brief(study.ratios[k]), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
     modulus.series.push_back(series_of("paper (x = L/R)", x, law_curve(paper, 1.0), 7, 2.0f, true));
@@ -157,7 +157,7 @@ render::Series loading_series(const std::string& label, const std::vector<Row>& 
 // (in the loading sense already).
 void write_scatter_plot(const fs::path& file, const std::string& title, const PackingStage& stage, const MicroRun& micro,
                         const std::vector<CurvePoint>& target, double sign, int width, int height) {
-    render::PlotSpec plot{title, "axial strain (‰)", stress_label(sign), {}, {}, {}};
+    render::PlotSpec plot{title, "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
     if (!target.empty()) plot.series.push_back(loading_series("target curve", target, 1.0, 2, 6.0f));
     plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
     for (std::size_t k = 0; k < stage.run.configurations.size(); ++k)
@@ -345,7 +345,7 @@ int calibrate_command(const CalibrateOptions& options) {
     if (target.empty())  // metrics only: the calibrated model's own curve
         for (const sim::MicroRow& r : micro.curves.front().rows) csv += format_number(r.strain) + ",," + format_number(r.stress) + "\n";
 
-    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), {}, {}, {}};
+    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
     const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
         if (stress.empty()) return;
         std::vector<double> x, y;
@@ -373,7 +373,7 @@ int calibrate_command(const CalibrateOptions& options) {
         // Beside the fit, its residuals in % of the target's peak.
         double peak = 0.0;
         for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
-        render::PlotSpec residuals{"residuals", "axial strain (‰)", "model − target (% of the target's peak)", {}, {}, {}};
+        render::PlotSpec residuals{"residuals", "axial strain (‰)", "model − target (% of the target's peak)", false, false, {}, {}, {}};
         const auto residual = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour) {
             if (stress.empty()) return;
             std::vector<double> x, y;

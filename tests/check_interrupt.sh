@@ -18,7 +18,12 @@ interrupt() {  # folder signal…
   "$rockdem" run "$preset" --out "$folder" "$@" "${sets[@]}" >"$folder.out" 2>"$folder.err" &
   local pid=$!
   for _ in $(seq 200); do grep -q "step" "$folder.err" 2>/dev/null && break; sleep 0.05; done
-  for signal in "${signals[@]}"; do kill -s "$signal" "$pid" 2>/dev/null || true; done
+  # A pause between two signals: sent together, the kernel may merge them into one. The second
+  # lands while the stopped run writes its outputs (its key frames take a few hundred ms).
+  for signal in "${signals[@]}"; do
+    kill -s "$signal" "$pid" 2>/dev/null || true
+    sleep 0.1
+  done
   local status=0
   wait "$pid" || status=$?
   echo "$status"

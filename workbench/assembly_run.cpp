@@ -50,12 +50,12 @@ void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks
 BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     const Specimen& spec = scenario.specimen;
     sim::LatticeSpec lattice;
-    lattice.lattice = spec.lattice == "hexagonal" ? sim::Lattice::hexagonal : sim::Lattice::square;
+    lattice.lattice = spec.lattice;
     lattice.columns = spec.columns;
     lattice.rows = spec.rows;
     lattice.radius = spec.radius;
     sim::Specimen specimen;
-    if (spec.kind == "random") {
+    if (spec.kind == SpecimenKind::random) {
         // The footprint of the lattice of the same columns × rows.
         sim::DepositionSpec deposition;
         deposition.width = 2.0 * spec.radius * spec.columns;
@@ -68,7 +68,7 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
         specimen = sim::lattice_specimen(lattice);
     }
     Pairs lattice_bonds;
-    if (spec.kind == "irregular") {
+    if (spec.kind == SpecimenKind::irregular) {
         lattice_bonds = sim::find_bond_pairs(specimen.disks, spec.bond_tolerance);
         sim::Perturbation p = spec.perturbation;
         p.seed += std::uint64_t(index);
@@ -78,7 +78,7 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     BuiltSpecimen built;
     built.porosity = sim::porosity(specimen);
     built.frame = {specimen.width, specimen.height};
-    if (scenario.test.loading == "platens") {
+    if (scenario.test.loading == Loading::platens) {
         // Every row is free; the platens touch the lowest and highest disk surfaces.
         sim::Disks& d = specimen.disks;
         double low = 1e300, high = -1e300;
@@ -95,7 +95,7 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     built.assembly.thickness = spec.thickness;
     built.assembly.disks.set_mass(scenario.material.density, spec.thickness);
     Pairs bonds = sim::find_bond_pairs(built.assembly.disks, spec.bond_tolerance);
-    if (spec.kind == "irregular") {
+    if (spec.kind == SpecimenKind::irregular) {
         Pairs kept, gained, all;
         std::set_intersection(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(kept));
         std::set_difference(bonds.begin(), bonds.end(), lattice_bonds.begin(), lattice_bonds.end(), std::back_inserter(gained));
@@ -261,7 +261,7 @@ json configuration_json(const AssemblyCurve& c, double sign) {
 }  // namespace
 
 void check_packings(const Scenario& scenario) {
-    if (scenario.specimen.kind != "irregular") return;
+    if (scenario.specimen.kind != SpecimenKind::irregular) return;
     for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
 }
 
@@ -294,7 +294,7 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer, 
     return run;
 }
 
-std::string other_solver(const Scenario& scenario) { return scenario.solver.kind == "implicit" ? "explicit" : "implicit"; }
+std::string other_solver(const Scenario& scenario) { return scenario.solver.kind == SolverKind::implicit ? "explicit" : "implicit"; }
 
 CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCurve& other, double sign) {
     // The other curve up to its peak, where strain grows with the load: interpolated linearly.
@@ -369,9 +369,9 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     result["steps"] = steps;
     result["name"] = scenario.name;
     result["rock"] = scenario.material.rock;
-    result["test"] = scenario.test.kind;
-    result["specimen"] = scenario.specimen.kind;
-    result["solver"] = scenario.solver.kind;
+    result["test"] = kind_name(scenario.test.kind);
+    result["specimen"] = kind_name(scenario.specimen.kind);
+    result["solver"] = kind_name(scenario.solver.kind);
     result["wall_time_s"] = run.wall_time_s;
     if (!run.comparison.empty()) {
         // Configuration 0 by both solvers: the ratios are this preset's solver over the other.
@@ -404,8 +404,8 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
                         {"max_difference_to_micromodel_pct", 100.0 * max_difference_to_micromodel(c.result.rows, run.micromodel, sign)},
                         {"broken_tension", c.result.rows.back().broken_tension}};
         };
-        branches[scenario.test.post_peak] = branch(run.configurations.front());
-        branches[scenario.test.post_peak]["solver"] = scenario.solver.kind;
+        branches[kind_name(scenario.test.post_peak)] = branch(run.configurations.front());
+        branches[kind_name(scenario.test.post_peak)]["solver"] = kind_name(scenario.solver.kind);
         branches[other_post_peak_branch_name(scenario)] = branch(run.other_branch.front());
         branches[other_post_peak_branch_name(scenario)]["solver"] = "implicit";
         result["post_peak_branches"] = branches;

@@ -257,10 +257,10 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
 
 int calibrate_command(const CalibrateOptions& options) {
     const Scenario base = load_scenario(options.preset, options.overrides);
-    if (base.specimen.kind != "micromodel" || (base.test.kind != "traction" && base.test.kind != "compression"))
+    if (base.specimen.kind != SpecimenKind::micromodel || (base.test.kind != TestKind::traction && base.test.kind != TestKind::compression))
         throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction or compression: expected a micromodel "
-                                                           "preset with test.kind traction or compression, found " + base.specimen.kind + " " +
-                                                           base.test.kind);
+                                                           "preset with test.kind traction or compression, found " + kind_name(base.specimen.kind) + " " +
+                                                           kind_name(base.test.kind));
     const double sign = loading_sign(base);
     if (options.target_curve.empty() && options.target_metrics.empty())
         throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
@@ -275,7 +275,7 @@ int calibrate_command(const CalibrateOptions& options) {
         if (p.strain < 0.0)
             throw PresetError(options.target_curve, "strain", std::string("expected ") + (sign > 0.0 ? "positive strains (tension positive: a traction curve)" :
                                                                                      "negative strains (tension positive: a compression curve)") +
-                                                                  " for the base preset's " + base.test.kind + " test, found " + format_number(sign * p.strain));
+                                                                  " for the base preset's " + kind_name(base.test.kind) + " test, found " + format_number(sign * p.strain));
     const std::vector<MetricTarget> metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
     const std::vector<FreeParameter> free = free_parameters(options, base);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);

@@ -112,7 +112,7 @@ int run_command(const RunOptions& options) {
                                  "(specimen.kind micromodel) runs in milliseconds");
     if (scenario.specimen.is_assembly()) check_packings(scenario);
     const fs::path folder = output_folder(options.out, scenario.name, options.force);
-    if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << scenario.test.kind << ")\n";
+    if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", " << kind_name(scenario.test.kind) << ")\n";
     RunControl control;
     if (scenario.specimen.is_assembly()) control.folder = folder;
     control.checkpoint_every = options.checkpoint_every;
@@ -203,7 +203,7 @@ double median(std::vector<double> v) {
 void bench_micromodels(const BenchOptions& options) {
     for (const fs::path& file : preset_files(options.dir)) {
         const Scenario s = load_scenario(file.string());
-        if (s.specimen.kind != "micromodel" || !s.test.families.empty() || !wanted(options, s.name)) continue;
+        if (s.specimen.kind != SpecimenKind::micromodel || !s.test.families.empty() || !wanted(options, s.name)) continue;
         std::vector<double> times;
         MicroRun run;
         for (int k = 0; k < options.repeat; ++k) {

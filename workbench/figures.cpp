@@ -107,8 +107,8 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
     render::draw_packing(canvas, list, ImVec2(0, 0), ImVec2(0.56f * w, h), assembly, titled);
     render::PlotSpec plot;
     plot.title = "stress–strain";
-    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
     const double sign = loading_sign(scenario);
     plot.series.push_back(curve_series(rows, sign, std::to_string(assembly.disks.size()) + " disks", render::series_color(0)));
     plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
@@ -121,7 +121,7 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
         list->AddText(canvas.fonts().body, body, ImVec2(0.58f * w, y), IM_COL32(30, 30, 30, 255), text.c_str());
         y += 1.4f * body;
     };
-    line(scenario.material.rock + ", " + scenario.specimen.kind + " packing, " + scenario.test.kind);
+    line(scenario.material.rock + ", " + kind_name(scenario.specimen.kind) + " packing, " + kind_name(scenario.test.kind));
     line(printf_string("time %.4g ms,  kinetic-energy ratio %.2g", now.time * 1e3, now.kinetic_ratio));
     line("contacts yielded " + std::to_string(now.yielded) + ", softened " + std::to_string(now.softened));
     line("broken in tension " + std::to_string(now.broken_tension) + ", in shear " + std::to_string(now.broken_shear) +
@@ -161,7 +161,7 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
         peak_row_ = row;
     }
     // Implicit steps are load steps, each one recorded: a frame every frames/record_every.
-    const long long every = scenario_.solver.kind == "implicit" ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
+    const long long every = scenario_.solver.kind == SolverKind::implicit ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
     if (every <= 0 || row.step % every != 0) return;
     const render::Image image = frame(assembly, row);
     char name[32];
@@ -221,8 +221,8 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     ImDrawList* list = canvas.begin();
     render::PlotSpec plot;
     plot.title = scenario.name;
-    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
     const double sign = loading_sign(scenario);
     for (std::size_t k = 0; k < run.configurations.size(); ++k) {
         const AssemblyCurve& c = run.configurations[k];
@@ -231,7 +231,7 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     }
     if (!run.comparison.empty()) {
         // Both solvers on one figure: the preset's solver is named in its series, too.
-        plot.series.front().label = scenario.solver.kind + " solver" + (run.configurations.size() > 1 ? ", configuration 0" : "");
+        plot.series.front().label = kind_name(scenario.solver.kind) + " solver" + (run.configurations.size() > 1 ? ", configuration 0" : "");
         plot.series.push_back(curve_series(run.comparison.front().result.rows, sign, other_solver(scenario) + " solver",
                                            render::series_color(run.configurations.size())));
     }
@@ -246,8 +246,8 @@ void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, cons
     ImDrawList* list = canvas.begin();
     render::PlotSpec plot;
     plot.title = scenario.name + ": post-peak branches (the paper's fig. 15 is the homogeneous one)";
-    plot.x_label = scenario.test.kind == "compression" ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
+    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
     const double sign = loading_sign(scenario);
     render::Series micro;
     micro.label = "micromodel, the packing's law taken back";
@@ -259,7 +259,7 @@ void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, cons
     }
     plot.series.push_back(micro);
     plot.series.push_back(curve_series(run.configurations.front().result.rows, sign,
-                                       scenario.test.post_peak + " (" + scenario.solver.kind + " solver)", render::series_color(0)));
+                                       kind_name(scenario.test.post_peak) + " (" + kind_name(scenario.solver.kind) + " solver)", render::series_color(0)));
     render::Series other = curve_series(run.other_branch.front().result.rows, sign,
                                         std::string(other_post_peak_branch_name(scenario)) + " (implicit solver)", render::series_color(1));
     other.dashed = true;
@@ -332,11 +332,11 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
         }
     }
     render::PlotSpec plot;
-    const bool shear = scenario.test.kind == "shear";
+    const bool shear = scenario.test.kind == TestKind::shear;
     const double sign = loading_sign(scenario);
     plot.title = scenario.name + " (two-disk micromodel)";
-    plot.x_label = shear ? "shear strain (‰)" : scenario.test.kind == "compression" ? "strain, shortening (‰)" : "strain (‰)";
-    plot.y_label = shear ? "shear stress (MPa)" : scenario.test.kind == "compression" ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = shear ? "shear strain (‰)" : scenario.test.kind == TestKind::compression ? "strain, shortening (‰)" : "strain (‰)";
+    plot.y_label = shear ? "shear stress (MPa)" : scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
     for (std::size_t k = 0; k < run.curves.size(); ++k) {
         const MicroCurve& c = run.curves[k];
         render::Series s;
@@ -362,9 +362,9 @@ void write_family_plots(const Scenario& scenario, const Family& family, const st
     {
         ImDrawList* list = canvas.begin();
         render::PlotSpec plot;
-        plot.title = "sensitivity to " + family.name + " (" + scenario.test.kind + ", micromodel)";
+        plot.title = "sensitivity to " + family.name + " (" + kind_name(scenario.test.kind) + ", micromodel)";
         plot.x_label = "strain (‰)";
-        plot.y_label = scenario.test.kind == "compression" ? "compressive stress (MPa)" : "stress (MPa)";
+        plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "stress (MPa)";
         for (std::size_t m = 0; m < runs.size(); ++m) {
             render::Series s;
             s.label = family.members[m].label;

@@ -159,8 +159,8 @@ std::string micro_result_json(const Scenario& scenario, const MicroRun& run) {
     json result = curve_json(scenario, first);
     result["name"] = scenario.name;
     result["rock"] = scenario.material.rock;
-    result["test"] = scenario.test.kind;
-    result["specimen"] = scenario.specimen.kind;
+    result["test"] = kind_name(scenario.test.kind);
+    result["specimen"] = kind_name(scenario.specimen.kind);
     result["disks"] = 2;
     result["contacts"] = 1;
     result["steps"] = run.steps;

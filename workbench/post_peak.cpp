@@ -16,14 +16,14 @@ std::vector<sim::MicroRow> micromodel_of_square_packing(const Scenario& packing)
     scale_contact_law(d["material"], 1.0, 0.5, 1.0);
     const double max_strain = packing.test.uniaxial.max_strain;
     d["specimen"] = {{"kind", "micromodel"}, {"radius", packing.specimen.radius}, {"thickness", packing.specimen.thickness}};
-    d["test"] = {{"kind", packing.test.kind}, {"strain_increment", max_strain / 20000.0}, {"max_strain", max_strain}};
+    d["test"] = {{"kind", kind_name(packing.test.kind)}, {"strain_increment", max_strain / 20000.0}, {"max_strain", max_strain}};
     d.erase("solver");
     d.erase("output");
     return run_micro(parse_scenario(packing.file + " (its micromodel)", d.dump())).curves.front().rows;
 }
 
 const char* other_post_peak_branch_name(const Scenario& packing) {
-    return packing.test.post_peak == "homogeneous" ? "localized" : "homogeneous";
+    return packing.test.post_peak == PostPeak::homogeneous ? "localized" : "homogeneous";
 }
 
 AssemblyCurve other_post_peak_branch(const Scenario& packing) {

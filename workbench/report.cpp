@@ -73,7 +73,7 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                        "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
                        "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
                        ".bad{color:#b00}code{background:#f2f2f2;padding:0 3px}.ok{color:#070}</style></head><body>\n";
-    html += "<h1>" + html_escape(s.material.rock) + ": " + html_escape(s.test.kind) + " (" + html_escape(s.specimen.kind) + ")</h1>\n";
+    html += "<h1>" + html_escape(s.material.rock) + ": " + html_escape(kind_name(s.test.kind)) + " (" + html_escape(kind_name(s.specimen.kind)) + ")</h1>\n";
     html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
     if (r.value("interrupted", false))
         html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r["steps"].get<long long>()) +
@@ -116,8 +116,8 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
         // solver.compare: the same specimen by the other solver (the curve plot shows both).
         const json& c = r["comparison"];
         const auto ratio = [&](const char* key) { return c.contains(key) && c[key].is_number() ? number(c[key].get<double>(), "%.4f") : std::string("—"); };
-        html += "<h2>" + html_escape(s.solver.kind) + " against the " + html_escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
-                row({"measure", html_escape(s.solver.kind), html_escape(c["solver"].get<std::string>()), "ratio"}, true);
+        html += "<h2>" + html_escape(kind_name(s.solver.kind)) + " against the " + html_escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
+                row({"measure", html_escape(kind_name(s.solver.kind)), html_escape(c["solver"].get<std::string>()), "ratio"}, true);
         for (const char* key : {"young_modulus_pa", "peak_stress_pa"}) {
             if (!r[key].is_number() || !c[key].is_number()) continue;
             html += row({key == std::string("peak_stress_pa") ? "peak stress" : "Young's modulus", format_measure(key, r[key].get<double>()),
@@ -175,17 +175,17 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
                                                   html_escape(shear_pressure_name(p.shear_pressure)) + "; " + branch(p.shear)});
     html += row({"cut-offs g<sub>n,crit</sub>, g<sub>t,crit</sub>", number(p.normal_cutoff * 1e3) + " mm, " + number(p.tangential_cutoff * 1e3) + " mm"});
     html += row({"density", number(s.material.density) + " kg/m³"});
-    std::string specimen = html_escape(s.specimen.kind) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
+    std::string specimen = html_escape(kind_name(s.specimen.kind)) + ", R = " + number(s.specimen.radius * 1e3) + " mm, t = " + number(s.specimen.thickness) + " m";
     if (s.specimen.is_assembly())
         specimen += ", " + std::to_string(s.specimen.columns) + " × " + std::to_string(s.specimen.rows) + ", bond tolerance " +
                     number(s.specimen.bond_tolerance) + " R̄";
-    if (s.specimen.kind == "irregular")
+    if (s.specimen.kind == SpecimenKind::irregular)
         specimen += ", " + number(s.specimen.perturbation.fraction * 100.0) + " % of the free disks moved by up to " +
                     number(s.specimen.perturbation.amplitude) + " R" + (s.specimen.keep_lattice_bonds ? ", every lattice bond kept" : "");
     html += row({"specimen", specimen});
-    std::string test = html_escape(s.test.kind) + ", strain rate " + number(s.test.strain_rate) + " /s";
+    std::string test = html_escape(kind_name(s.test.kind)) + ", strain rate " + number(s.test.strain_rate) + " /s";
     if (s.specimen.is_assembly())
-        test += ", " + html_escape(s.test.loading) + " (lateral " + html_escape(s.test.lateral) + "), explicit solver: local damping " +
+        test += ", " + html_escape(kind_name(s.test.loading)) + " (lateral " + html_escape(kind_name(s.test.lateral)) + "), explicit solver: local damping " +
                 number(s.solver.explicit_settings.local_damping) + ", safety " + number(s.solver.explicit_settings.safety) +
                 ", time step " + (r.contains("time_step_s") ? number(r["time_step_s"].get<double>()) + " s" : std::string("—"));
     html += row({"test", test});
@@ -196,7 +196,7 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
     html += row({"rockdem", html_escape(v["rockdem_version"].get<std::string>()) + ", commit " + html_escape(v["git_commit"].get<std::string>())});
     html += row({"preset", html_escape(v["preset_file"].get<std::string>()) + " (hash " + html_escape(v["preset_hash"].get<std::string>()) +
                                "); the exact preset that ran: <a href=\"preset.json\">preset.json</a>"});
-    if (s.specimen.kind == "irregular" || s.specimen.kind == "random") html += row({"seed", std::to_string(s.specimen.perturbation.seed)});
+    if (s.specimen.kind == SpecimenKind::irregular || s.specimen.kind == SpecimenKind::random) html += row({"seed", std::to_string(s.specimen.perturbation.seed)});
     html += row({"threads", std::to_string(v["threads"].get<int>())});
     html += row({"run time", number(r["wall_time_s"].get<double>(), "%.3g") + " s, " + std::to_string(r["steps"].get<long long>()) + " steps"});
     html += row({"machine", html_escape(v["machine"].get<std::string>())});

@@ -15,10 +15,39 @@ namespace rockdem::workbench {
 
 using nlohmann::json;
 
-double loading_sign(const Scenario& s) { return s.test.kind == "compression" ? -1.0 : 1.0; }
+template <> const std::vector<std::string>& kind_names<SpecimenKind>() {
+    static const std::vector<std::string> names = {"micromodel", "square", "hexagonal", "irregular", "random"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<TestKind>() {
+    static const std::vector<std::string> names = {"traction", "compression", "cyclic_traction", "shear"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<SolverKind>() {
+    static const std::vector<std::string> names = {"explicit", "implicit"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<Loading>() {
+    static const std::vector<std::string> names = {"grips", "platens"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<Lateral>() {
+    static const std::vector<std::string> names = {"free", "fixed"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<PostPeak>() {
+    static const std::vector<std::string> names = {"localized", "homogeneous"};
+    return names;
+}
+template <> const std::vector<std::string>& kind_names<sim::Lattice>() {
+    static const std::vector<std::string> names = {"square", "hexagonal"};
+    return names;
+}
+
+double loading_sign(const Scenario& s) { return s.test.kind == TestKind::compression ? -1.0 : 1.0; }
 
 sim::SolverChoice solver_choice(const Scenario& s, bool other) {
-    if ((s.solver.kind == "implicit") != other) return s.solver.implicit_settings;
+    if ((s.solver.kind == SolverKind::implicit) != other) return s.solver.implicit_settings;
     return s.solver.explicit_settings;
 }
 
@@ -98,6 +127,16 @@ sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
     return h;
 }
 
+template <class Kind>
+Kind read_kind(const ObjectReader& r, const std::string& key) {
+    return kind_named<Kind>(r.choice(key, kind_names<Kind>()));
+}
+
+template <class Kind>
+Kind read_kind_or(const ObjectReader& r, const std::string& key, Kind fallback) {
+    return kind_named<Kind>(r.choice_or(key, kind_names<Kind>(), kind_name(fallback)));
+}
+
 Material read_material(const ObjectReader& r) {
     Material m;
     m.rock = r.text("rock");
@@ -123,7 +162,7 @@ Material read_material(const ObjectReader& r) {
 
 Specimen read_specimen(const ObjectReader& r) {
     Specimen s;
-    s.kind = r.choice("kind", {"micromodel", "square", "hexagonal", "irregular", "random"});
+    s.kind = read_kind<SpecimenKind>(r, "kind");
     s.radius = r.number_or("radius", s.radius, Range::positive("m"));
     s.thickness = r.number_or("thickness", s.thickness, Range::positive("m"));
     if (s.is_assembly()) {
@@ -131,20 +170,20 @@ Specimen read_specimen(const ObjectReader& r) {
         s.rows = int(r.integer_or("rows", s.rows, 3, 2000));
         s.bond_tolerance = r.number_or("bond_tolerance", s.bond_tolerance, Range::between(0.0, 1.0, "× R̄"));
     }
-    if (s.kind == "irregular") {
-        s.lattice = r.choice("lattice", {"square", "hexagonal"});
+    if (s.kind == SpecimenKind::irregular) {
+        s.lattice = read_kind<sim::Lattice>(r, "lattice");
         s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
         s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 1.0, "× R"));
         s.keep_lattice_bonds = r.boolean_or("keep_lattice_bonds", s.keep_lattice_bonds);
         s.perturbation.fraction = r.number_or("fraction", 1.0, Range::between(0.0, 1.0, ""));
         s.perturbation.radius_scatter = r.number_or("radius_scatter", 0.0, Range::between(0.0, 0.5, "× R"));
         s.configurations = int(r.integer_or("configurations", 1, 1, 100));
-    } else if (s.kind == "random") {
+    } else if (s.kind == SpecimenKind::random) {
         s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
         s.radius_spread = r.number_or("radius_spread", s.radius_spread, {0.0, 1.0, false, true, "× R"});
         s.configurations = int(r.integer_or("configurations", 1, 1, 100));
     } else {
-        s.lattice = s.kind == "hexagonal" ? "hexagonal" : "square";
+        s.lattice = s.kind == SpecimenKind::hexagonal ? sim::Lattice::hexagonal : sim::Lattice::square;
     }
     r.finish();
     return s;
@@ -154,7 +193,7 @@ Specimen read_specimen(const ObjectReader& r) {
 // implicit solver's relaxation jumps, and either set serves `compare`.
 Solver read_solver(const ObjectReader& r, double max_strain) {
     Solver s;
-    s.kind = r.choice("kind", {"explicit", "implicit"});
+    s.kind = read_kind<SolverKind>(r, "kind");
     sim::ExplicitSettings& e = s.explicit_settings;
     e.threads = int(r.integer_or("threads", e.threads, 1, 256));
     e.local_damping = r.number_or("local_damping", e.local_damping, {0.0, 1.0, false, true, ""});
@@ -209,9 +248,9 @@ std::vector<Family> read_families(const ObjectReader& test) {
 Test read_test(const ObjectReader& r, const Material& material, const Specimen& specimen) {
     Test t;
     if (specimen.is_assembly()) {
-        t.kind = r.choice("kind", {"traction", "compression"});
+        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression"}));
         sim::UniaxialProtocol& u = t.uniaxial;
-        u.tension = t.kind == "traction";
+        u.tension = t.kind == TestKind::traction;
         u.strain_rate = r.number("strain_rate", Range::positive("1/s"));
         u.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
         u.stop_fraction = r.number_or("stop_fraction", 0.02, {0.0, 1.0, false, true, ""});
@@ -219,22 +258,22 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
         u.max_steps = r.integer_or("max_steps", u.max_steps, 1, 1000000000000LL);
         u.affine_start = r.boolean_or("affine_start", u.affine_start);
         u.ramp_steps = r.integer_or("ramp_steps", u.ramp_steps, 0, 1000000000);
-        t.loading = r.choice_or("loading", {"grips", "platens"}, "grips");
-        if (t.loading == "platens" && t.kind != "compression")
+        t.loading = read_kind_or(r, "loading", Loading::grips);
+        if (t.loading == Loading::platens && t.kind != TestKind::compression)
             r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
         t.platen_friction = r.number_or("platen_friction", material.contact.friction, Range::between(0.0, 10.0, ""));
-        t.lateral = r.choice_or("lateral", {"free", "fixed"}, "free");
-        t.post_peak = r.choice_or("post_peak", {"localized", "homogeneous"}, t.post_peak);
+        t.lateral = read_kind_or(r, "lateral", Lateral::free);
+        t.post_peak = read_kind_or(r, "post_peak", t.post_peak);
         t.strain_rate = u.strain_rate;
         r.finish();
         return t;
     }
-    t.kind = r.choice("kind", {"traction", "compression", "cyclic_traction", "shear"});
+    t.kind = read_kind<TestKind>(r, "kind");
     sim::MicroProtocol& p = t.protocol;
-    p.kind = t.kind == "traction"      ? sim::MicroTestKind::traction
-             : t.kind == "compression" ? sim::MicroTestKind::compression
-             : t.kind == "shear"       ? sim::MicroTestKind::shear
-                                       : sim::MicroTestKind::cyclic_traction;
+    p.kind = t.kind == TestKind::traction      ? sim::MicroTestKind::traction
+             : t.kind == TestKind::compression ? sim::MicroTestKind::compression
+             : t.kind == TestKind::shear       ? sim::MicroTestKind::shear
+                                               : sim::MicroTestKind::cyclic_traction;
     p.strain_increment = r.number("strain_increment", {0.0, 1e-2, true, false, ""});
     p.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
     if (p.max_strain / p.strain_increment > max_steps)
@@ -243,14 +282,14 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
                                        " (that is " + std::to_string(p.max_strain / p.strain_increment) + " steps)");
     t.strain_rate = r.number_or("strain_rate", t.strain_rate, Range::positive("1/s"));
     p.stop_fraction = r.number_or("stop_fraction", 0.0, {0.0, 1.0, false, true, ""});
-    if (t.kind == "cyclic_traction") {
+    if (t.kind == TestKind::cyclic_traction) {
         p.unload_at_strains = r.numbers_or("unload_at_strains", {0.0, p.max_strain, true, true, ""});
         if (p.unload_at_strains.empty()) r.fail("unload_at_strains", "expected at least one strain at which to unload");
         for (std::size_t i = 1; i < p.unload_at_strains.size(); ++i)
             if (p.unload_at_strains[i] <= p.unload_at_strains[i - 1])
                 r.fail("unload_at_strains", "expected increasing strains, found " + r.raw("unload_at_strains").dump());
     }
-    if (t.kind == "shear") {
+    if (t.kind == TestKind::shear) {
         const double crushing = sim::compression_yield(material.contact, 0.0);
         t.normal_stresses = r.numbers_or("normal_stresses", {0.0, crushing, false, true, "Pa (below the compression strength)"});
         if (t.normal_stresses.empty()) r.fail("normal_stresses", "expected at least one normal stress p (Pa)");
@@ -298,16 +337,16 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (s.specimen.is_assembly()) {
         s.solver = read_solver(top.object("solver"), s.test.uniaxial.max_strain);
         for (sim::ExplicitSettings* e : {&s.solver.explicit_settings, &s.solver.implicit_settings.relaxation}) {
-            e->lateral_grips_fixed = s.test.lateral == "fixed";
+            e->lateral_grips_fixed = s.test.lateral == Lateral::fixed;
             e->wall_friction = s.test.platen_friction;
         }
-        s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == "fixed";
+        s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == Lateral::fixed;
         s.solver.implicit_settings.relaxation_strain_rate = s.test.strain_rate;
         s.solver.implicit_settings.wall_friction = s.test.platen_friction;
-        s.solver.implicit_settings.homogeneous_post_peak = s.test.post_peak == "homogeneous";
-        if (s.test.post_peak == "homogeneous" && s.solver.kind != "implicit")
+        s.solver.implicit_settings.homogeneous_post_peak = s.test.post_peak == PostPeak::homogeneous;
+        if (s.test.post_peak == PostPeak::homogeneous && s.solver.kind != SolverKind::implicit)
             throw PresetError(file, "test.post_peak", "\"homogeneous\" needs solver.kind \"implicit\" (the explicit solver's dynamics "
-                                                      "pick the row that localizes), found solver.kind \"" + s.solver.kind + "\"");
+                                                      "pick the row that localizes), found solver.kind \"" + kind_name(s.solver.kind) + "\"");
     } else if (top.has("solver")) {
         top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
                            "found " + describe_json(top.raw("solver")));
@@ -324,11 +363,11 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (s.output.frames % s.output.record_every != 0)
         throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +
                                                      ": frames are drawn at recorded steps), found " + std::to_string(s.output.frames));
-    if (s.output.post_peak_branches && (s.specimen.kind != "square" || s.test.loading != "grips"))
+    if (s.output.post_peak_branches && (s.specimen.kind != SpecimenKind::square || s.test.loading != Loading::grips))
         throw PresetError(file, "output.post_peak_branches",
                           "expected false unless the specimen is a square packing between grips (the micromodel it is drawn "
-                          "against is the square packing's law taken back), found true with specimen.kind \"" + s.specimen.kind +
-                              "\" and test.loading \"" + s.test.loading + "\"");
+                          "against is the square packing's law taken back), found true with specimen.kind \"" + kind_name(s.specimen.kind) +
+                              "\" and test.loading \"" + kind_name(s.test.loading) + "\"");
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document.dump(2);

@@ -9,11 +9,46 @@
 #include "sim/packing.h"
 #include "sim/uniaxial_test.h"
 
+#include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace rockdem::workbench {
+
+// The kinds a preset names, typed; kind_name() gives the preset's word (result.json, reports).
+enum class SpecimenKind : std::uint8_t { micromodel, square, hexagonal, irregular, random };
+enum class TestKind : std::uint8_t { traction, compression, cyclic_traction, shear };
+enum class SolverKind : std::uint8_t { explicit_dem, implicit };
+enum class Loading : std::uint8_t { grips, platens };      // gripped end rows | rigid frictional walls
+enum class Lateral : std::uint8_t { free, fixed };         // grips free to move sideways (lubricated) or not
+enum class PostPeak : std::uint8_t { localized, homogeneous };  // dynamics pick the crack | the symmetric branch (implicit)
+
+// The preset words of a kind, in enum order (specialized for each kind above and sim::Lattice).
+template <class Kind>
+const std::vector<std::string>& kind_names();
+template <> const std::vector<std::string>& kind_names<SpecimenKind>();
+template <> const std::vector<std::string>& kind_names<TestKind>();
+template <> const std::vector<std::string>& kind_names<SolverKind>();
+template <> const std::vector<std::string>& kind_names<Loading>();
+template <> const std::vector<std::string>& kind_names<Lateral>();
+template <> const std::vector<std::string>& kind_names<PostPeak>();
+template <> const std::vector<std::string>& kind_names<sim::Lattice>();
+
+template <class Kind>
+const std::string& kind_name(Kind kind) {
+    return kind_names<Kind>()[std::size_t(kind)];
+}
+
+// The kind a preset word names (one of kind_names<Kind>(), as the reader has checked).
+template <class Kind>
+Kind kind_named(const std::string& word) {
+    const std::vector<std::string>& names = kind_names<Kind>();
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == word) return Kind(k);
+    throw std::invalid_argument("\"" + word + "\" names no kind");
+}
 
 struct Material {
     std::string rock;
@@ -22,27 +57,27 @@ struct Material {
 };
 
 struct Specimen {
-    std::string kind;         // micromodel | square | hexagonal | irregular | random
+    SpecimenKind kind = SpecimenKind::square;
     double radius = 0.5e-3;   // m
     double thickness = 1.0;   // m
     // Assemblies:
     int columns = 25, rows = 50;
-    std::string lattice = "square";   // the regular packing an irregular one perturbs
+    sim::Lattice lattice = sim::Lattice::square;  // the regular packing an irregular one perturbs
     double bond_tolerance = 0.1;      // bond pairs whose gap is below this × R̄
     bool keep_lattice_bonds = false;  // irregular: also every bond of the unperturbed lattice, whatever its new gap
     sim::Perturbation perturbation;   // irregular: amplitude, fraction, radius scatter, seed
     int configurations = 1;           // irregular, random: seeds seed, seed + 1, … (paper §7 uses five)
     double radius_spread = 0.3;       // random: radii uniform in R × [1 − spread, 1 + spread]
 
-    bool is_assembly() const { return kind != "micromodel"; }
+    bool is_assembly() const { return kind != SpecimenKind::micromodel; }
 };
 
 struct Solver {
-    std::string kind;              // "explicit" | "implicit" (assemblies); absent for the micromodel
+    SolverKind kind = SolverKind::explicit_dem;  // assemblies; the micromodel has no solver
     sim::ExplicitSettings explicit_settings;  // explicit runs, and the implicit solver's relaxation jumps
     sim::ImplicitSettings implicit_settings;
     bool compare = false;          // also run the other solver on configuration 0 and compare
-    int threads() const { return kind == "implicit" ? implicit_settings.threads : explicit_settings.threads; }
+    int threads() const { return kind == SolverKind::implicit ? implicit_settings.threads : explicit_settings.threads; }
 };
 
 // One member of a sensitivity family: overrides applied to the preset, with a label.
@@ -57,15 +92,15 @@ struct Family {
 };
 
 struct Test {
-    std::string kind;                        // traction | compression | cyclic_traction | shear
+    TestKind kind = TestKind::traction;
     sim::MicroProtocol protocol;             // the loading path (normal_stress set per entry below)
     std::vector<double> normal_stresses;     // shear: the family of p values, Pa
     double strain_rate = 1e-5;               // 1/s; sets the pseudo-time of a quasi-static test
     std::vector<Family> families;            // sensitivity analysis (paper §3)
     sim::UniaxialProtocol uniaxial;          // assemblies: grips, displacement control
-    std::string lateral = "free";            // grips free to move sideways (lubricated) or fixed
-    std::string loading = "grips";           // grips (gripped end rows) | platens (rigid frictional walls)
-    std::string post_peak = "localized";     // localized (dynamics pick the crack) | homogeneous (implicit: the symmetric branch)
+    Lateral lateral = Lateral::free;
+    Loading loading = Loading::grips;
+    PostPeak post_peak = PostPeak::localized;
     double platen_friction = 0.7;            // Coulomb coefficient disk–platen (default: material.friction)
 };
 

@@ -206,8 +206,8 @@ render::Image Session::render() {
         const sim::ContactParams& p = s.material.contact;
         ImGui::TextWrapped("%s", s.name.c_str());
         ImGui::Separator();
-        ImGui::Text("%s, %s", s.material.rock.c_str(), s.test.kind.c_str());
-        ImGui::Text("%s packing %d x %d, R %.3g mm", s.specimen.kind.c_str(), s.specimen.columns, s.specimen.rows, s.specimen.radius * 1e3);
+        ImGui::Text("%s, %s", s.material.rock.c_str(), kind_name(s.test.kind).c_str());
+        ImGui::Text("%s packing %d x %d, R %.3g mm", kind_name(s.specimen.kind).c_str(), s.specimen.columns, s.specimen.rows, s.specimen.radius * 1e3);
         ImGui::Text("%zu disks, %zu contacts", built_->assembly.disks.size(), built_->assembly.contacts.size());
         ImGui::Separator();
         ImGui::Text("E_n %.4g GPa   E_t %.4g GPa", p.normal_modulus / 1e9, p.tangential_modulus / 1e9);

@@ -117,7 +117,7 @@ std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<Sw
     render::PlotSpec plot;
     plot.title = base.name + ": sweep";
     plot.x_label = "strain (‰)";
-    plot.y_label = base.test.kind == "compression" ? "compressive stress (MPa)" : "stress (MPa)";
+    plot.y_label = base.test.kind == TestKind::compression ? "compressive stress (MPa)" : "stress (MPa)";
     std::string rows;
     for (std::size_t m = 0; m < members.size(); ++m) {
         const std::string name = "member_" + std::to_string(m);

@@ -140,7 +140,7 @@ std::string packing_template(const Scenario& micro, const std::string& kind, con
     }
     d["name"] = micro.name + "-" + kind;
     d["specimen"] = specimen;
-    d["test"] = {{"kind", micro.test.kind}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
+    d["test"] = {{"kind", kind_name(micro.test.kind)}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
     // The square lattice along its axis is a set of chains, which the implicit solver follows
     // exactly and fast; the others slide and buckle, where it is slow (issue 6's note), so
     // they run explicit at the presets' rate.

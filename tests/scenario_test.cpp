@@ -137,6 +137,8 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"output.field=strain"}, "output.field: expected one of \"none\", \"axial_stress\", \"displacement\", \"rotation\", \"damage\", found \"strain\""},
         {{"output.frame_width=100"}, "output.frame_width: expected an integer in [320, 7680], found 100"},
         {{"output.laboratory_curve=no-such.csv"}, "output.laboratory_curve: expected a CSV file (strain,stress_pa), found no file at"},
+        {{"output.laboratory_curve=" + std::string(ROCKDEM_SOURCE_DIR) + "/tests/data/session.txt"},
+         "output.laboratory_curve: expected a laboratory curve CSV: "},
     };
     check_refusals(good, cases);
 }

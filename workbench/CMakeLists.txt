@@ -7,6 +7,7 @@ add_library(rockdem_workbench
   calibration.cpp
   checkpoint.cpp
   commands.cpp
+  curve_file.cpp
   figures.cpp
   interrupt.cpp
   micro_run.cpp

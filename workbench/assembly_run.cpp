@@ -128,11 +128,7 @@ namespace {
 // ratio over the modulus window, the largest kinetic ratio up to the peak.
 void measure(AssemblyCurve& curve, const Scenario& scenario) {
     const double sign = loading_sign(scenario);
-    std::vector<double> strain, stress;
-    for (const sim::MacroRow& r : curve.result.rows) {
-        strain.push_back(sign * r.strain);
-        stress.push_back(sign * r.stress);
-    }
+    const auto [strain, stress] = in_loading_sense(curve.result.rows, sign);
     sim::MetricsOptions options;
     options.drop_settle = 0.25;
     curve.metrics = sim::measure_curve(strain, stress, options);
@@ -389,12 +385,8 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     }
     if (!run.micromodel.empty()) {
         // Which branch follows the micromodel: the paper's fig. 15 is the homogeneous one.
-        std::vector<double> strain, stress;
-        for (const sim::MicroRow& r : run.micromodel) {
-            strain.push_back(sign * r.strain);
-            stress.push_back(sign * r.stress);
-        }
-        const sim::CurveMetrics micro = sim::measure_curve(strain, stress, {});
+        const LoadingCurve curve = in_loading_sense(run.micromodel, sign);
+        const sim::CurveMetrics micro = sim::measure_curve(curve.strain, curve.stress, {});
         json branches = {{"paper_shows", "homogeneous"},
                          {"micromodel", {{"peak_stress_pa", micro.peak_stress}, {"post_peak_drop_fraction", optional_number(micro.drop_fraction)}}}};
         const auto branch = [&](const AssemblyCurve& c) {

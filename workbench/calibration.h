@@ -3,6 +3,7 @@
 // as the drop passes the curve's points; the micromodel is cheap enough for thousands of runs.
 #pragma once
 
+#include "curve_file.h"
 #include "scenario.h"
 #include "sim/curve_metrics.h"
 
@@ -12,11 +13,6 @@
 #include <vector>
 
 namespace rockdem::workbench {
-
-struct CurvePoint {
-    double strain = 0.0;  // tension positive
-    double stress = 0.0;  // Pa
-};
 
 // A measure of the curve (a result.json key: young_modulus_pa, peak_stress_pa, strain_at_peak,
 // post_peak_drop_fraction, final_stress_fraction) to hit, with its weight.
@@ -76,11 +72,6 @@ inline std::vector<CurvePoint> signed_curve(std::vector<CurvePoint> curve, doubl
 
 // RMS of (model − target) in % of the target's peak magnitude.
 double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target);
-
-// A curve CSV with the header `strain,stress_pa` (tension positive), strains moving one way
-// (increasing for traction, decreasing for compression); refused with the file, the line and
-// what was expected.
-std::vector<CurvePoint> read_curve_csv(const std::string& file);
 
 // The misfit of `scenario` (a monotonic micromodel test, traction or compression): the RMS of
 // its curve against `target` (in the loading sense) in % of the target's peak, combined with the weighted relative errors (in %) of

@@ -16,6 +16,17 @@ namespace rockdem::workbench {
 
 namespace fs = std::filesystem;
 
+render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color) {
+    render::Series s;
+    s.label = label;
+    s.color = color;
+    for (const sim::MacroRow& r : rows) {
+        s.x.push_back(sign * r.strain * 1e3);
+        s.y.push_back(sign * r.stress / 1e6);
+    }
+    return s;
+}
+
 namespace {
 
 constexpr int gif_width = 640, gif_height = 480;
@@ -29,20 +40,16 @@ render::DiskField disk_field(const std::string& name) {
 
 // The laboratory curve of output.laboratory_curve, in the loading sense (MPa against ‰).
 void add_laboratory_curve(render::PlotSpec& plot, const Scenario& s, double sign) {
-    if (s.output.laboratory_curve.empty()) return;
-    std::ifstream in(s.output.laboratory_curve);
+    if (s.output.laboratory.empty()) return;
     render::Series lab;
     lab.label = "laboratory curve";
     lab.color = IM_COL32(40, 40, 40, 255);
     lab.thickness = 2.5f;
-    std::string line;
-    while (std::getline(in, line)) {
-        double strain = 0, stress = 0;
-        if (std::sscanf(line.c_str(), "%lf,%lf", &strain, &stress) != 2) continue;  // the header
-        lab.x.push_back(sign * strain * 1e3);
-        lab.y.push_back(sign * stress / 1e6);
+    for (const CurvePoint& p : s.output.laboratory) {
+        lab.x.push_back(sign * p.strain * 1e3);
+        lab.y.push_back(sign * p.stress / 1e6);
     }
-    if (!lab.x.empty()) plot.series.push_back(lab);
+    plot.series.push_back(lab);
 }
 
 std::string printf_string(const char* format, double a, double b) {
@@ -52,17 +59,6 @@ std::string printf_string(const char* format, double a, double b) {
 }
 
 
-// Stress (MPa) against strain (‰), in the loading sense.
-render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color) {
-    render::Series s;
-    s.label = label;
-    s.color = color;
-    for (const sim::MacroRow& r : rows) {
-        s.x.push_back(sign * r.strain * 1e3);
-        s.y.push_back(sign * r.stress / 1e6);
-    }
-    return s;
-}
 
 void add_target(render::PlotSpec& plot, const Scenario& s) {
     add_laboratory_curve(plot, s, loading_sign(s));

@@ -44,6 +44,9 @@ private:
     std::unique_ptr<Gif> gif_;
 };
 
+// Stress (MPa) against strain (‰) in the loading sense (× sign), for a plot.
+render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color);
+
 // A frame: the packing (left) beside the stress–strain curve so far and the state (right).
 render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::Assembly& assembly,
                            const std::vector<sim::MacroRow>& rows, const sim::MacroRow& now,

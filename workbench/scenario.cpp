@@ -359,6 +359,11 @@ Scenario read_scenario(const std::string& file, const json& document) {
         if (!std::filesystem::is_regular_file(curve))
             throw PresetError(file, "output.laboratory_curve", "expected a CSV file (strain,stress_pa), found no file at " + curve.string());
         s.output.laboratory_curve = curve.string();
+        try {
+            s.output.laboratory = read_curve_csv(curve.string());
+        } catch (const PresetError& e) {
+            throw PresetError(file, "output.laboratory_curve", std::string("expected a laboratory curve CSV: ") + e.what());
+        }
     }
     if (s.output.frames % s.output.record_every != 0)
         throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +

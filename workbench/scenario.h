@@ -2,6 +2,7 @@
 // "Data flow"). Built only through load_scenario/parse_scenario, which refuse bad input.
 #pragma once
 
+#include "curve_file.h"
 #include "sim/contact_law.h"
 #include "sim/deposition.h"
 #include "sim/explicit_solver.h"
@@ -111,6 +112,7 @@ struct Output {
     std::string field = "axial_stress";  // disk colour: none | axial_stress | displacement | rotation | damage
     int frame_width = 1280, frame_height = 960;  // pixels of frames, key frames and plots
     std::string laboratory_curve;  // CSV (strain,stress_pa; tension positive) drawn over the curve plots
+    std::vector<CurvePoint> laboratory;  // its points, read when the preset is loaded
     bool post_peak_branches = false;  // square packings: also the other post-peak branch and the micromodel (post_peak.png)
 };
 
@@ -141,6 +143,23 @@ sim::SolverChoice solver_choice(const Scenario& scenario, bool other = false);
 
 // +1 when the test loads in tension (or positive shear), −1 in compression: the loading sense.
 double loading_sign(const Scenario& scenario);
+
+// A curve's strains and stresses (SI) in the loading sense: × loading_sign, so a compression
+// test's curve is positive. Every measure and plot of a curve takes it this way.
+struct LoadingCurve {
+    std::vector<double> strain, stress;
+};
+template <class Row>
+LoadingCurve in_loading_sense(const std::vector<Row>& rows, double sign) {
+    LoadingCurve c;
+    c.strain.reserve(rows.size());
+    c.stress.reserve(rows.size());
+    for (const Row& r : rows) {
+        c.strain.push_back(sign * r.strain);
+        c.stress.push_back(sign * r.stress);
+    }
+    return c;
+}
 
 // The keys a preset's `targets` may use (those result.json reports).
 const std::vector<std::string>& target_keys();

@@ -238,13 +238,8 @@ render::Image Session::render() {
         const sim::UniaxialResult& r = test_->so_far();
         const sim::MacroRow& now = test_->current();
         ImGui::Text("peak %.4f MPa at %.4f permille", r.peak.stress / 1e6, r.peak.strain * 1e3);
-        std::vector<double> strain, stress;
-        const double sign = loading_sign(*scenario_);
-        for (const sim::MacroRow& row : r.rows) {
-            strain.push_back(sign * row.strain);
-            stress.push_back(sign * row.stress);
-        }
-        const sim::CurveMetrics m = sim::measure_curve(strain, stress);
+        const LoadingCurve curve = in_loading_sense(r.rows, loading_sign(*scenario_));
+        const sim::CurveMetrics m = sim::measure_curve(curve.strain, curve.stress);
         if (m.young_modulus) ImGui::Text("E (10-40 %% of peak) %.4g GPa", *m.young_modulus / 1e9);
         ImGui::Text("yielded %lld  softened %lld", static_cast<long long>(now.yielded), static_cast<long long>(now.softened));
         ImGui::Text("broken: tension %lld, shear %lld", static_cast<long long>(now.broken_tension), static_cast<long long>(now.broken_shear));
@@ -286,16 +281,13 @@ render::Image Session::render() {
             plot.title = "stress–strain";
             plot.x_label = "strain (‰)";
             plot.y_label = "stress (MPa)";
-            render::Series s;
-            s.label = scenario_->name;
-            for (const sim::MacroRow& row : test_->so_far().rows) {
-                s.x.push_back(row.strain * 1e3);
-                s.y.push_back(row.stress / 1e6);
-            }
-            s.x.push_back(now.strain * 1e3);
-            s.y.push_back(now.stress / 1e6);
+            // In the loading sense, as the run's own frames draw it (a compression curve positive).
+            const double sign = loading_sign(*scenario_);
+            std::vector<sim::MacroRow> rows = test_->so_far().rows;
+            rows.push_back(now);
+            render::Series s = curve_series(rows, sign, scenario_->name, render::Series{}.color);
             plot.series.push_back(s);
-            plot.markers.push_back({now.strain * 1e3, now.stress / 1e6, "now"});
+            plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
             const ImVec2 from(view_ == "curve" ? panel : 0.66f * right, 0), to(right, view_ == "curve" ? float(height) : 0.5f * height);
             render::draw_plot(list, canvas_.fonts(), from, to, plot);
         }

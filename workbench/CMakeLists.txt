@@ -3,24 +3,27 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 
 add_library(rockdem_workbench
   assembly_run.cpp
+  bench_command.cpp
   calibrate_command.cpp
   calibration.cpp
   checkpoint.cpp
-  commands.cpp
   curve_file.cpp
   figures.cpp
   interrupt.cpp
   micro_run.cpp
   output_files.cpp
   post_peak.cpp
+  presets_command.cpp
   preset_reader.cpp
   progress.cpp
   report.cpp
   report_common.cpp
+  run_command.cpp
   scenario.cpp
   session.cpp
   study.cpp
   sweep.cpp
+  sweep_command.cpp
   upscaling.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)

@@ -1,6 +1,7 @@
 // The subcommands of `rockdem`, callable from tests as well as from main().
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct StudyOptions {
     std::vector<std::string> overrides;  // applied to every run after the study's own "set"
     bool force = false, quiet = false;
 };
+
+// The bundled (or given) folder's preset files, sorted (presets_command.cpp).
+std::vector<std::filesystem::path> preset_files(const std::string& dir);
 
 int run_command(const RunOptions& options);
 int resume_command(const ResumeOptions& options);

@@ -1,0 +1,42 @@
+// rockdem sweep and rockdem study: grids of runs.
+#include "commands.h"
+
+#include "output_files.h"
+#include "scenario.h"
+#include "study.h"
+#include "sweep.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+int sweep_command(const SweepOptions& options) {
+    std::vector<SweepAxis> axes;
+    for (const std::string& vary : options.varies) axes.push_back(parse_vary(vary));
+    const Scenario base = load_scenario(options.preset, options.overrides);
+    const std::vector<SweepMember> members = sweep_members(options.preset, axes, options.overrides);
+    const fs::path folder = output_folder(options.out, base.name + "-sweep", options.force);
+    run_sweep(base, axes, members, folder, options.quiet);
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return 0;
+}
+
+int study_command(const StudyOptions& options) {
+    const Study study = load_study(options.file, options.overrides);
+    const auto members = study_members(study);  // every grid point validated before any work
+    const fs::path folder = output_folder(options.out, study.name, options.force);
+    const StudyResult result = run_study(study, members, folder, options.quiet);
+    if (!options.quiet) {
+        for (std::size_t k = 0; k < study.cases.size(); ++k) {
+            const StudyPoint& p = result.points[k][result.shared];
+            std::printf("  %-44s at the shared setting: E %+.1f %%, peak %+.1f %% (coordination %.3f)\n", study.cases[k].label.c_str(),
+                        p.modulus_error_pct(), p.peak_error_pct(), p.coordination);
+        }
+    }
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return 0;
+}
+}  // namespace rockdem::workbench

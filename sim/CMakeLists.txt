@@ -7,6 +7,9 @@ add_library(rockdem_sim
   curve_metrics.cpp
   deposition.cpp
   explicit_solver.cpp
+  implicit_evaluation.cpp
+  implicit_newton.cpp
+  implicit_path.cpp
   implicit_solver.cpp
   micromodel.cpp
   model_check.cpp

@@ -1,5 +1,6 @@
 #include "assembly.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,12 @@ void Disks::set_mass(double density, double thickness) {
         mass[k] = density * std::numbers::pi * radius[k] * radius[k] * thickness;
         inertia[k] = 0.5 * mass[k] * radius[k] * radius[k];
     }
+}
+
+void Disks::stop() {
+    std::fill(vx.begin(), vx.end(), 0.0);
+    std::fill(vy.begin(), vy.end(), 0.0);
+    std::fill(omega.begin(), omega.end(), 0.0);
 }
 
 void Contacts::add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode) {

@@ -22,6 +22,7 @@ struct Disks {
     std::size_t size() const { return x.size(); }
     void add(double px, double py, double r, DiskRole disk_role = DiskRole::free);
     void set_mass(double density, double thickness);  // plane strain: m = ρ π R² t, I = ½ m R²
+    void stop();  // every velocity to zero
 };
 
 // Per contact element, index c, between disks i < j.

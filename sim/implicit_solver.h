@@ -149,6 +149,12 @@ private:
         double target = 0.0;
     };
     void number_unknowns();
+    // The path controller, one try in each mode: true once a load step is accepted in `out`;
+    // false after switching mode or cutting the step, for the next try.
+    bool try_displacement_step(LoadStep& out);
+    bool try_opening_step(LoadStep& out);
+    void relaxation_step(LoadStep& out);  // always accepted
+    double elastic_limit_strain() const;
     NewtonOutcome attempt_displacement(double displacement);
     // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
     NewtonOutcome attempt_opening(std::int32_t contact, double opening);

@@ -1,0 +1,117 @@
+// The implicit solver's Newton iteration with backtracking line search, its predictor, and
+// the solves under displacement and opening control (implicit_solver.h).
+#include "implicit_linear.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem::sim {
+
+NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events) {
+    NewtonOutcome out;
+    // The opening constraint is met once within 1e-9 of the contact's elastic-limit opening.
+    const double constraint_tolerance = control.opening
+        ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
+        : 0.0;
+    const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
+    double norm = evaluate(true, control, &events);
+    double first_work = -1.0, work = 0.0;
+    for (;;) {
+        const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
+        const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
+        const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;
+        // The work is measured against the larger of the first correction's and the contact
+        // forces' work over the step's motion: a predictor that was nearly exact leaves a
+        // first work at round-off, which no later iteration could undercut.
+        const double reference = std::max(first_work, force_scale_ * step_motion);
+        const bool energy = first_work <= 0.0 || work <= settings_.energy_tolerance * reference;
+        out.residual_ratio = force_scale_ > 0.0 ? norm / force_scale_ : 0.0;
+        if (!std::isfinite(norm)) return out;
+        if (forces && path && energy) {
+            out.converged = true;
+            out.unstable = events.unstable;
+            return out;
+        }
+        if (out.iterations >= settings_.max_iterations) return out;
+        ++out.iterations;
+        linear_->lu.compute(linear_->jacobian);
+        ++factorizations_;
+        if (linear_->lu.info() != Eigen::Success) return out;
+        const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
+        const Eigen::VectorXd solved = linear_->lu.solve(-r);
+        const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
+        const auto force_work = [&](const Eigen::VectorXd& forces) {
+            return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));
+        };
+        if (first_work <= 0.0) first_work = force_work(r);
+        const std::vector<double> base = iterate();
+        // Backtracking line search on the merit √(‖r‖² + (k c)²), k = E_n t turning the
+        // control's misfit into a force: halve the correction until the merit falls.
+        const double stiffness = params_.normal_modulus * a_.thickness;
+        const auto merit = [&](double force_norm) { return std::hypot(force_norm, stiffness * residual_[unknowns_ - 1]); };
+        const double merit_before = merit(norm);
+        double scale = 1.0;
+        set_iterate(base, correction, scale);
+        double trial = evaluate(true, control, &events);
+        for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
+            scale *= 0.5;
+            set_iterate(base, correction, scale);
+            trial = evaluate(true, control, &events);
+        }
+        norm = trial;
+        work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(residual_.data(), unknowns_));
+        if (first_work <= 0.0) first_work = work;  // opening control: the step's load comes with the first correction
+    }
+}
+
+// The first iterate of a displacement step: the last displacement step's increment scaled to
+// this one (exact in the elastic range), or else the affine field of the grip's motion. A
+// predictor that moved the grip alone would put the whole step into the contacts next to it,
+// and the law could snap them before Newton has spread the strain.
+std::vector<double> ImplicitSolver::predictor(double grip_step) const {
+    std::vector<double> move(unknowns_, 0.0);
+    const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
+    if (last != 0.0) {
+        for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * (grip_step / last);
+        return move;
+    }
+    const Disks& d = a_.disks;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const std::int32_t u = unknown_[disk_dofs * k + 1];
+        if (u >= 0 && u != unknowns_ - 1) move[u] = grip_step * affine_[k];
+    }
+    move[unknowns_ - 1] = grip_step;
+    return move;
+}
+
+NewtonOutcome ImplicitSolver::solve_displacement(double displacement) {
+    const NewtonOutcome out = attempt_displacement(displacement);
+    if (out.converged) {
+        LoadStep step;
+        accept(step);
+    }
+    return out;
+}
+
+NewtonOutcome ImplicitSolver::attempt_displacement(double displacement) {
+    Control control;
+    control.target = displacement;
+    set_iterate(iterate(), predictor(displacement - lambda_), 1.0);
+    StepReport events;
+    const NewtonOutcome out = newton(control, events);
+    if (!out.converged) restore_converged();
+    return out;
+}
+
+NewtonOutcome ImplicitSolver::attempt_opening(std::int32_t contact, double opening) {
+    Control control;
+    control.opening = true;
+    control.contact = contact;
+    control.target = opening;
+    StepReport events;
+    const NewtonOutcome out = newton(control, events);
+    if (!out.converged) restore_converged();
+    return out;
+}
+
+}  // namespace rockdem::sim

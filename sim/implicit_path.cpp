@@ -1,0 +1,246 @@
+// The implicit solver's path controller: displacement steps that land on elastic limits,
+// opening control across snap-backs, dynamic-relaxation jumps where Newton finds no path,
+// and the bookkeeping of an accepted step (implicit_solver.h).
+#include "implicit_linear.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rockdem::sim {
+
+// The bonded contact furthest along its loading branch: the largest α, then the highest
+// stress over strength; the lowest index among equals.
+std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState>* states) const {
+    const Contacts& c = a_.contacts;
+    const std::vector<ContactState>& state = states ? *states : c.state;
+    std::int32_t best = -1;
+    double best_alpha = 0.0, best_ratio = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState& s = state[k];
+        if (!is_bonded(s.mode) || sign_ * s.normal_stress < 0.0) continue;
+        const double alpha = sign_ > 0 ? s.alpha_tension : s.alpha_compression;
+        const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
+        const double ratio = strength > 0.0 ? std::abs(s.normal_stress) / strength : 0.0;
+        if (alpha > best_alpha || (alpha == best_alpha && ratio > best_ratio)) {
+            best = std::int32_t(k);
+            best_alpha = alpha;
+            best_ratio = ratio;
+        }
+    }
+    return best;
+}
+
+// How many more steps like the last one (as a fraction) until the first elastic bonded
+// contact reaches its strength, from each contact's stress change in the last step: the
+// response is linear there, so a step of that size lands on the limit.
+double ImplicitSolver::steps_to_next_limit(double at_least) const {
+    const Contacts& c = a_.contacts;
+    double fraction = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState &now = c.state[k], &before = converged_.contacts[k];
+        if (!is_bonded(now.mode) || now.alpha_tension != before.alpha_tension ||
+            now.alpha_compression != before.alpha_compression || now.alpha_shear != before.alpha_shear)
+            continue;
+        const double dn = now.normal_stress - before.normal_stress;
+        if (dn * now.normal_stress > 0.0) {
+            const double strength = now.normal_stress > 0.0 ? tension_yield(params_, now.alpha_tension)
+                                                            : compression_yield(params_, now.alpha_compression);
+            const double room = strength - std::abs(now.normal_stress);
+            if (room > 0.0 && room / std::abs(dn) >= at_least) fraction = std::min(fraction, room / std::abs(dn));
+        }
+        const double dt = now.tangential_stress - before.tangential_stress;
+        if (dt * now.tangential_stress > 0.0) {
+            const double room = shear_yield(params_, now.alpha_shear, now.normal_stress) - std::abs(now.tangential_stress);
+            if (room > 0.0 && room / std::abs(dt) >= at_least) fraction = std::min(fraction, room / std::abs(dt));
+        }
+    }
+    return fraction;
+}
+
+// The elastic-limit strain σ_T/E_n: opening steps are fractions of a contact's opening there.
+double ImplicitSolver::elastic_limit_strain() const { return params_.tension_strength / params_.normal_modulus; }
+
+bool ImplicitSolver::try_displacement_step(LoadStep& out) {
+    double h = path_.step;
+    // A hair short of the limit, so that round-off cannot carry it over.
+    const double limit = path_.limit_fraction * std::abs(path_.last_increment.empty() ? 0.0 : path_.last_increment.back()) / height_ * (1.0 - 1e-9);
+    if (limit >= settings_.min_step && limit < h) h = limit;
+    const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
+    ++out.attempts;
+    // A load drop of over a tenth in one step that no contact's law snapped for is a
+    // structural snap-back: the grip cannot follow it, the opening of a contact can.
+    // On the homogeneous branch the drop is the law's own softening, which the grip follows.
+    const double force = grip_force();
+    if (o.converged && o.unstable == 0 && !settings_.homogeneous_post_peak && std::abs(force) < 0.9 * std::abs(path_.last_force) &&
+        (path_.controlled = most_damaged_contact(&converged_.contacts)) >= 0) {
+        restore_converged();
+        path_.mode = PathControl::opening;
+        path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+        return false;
+    }
+    if (o.converged) {
+        path_.after_relaxation = false;
+        out.control = PathControl::displacement;
+        out.iterations = o.iterations;
+        out.residual_ratio = o.residual_ratio;
+        if (o.iterations <= 3) path_.step = std::min(settings_.max_step, 1.5 * path_.step);
+        else if (o.iterations > 8) path_.step = std::max(settings_.min_step, 0.5 * path_.step);
+        return true;
+    }
+    path_.step *= 0.25;
+    // Just after a relaxation jump Newton gets one try: where it failed it fails again.
+    if (path_.after_relaxation) {
+        path_.mode = PathControl::relaxation;
+        return false;
+    }
+    if (path_.step >= settings_.min_step) return false;
+    path_.step = settings_.initial_step;
+    path_.controlled = most_damaged_contact();
+    if (path_.controlled < 0) {
+        path_.mode = PathControl::relaxation;
+        return false;
+    }
+    path_.mode = PathControl::opening;
+    path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+    return false;
+}
+
+bool ImplicitSolver::try_opening_step(LoadStep& out) {
+    const NewtonOutcome o = attempt_opening(path_.controlled, opening_of(path_.controlled) + sign_ * path_.opening_step);
+    ++out.attempts;
+    if (o.converged) {
+        out.control = PathControl::opening;
+        out.controlled_contact = path_.controlled;
+        out.iterations = o.iterations;
+        out.residual_ratio = o.residual_ratio;
+        const double full = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+        if (o.iterations <= 3) path_.opening_step = std::min(20.0 * full, 1.5 * path_.opening_step);
+        // Back to driving the grip once the controlled contact carries nothing more.
+        const ContactState& s = a_.contacts.state[path_.controlled];
+        const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
+        if (!is_bonded(s.mode) || strength == 0.0) path_.mode = PathControl::displacement;
+        return true;
+    }
+    path_.opening_step *= 0.25;
+    const double smallest = settings_.min_opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+    if (path_.opening_step < smallest) path_.mode = PathControl::relaxation;
+    return false;
+}
+
+void ImplicitSolver::relaxation_step(LoadStep& out) {
+    // Newton found no path here: the explicit solver carries the grip on by a step
+    // and lets the specimen settle, the dynamics choosing the branch (the crack).
+    out.control = PathControl::relaxation;
+    out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
+    path_.after_relaxation = true;
+    path_.mode = PathControl::displacement;
+    path_.step = settings_.initial_step;
+    // Polish the relaxed state into an equilibrium at the held grip displacement,
+    // unless contacts still compete: Newton would not settle that either.
+    evaluate(false, Control{}, nullptr);
+    if (softening_contacts_ <= 1) {
+        const NewtonOutcome o = attempt_displacement(lambda_);
+        out.iterations = o.iterations;
+    }
+    out.residual_ratio = unbalanced_force_ratio(a_);
+}
+
+LoadStep ImplicitSolver::advance() {
+    LoadStep out;
+    for (bool accepted = false; !accepted;) {
+        switch (path_.mode) {
+            case PathControl::displacement: accepted = try_displacement_step(out); break;
+            case PathControl::opening: accepted = try_opening_step(out); break;
+            case PathControl::relaxation:
+            case PathControl::dynamic:
+                relaxation_step(out);
+                accepted = true;
+                break;
+        }
+    }
+    accept(out);
+    // Several contacts softening at once: the path branches (a homogeneous state that would
+    // localize, contacts that compete). The static solution alone cannot tell which branch is
+    // stable; the explicit solver carries the next step and its dynamics choose.
+    if (softening_contacts_ > 1 && path_.mode != PathControl::opening && !settings_.homogeneous_post_peak) path_.mode = PathControl::relaxation;
+    return out;
+}
+
+// The bookkeeping of an accepted step: its events, what the next step predicts from it, the
+// new contacts it brings into reach; then it is the converged state.
+void ImplicitSolver::accept(LoadStep& out) {
+    StepReport events;
+    evaluate(false, Control{}, &events);
+    if (out.control != PathControl::relaxation) out.events = events;
+    path_.last_force = grip_force();
+    const bool driven = out.control == PathControl::displacement;
+    // Contacts already at their limit (closer than a smallest step) do not cut the next step.
+    const double last = std::abs(lambda_ - converged_.lambda) / height_;
+    path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
+    path_.last_increment.assign(driven ? unknowns_ : 0, 0.0);
+    if (driven) {
+        const Disks& d = a_.disks;
+        const std::vector<double>* now[disk_dofs] = {&d.x, &d.y, &d.theta};
+        const std::vector<double>* before[disk_dofs] = {&converged_.x, &converged_.y, &converged_.theta};
+        for (std::size_t k = 0; k < d.size(); ++k)
+            for (int q = 0; q < disk_dofs; ++q)
+                if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) path_.last_increment[u] = (*now[q])[k] - (*before[q])[k];
+        path_.last_increment.back() = lambda_ - converged_.lambda;
+    }
+    if (search_.largest_move(a_) > search_.margin()) {
+        out.events.new_contacts = search_.search(a_);
+        if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
+        // The new contacts (and disk–wall contacts) start from their creation state: evaluate
+        // steps every contact from its converged state, which they need too.
+        converged_.contacts.insert(converged_.contacts.end(), a_.contacts.state.begin() + std::ptrdiff_t(converged_.contacts.size()), a_.contacts.state.end());
+        converged_.walls.insert(converged_.walls.end(), a_.wall_contacts.state.begin() + std::ptrdiff_t(converged_.walls.size()), a_.wall_contacts.state.end());
+        evaluate(false, Control{}, nullptr);
+    }
+    save_converged();
+}
+
+std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
+    // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
+    // have died out: the jump across a snap-back to the next equilibrium.
+    ExplicitSettings dynamic = settings_.relaxation;
+    dynamic.threads = settings_.threads;
+    dynamic.lateral_grips_fixed = settings_.lateral_grips_fixed;
+    dynamic.wall_friction = settings_.wall_friction;
+    Disks& d = a_.disks;
+    d.stop();
+    std::int64_t steps = 0;
+    {
+        ExplicitSolver solver(a_, params_, dynamic);
+        // The grip moves on by `grip_step` at the test's strain rate, then is held.
+        const double speed = sign_ * settings_.relaxation_strain_rate * height_;
+        const std::int64_t moving = std::int64_t(std::ceil(std::abs(grip_step) / (std::abs(speed) * solver.time_step())));
+        const double velocity = moving > 0 ? grip_step / (double(moving) * solver.time_step()) : 0.0;
+        // From the affine velocity field of the grip's motion, as the explicit test starts:
+        // from rest, the grip would first stretch the contacts next to it alone.
+        for (std::size_t k = 0; k < d.size(); ++k)
+            if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
+        while (steps < settings_.relaxation_max_steps) {
+            const bool driving = steps < moving;
+            if (steps == moving) {
+                // The grip stops: so does everything (kinetic damping), and the held specimen
+                // settles from rest near its equilibrium instead of ringing.
+                d.stop();
+            }
+            const StepReport r = solver.step(driving ? velocity : 0.0, 0.0);
+            if (driving) lambda_ += velocity * solver.time_step();
+            ++steps;
+            step.events.then(r);
+            if (steps % 50 == 0 && steps >= moving + 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
+            if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
+        }
+    }
+    d.stop();  // the statics go on from rest
+    // The explicit solver may have added contacts: start the bookkeeping afresh from here.
+    search_ = ContactSearch(a_);
+    adjacency_.build(d.size(), a_.contacts);
+    save_converged();
+    return steps;
+}
+
+}  // namespace rockdem::sim

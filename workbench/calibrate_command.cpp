@@ -1,6 +1,7 @@
 // `rockdem calibrate`: the micromodel fitted to laboratory targets (step 1), upscaled to a
 // packing (step 2) and checked on it (step 3), with the evidence (issue 7).
 #include "calibration.h"
+#include "report.h"
 #include "commands.h"
 #include "micro_run.h"
 #include "output_files.h"
@@ -233,11 +234,8 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
                 (m["model"].is_number() ? brief(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
                 (m["error_pct"].is_number() ? brief(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
     const bool packing_curve = result.contains("packing") && result["packing"].contains("rms_pct_of_peak");
-    return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
-           " calibration</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
-           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style></head><body>\n"
-           "<h1>" + base.material.rock + ": calibration of " + base.name + "</h1>\n<p>Target: " +
-           (curve_points == 0 ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(curve_points) + " curve points, " +
+    return html_page_start(base.name + " calibration", base.material.rock + ": calibration of " + base.name) + "<p>Target: " +
+           html_escape(curve_points == 0 ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(curve_points) + " curve points, " +
            std::to_string(result["metrics"].size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
            brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
            brief(fit.wall_time_s) + " s." +
@@ -250,7 +248,7 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
            (packing ? packing_html(*packing) : std::string()) +
            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
-           "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p></body></html>\n";
+           "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p>" + html_page_end;
 }
 
 }  // namespace

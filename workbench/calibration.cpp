@@ -46,13 +46,17 @@ std::vector<MetricTarget> read_metric_targets(const std::string& file) {
     if (!in) throw PresetError(file, "", "cannot open the metrics file");
     const nlohmann::json d = nlohmann::json::parse(in, nullptr, false);
     if (d.is_discarded() || !d.is_object()) throw PresetError(file, "", "expected a JSON object of result.json keys and values");
-    const std::vector<std::string> keys = {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "post_peak_drop_fraction", "final_stress_fraction"};
+    const std::vector<std::string>& keys = target_keys();
     const nlohmann::json weights = d.value("weights", nlohmann::json::object());
     std::vector<MetricTarget> out;
     for (const auto& [key, value] : d.items()) {
         if (key == "weights" || key == "source") continue;
         if (std::find(keys.begin(), keys.end(), key) == keys.end())
-            throw PresetError(file, key, "expected one of young_modulus_pa, peak_stress_pa, strain_at_peak, post_peak_drop_fraction, final_stress_fraction");
+            throw PresetError(file, key, "expected one of " + [&] {
+                std::string list;
+                for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+                return list;
+            }());
         if (!value.is_number() || value.get<double>() == 0.0 || !std::isfinite(value.get<double>()))
             throw PresetError(file, key, "expected a finite non-zero number, found " + value.dump());
         const nlohmann::json w = weights.value(key, nlohmann::json(1.0));
@@ -63,14 +67,6 @@ std::vector<MetricTarget> read_metric_targets(const std::string& file) {
     return out;
 }
 
-std::optional<double> micro_metric(const sim::CurveMetrics& m, const std::string& key) {
-    if (key == "young_modulus_pa") return m.young_modulus;
-    if (key == "peak_stress_pa") return m.peak_stress;
-    if (key == "strain_at_peak") return m.strain_at_peak;
-    if (key == "post_peak_drop_fraction") return m.drop_fraction;
-    if (key == "final_stress_fraction") return m.final_fraction;
-    return std::nullopt;
-}
 
 double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted,
                     const std::vector<MetricTarget>& metrics, std::vector<double>* metric_values, double* curve_rms) {
@@ -86,7 +82,7 @@ double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& tar
     for (const MetricTarget& m : metrics) {
         // A curve without the measure (no drop, say) misses it by 1000 %: worse than any curve
         // that has it, so the search does not settle where the measure vanishes.
-        const std::optional<double> v = micro_metric(run.curves.front().metrics, m.key);
+        const std::optional<double> v = curve_metric(run.curves.front().metrics, m.key);
         if (metric_values) metric_values->push_back(v.value_or(std::numeric_limits<double>::quiet_NaN()));
         const double error = v ? 100.0 * (*v - m.value) / m.value : 1000.0;
         objective += m.weight * error * error;

@@ -25,8 +25,6 @@ struct MetricTarget {
 // the key and what was expected.
 std::vector<MetricTarget> read_metric_targets(const std::string& file);
 
-// The metric of `key` for a micromodel curve (nullopt where the curve has none, e.g. no drop).
-std::optional<double> micro_metric(const sim::CurveMetrics& m, const std::string& key);
 
 // A preset path the fit may move, within [lower, upper], from `start`.
 struct FreeParameter {

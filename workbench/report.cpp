@@ -23,6 +23,15 @@ std::string html_escape(const std::string& text) {
     return out;
 }
 
+std::string html_page_start(const std::string& title, const std::string& heading) {
+    return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + html_escape(title) +
+           "</title>\n<style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1200px;margin:2em auto;"
+           "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
+           "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
+           ".bad{color:#b00}code{background:#f2f2f2;padding:0 3px}.ok{color:#070}</style></head><body>\n<h1>" +
+           html_escape(heading) + "</h1>\n";
+}
+
 std::string format_printf(double v, const char* format) {
     char b[64];
     std::snprintf(b, sizeof b, format, v);
@@ -68,12 +77,7 @@ std::string format_measure(const std::string& key, double value) {
 }
 
 std::string report_html(const Scenario& s, const json& r, const std::vector<std::string>& images) {
-    std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + html_escape(s.name) +
-                       "</title>\n<style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto;"
-                       "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;"
-                       "text-align:left}th{background:#f2f2f2}img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}"
-                       ".bad{color:#b00}code{background:#f2f2f2;padding:0 3px}.ok{color:#070}</style></head><body>\n";
-    html += "<h1>" + html_escape(s.material.rock) + ": " + html_escape(kind_name(s.test.kind)) + " (" + html_escape(kind_name(s.specimen.kind)) + ")</h1>\n";
+    std::string html = html_page_start(s.name, s.material.rock + ": " + kind_name(s.test.kind) + " (" + kind_name(s.specimen.kind) + ")");
     html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
     if (r.value("interrupted", false))
         html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r["steps"].get<long long>()) +
@@ -200,7 +204,7 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
     html += row({"threads", std::to_string(v["threads"].get<int>())});
     html += row({"run time", number(r["wall_time_s"].get<double>(), "%.3g") + " s, " + std::to_string(r["steps"].get<long long>()) + " steps"});
     html += row({"machine", html_escape(v["machine"].get<std::string>())});
-    html += "</table>\n<p>Data: <a href=\"curve.csv\">curve.csv</a>, <a href=\"result.json\">result.json</a></p>\n</body></html>\n";
+    html += "</table>\n<p>Data: <a href=\"curve.csv\">curve.csv</a>, <a href=\"result.json\">result.json</a></p>\n" + html_page_end;
     return html;
 }
 

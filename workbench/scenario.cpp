@@ -59,6 +59,16 @@ const std::vector<std::string>& target_keys() {
     return keys;
 }
 
+std::optional<double> curve_metric(const sim::CurveMetrics& m, const std::string& key) {
+    if (key == "young_modulus_pa") return m.young_modulus;
+    if (key == "peak_stress_pa") return m.peak_stress;
+    if (key == "strain_at_peak") return m.strain_at_peak;
+    if (key == "post_peak_drop_fraction") return m.drop_fraction;
+    if (key == "post_peak_slope_pa") return m.post_peak_slope;
+    if (key == "final_stress_fraction") return m.final_fraction;
+    return std::nullopt;
+}
+
 const std::vector<std::string>& shear_pressure_names() {
     static const std::vector<std::string> names = {"signed", "compression_only", "paper_sign", "magnitude"};
     return names;

@@ -4,6 +4,7 @@
 
 #include "curve_file.h"
 #include "sim/contact_law.h"
+#include "sim/curve_metrics.h"
 #include "sim/deposition.h"
 #include "sim/explicit_solver.h"
 #include "sim/micromodel.h"
@@ -12,6 +13,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -161,8 +163,10 @@ LoadingCurve in_loading_sense(const std::vector<Row>& rows, double sign) {
     return c;
 }
 
-// The keys a preset's `targets` may use (those result.json reports).
+// The measures of a curve (sim::CurveMetrics) as result.json names them: the keys a preset's
+// `targets` and calibration's --target-metrics may use, and curve_metric() reads.
 const std::vector<std::string>& target_keys();
+std::optional<double> curve_metric(const sim::CurveMetrics& metrics, const std::string& key);  // none for an unknown key
 
 // material.shear_pressure: the preset names of the readings of ñ's pressure, in enum order.
 const std::vector<std::string>& shear_pressure_names();

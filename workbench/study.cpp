@@ -230,11 +230,7 @@ StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMem
     write_file_atomically(folder / "result.json", summary.dump(2) + "\n");
 
     // The report: the shared point, each case's best, the maps, every point.
-    std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + html_escape(study.name) +
-                       "</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1200px;margin:2em auto;color:#222}"
-                       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
-                       "th{background:#f2f2f2}img{max-width:100%}.ok{color:#070}.bad{color:#b00}</style></head><body>\n<h1>" +
-                       html_escape(study.name) + "</h1>\n<p>" + html_escape(study.description) + "</p>\n<p>A grid point reproduces a case when "
+    std::string html = html_page_start(study.name, study.name) + "<p>" + html_escape(study.description) + "</p>\n<p>A grid point reproduces a case when "
                        "E is within " + format_number(study.modulus_tolerance_pct) + " % and the peak within " +
                        format_number(study.peak_tolerance_pct) + " % of the laboratory (means over the configurations).</p>\n";
     const auto cell = [&](double error, double tolerance) {
@@ -264,7 +260,7 @@ StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMem
                               result.points[k][m]);
         html += "</table>\n";
     }
-    html += "<p>Data: <a href=\"study.csv\">study.csv</a>, <a href=\"result.json\">result.json</a></p></body></html>\n";
+    html += "<p>Data: <a href=\"study.csv\">study.csv</a>, <a href=\"result.json\">result.json</a></p>" + html_page_end;
     write_file_atomically(folder / "report.html", html);
     return result;
 }

@@ -158,12 +158,9 @@ std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<Sw
         write_file_atomically(folder / "family.png", render::encode_png(canvas.finish()));
     }
     write_file_atomically(folder / "report.html",
-                          "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + base.name +
-                              " sweep</title><style>body{font-family:DejaVu Sans,Helvetica,sans-serif;max-width:1100px;margin:2em auto}"
-                              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px}img{max-width:100%}</style>"
-                              "</head><body>\n<h1>" + base.material.rock + ": sweep of " + base.name + "</h1>\n<img src=\"family.png\" alt=\"family\">\n"
-                              "<table><tr><th>member</th><th>values</th><th>E</th><th>peak</th><th>strain at peak</th><th>drop to</th></tr>\n" +
-                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p></body></html>\n");
+                          html_page_start(base.name + " sweep", base.material.rock + ": sweep of " + base.name) +
+                              "<img src=\"family.png\" alt=\"family\">\n<table><tr><th>member</th><th>values</th><th>E</th><th>peak</th><th>strain at peak</th><th>drop to</th></tr>\n" +
+                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p>" + html_page_end);
     return results;
 }
 

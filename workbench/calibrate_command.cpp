@@ -82,11 +82,7 @@ nlohmann::json sensitivity_json(const Scenario& calibrated, const std::vector<Fr
 }
 
 // Five significant digits: the report is read, result.json keeps every digit.
-std::string brief(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.5g", v);
-    return text;
-}
+std::string brief(double v) { return format_number(v, "%.5g"); }
 
 render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
                          float thickness = 2.0f, bool dashed = false) {

@@ -1,5 +1,7 @@
 #include "preset_reader.h"
 
+#include "report_common.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -13,13 +15,6 @@ PresetError::PresetError(const std::string& file, const std::string& path, const
     : std::runtime_error(file + (path.empty() ? "" : ": " + path) + ": " + message), file_(file), path_(path), message_(message) {}
 
 namespace {
-
-std::string format_number(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
@@ -42,10 +37,10 @@ std::string Range::describe() const {
     std::string unit_text = *unit ? std::string(" ") + unit : std::string();
     const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
     if (has_min && has_max)
-        return std::string("a number in ") + (min_exclusive ? "(" : "[") + format_number(min) + ", " + format_number(max) +
+        return std::string("a number in ") + (min_exclusive ? "(" : "[") + format_number(min, "%.6g") + ", " + format_number(max, "%.6g") +
                (max_exclusive ? ")" : "]") + unit_text;
-    if (has_min) return std::string("a number ") + (min_exclusive ? "> " : ">= ") + format_number(min) + unit_text;
-    if (has_max) return std::string("a number ") + (max_exclusive ? "< " : "<= ") + format_number(max) + unit_text;
+    if (has_min) return std::string("a number ") + (min_exclusive ? "> " : ">= ") + format_number(min, "%.6g") + unit_text;
+    if (has_max) return std::string("a number ") + (max_exclusive ? "< " : "<= ") + format_number(max, "%.6g") + unit_text;
     return "a finite number" + unit_text;
 }
 
@@ -109,7 +104,7 @@ double ObjectReader::checked_number(const nlohmann::json& value, const std::stri
     if (!value.is_number()) throw PresetError(file_, path, "expected " + range.describe() + ", found " + describe_json(value));
     const double v = value.get<double>();
     if (!std::isfinite(v)) throw PresetError(file_, path, "expected " + range.describe() + ", found a non-finite number");
-    if (!range.contains(v)) throw PresetError(file_, path, "expected " + range.describe() + ", found " + format_number(v));
+    if (!range.contains(v)) throw PresetError(file_, path, "expected " + range.describe() + ", found " + format_number(v, "%.6g"));
     return v;
 }
 

@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "report_common.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -32,15 +34,10 @@ std::string html_page_start(const std::string& title, const std::string& heading
            html_escape(heading) + "</h1>\n";
 }
 
-std::string format_printf(double v, const char* format) {
-    char b[64];
-    std::snprintf(b, sizeof b, format, v);
-    return b;
-}
 
 namespace {
 
-std::string number(double v, const char* format = "%.4g") { return format_printf(v, format); }
+std::string number(double v, const char* format = "%.4g") { return format_number(v, format); }
 
 struct Measure {
     const char* key;

@@ -23,6 +23,5 @@ std::string html_escape(const std::string& text);  // <, >, & and " as entities
 // The start of every rockdem HTML page, up to its <h1> (title and heading escaped), and its end.
 std::string html_page_start(const std::string& title, const std::string& heading);
 inline const std::string html_page_end = "</body></html>\n";
-std::string format_printf(double value, const char* format);  // one number through a printf format
 
 }  // namespace rockdem::workbench

@@ -10,9 +10,9 @@ namespace rockdem::workbench {
 
 using nlohmann::json;
 
-std::string format_number(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.12g", v + 0.0);  // + 0.0 writes −0 as 0
+std::string format_number(double v, const char* format) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, v + 0.0);  // + 0.0 writes −0 as 0
     return buffer;
 }
 

@@ -10,7 +10,8 @@
 
 namespace rockdem::workbench {
 
-std::string format_number(double v);  // %.12g, with −0 written as 0
+// The one number formatter: a printf format (%.12g: every digit that matters), −0 written as 0.
+std::string format_number(double v, const char* format = "%.12g");
 nlohmann::json optional_number(const std::optional<double>& v);
 
 // Adds `targets` (target, measured, error_pct per key), `targets_source`, `provenance`

@@ -5,6 +5,7 @@
 #include "checkpoint.h"
 #include "interrupt.h"
 #include "output_files.h"
+#include "report_common.h"
 #include "scenario.h"
 #include "sweep.h"
 
@@ -19,11 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string mpa(double pa) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g MPa", pa / 1e6);
-    return b;
-}
+std::string mpa(double pa) { return format_number(pa / 1e6, "%.4g MPa"); }
 
 void print_measures(const nlohmann::json& r, const std::string& indent) {
     std::cout << indent << "peak " << mpa(r["peak_stress_pa"].get<double>()) << " at strain " << r["strain_at_peak"].get<double>();

@@ -122,7 +122,7 @@ StudyResult choose(const Study& study, std::vector<std::vector<StudyPoint>> poin
 
 namespace {
 
-std::string pct(double v) { return format_printf(v, "%+.1f %%"); }
+std::string pct(double v) { return format_number(v, "%+.1f %%"); }
 
 std::string label_of(const Study& study, const StudyPoint& p) {
     std::string label;

@@ -16,7 +16,9 @@ char in_progress_path[4096];
 struct sigaction previous_int, previous_term;
 
 void on_signal(int) {
-    if (requests++ == 0) return;
+    const std::sig_atomic_t before = requests;
+    requests = before + 1;
+    if (before == 0) return;
     if (in_progress) unlink(in_progress_path);
     constexpr char message[] = "\nrockdem: interrupted twice: stopped at once\n";
     [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, message, sizeof message - 1);

@@ -64,10 +64,7 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
     if (resumed) {
         if (resumed->implicit != solver.implicit) throw std::invalid_argument("the saved run state is of the other solver");
         a_ = resumed->assembly;
-        running_ = resumed->test.running;
-        below_since_ = resumed->test.below_since;
-        path_length_ = resumed->test.path_length;
-        result_ = resumed->test.result;
+        s_ = resumed->test;
     }
     if (solver.implicit)
         implicit_ = std::make_unique<ImplicitSolver>(assembly, params, solver.implicit_settings, frame.height, protocol.tension ? 1.0 : -1.0,
@@ -91,8 +88,8 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
         for (std::size_t k = 0; k < moving.size(); ++k)
             moving.vy[k] = moving.role[k] == DiskRole::bottom_grip ? 0.0 : full_speed_ * (moving.y0[k] - bottom0_) / frame_.height;
     }
-    result_.time_step = explicit_ ? explicit_->time_step() : 0.0;
-    record(running_);
+    s_.result.time_step = explicit_ ? explicit_->time_step() : 0.0;
+    record(s_.running);
 }
 
 UniaxialTest::~UniaxialTest() = default;
@@ -103,15 +100,15 @@ RunState UniaxialTest::checkpoint() const {
     s.implicit = implicit_ != nullptr;
     if (implicit_) s.implicit_state = implicit_->state();
     else s.explicit_state = explicit_->state();
-    s.test = {running_, below_since_, path_length_, result_};
+    s.test = s_;
     return s;
 }
 
 void UniaxialTest::interrupt() {
     if (stopped()) return;
-    if (result_.rows.empty() || result_.rows.back().step != running_.step) record(running_);
-    result_.stopped_because = "interrupted";
-    result_.steps = running_.step;
+    if (s_.result.rows.empty() || s_.result.rows.back().step != s_.running.step) record(s_.running);
+    s_.result.stopped_because = "interrupted";
+    s_.result.steps = s_.running.step;
 }
 
 void UniaxialTest::measure(MacroRow& row) const {
@@ -131,76 +128,76 @@ void UniaxialTest::record(MacroRow row) {
     const double stored = strain_energy(a_, params_);
     row.kinetic_ratio = explicit_ && stored > 0.0 ? explicit_->kinetic_energy() / stored : 0.0;
     row.unbalanced_ratio = unbalanced_force_ratio(a_);
-    result_.rows.push_back(row);
+    s_.result.rows.push_back(row);
     if (on_record_) on_record_(row, a_);
 }
 
 bool UniaxialTest::step() {
-    if (!result_.stopped_because.empty()) return false;
-    const std::int64_t step = ++running_.step;
+    if (!s_.result.stopped_because.empty()) return false;
+    const std::int64_t step = ++s_.running.step;
     const double ramp = protocol_.affine_start || protocol_.ramp_steps <= 0
                             ? 1.0 : std::min(1.0, double(step) / double(protocol_.ramp_steps));
-    const double strain_before = running_.strain;
+    const double strain_before = s_.running.strain;
     StepReport report;
     if (implicit_) {
         const LoadStep load = implicit_->advance();
         report = load.events;
-        running_.control = load.control;
-        running_.iterations = load.iterations;
-        result_.newton_iterations += load.iterations;
-        result_.relaxation_steps += load.relaxation_steps;
-        result_.factorizations = implicit_->factorizations();
-        result_.evaluations = implicit_->evaluations();
+        s_.running.control = load.control;
+        s_.running.iterations = load.iterations;
+        s_.result.newton_iterations += load.iterations;
+        s_.result.relaxation_steps += load.relaxation_steps;
+        s_.result.factorizations = implicit_->factorizations();
+        s_.result.evaluations = implicit_->evaluations();
     } else {
         report = explicit_->step(full_speed_ * ramp, 0.0);
-        running_.time = double(step) * result_.time_step;
+        s_.running.time = double(step) * s_.result.time_step;
     }
-    running_.unstable = report.unstable;
-    add_events(running_, report);
-    measure(running_);
+    s_.running.unstable = report.unstable;
+    add_events(s_.running, report);
+    measure(s_.running);
     if (implicit_) {
-        path_length_ += std::abs(running_.strain - strain_before);
-        running_.time = path_length_ / protocol_.strain_rate;
+        s_.path_length += std::abs(s_.running.strain - strain_before);
+        s_.running.time = s_.path_length / protocol_.strain_rate;
     }
-    if (std::abs(running_.stress) > std::abs(result_.peak.stress)) result_.peak = running_;
+    if (std::abs(s_.running.stress) > std::abs(s_.result.peak.stress)) s_.result.peak = s_.running;
     const bool broke = report.first_broken_contact >= 0;
-    if (broke && result_.first_crack.step < 0) {
+    if (broke && s_.result.first_crack.step < 0) {
         const std::int32_t c = report.first_broken_contact;
         const Disks& d = a_.disks;
         const std::int32_t i = a_.contacts.i[c], j = a_.contacts.j[c];
-        result_.first_crack = {step, c, 0.5 * (d.x0[i] + d.x0[j]), 0.5 * (d.y0[i] + d.y0[j]), running_.strain,
+        s_.result.first_crack = {step, c, 0.5 * (d.x0[i] + d.x0[j]), 0.5 * (d.y0[i] + d.y0[j]), s_.running.strain,
                                a_.contacts.state[c].mode == ContactMode::broken_tension};
     }
 
-    const bool below = protocol_.stop_fraction > 0.0 && std::abs(running_.strain) > std::abs(result_.peak.strain) &&
-                       std::abs(running_.stress) < protocol_.stop_fraction * std::abs(result_.peak.stress);
-    below_since_ = below ? (below_since_ < 0 ? step : below_since_) : -1;
+    const bool below = protocol_.stop_fraction > 0.0 && std::abs(s_.running.strain) > std::abs(s_.result.peak.strain) &&
+                       std::abs(s_.running.stress) < protocol_.stop_fraction * std::abs(s_.result.peak.stress);
+    s_.below_since = below ? (s_.below_since < 0 ? step : s_.below_since) : -1;
 
     const std::int32_t bad = implicit_ || step % 64 == 0 || broke ? first_non_finite_disk(a_.disks) : -1;
     std::string stop;
     if (bad >= 0) {
-        result_.non_finite_disk = bad;
+        s_.result.non_finite_disk = bad;
         stop = "non-finite state";
-    } else if (std::abs(running_.strain) >= protocol_.max_strain) {
+    } else if (std::abs(s_.running.strain) >= protocol_.max_strain) {
         stop = "max_strain";
-    } else if (below_since_ >= 0 && (implicit_ || step - below_since_ >= protocol_.stop_hold_steps)) {
+    } else if (s_.below_since >= 0 && (implicit_ || step - s_.below_since >= protocol_.stop_hold_steps)) {
         // A static solution has no passing transients: the implicit test stops at once.
         stop = "post-peak stress below stop_fraction";
     } else if (step >= protocol_.max_steps) {
         stop = "max_steps";
     }
-    if (implicit_ || step % protocol_.record_every == 0 || broke || !stop.empty()) record(running_);
+    if (implicit_ || step % protocol_.record_every == 0 || broke || !stop.empty()) record(s_.running);
     if (!stop.empty()) {
-        result_.stopped_because = stop;
-        result_.steps = step;
+        s_.result.stopped_because = stop;
+        s_.result.steps = step;
         return false;
     }
     return true;
 }
 
 UniaxialResult UniaxialTest::finish() {
-    UniaxialResult result = result_;
-    if (result.steps == 0) result.steps = running_.step;
+    UniaxialResult result = s_.result;
+    if (result.steps == 0) result.steps = s_.running.step;
     // The peak joins the recorded rows, with the energy measures of the last row before it.
     auto after = std::find_if(result.rows.begin(), result.rows.end(), [&](const MacroRow& r) { return r.step >= result.peak.step; });
     if (after != result.rows.begin()) {

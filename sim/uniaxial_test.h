@@ -110,9 +110,9 @@ public:
     ~UniaxialTest();
 
     bool step();                                   // one step; false once the test has stopped
-    bool stopped() const { return !result_.stopped_because.empty(); }
-    const MacroRow& current() const { return running_; }
-    const UniaxialResult& so_far() const { return result_; }  // rows recorded so far
+    bool stopped() const { return !s_.result.stopped_because.empty(); }
+    const MacroRow& current() const { return s_.running; }
+    const UniaxialResult& so_far() const { return s_.result; }  // rows recorded so far
     RunState checkpoint() const;                   // between steps: everything to go on from here
     // Stops the test here ("interrupted"), the current step recorded: finish() then gives
     // what the run has so far.
@@ -133,10 +133,7 @@ private:
     std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
     double full_speed_ = 0.0, top0_ = 0.0, bottom0_ = 0.0, width0_ = 0.0;
     bool platens_ = false;
-    MacroRow running_;
-    std::int64_t below_since_ = -1;
-    double path_length_ = 0.0;
-    UniaxialResult result_;
+    TestState s_;
 };
 
 // Runs the test on `assembly` (changed in place). `on_record` sees every recorded row.

@@ -216,7 +216,8 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
     ImDrawList* list = canvas.begin();
     render::PlotSpec plot;
-    plot.title = scenario.name;
+    // An interrupted run's last point is not its peak: the title says the curve is partial.
+    plot.title = scenario.name + (run.interrupted ? " (interrupted: the run so far)" : "");
     plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
     plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
     const double sign = loading_sign(scenario);

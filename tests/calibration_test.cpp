@@ -21,7 +21,7 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
     // The "laboratory" curve: the true model sampled every 0.01 ‰ up to 2 ‰.
     std::vector<workbench::CurvePoint> target;
     {
-        const workbench::Scenario run = workbench::parse_scenario(truth.file, truth.document, {"test.max_strain=0.002", "test.stop_fraction=0"});
+        const workbench::Scenario run = workbench::assigned(truth, {{"test.max_strain", 0.002, "test"}, {"test.stop_fraction", 0, "test"}});
         const auto rows = workbench::run_micro(run).curves.front().rows;
         std::size_t k = 1;
         for (double e = 1e-5; e <= 0.002; e += 1e-5) {
@@ -44,9 +44,9 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
     CHECK(fit.rms_pct_of_peak < 2.0);
     CHECK(fit.fitted_stress.size() == target.size());
     // The start was off: the fit did the work.
-    const workbench::Scenario start = workbench::parse_scenario(truth.file, truth.document,
-        {"material.normal_modulus=" + std::to_string(free[0].start), "material.tension.strength=" + std::to_string(free[1].start),
-         "material.tension.b2=" + std::to_string(free[2].start), "test.max_strain=0.002", "test.stop_fraction=0"});
+    const workbench::Scenario start = workbench::assigned(
+        truth, {{free[0].path, free[0].start, "test"}, {free[1].path, free[1].start, "test"}, {free[2].path, free[2].start, "test"},
+                {"test.max_strain", 0.002, "test"}, {"test.stop_fraction", 0, "test"}});
     CHECK(workbench::micro_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
 }
 

@@ -16,7 +16,7 @@ inline std::string preset_path(const std::string& name) {
 }
 
 inline workbench::Scenario preset(const std::string& name, const std::vector<std::string>& overrides = {}) {
-    return workbench::load_scenario(preset_path(name), overrides);
+    return workbench::load_scenario(preset_path(name), workbench::parse_assignments(overrides, "--set"));
 }
 
 // Elastic contacts (strengths and cut-offs out of reach) for the exact lattice results.

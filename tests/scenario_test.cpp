@@ -1,11 +1,15 @@
 #include "workbench/scenario.h"
 
 #include "paper_sets.h"
+#include "workbench/parameters.h"
 #include "workbench/preset_reader.h"
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -44,10 +48,103 @@ TEST_CASE("every bundled preset validates") {
 
 namespace {
 
+// Every leaf of a preset document as PATH -> value (test.families as one leaf).
+void leaves(const nlohmann::json& node, const std::string& path, std::map<std::string, nlohmann::json>& out) {
+    if (node.is_object() && path != "test.families") {
+        for (const auto& [key, value] : node.items()) leaves(value, path.empty() ? key : path + "." + key, out);
+        return;
+    }
+    out[path] = node;
+}
+
+std::vector<std::filesystem::path> bundled_presets() {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(ROCKDEM_SOURCE_DIR) + "/presets"))
+        if (entry.path().extension() == ".json") files.push_back(entry.path());
+    return files;
+}
+
+}  // namespace
+
+TEST_CASE("the parameter registry: every field of every bundled preset is a parameter – and each number's typed value is the file's") {
+    std::set<std::string> seen;
+    for (const std::filesystem::path& file : bundled_presets()) {
+        CAPTURE(file.string());
+        const workbench::Scenario s = workbench::load_scenario(file.string());
+        std::map<std::string, nlohmann::json> fields;
+        leaves(s.document, "", fields);
+        for (const auto& [path, value] : fields) {
+            CAPTURE(path);
+            const workbench::Parameter* p = workbench::find_parameter(path);
+            REQUIRE(p != nullptr);
+            seen.insert(path);
+            if (!p->value) continue;
+            const std::optional<double> typed = p->value(s);
+            REQUIRE(typed.has_value());
+            CHECK(*typed == value.get<double>());
+        }
+    }
+    // The bundled presets use most of the registry: it does not list fields nobody has.
+    CHECK(seen.size() * 10 >= workbench::parameters().size() * 7);
+}
+
+TEST_CASE("the parameter registry: each parameter is taken by the reader – and a value outside its range is refused with the registry's words") {
+    const std::vector<std::string> kinds = {"kimachi-sandstone-micro-traction", "kimachi-sandstone-regular-traction",
+                                            "tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-compression",
+                                            "kimachi-sandstone-random-traction"};
+    std::vector<workbench::Scenario> presets;
+    for (const std::string& name : kinds) presets.push_back(test::preset(name));
+    int numbers = 0, taken = 0, refused = 0;
+    for (const workbench::Parameter& p : workbench::parameters()) {
+        if (!p.value) continue;
+        ++numbers;
+        CAPTURE(p.path);
+        for (const workbench::Scenario& s : presets) {
+            const std::optional<double> v = p.value(s);
+            if (!v) continue;
+            // Its own value, assigned, reads back the same: the reader takes the path.
+            const nlohmann::json same = p.type == workbench::ParameterType::integer ? nlohmann::json(static_cast<long long>(*v)) : nlohmann::json(*v);
+            CHECK(p.value(workbench::assigned(s, {{p.path, same, "test"}})) == v);
+            ++taken;
+            if (!std::isfinite(p.range.max)) break;
+            const double outside = p.range.max + std::max(1.0, std::abs(p.range.max));
+            const nlohmann::json bad = p.type == workbench::ParameterType::integer ? nlohmann::json(static_cast<long long>(outside)) : nlohmann::json(outside);
+            try {
+                workbench::assigned(s, {{p.path, bad, "--set " + p.path}});
+                FAIL("accepted " << bad.dump());
+            } catch (const workbench::PresetError& e) {
+                CHECK(e.file() == "--set " + p.path);
+                CHECK(e.message().find("expected " + p.expected()) == 0);
+                ++refused;
+            }
+            break;
+        }
+    }
+    MESSAGE(taken << " of " << numbers << " numbers taken back, " << refused << " refused out of range");
+    CHECK(taken == numbers);  // each applies to one of these presets
+    CHECK(refused >= 30);
+}
+
+TEST_CASE("the parameter registry: an unknown path is refused with the nearest one – wherever it comes from") {
+    const workbench::Scenario s = test::preset("kimachi-sandstone-micro-traction");
+    try {
+        workbench::assigned(s, {workbench::parse_assignment("material.tension.b22=1", "--vary")});
+        FAIL("accepted");
+    } catch (const workbench::PresetError& e) {
+        CHECK(std::string(e.what()) == "--vary material.tension.b22=1: material.tension.b22: unknown parameter (did you mean "
+                                       "\"material.tension.b2\"?); `rockdem parameters` lists them");
+    }
+    // A text field takes any value as text; a choice names its words.
+    CHECK(workbench::parse_assignment("name=123", "--set").value == "123");
+    CHECK(workbench::parameter("solver.kind", "test").expected() == "one of \"explicit\", \"implicit\"");
+}
+
+namespace {
+
 // The message a bad preset gets, or "" if it was accepted.
 std::string refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
     try {
-        workbench::parse_scenario("bad.json", text, overrides);
+        workbench::parse_scenario("bad.json", text, workbench::parse_assignments(overrides, "--set"));
     } catch (const workbench::PresetError& e) {
         return e.what();
     }
@@ -88,7 +185,7 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
         {{"material.tension.b5=0"}, "material.tension.b5: expected a number > 0 when b1 ≠ 0 and b4 < 1"},
         {{"material.friction=12"}, "material.friction: expected a number in [0, 10], found 12"},
         {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number > 0 m, found 0"},
-        {{"material.tension.strenght=3e6"}, "material.tension.strenght: unknown field (did you mean \"material.tension.strength\"?)"},
+        {{"material.tension.strenght=3e6"}, "--set material.tension.strenght=3e6: material.tension.strenght: unknown parameter (did you mean \"material.tension.strength\"?); `rockdem parameters` lists them"},
         {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", \"random\", found \"sqare\" (did you mean \"square\"?)"},
         {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
         {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", found \"tracton\" (did you mean \"traction\"?)"},
@@ -101,9 +198,9 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
         {{"test.kind=cyclic_traction", "test.unload_at_strains=[1e-3, 5e-4]"}, "test.unload_at_strains: expected increasing strains"},
         {{"output.record_every=0"}, "output.record_every: expected an integer in [1, 1000000000], found 0"},
         {{"output.record_every=2.5"}, "output.record_every: expected an integer in [1, 1000000000], found the number 2.5"},
-        {{"targets.peak_stres_pa=3e6"}, "targets.peak_stres_pa: unknown field (did you mean \"targets.peak_stress_pa\"?)"},
+        {{"targets.peak_stres_pa=3e6"}, "targets.peak_stres_pa: unknown parameter (did you mean \"targets.peak_stress_pa\"?)"},
         {{"solver.kind=explicit"}, "solver: the micromodel is solved exactly by the contact law and takes no solver block"},
-        {{"material.rock.name=x"}, "--set material.rock.name=x: material.rock.name: 'material.rock' is the string \"Kimachi sandstone\", not an object"},
+        {{"material.rock.name=x"}, "--set material.rock.name=x: material.rock.name: unknown parameter (did you mean \"material.rock\"?)"},
         {{"material.tension"}, "--set material.tension: expected PATH=VALUE"},
         {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"test.max_strain\":0.1}}]}]"}, "test.families[0].members[0].set.test.max_strain: a family varies the material or specimen, not the test"},
         {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"material.normal_modulus\":-1}}]}]"}, "bad.json (family \"b2\", member \"x\"): material.normal_modulus: expected a number > 0 Pa, found -1"},

@@ -42,9 +42,9 @@ TEST_CASE("scaling law: y = A exp(-C x) + B fitted back from the paper's modulus
 
 TEST_CASE("upscaling: factors 1 and 1/2 give the square packing's exact conversion (model.md §7)") {
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction");
-    const nlohmann::json m = nlohmann::json::parse(micro.document)["material"];
+    const nlohmann::json m = micro.document["material"];
     const nlohmann::json c =
-        nlohmann::json::parse(workbench::converted_preset(workbench::packing_template(micro, "square", {}), 1.0, 0.5, "test"))["material"];
+        workbench::converted_preset(workbench::packing_template(micro, workbench::SpecimenKind::square, {}), 1.0, 0.5, "test").document["material"];
     CHECK(c["normal_modulus"].get<double>() == doctest::Approx(m["normal_modulus"].get<double>()));
     CHECK(c["tangential_modulus"].get<double>() == doctest::Approx(m["tangential_modulus"].get<double>()));
     for (const char* branch : {"tension", "shear"}) {
@@ -62,11 +62,10 @@ TEST_CASE("upscaling: factors 1 and 1/2 give the square packing's exact conversi
 TEST_CASE("upscaling: the homogeneous change of the law maps the micromodel's curve to k_s sigma(eps / k_eps)") {
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", {"test.max_strain=0.002", "test.stop_fraction=0"});
     const double modulus = 1.3, stress = 0.7, strain = stress / modulus;
-    nlohmann::json d = nlohmann::json::parse(micro.document);
-    workbench::scale_contact_law(d["material"], modulus, stress, strain);
-    d["test"]["max_strain"] = 0.002 * strain;
+    std::vector<workbench::Assignment> change = workbench::scaled_contact_law(micro, modulus, stress, strain, "test");
+    change.push_back({"test.max_strain", 0.002 * strain, "test"});
     const auto original = workbench::run_micro(micro).curves.front().rows;
-    const auto scaled = workbench::run_micro(workbench::parse_scenario("scaled", d.dump())).curves.front().rows;
+    const auto scaled = workbench::run_micro(workbench::assigned(micro, change)).curves.front().rows;
     // The scaled curve at the original's strains × k_eps, against k_s × the original, in % of peak.
     std::vector<workbench::CurvePoint> expected;
     for (const sim::MicroRow& r : original) expected.push_back({r.strain * strain, r.stress * stress});
@@ -77,7 +76,8 @@ TEST_CASE("upscaling: the homogeneous change of the law maps the micromodel's cu
 
 TEST_CASE("upscaling: the paper's numerical procedure on the square packing finds its exact factors 1 and 1/2") {
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction");
-    const std::string packing = workbench::packing_template(micro, "square", {"specimen.columns=8", "specimen.rows=16"});
+    const workbench::Scenario packing = workbench::packing_template(micro, workbench::SpecimenKind::square,
+                                                                   {{"specimen.columns", 8, "test"}, {"specimen.rows", 16, "test"}});
     const auto metrics = workbench::run_micro(micro).curves.front().metrics;
     const workbench::ScalingStudy study = workbench::run_scaling_study(packing, *metrics.young_modulus, metrics.peak_stress);
     CHECK(study.runs.size() == 4 * 4);  // sizes 3, 4, 6, 8 columns; four stiffness ratios
@@ -93,7 +93,8 @@ TEST_CASE("upscaling: a hexagonal packing converted and corrected reproduces the
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction");
     const auto metrics = workbench::run_micro(micro).curves.front().metrics;
     const workbench::PackingCalibration c = workbench::calibrate_packing(
-        micro, "hexagonal", {"specimen.columns=8", "specimen.rows=16"}, *metrics.young_modulus, metrics.peak_stress);
+        micro, workbench::SpecimenKind::hexagonal, {{"specimen.columns", 8, "test"}, {"specimen.rows", 16, "test"}}, *metrics.young_modulus,
+        metrics.peak_stress);
     REQUIRE(c.study);
     const workbench::PackingStage& final_stage = c.final_stage();
     MESSAGE("Phi_E " << c.modulus_factor << ", Phi_t " << c.strength_factor << "; converted E " << c.converted.modulus.mean << ", peak "
@@ -101,7 +102,7 @@ TEST_CASE("upscaling: a hexagonal packing converted and corrected reproduces the
     CHECK(final_stage.modulus.mean == doctest::Approx(*metrics.young_modulus).epsilon(0.01));
     CHECK(final_stage.peak.mean == doctest::Approx(metrics.peak_stress).epsilon(0.01));
     // The law's factors were used: the converted stiffness is E_micro / Phi_E.
-    const double converted_modulus = nlohmann::json::parse(c.converted.preset)["material"]["normal_modulus"].get<double>();
+    const double converted_modulus = c.converted.preset.material.contact.normal_modulus;
     CHECK(converted_modulus == doctest::Approx(micro.material.contact.normal_modulus / c.modulus_factor));
 }
 
@@ -112,7 +113,8 @@ TEST_CASE("upscaling: the scaling study on an elastic hexagonal lattice levels o
     // exponential cannot follow: it levels off early, B a few % under the lattice (measured
     // 0.966 × for 3…16 columns), so B is a law over the sizes run, not the infinite lattice.
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", test::elastic_contacts);
-    const std::string packing = workbench::packing_template(micro, "hexagonal", {"specimen.columns=16", "specimen.rows=32"});
+    const workbench::Scenario packing = workbench::packing_template(micro, workbench::SpecimenKind::hexagonal,
+                                                                   {{"specimen.columns", 16, "test"}, {"specimen.rows", 32, "test"}});
     const workbench::ScalingStudy study = workbench::run_scaling_study(packing, micro.material.contact.normal_modulus, 1.0);
     REQUIRE(study.ratios.size() == 4);
     for (std::size_t k = 0; k < study.ratios.size(); ++k) {

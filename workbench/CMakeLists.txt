@@ -11,6 +11,7 @@ add_library(rockdem_workbench
   figures.cpp
   interrupt.cpp
   micro_run.cpp
+  parameters.cpp
   output_files.cpp
   post_peak.cpp
   presets_command.cpp

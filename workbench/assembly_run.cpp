@@ -172,7 +172,7 @@ public:
         for (const AssemblyCurve& c : done_) total += c.result.steps;
         const bool stop = interrupt_requested() || (control_.stop_after_steps > 0 && total >= control_.stop_after_steps);
         if (stop || (control_.checkpoint_every > 0 && step % control_.checkpoint_every == 0)) {
-            AssemblyCheckpoint c{ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario_.file, scenario_.document, control_.checkpoint_every,
+            AssemblyCheckpoint c{ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario_.file, scenario_.document_text(), control_.checkpoint_every,
                                  index, done_, test.checkpoint(), observer.save && index == 0 ? observer.save() : std::string()};
             write_checkpoint(control_.folder, c);
         }
@@ -412,7 +412,7 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
 
 std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
     write_assembly_plot(scenario, run, folder);
-    write_file_atomically(folder / "preset.json", scenario.document + "\n");
+    write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
     write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
     std::string result = assembly_result_json(scenario, run);
     write_file_atomically(folder / "result.json", result);

@@ -150,14 +150,13 @@ void bench_implicit(const BenchOptions& options) {
         const std::string size = std::to_string(c.columns) + "x" + std::to_string(c.rows);
         const std::string name = std::string(c.preset) + "-" + size + " implicit to " + format_number(c.max_strain * 1e3) + " permille";
         if (!wanted(options, name)) continue;
-        std::vector<std::string> overrides = {"specimen.columns=" + std::to_string(c.columns), "specimen.rows=" + std::to_string(c.rows),
-                                              "test.max_strain=" + format_number(c.max_strain), "output.frames=0"};
-        if (std::string(c.preset).find("irregular") != std::string::npos) overrides.push_back("specimen.configurations=1");
-        const fs::path file = fs::path(options.dir) / (std::string(c.preset) + ".json");
-        overrides.push_back("solver.kind=explicit");
-        const AssemblyRun explicit_run = run_assembly(load_scenario(file.string(), overrides));
-        overrides.back() = "solver.kind=implicit";
-        const AssemblyRun implicit_run = run_assembly(load_scenario(file.string(), overrides));
+        const std::string origin = "rockdem bench (" + name + ")";
+        std::vector<Assignment> changes = {{"specimen.columns", c.columns, origin}, {"specimen.rows", c.rows, origin},
+                                           {"test.max_strain", c.max_strain, origin}, {"output.frames", 0, origin}};
+        if (std::string(c.preset).find("irregular") != std::string::npos) changes.push_back({"specimen.configurations", 1, origin});
+        const Scenario base = load_scenario((fs::path(options.dir) / (std::string(c.preset) + ".json")).string(), changes);
+        const AssemblyRun explicit_run = run_assembly(assigned(base, {{"solver.kind", "explicit", origin}}));
+        const AssemblyRun implicit_run = run_assembly(assigned(base, {{"solver.kind", "implicit", origin}}));
         const AssemblyCurve& e = explicit_run.configurations.front();
         const AssemblyCurve& i = implicit_run.configurations.front();
         const double t = implicit_run.wall_time_s;

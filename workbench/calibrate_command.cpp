@@ -29,7 +29,6 @@ namespace {
 // The free parameters: the chosen paths (default E_n, σ_T and b2 of tension), each either
 // `path` (bounded a factor 2 either side of the base preset's value) or `path=low:high`.
 std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, const Scenario& base) {
-    const nlohmann::json document = nlohmann::json::parse(base.document);
     std::vector<FreeParameter> free;
     const std::vector<std::string> entries = options.free.empty()
         ? std::vector<std::string>{"material.normal_modulus", "material.tension.strength", "material.tension.b2"} : options.free;
@@ -37,21 +36,23 @@ std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, cons
         const std::size_t eq = entry.find('=');
         const std::string path = entry.substr(0, eq);
         const std::string where = "--free " + entry;
-        std::string pointer = "/" + path;
-        std::replace(pointer.begin(), pointer.end(), '.', '/');
-        const nlohmann::json::json_pointer at(pointer);
-        if (!document.contains(at) || !document[at].is_number()) throw PresetError(where, path, "expected a numeric field of the preset");
-        const double v = document[at].get<double>();
+        const Parameter& p = parameter(path, where);
+        const std::optional<double> start = p.type == ParameterType::number && p.value ? p.value(base) : std::nullopt;
+        if (!start) throw PresetError(where, path, "expected a numeric field of this preset, found " + p.expected());
+        const double v = *start;
         if (eq == std::string::npos) {
             if (v == 0.0)
                 throw PresetError(where, path, "is 0 in the preset: give bounds (" + path + "=LOW:HIGH) or start it off zero");
-            free.push_back({path, v, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v)});
+            // A factor 2 either side, within what the parameter may be.
+            free.push_back({path, v, std::max(p.range.min, std::min(0.5 * v, 2.0 * v)), std::min(p.range.max, std::max(0.5 * v, 2.0 * v))});
             continue;
         }
         double low = 0.0, high = 0.0;
         char rest = 0;
         if (std::sscanf(entry.c_str() + eq + 1, "%lf:%lf%c", &low, &high, &rest) != 2 || !std::isfinite(low) || !std::isfinite(high) || low >= high)
             throw PresetError(where, path, "expected bounds LOW:HIGH with LOW < HIGH, e.g. " + path + "=-9000:-1000");
+        if (!p.range.contains(low) || !p.range.contains(high))
+            throw PresetError(where, path, "expected bounds within " + p.expected() + ", found " + format_number(low) + ":" + format_number(high));
         if (v < low || v > high)
             throw PresetError(where, path, "the start " + format_number(v) + " (the preset's value, or --set) is outside " +
                                                format_number(low) + ":" + format_number(high));
@@ -60,11 +61,19 @@ std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, cons
     return free;
 }
 
+// --packing KIND: a packing's kind.
+SpecimenKind packing_named(const std::string& word) {
+    const std::vector<std::string>& kinds = kind_names<SpecimenKind>();
+    if (word == kind_name(SpecimenKind::micromodel) || std::find(kinds.begin(), kinds.end(), word) == kinds.end())
+        throw PresetError("--packing " + word, "", "expected square, hexagonal, irregular or random");
+    return kind_named<SpecimenKind>(word);
+}
+
 // The calibrated micromodel run over the target's strains (or its preset's).
-Scenario over_target(const Scenario& s, const std::vector<CurvePoint>& target, std::vector<std::string> overrides = {}) {
-    if (!target.empty()) overrides.push_back("test.max_strain=" + format_number(1.001 * target.back().strain));
-    overrides.push_back("test.stop_fraction=0");
-    return parse_scenario(s.file, s.document, overrides);
+Scenario over_target(const Scenario& s, const std::vector<CurvePoint>& target, std::vector<Assignment> changes = {}) {
+    if (!target.empty()) changes.push_back({"test.max_strain", 1.001 * target.back().strain, "the calibration's target curve"});
+    changes.push_back({"test.stop_fraction", 0, "the calibration"});
+    return assigned(s, changes);
 }
 
 // Sensitivity: the objective when one value moves 1 % from the optimum (the larger of ±).
@@ -74,7 +83,7 @@ nlohmann::json sensitivity_json(const Scenario& calibrated, const std::vector<Fr
     for (std::size_t k = 0; k < free.size(); ++k) {
         double worst = 0.0;
         for (double f : {0.99, 1.01})
-            worst = std::max(worst, micro_misfit(over_target(calibrated, target, {free[k].path + "=" + format_number(f * fit.values[k])}),
+            worst = std::max(worst, micro_misfit(over_target(calibrated, target, {{free[k].path, f * fit.values[k], "the sensitivity"}}),
                                                  target, nullptr, metrics));
         sensitivity[free[k].path] = {{"objective_at_1pct", worst}};
     }
@@ -174,10 +183,9 @@ std::string stage_table(const std::string& title, const PackingStage& stage, con
             row("min", stage.modulus.min, stage.peak.min) + row("max", stage.modulus.max, stage.peak.max) +
             row("micromodel (target)", c.micro_modulus, c.micro_peak) +
             row("mean error %", 100.0 * (stage.modulus.mean / c.micro_modulus - 1.0), 100.0 * (stage.peak.mean / c.micro_peak - 1.0));
-    const nlohmann::json m = nlohmann::json::parse(stage.preset)["material"];
-    return html + "</table>\n<p>Contact E_n " + brief(m["normal_modulus"].get<double>()) + " Pa, E_t " +
-           brief(m["tangential_modulus"].get<double>()) + " Pa, tension strength " + brief(m["tension"]["strength"].get<double>()) +
-           " Pa, b4 " + brief(m["tension"]["b4"].get<double>()) + "; " + std::to_string(stage.run.configurations.front().disks) +
+    const sim::ContactParams& m = stage.preset.material.contact;
+    return html + "</table>\n<p>Contact E_n " + brief(m.normal_modulus) + " Pa, E_t " + brief(m.tangential_modulus) +
+           " Pa, tension strength " + brief(m.tension_strength) + " Pa, b4 " + brief(m.tension.b4) + "; " + std::to_string(stage.run.configurations.front().disks) +
            " disks, " + brief(stage.run.wall_time_s) + " s.</p>\n";
 }
 
@@ -188,7 +196,7 @@ std::string law_row(const std::string& name, const ExponentialLaw& law) {
 }
 
 std::string packing_html(const PackingCalibration& c) {
-    std::string html = "<h2>Upscaling to the " + c.kind + " packing</h2>\n";
+    std::string html = "<h2>Upscaling to the " + kind_name(c.kind) + " packing</h2>\n";
     if (c.study) {
         const ScalingStudy& s = *c.study;
         html += "<p>Scaling study (paper §5): " + std::to_string(s.runs.size()) + " runs in " + brief(s.wall_time_s) +
@@ -250,7 +258,7 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& options) {
-    const Scenario base = load_scenario(options.preset, options.overrides);
+    const Scenario base = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
     if (base.specimen.kind != SpecimenKind::micromodel || (base.test.kind != TestKind::traction && base.test.kind != TestKind::compression))
         throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction or compression: expected a micromodel "
                                                            "preset with test.kind traction or compression, found " + kind_name(base.specimen.kind) + " " +
@@ -260,8 +268,11 @@ int calibrate_command(const CalibrateOptions& options) {
         throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
     if (options.packing.empty() && !options.packing_overrides.empty())
         throw PresetError("--packing-set", "", "expected --packing too");
-    // A bad --packing or --packing-set is refused before the fit.
-    if (!options.packing.empty()) packing_template(base, options.packing, options.packing_overrides);
+    const bool to_packing = !options.packing.empty();
+    const SpecimenKind packing_kind = to_packing ? packing_named(options.packing) : SpecimenKind::square;
+    const std::vector<Assignment> packing_changes = parse_assignments(options.packing_overrides, "--packing-set");
+    // A bad --packing-set is refused before the fit.
+    if (to_packing) packing_template(base, packing_kind, packing_changes);
     // The target in the loading sense, as the model's measures are.
     const std::vector<CurvePoint> target =
         options.target_curve.empty() ? std::vector<CurvePoint>{} : signed_curve(read_curve_csv(options.target_curve), sign);
@@ -276,9 +287,9 @@ int calibrate_command(const CalibrateOptions& options) {
 
     // Step 1: the micromodel.
     const MicroFit fit = fit_micromodel(base, target, free, metrics);
-    std::vector<std::string> fitted;
-    for (std::size_t k = 0; k < free.size(); ++k) fitted.push_back(free[k].path + "=" + format_number(fit.values[k]));
-    const Scenario calibrated = parse_scenario(options.preset, base.document, fitted);
+    std::vector<Assignment> fitted;
+    for (std::size_t k = 0; k < free.size(); ++k) fitted.push_back({free[k].path, fit.values[k], "the fit"});
+    const Scenario calibrated = assigned(base, fitted);
     const nlohmann::json sensitivity = sensitivity_json(calibrated, free, fit, target, metrics);
     nlohmann::json metric_rows = nlohmann::json::array();
     for (std::size_t k = 0; k < metrics.size(); ++k)
@@ -298,14 +309,14 @@ int calibrate_command(const CalibrateOptions& options) {
     const MicroRun micro = run_micro(over_target(calibrated, target));
 
     // Steps 2 and 3: the packing.
-    std::string calibrated_json = calibrated.document;
+    std::string calibrated_json = calibrated.document_text();
     std::optional<PackingCalibration> packing;
     std::vector<double> packing_stress;
-    if (!options.packing.empty()) {
+    if (to_packing) {
         const sim::CurveMetrics& m = micro.curves.front().metrics;
         if (!m.young_modulus) throw std::runtime_error("the calibrated micromodel has no modulus: nothing to upscale");
-        packing = calibrate_packing(calibrated, options.packing, options.packing_overrides, *m.young_modulus, m.peak_stress);
-        calibrated_json = packing->final_stage().preset;
+        packing = calibrate_packing(calibrated, packing_kind, packing_changes, *m.young_modulus, m.peak_stress);
+        calibrated_json = packing->final_stage().preset.document_text();
         result["packing"] = packing_json(*packing);
         if (!packing->converged)
             std::cerr << "rockdem: warning: the " << options.packing << " packing's mean E and peak stay "

@@ -17,17 +17,12 @@ namespace rockdem::workbench {
 
 namespace {
 
-std::string number_text(double v) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return text;
-}
-
 Scenario with_values(const Scenario& base, const std::vector<FreeParameter>& free, const std::vector<double>& values,
                      double max_strain) {
-    std::vector<std::string> overrides = {"test.max_strain=" + number_text(max_strain), "test.stop_fraction=0"};
-    for (std::size_t k = 0; k < free.size(); ++k) overrides.push_back(free[k].path + "=" + number_text(values[k]));
-    return parse_scenario(base.file, base.document, overrides);
+    const std::string origin = "the calibration";
+    std::vector<Assignment> changes = {{"test.max_strain", max_strain, origin}, {"test.stop_fraction", 0, origin}};
+    for (std::size_t k = 0; k < free.size(); ++k) changes.push_back({free[k].path, values[k], origin});
+    return assigned(base, changes);
 }
 
 }  // namespace

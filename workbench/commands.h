@@ -40,6 +40,11 @@ struct PresetsOptions {
     std::string dir = ROCKDEM_PRESET_DIR;
 };
 
+struct ParametersOptions {
+    std::string prefix;  // only the paths that start with this
+    std::string preset;  // also each number's value in this preset
+};
+
 struct BenchOptions {
     bool json = false;
     bool quick = false;  // small cases only (for the test suite)
@@ -73,6 +78,7 @@ int calibrate_command(const CalibrateOptions& options);
 int sweep_command(const SweepOptions& options);
 int validate_command(const ValidateOptions& options);
 int presets_command(const PresetsOptions& options);
+int parameters_command(const ParametersOptions& options);
 int bench_command(const BenchOptions& options);
 
 }  // namespace rockdem::workbench

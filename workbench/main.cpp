@@ -84,6 +84,11 @@ int main(int argc, char** argv) {
     CLI::App* presets_cmd = app.add_subcommand("presets", "List the bundled presets");
     presets_cmd->add_option("--dir", presets.dir, "Folder of presets")->capture_default_str();
 
+    ParametersOptions parameters;
+    CLI::App* parameters_cmd = app.add_subcommand("parameters", "List the preset fields --set, --vary and --free take: type, unit, range, help");
+    parameters_cmd->add_option("prefix", parameters.prefix, "Only the paths that start with this, e.g. material.tension");
+    parameters_cmd->add_option("--preset", parameters.preset, "Also show each number's value in this preset");
+
     BenchOptions bench;
     CLI::App* bench_cmd = app.add_subcommand("bench", "Measure speed: micromodel curves and assembly steps per second, memory");
     bench_cmd->add_flag("--json", bench.json, "One JSON object per line, one per case");
@@ -110,6 +115,7 @@ int main(int argc, char** argv) {
         if (*session_cmd) return workbench_command(session);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);
+        if (*parameters_cmd) return parameters_command(parameters);
         if (*bench_cmd) return bench_command(bench);
     } catch (const std::exception& e) {
         std::cerr << "rockdem: " << e.what() << "\n";

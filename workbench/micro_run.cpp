@@ -245,17 +245,16 @@ SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::
     for (int i = 0; i < surface_alpha_points; ++i) g.alpha.push_back(alpha_max * i / (surface_alpha_points - 1));
     const FamilyMember& first = family.members.front();
     const FamilyMember& last = family.members.back();
-    for (const auto& [path, value] : first.overrides) g.paths.push_back(path);
+    for (const auto& [path, value] : first.values) g.paths.push_back(path);
     for (int k = 0; k < surface_parameter_points; ++k) {
         const double t = double(k) / (surface_parameter_points - 1);
         FamilyMember point;
         std::vector<double> values;
-        for (const auto& [path, value] : first.overrides) {
-            const double a = json::parse(value).get<double>();
-            const auto other = last.overrides.find(path);
-            const double b = other == last.overrides.end() ? a : json::parse(other->second).get<double>();
+        for (const auto& [path, a] : first.values) {
+            const auto other = last.values.find(path);
+            const double b = other == last.values.end() ? a : other->second;
             values.push_back(a + t * (b - a));
-            point.overrides[path] = json(values.back()).dump();
+            point.values[path] = values.back();
         }
         g.parameters.push_back(values);
         const Scenario at = member_scenario(base, family, point);
@@ -277,7 +276,7 @@ std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, c
         write_family_plots(scenario, family, runs, grid, folder, name);
     }
     write_micro_plots(scenario, run, folder);
-    write_file_atomically(folder / "preset.json", scenario.document + "\n");
+    write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
     write_file_atomically(folder / "curve.csv", micro_curve_csv(scenario, run));
     std::string result = micro_result_json(scenario, run);
     write_file_atomically(folder / "result.json", result);

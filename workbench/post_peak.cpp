@@ -11,15 +11,15 @@
 namespace rockdem::workbench {
 
 std::vector<sim::MicroRow> micromodel_of_square_packing(const Scenario& packing) {
-    nlohmann::json d = nlohmann::json::parse(packing.document);
-    // The square packing's conversion (k_E = 1, k_σ = 2, cut-offs kept) the other way.
-    scale_contact_law(d["material"], 1.0, 0.5, 1.0);
+    nlohmann::json d = packing.document;
     const double max_strain = packing.test.uniaxial.max_strain;
     d["specimen"] = {{"kind", "micromodel"}, {"radius", packing.specimen.radius}, {"thickness", packing.specimen.thickness}};
     d["test"] = {{"kind", kind_name(packing.test.kind)}, {"strain_increment", max_strain / 20000.0}, {"max_strain", max_strain}};
     d.erase("solver");
     d.erase("output");
-    return run_micro(parse_scenario(packing.file + " (its micromodel)", d.dump())).curves.front().rows;
+    const Scenario micro = read_preset(packing.file + " (its micromodel)", d);
+    // The square packing's conversion (k_E = 1, k_σ = 2, cut-offs kept) the other way.
+    return run_micro(assigned(micro, scaled_contact_law(micro, 1.0, 0.5, 1.0, micro.file))).curves.front().rows;
 }
 
 const char* other_post_peak_branch_name(const Scenario& packing) {
@@ -27,9 +27,10 @@ const char* other_post_peak_branch_name(const Scenario& packing) {
 }
 
 AssemblyCurve other_post_peak_branch(const Scenario& packing) {
-    const Scenario other = parse_scenario(packing.file, packing.document,
-                                          {"solver.kind=implicit", "solver.compare=false", "output.post_peak_branches=false",
-                                           "output.frames=0", std::string("test.post_peak=") + other_post_peak_branch_name(packing)});
+    const std::string origin = "the other post-peak branch";
+    const Scenario other = assigned(packing, {{"solver.kind", "implicit", origin}, {"solver.compare", false, origin},
+                                              {"output.post_peak_branches", false, origin}, {"output.frames", 0, origin},
+                                              {"test.post_peak", other_post_peak_branch_name(packing), origin}});
     return run_assembly(other).configurations.front();
 }
 

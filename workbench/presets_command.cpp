@@ -1,6 +1,8 @@
-// rockdem validate and rockdem presets.
+// rockdem validate, rockdem presets and rockdem parameters: what a preset is and may hold.
 #include "commands.h"
 
+#include "parameters.h"
+#include "report_common.h"
 #include "scenario.h"
 
 #include <algorithm>
@@ -21,7 +23,7 @@ std::vector<fs::path> preset_files(const std::string& dir) {
 }
 
 int validate_command(const ValidateOptions& options) {
-    const Scenario scenario = load_scenario(options.preset, options.overrides);
+    const Scenario scenario = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
     std::cout << options.preset << ": valid (" << scenario.name << ")\n";
     return 0;
 }
@@ -31,6 +33,22 @@ int presets_command(const PresetsOptions& options) {
         const Scenario s = load_scenario(file.string());
         std::printf("%-42s %s\n", s.name.c_str(), s.description.c_str());
     }
+    return 0;
+}
+
+int parameters_command(const ParametersOptions& options) {
+    std::optional<Scenario> preset;
+    if (!options.preset.empty()) preset = load_scenario(options.preset);
+    std::size_t shown = 0;
+    for (const Parameter& p : parameters()) {
+        if (p.path.rfind(options.prefix, 0) != 0) continue;
+        ++shown;
+        std::string value;
+        if (preset && p.value)
+            if (const std::optional<double> v = p.value(*preset)) value = " = " + format_number(*v);
+        std::cout << p.path << value << "\n    " << p.expected() << "; " << p.help << "\n";
+    }
+    if (shown == 0) throw PresetError("rockdem parameters " + options.prefix, "", "no parameter path starts so; try material, specimen, test, solver, output or targets");
     return 0;
 }
 }  // namespace rockdem::workbench

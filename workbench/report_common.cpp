@@ -46,10 +46,10 @@ void add_targets_and_provenance(json& result, const Scenario& scenario, int thre
     gethostname(host, sizeof host - 1);
     result["provenance"] = {
         {"rockdem_version", ROCKDEM_VERSION}, {"git_commit", ROCKDEM_GIT_COMMIT},
-        {"preset_file", scenario.file},       {"preset_hash", preset_hash(scenario.document)},
+        {"preset_file", scenario.file},       {"preset_hash", preset_hash(scenario.document_text())},
         {"threads", threads},                 {"machine", host},
     };
-    result["preset"] = json::parse(scenario.document);
+    result["preset"] = scenario.document;
 }
 
 }  // namespace rockdem::workbench

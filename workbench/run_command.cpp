@@ -74,7 +74,7 @@ int checkpointed_run(const Scenario& scenario, const fs::path& folder, bool quie
 }  // namespace
 
 int run_command(const RunOptions& options) {
-    const Scenario scenario = load_scenario(options.preset, options.overrides);
+    const Scenario scenario = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
     if (!scenario.specimen.is_assembly() && (options.checkpoint_every > 0 || options.stop_after_steps > 0))
         throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps are for packing runs; a micromodel "
                                  "(specimen.kind micromodel) runs in milliseconds");

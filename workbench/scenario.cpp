@@ -1,5 +1,6 @@
 #include "scenario.h"
 
+#include "parameters.h"
 #include "preset_reader.h"
 #include "render/packing_view.h"
 
@@ -85,35 +86,20 @@ namespace {
 
 constexpr double max_steps = 5e7;
 
-struct Override {
-    std::string path;
-    std::string value;
-    std::string origin;  // "--set PATH=VALUE" or the family member that set it
-};
-
-Override parse_override(const std::string& text) {
-    const std::size_t eq = text.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw PresetError("--set " + text, "", "expected PATH=VALUE, e.g. material.normal_modulus=4.9e9");
-    return {text.substr(0, eq), text.substr(eq + 1), "--set " + text};
-}
-
-void apply_override(json& document, const Override& o) {
+// Writes an assignment into a preset's document (the reader then checks it with the rest).
+void apply_assignment(json& document, const Assignment& a) {
+    check_assignment(a);
     json* node = &document;
     std::string walked;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t dot = o.path.find('.', start);
-        const std::string key = o.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (key.empty()) throw PresetError(o.origin, o.path, "empty name in the path");
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = a.path.find('.', start);
+        const std::string key = a.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
         if (node->is_null()) *node = json::object();  // a block the preset left out
         if (!node->is_object())
-            throw PresetError(o.origin, o.path, "'" + walked + "' is " + describe_json(*node) + ", not an object");
+            throw PresetError(a.origin, a.path, "'" + walked + "' is " + describe_json(*node) + ", not an object");
         walked += (walked.empty() ? "" : ".") + key;
         if (dot == std::string::npos) {
-            // A value that is not JSON (e.g. a bare word) is taken as a string.
-            json value = json::parse(o.value, nullptr, false);
-            (*node)[key] = value.is_discarded() ? json(o.value) : value;
+            (*node)[key] = a.value;
             return;
         }
         node = &(*node)[key];
@@ -121,13 +107,31 @@ void apply_override(json& document, const Override& o) {
     }
 }
 
+// The registry's entry for a field the reader reads (a field missing there is a bug here).
+const Parameter& field_parameter(const ObjectReader& r, const std::string& key) {
+    const Parameter* p = find_parameter(r.path_of(key));
+    if (!p) throw std::logic_error("the preset reader reads " + r.path_of(key) + ", which parameters.cpp does not list");
+    return *p;
+}
+
+double number(const ObjectReader& r, const std::string& key) { return r.number(key, field_parameter(r, key).range); }
+
+double number_or(const ObjectReader& r, const std::string& key, double fallback) {
+    return r.number_or(key, fallback, field_parameter(r, key).range);
+}
+
+long long integer_or(const ObjectReader& r, const std::string& key, long long fallback) {
+    const Range& range = field_parameter(r, key).range;
+    return r.integer_or(key, fallback, static_cast<long long>(range.min), static_cast<long long>(range.max));
+}
+
 sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
     sim::PlasticFunction h;
-    h.b1 = r.number("b1", Range::any("Pa"));
-    h.b2 = r.number("b2", Range::any("Pa"));
-    h.b3 = r.number("b3", Range::any("Pa"));
-    h.b4 = r.number("b4", Range::any(""));
-    h.b5 = r.number("b5", Range::any(""));
+    h.b1 = number(r, "b1");
+    h.b2 = number(r, "b2");
+    h.b3 = number(r, "b3");
+    h.b4 = number(r, "b4");
+    h.b5 = number(r, "b5");
     // (α + b5)^b4 must stay finite with a finite slope from α = 0 on.
     if (h.b1 != 0.0 && h.b4 != 0.0 && h.b4 != 1.0) {
         if (h.b4 < 1.0 && h.b5 <= 0.0) r.fail("b5", "expected a number > 0 when b1 ≠ 0 and b4 < 1 (H(0) = b1 b5^b4 and H' must be finite), found " + r.raw("b5").dump());
@@ -150,22 +154,22 @@ Kind read_kind_or(const ObjectReader& r, const std::string& key, Kind fallback) 
 Material read_material(const ObjectReader& r) {
     Material m;
     m.rock = r.text("rock");
-    m.density = r.number("density", Range::positive("kg/m³"));
+    m.density = number(r, "density");
     sim::ContactParams& c = m.contact;
-    c.normal_modulus = r.number("normal_modulus", Range::positive("Pa"));
-    c.tangential_modulus = r.number("tangential_modulus", Range::positive("Pa"));
+    c.normal_modulus = number(r, "normal_modulus");
+    c.tangential_modulus = number(r, "tangential_modulus");
     const ObjectReader tension = r.object("tension");
-    c.tension_strength = tension.number("strength", Range::non_negative("Pa"));
+    c.tension_strength = number(tension, "strength");
     c.tension = read_plastic_function(tension);
     const ObjectReader compression = r.object("compression");
-    c.compression_strength = compression.number("strength", Range::non_negative("Pa"));
+    c.compression_strength = number(compression, "strength");
     c.compression = read_plastic_function(compression);
     c.shear = read_plastic_function(r.object("shear"));
-    c.cohesion = r.number("cohesion", Range::non_negative("Pa"));
-    c.friction = r.number("friction", Range::between(0.0, 10.0, ""));
-    c.shear_pressure = shear_pressure_reading(r.choice_or("shear_pressure", shear_pressure_names(), "compression_only"));
-    c.normal_cutoff = r.number("normal_cutoff", Range::positive("m"));
-    c.tangential_cutoff = r.number("tangential_cutoff", Range::positive("m"));
+    c.cohesion = number(r, "cohesion");
+    c.friction = number(r, "friction");
+    c.shear_pressure = shear_pressure_reading(r.choice_or("shear_pressure", field_parameter(r, "shear_pressure").choices, "compression_only"));
+    c.normal_cutoff = number(r, "normal_cutoff");
+    c.tangential_cutoff = number(r, "tangential_cutoff");
     r.finish();
     return m;
 }
@@ -173,25 +177,25 @@ Material read_material(const ObjectReader& r) {
 Specimen read_specimen(const ObjectReader& r) {
     Specimen s;
     s.kind = read_kind<SpecimenKind>(r, "kind");
-    s.radius = r.number_or("radius", s.radius, Range::positive("m"));
-    s.thickness = r.number_or("thickness", s.thickness, Range::positive("m"));
+    s.radius = number_or(r, "radius", s.radius);
+    s.thickness = number_or(r, "thickness", s.thickness);
     if (s.is_assembly()) {
-        s.columns = int(r.integer_or("columns", s.columns, 2, 2000));
-        s.rows = int(r.integer_or("rows", s.rows, 3, 2000));
-        s.bond_tolerance = r.number_or("bond_tolerance", s.bond_tolerance, Range::between(0.0, 1.0, "× R̄"));
+        s.columns = int(integer_or(r, "columns", s.columns));
+        s.rows = int(integer_or(r, "rows", s.rows));
+        s.bond_tolerance = number_or(r, "bond_tolerance", s.bond_tolerance);
     }
     if (s.kind == SpecimenKind::irregular) {
         s.lattice = read_kind<sim::Lattice>(r, "lattice");
-        s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
-        s.perturbation.amplitude = r.number("amplitude", Range::between(0.0, 1.0, "× R"));
+        s.perturbation.seed = std::uint64_t(integer_or(r, "seed", 1));
+        s.perturbation.amplitude = number(r, "amplitude");
         s.keep_lattice_bonds = r.boolean_or("keep_lattice_bonds", s.keep_lattice_bonds);
-        s.perturbation.fraction = r.number_or("fraction", 1.0, Range::between(0.0, 1.0, ""));
-        s.perturbation.radius_scatter = r.number_or("radius_scatter", 0.0, Range::between(0.0, 0.5, "× R"));
-        s.configurations = int(r.integer_or("configurations", 1, 1, 100));
+        s.perturbation.fraction = number_or(r, "fraction", 1.0);
+        s.perturbation.radius_scatter = number_or(r, "radius_scatter", 0.0);
+        s.configurations = int(integer_or(r, "configurations", 1));
     } else if (s.kind == SpecimenKind::random) {
-        s.perturbation.seed = std::uint64_t(r.integer_or("seed", 1, 0, 1LL << 53));
-        s.radius_spread = r.number_or("radius_spread", s.radius_spread, {0.0, 1.0, false, true, "× R"});
-        s.configurations = int(r.integer_or("configurations", 1, 1, 100));
+        s.perturbation.seed = std::uint64_t(integer_or(r, "seed", 1));
+        s.radius_spread = number_or(r, "radius_spread", s.radius_spread);
+        s.configurations = int(integer_or(r, "configurations", 1));
     } else {
         s.lattice = s.kind == SpecimenKind::hexagonal ? sim::Lattice::hexagonal : sim::Lattice::square;
     }
@@ -205,20 +209,20 @@ Solver read_solver(const ObjectReader& r, double max_strain) {
     Solver s;
     s.kind = read_kind<SolverKind>(r, "kind");
     sim::ExplicitSettings& e = s.explicit_settings;
-    e.threads = int(r.integer_or("threads", e.threads, 1, 256));
-    e.local_damping = r.number_or("local_damping", e.local_damping, {0.0, 1.0, false, true, ""});
-    e.viscous_damping = r.number_or("viscous_damping", e.viscous_damping, Range::between(0.0, 1.0, "of critical"));
-    e.safety = r.number_or("safety", e.safety, {0.0, 1.0, true, false, "of the critical time step"});
-    e.density_scaling = r.number_or("density_scaling", e.density_scaling, Range::between(1.0, 1e12, ""));
+    e.threads = int(integer_or(r, "threads", e.threads));
+    e.local_damping = number_or(r, "local_damping", e.local_damping);
+    e.viscous_damping = number_or(r, "viscous_damping", e.viscous_damping);
+    e.safety = number_or(r, "safety", e.safety);
+    e.density_scaling = number_or(r, "density_scaling", e.density_scaling);
     sim::ImplicitSettings& i = s.implicit_settings;
     i.threads = e.threads;
     i.initial_step = r.number_or("initial_step", max_strain / 300.0, {0.0, max_strain, true, false, "strain"});
     i.max_step = r.number_or("max_step", std::max(i.initial_step, max_strain / 100.0), {i.initial_step, max_strain, false, false, "strain, ≥ initial_step"});
     i.min_step = r.number_or("min_step", i.initial_step / 64.0, {0.0, i.initial_step, true, false, "strain, ≤ initial_step"});
-    i.opening_step = r.number_or("opening_step", i.opening_step, {0.0, 10.0, true, false, "× the contact's elastic-limit opening"});
-    i.force_tolerance = r.number_or("force_tolerance", i.force_tolerance, {0.0, 0.1, true, false, "of the contact forces' norm"});
-    i.energy_tolerance = r.number_or("energy_tolerance", i.energy_tolerance, {0.0, 0.1, true, false, "of the first iteration's work"});
-    i.max_iterations = int(r.integer_or("max_iterations", i.max_iterations, 1, 1000));
+    i.opening_step = number_or(r, "opening_step", i.opening_step);
+    i.force_tolerance = number_or(r, "force_tolerance", i.force_tolerance);
+    i.energy_tolerance = number_or(r, "energy_tolerance", i.energy_tolerance);
+    i.max_iterations = int(integer_or(r, "max_iterations", i.max_iterations));
     i.line_search = r.boolean_or("line_search", i.line_search);
     i.relaxation = e;
     s.compare = r.boolean_or("compare", false);
@@ -240,10 +244,13 @@ std::vector<Family> read_families(const ObjectReader& test) {
                 set.has(path);
                 // Members share the base's loading steps, so their curves line up column by column.
                 if (path.rfind("test.", 0) == 0) set.fail(path, "a family varies the material or specimen, not the test");
+                const Parameter& p = parameter(path, set.path_of(path));
+                if (p.type != ParameterType::number && p.type != ParameterType::integer)
+                    set.fail(path, "a family varies numbers; this field holds " + p.expected());
                 if (!value.is_number()) set.fail(path, "expected a number, found " + describe_json(value));
-                member.overrides[path] = value.dump();
+                member.values[path] = value.get<double>();
             }
-            if (member.overrides.empty()) m.fail("set", "expected at least one PATH: VALUE override");
+            if (member.values.empty()) m.fail("set", "expected at least one PATH: VALUE override");
             set.finish();
             m.finish();
             family.members.push_back(std::move(member));
@@ -261,17 +268,17 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
         t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression"}));
         sim::UniaxialProtocol& u = t.uniaxial;
         u.tension = t.kind == TestKind::traction;
-        u.strain_rate = r.number("strain_rate", Range::positive("1/s"));
-        u.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
-        u.stop_fraction = r.number_or("stop_fraction", 0.02, {0.0, 1.0, false, true, ""});
-        u.stop_hold_steps = r.integer_or("stop_hold_steps", u.stop_hold_steps, 1, 1000000000);
-        u.max_steps = r.integer_or("max_steps", u.max_steps, 1, 1000000000000LL);
+        u.strain_rate = number(r, "strain_rate");
+        u.max_strain = number(r, "max_strain");
+        u.stop_fraction = number_or(r, "stop_fraction", 0.02);
+        u.stop_hold_steps = integer_or(r, "stop_hold_steps", u.stop_hold_steps);
+        u.max_steps = integer_or(r, "max_steps", u.max_steps);
         u.affine_start = r.boolean_or("affine_start", u.affine_start);
-        u.ramp_steps = r.integer_or("ramp_steps", u.ramp_steps, 0, 1000000000);
+        u.ramp_steps = integer_or(r, "ramp_steps", u.ramp_steps);
         t.loading = read_kind_or(r, "loading", Loading::grips);
         if (t.loading == Loading::platens && t.kind != TestKind::compression)
             r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
-        t.platen_friction = r.number_or("platen_friction", material.contact.friction, Range::between(0.0, 10.0, ""));
+        t.platen_friction = number_or(r, "platen_friction", material.contact.friction);
         t.lateral = read_kind_or(r, "lateral", Lateral::free);
         t.post_peak = read_kind_or(r, "post_peak", t.post_peak);
         t.strain_rate = u.strain_rate;
@@ -284,14 +291,14 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
              : t.kind == TestKind::compression ? sim::MicroTestKind::compression
              : t.kind == TestKind::shear       ? sim::MicroTestKind::shear
                                                : sim::MicroTestKind::cyclic_traction;
-    p.strain_increment = r.number("strain_increment", {0.0, 1e-2, true, false, ""});
-    p.max_strain = r.number("max_strain", {0.0, 1.0, true, false, ""});
+    p.strain_increment = number(r, "strain_increment");
+    p.max_strain = number(r, "max_strain");
     if (p.max_strain / p.strain_increment > max_steps)
         r.fail("strain_increment", "expected at most " + std::to_string(long(max_steps)) +
                                        " steps up to max_strain, found " + r.raw("strain_increment").dump() +
                                        " (that is " + std::to_string(p.max_strain / p.strain_increment) + " steps)");
-    t.strain_rate = r.number_or("strain_rate", t.strain_rate, Range::positive("1/s"));
-    p.stop_fraction = r.number_or("stop_fraction", 0.0, {0.0, 1.0, false, true, ""});
+    t.strain_rate = number_or(r, "strain_rate", t.strain_rate);
+    p.stop_fraction = number_or(r, "stop_fraction", 0.0);
     if (t.kind == TestKind::cyclic_traction) {
         p.unload_at_strains = r.numbers_or("unload_at_strains", {0.0, p.max_strain, true, true, ""});
         if (p.unload_at_strains.empty()) r.fail("unload_at_strains", "expected at least one strain at which to unload");
@@ -311,12 +318,12 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
 
 Output read_output(const ObjectReader& r) {
     Output o;
-    o.record_every = r.integer_or("record_every", o.record_every, 1, 1000000000);
-    o.frames = r.integer_or("frames", o.frames, 0, 1000000000);
-    o.magnification = r.number_or("magnification", o.magnification, Range::between(1.0, 1e6, ""));
-    o.field = r.choice_or("field", render::field_keys(), o.field);
-    o.frame_width = int(r.integer_or("frame_width", o.frame_width, 320, 7680));
-    o.frame_height = int(r.integer_or("frame_height", o.frame_height, 240, 4320));
+    o.record_every = integer_or(r, "record_every", o.record_every);
+    o.frames = integer_or(r, "frames", o.frames);
+    o.magnification = number_or(r, "magnification", o.magnification);
+    o.field = r.choice_or("field", field_parameter(r, "field").choices, o.field);
+    o.frame_width = int(integer_or(r, "frame_width", o.frame_width));
+    o.frame_height = int(integer_or(r, "frame_height", o.frame_height));
     o.laboratory_curve = r.text_or("laboratory_curve", "");
     o.post_peak_branches = r.boolean_or("post_peak_branches", o.post_peak_branches);
     r.finish();
@@ -385,17 +392,14 @@ Scenario read_scenario(const std::string& file, const json& document) {
                               "\" and test.loading \"" + kind_name(s.test.loading) + "\"");
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
-    s.document = document.dump(2);
+    s.document = document;
     return s;
 }
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<std::string>& overrides) {
-    json document = parse_json(name, text);
-    std::vector<Override> parsed;
-    for (const std::string& o : overrides) parsed.push_back(parse_override(o));
-    for (const Override& o : parsed) apply_override(document, o);
+Scenario read_preset(const std::string& name, json document, const std::vector<Assignment>& assignments) {
+    for (const Assignment& a : assignments) apply_assignment(document, a);
     try {
         Scenario s = read_scenario(name, document);
         // Every family member must be a valid preset too, before any work starts.
@@ -403,22 +407,30 @@ Scenario parse_scenario(const std::string& name, const std::string& text, const 
             for (const FamilyMember& member : family.members) member_scenario(s, family, member);
         return s;
     } catch (const PresetError& e) {
-        // A bad value that came from the command line is reported as such.
-        for (const Override& o : parsed)
-            if (e.path() == o.path) throw PresetError(o.origin, o.path, e.message());
+        // A bad value that came from outside the file is reported as such.
+        for (const Assignment& a : assignments)
+            if (e.path() == a.path) throw PresetError(a.origin, a.path, e.message());
         throw;
     }
 }
 
-Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides) {
-    return parse_scenario(file, read_text_file(file, "the preset file"), overrides);
+Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<Assignment>& assignments) {
+    return read_preset(name, parse_json(name, text), assignments);
+}
+
+Scenario load_scenario(const std::string& file, const std::vector<Assignment>& assignments) {
+    return parse_scenario(file, read_text_file(file, "the preset file"), assignments);
+}
+
+Scenario assigned(const Scenario& base, const std::vector<Assignment>& assignments) {
+    return read_preset(base.file, base.document, assignments);
 }
 
 Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member) {
     const std::string origin = base.file + " (family \"" + family.name + "\", member \"" + member.label + "\")";
-    json variant = json::parse(base.document);
+    json variant = base.document;
     variant["test"].erase("families");
-    for (const auto& [path, value] : member.overrides) apply_override(variant, {path, value, origin});
+    for (const auto& [path, value] : member.values) apply_assignment(variant, {path, value, origin});
     return read_scenario(origin, variant);
 }
 

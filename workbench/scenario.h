@@ -3,6 +3,7 @@
 #pragma once
 
 #include "curve_file.h"
+#include "parameters.h"
 #include "sim/contact_law.h"
 #include "sim/curve_metrics.h"
 #include "sim/deposition.h"
@@ -10,6 +11,8 @@
 #include "sim/micromodel.h"
 #include "sim/packing.h"
 #include "sim/uniaxial_test.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <map>
@@ -83,10 +86,10 @@ struct Solver {
     int threads() const { return kind == SolverKind::implicit ? implicit_settings.threads : explicit_settings.threads; }
 };
 
-// One member of a sensitivity family: overrides applied to the preset, with a label.
+// One member of a sensitivity family: preset fields (material or specimen) set to values, with a label.
 struct FamilyMember {
     std::string label;
-    std::map<std::string, std::string> overrides;  // JSON path -> JSON value text
+    std::map<std::string, double> values;  // parameter path -> value
 };
 
 struct Family {
@@ -128,16 +131,23 @@ struct Scenario {
     Output output;
     std::map<std::string, double> targets;  // result.json key -> laboratory value
     std::string targets_source;
-    std::string document;        // the preset as it ran (after overrides), JSON text
+    nlohmann::json document;     // the preset as it runs (after assignments)
+    std::string document_text() const { return document.dump(2); }  // preset.json, without its final newline
 };
 
-// Reads and validates a preset file, applying `overrides` ("path.to.field=value").
-Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+// Reads and validates a preset file with `assignments` applied (--set …).
+Scenario load_scenario(const std::string& file, const std::vector<Assignment>& assignments = {});
 
-// The same from JSON text already in memory (the name is used in messages only).
-Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<std::string>& overrides = {});
+// The same from JSON text, or a document, already in memory (`name` is used in messages only).
+Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<Assignment>& assignments = {});
+Scenario read_preset(const std::string& name, nlohmann::json document, const std::vector<Assignment>& assignments = {});
 
-// One member of a family of `base`: its overrides applied, the families removed.
+// `base` with `assignments` applied: each checked against the parameter registry, then the whole
+// preset read again, so that what follows from the assigned fields (defaults, derived settings,
+// checks across fields) follows. A refusal names the assignment's origin.
+Scenario assigned(const Scenario& base, const std::vector<Assignment>& assignments);
+
+// One member of a family of `base`: its values set, the families removed.
 Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member);
 
 // The solver the scenario's test runs with (`other`: the one it is compared with).

@@ -82,7 +82,7 @@ void Session::fail(const std::string& message) {
 }
 
 void Session::load(const std::string& file) {
-    auto s = std::make_unique<Scenario>(load_scenario(file, overrides_));
+    auto s = std::make_unique<Scenario>(load_scenario(file, parse_assignments(overrides_, "set")));
     if (!s->specimen.is_assembly())
         throw std::runtime_error(file + ": the session runs assemblies; run a micromodel preset with `rockdem run`");
     file_ = file;

@@ -16,7 +16,7 @@ namespace rockdem::workbench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-Study load_study(const std::string& file, const std::vector<std::string>& overrides) {
+Study load_study(const std::string& file, const std::vector<Assignment>& changes) {
     const json document = parse_json(file, read_text_file(file, "the study file"));
     const ObjectReader top(file, document, "");
     Study study;
@@ -38,13 +38,14 @@ Study load_study(const std::string& file, const std::vector<std::string>& overri
         const ObjectReader set = top.object("set");
         for (const auto& [path, value] : set.raw_object().items()) {
             set.has(path);
-            study.overrides.push_back(path + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
+            study.changes.push_back({path, value, file + ": " + set.path_of(path)});
+            check_assignment(study.changes.back());
         }
         set.finish();
     }
-    study.overrides.insert(study.overrides.end(), overrides.begin(), overrides.end());
+    study.changes.insert(study.changes.end(), changes.begin(), changes.end());
     for (const ObjectReader& v : top.objects("vary")) {
-        SweepAxis axis{v.text("path"), {}};
+        SweepAxis axis{v.text("path"), {}, file + ": " + v.path_of("values")};
         const json& values = v.raw("values");
         if (!values.is_array() || values.empty()) v.fail("values", "expected a non-empty array of values, found " + describe_json(values));
         for (const json& value : values) axis.values.push_back(value.is_string() ? value.get<std::string>() : value.dump());
@@ -173,7 +174,7 @@ void write_map(const Study& study, std::size_t k, const std::vector<StudyPoint>&
 
 std::vector<std::vector<SweepMember>> study_members(const Study& study) {
     std::vector<std::vector<SweepMember>> members;
-    for (const StudyCase& c : study.cases) members.push_back(sweep_members(c.preset, study.axes, study.overrides));
+    for (const StudyCase& c : study.cases) members.push_back(sweep_members(c.preset, study.axes, study.changes));
     return members;
 }
 

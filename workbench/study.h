@@ -23,14 +23,14 @@ struct StudyCase {
 struct Study {
     std::string file, name, description;
     std::vector<StudyCase> cases;
-    std::vector<std::string> overrides;  // "set": applied to every run
+    std::vector<Assignment> changes;     // "set", then --set: applied to every run
     std::vector<SweepAxis> axes;         // "vary": the grid
     double modulus_tolerance_pct = 10.0, peak_tolerance_pct = 5.0;  // "tolerances": a point reproduces within these
 };
 
-// Reads and validates a study file (PresetError naming the file and field); `overrides` are
+// Reads and validates a study file (PresetError naming the file and field); `changes` are
 // applied to every run after the study's own.
-Study load_study(const std::string& file, const std::vector<std::string>& overrides = {});
+Study load_study(const std::string& file, const std::vector<Assignment>& changes = {});
 
 // One grid point of one case, from its result.json (means over the configurations).
 struct StudyPoint {

@@ -39,7 +39,7 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
         observer.save = [&] { return frames.save(); };
         observer.restore = [&](const std::string& saved) { frames.restore(saved); };
         // A checkpoint is resumed only beside the preset that wrote it.
-        if (!control.folder.empty()) write_file_atomically(folder / "preset.json", scenario.document + "\n");
+        if (!control.folder.empty()) write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
         const AssemblyRun run = run_assembly(scenario, observer, control);
         outcome.interrupted = run.interrupted;
         outcome.result = write_assembly_outputs(scenario, run, folder);
@@ -74,26 +74,22 @@ SweepAxis parse_vary(const std::string& vary) {
 }
 
 std::vector<SweepMember> sweep_members(const std::string& preset, const std::vector<SweepAxis>& axes,
-                                       const std::vector<std::string>& base_overrides) {
+                                       const std::vector<Assignment>& changes) {
     std::vector<SweepMember> members;
     std::vector<std::size_t> index(axes.size(), 0);
     for (bool more = !axes.empty(); more;) {
-        std::vector<std::string> overrides = base_overrides, values;
+        std::vector<Assignment> member = changes;
+        std::vector<std::string> values;
         std::string label;
         for (std::size_t a = 0; a < axes.size(); ++a) {
-            overrides.push_back(axes[a].path + "=" + axes[a].values[index[a]]);
-            values.push_back(axes[a].values[index[a]]);
-            label += (label.empty() ? "" : ", ") + axes[a].path.substr(axes[a].path.rfind('.') + 1) + "=" + axes[a].values[index[a]];
+            const std::string& value = axes[a].values[index[a]];
+            Assignment at = parse_assignment(axes[a].path + "=" + value, axes[a].origin);
+            at.origin = axes[a].origin + " " + axes[a].path + "=…" + value + "…";
+            member.push_back(std::move(at));
+            values.push_back(value);
+            label += (label.empty() ? "" : ", ") + axes[a].path.substr(axes[a].path.rfind('.') + 1) + "=" + value;
         }
-        try {
-            members.push_back({label, values, load_scenario(preset, overrides)});
-        } catch (const PresetError& e) {
-            // A bad value from --vary is reported as such.
-            for (std::size_t a = 0; a < axes.size(); ++a)
-                if (e.file() == "--set " + axes[a].path + "=" + axes[a].values[index[a]])
-                    throw PresetError("--vary " + axes[a].path + "=…" + axes[a].values[index[a]] + "…", e.path(), e.message());
-            throw;
-        }
+        members.push_back({label, values, load_scenario(preset, member)});
         more = false;
         for (std::size_t a = axes.size(); a-- > 0;) {
             if (++index[a] < axes[a].values.size()) { more = true; break; }

@@ -29,6 +29,7 @@ RunOutcome run_into(const Scenario& scenario, const std::filesystem::path& folde
 struct SweepAxis {
     std::string path;
     std::vector<std::string> values;
+    std::string origin = "--vary";  // where the values come from, for messages
 };
 SweepAxis parse_vary(const std::string& vary);  // PATH=V1,V2,…
 
@@ -39,9 +40,9 @@ struct SweepMember {
 };
 
 // Every point of the grid over `axes` (the last axis fastest), each validated before any work;
-// a bad value is reported as coming from --vary.
+// a bad value is reported as coming from its axis. `changes` apply to every member first.
 std::vector<SweepMember> sweep_members(const std::string& preset, const std::vector<SweepAxis>& axes,
-                                       const std::vector<std::string>& overrides);
+                                       const std::vector<Assignment>& changes);
 
 // Runs every member into folder/member_N/ and writes summary.csv, sweep.csv, family.png and
 // report.html there; returns each member's result.json. `starting` hears of each member first.

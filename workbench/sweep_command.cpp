@@ -16,8 +16,9 @@ namespace fs = std::filesystem;
 int sweep_command(const SweepOptions& options) {
     std::vector<SweepAxis> axes;
     for (const std::string& vary : options.varies) axes.push_back(parse_vary(vary));
-    const Scenario base = load_scenario(options.preset, options.overrides);
-    const std::vector<SweepMember> members = sweep_members(options.preset, axes, options.overrides);
+    const std::vector<Assignment> changes = parse_assignments(options.overrides, "--set");
+    const Scenario base = load_scenario(options.preset, changes);
+    const std::vector<SweepMember> members = sweep_members(options.preset, axes, changes);
     const fs::path folder = output_folder(options.out, base.name + "-sweep", options.force);
     run_sweep(base, axes, members, folder, options.quiet);
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
@@ -25,7 +26,7 @@ int sweep_command(const SweepOptions& options) {
 }
 
 int study_command(const StudyOptions& options) {
-    const Study study = load_study(options.file, options.overrides);
+    const Study study = load_study(options.file, parse_assignments(options.overrides, "--set"));
     const auto members = study_members(study);  // every grid point validated before any work
     const fs::path folder = output_folder(options.out, study.name, options.force);
     const StudyResult result = run_study(study, members, folder, options.quiet);

@@ -104,67 +104,63 @@ nlohmann::json law_json(const ExponentialLaw& law) {
             {"B_error", number(law.b_error)}, {"C_error", number(law.c_error)}, {"rms", law.rms}, {"size_effect", law.size_effect}};
 }
 
-void scale_contact_law(nlohmann::json& material, double modulus, double stress, double cutoff) {
-    const auto times = [](nlohmann::json& object, const char* key, double factor) {
-        if (object.contains(key)) object[key] = factor * object[key].get<double>();
-    };
-    times(material, "normal_modulus", modulus);
-    times(material, "tangential_modulus", modulus);
-    times(material, "cohesion", stress);
-    times(material, "normal_cutoff", cutoff);
-    times(material, "tangential_cutoff", cutoff);
-    for (const char* branch : {"tension", "compression", "shear"}) {
-        if (!material.contains(branch)) continue;
-        nlohmann::json& b = material[branch];
-        times(b, "strength", stress);
-        times(b, "b1", stress);
-        times(b, "b3", stress);
-        times(b, "b2", modulus);
-        times(b, "b4", modulus / stress);
+std::vector<Assignment> scaled_contact_law(const Scenario& s, double modulus, double stress, double cutoff, const std::string& origin) {
+    std::vector<Assignment> changes;
+    const auto times = [&](const std::string& path, double factor) { changes.push_back({path, factor * *parameter(path, origin).value(s), origin}); };
+    times("material.normal_modulus", modulus);
+    times("material.tangential_modulus", modulus);
+    times("material.cohesion", stress);
+    times("material.normal_cutoff", cutoff);
+    times("material.tangential_cutoff", cutoff);
+    for (const std::string branch : {"material.tension", "material.compression", "material.shear"}) {
+        if (branch != "material.shear") times(branch + ".strength", stress);
+        times(branch + ".b1", stress);
+        times(branch + ".b3", stress);
+        times(branch + ".b2", modulus);
+        times(branch + ".b4", modulus / stress);
     }
+    return changes;
 }
 
-std::string packing_template(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides) {
-    nlohmann::json d = nlohmann::json::parse(micro.document);
-    scale_contact_law(d["material"], 1.0, 1.0, 0.5);
-    nlohmann::json specimen = {{"kind", kind}, {"columns", 25}, {"rows", 50}, {"radius", micro.specimen.radius},
+Scenario packing_template(const Scenario& micro, SpecimenKind kind, const std::vector<Assignment>& changes) {
+    if (kind == SpecimenKind::micromodel) throw PresetError("--packing micromodel", "", "expected square, hexagonal, irregular or random");
+    nlohmann::json d = micro.document;
+    nlohmann::json specimen = {{"kind", kind_name(kind)}, {"columns", 25}, {"rows", 50}, {"radius", micro.specimen.radius},
                                {"thickness", micro.specimen.thickness}, {"bond_tolerance", 0.1}};
-    if (kind == "irregular") {
+    if (kind == SpecimenKind::irregular) {
         // The paper's perturbed square lattice (as the bundled Tako and Akiyoshi presets).
         specimen.update({{"lattice", "square"}, {"bond_tolerance", 0.45}, {"keep_lattice_bonds", true}, {"seed", 1}, {"amplitude", 0.05},
                          {"fraction", 0.5}, {"configurations", 5}});
-    } else if (kind == "random") {
+    } else if (kind == SpecimenKind::random) {
         specimen.update({{"radius_spread", 0.3}, {"seed", 1}, {"configurations", 5}});
-    } else if (kind != "square" && kind != "hexagonal") {
-        throw PresetError("--packing " + kind, "", "expected square, hexagonal, irregular or random");
     }
-    d["name"] = micro.name + "-" + kind;
+    const std::string origin = "--packing " + kind_name(kind);
+    d["name"] = micro.name + "-" + kind_name(kind);
     d["specimen"] = specimen;
     d["test"] = {{"kind", kind_name(micro.test.kind)}, {"strain_rate", 1.0}, {"max_strain", micro.test.protocol.max_strain}, {"stop_fraction", 0.02}};
     // The square lattice along its axis is a set of chains, which the implicit solver follows
     // exactly and fast; the others slide and buckle, where it is slow (issue 6's note), so
     // they run explicit at the presets' rate.
-    d["solver"] = {{"kind", kind == "square" ? "implicit" : "explicit"}};
+    d["solver"] = {{"kind", kind == SpecimenKind::square ? "implicit" : "explicit"}};
     // Every step recorded: the small packings of the scaling study may peak within 20 steps.
     d["output"] = {{"record_every", 1}};
     d.erase("targets");
+    const Scenario packing = read_preset(origin, d);
     // Validated here, so that a bad --packing-set is refused before any run.
-    return parse_scenario("--packing " + kind, d.dump(2), overrides).document;
+    return assigned(assigned(packing, scaled_contact_law(packing, 1.0, 1.0, 0.5, origin)), changes);
 }
 
-std::string converted_preset(const std::string& packing_template, double modulus_factor, double strength_factor,
-                             const std::string& description) {
-    nlohmann::json d = nlohmann::json::parse(packing_template);
+Scenario converted_preset(const Scenario& packing_template, double modulus_factor, double strength_factor, const std::string& description) {
     // Modulus × 1/Φ_E and stress × 1/Φ_t bring the packing's E and peak to the micromodel's;
     // its contact strains then scale by Φ_E/Φ_t, and the cut-offs with them.
-    scale_contact_law(d["material"], 1.0 / modulus_factor, 1.0 / strength_factor, modulus_factor / strength_factor);
-    d["description"] = description;
-    return d.dump(2);
+    std::vector<Assignment> changes = scaled_contact_law(packing_template, 1.0 / modulus_factor, 1.0 / strength_factor,
+                                                         modulus_factor / strength_factor, "the conversion");
+    changes.push_back({"description", description, "the conversion"});
+    return assigned(packing_template, changes);
 }
 
-ScalingStudy run_scaling_study(const std::string& packing_template, double micro_modulus, double micro_peak) {
+ScalingStudy run_scaling_study(const Scenario& packing, double micro_modulus, double micro_peak) {
     const auto start = std::chrono::steady_clock::now();
-    const Scenario packing = parse_scenario("the packing template", packing_template);
     const int columns = packing.specimen.columns;
     const double rows_per_column = double(packing.specimen.rows) / columns;
     const double ratio = packing.material.contact.tangential_modulus / packing.material.contact.normal_modulus;
@@ -181,14 +177,15 @@ ScalingStudy run_scaling_study(const std::string& packing_template, double micro
     for (std::size_t k = 0; k < study.ratios.size(); ++k) {
         std::vector<double> x, phi_e, phi_t;
         for (int c : sizes) {
-            std::vector<std::string> overrides = {
-                "specimen.columns=" + std::to_string(c),
-                "specimen.rows=" + std::to_string(std::max(3, int(std::lround(rows_per_column * c)))),
-                "material.tangential_modulus=" + format_number(study.ratios[k] * packing.material.contact.normal_modulus),
-                "test.stop_fraction=0.5",  // just past the peak
-                "output.frames=0"};
-            if (k > 0 && packing.specimen.configurations > 1) overrides.push_back("specimen.configurations=1");
-            const AssemblyRun run = run_assembly(parse_scenario(packing.file, packing_template, overrides));
+            const std::string origin = "the scaling study";
+            std::vector<Assignment> changes = {
+                {"specimen.columns", c, origin},
+                {"specimen.rows", std::max(3, int(std::lround(rows_per_column * c))), origin},
+                {"material.tangential_modulus", study.ratios[k] * packing.material.contact.normal_modulus, origin},
+                {"test.stop_fraction", 0.5, origin},  // just past the peak
+                {"output.frames", 0, origin}};
+            if (k > 0 && packing.specimen.configurations > 1) changes.push_back({"specimen.configurations", 1, origin});
+            const AssemblyRun run = run_assembly(assigned(packing, changes));
             for (std::size_t n = 0; n < run.configurations.size(); ++n) {
                 const sim::CurveMetrics& m = run.configurations[n].metrics;
                 if (!m.young_modulus)
@@ -244,10 +241,9 @@ nlohmann::json statistics_json(const Statistics& s) {
     return {{"mean", s.mean}, {"sd", s.deviation}, {"min", s.min}, {"max", s.max}};
 }
 
-PackingStage run_stage(std::string preset) {
-    PackingStage stage;
-    stage.preset = std::move(preset);
-    stage.run = run_assembly(parse_scenario("calibrated.json", stage.preset));
+PackingStage run_stage(Scenario preset) {
+    PackingStage stage{std::move(preset), {}, {}, {}};
+    stage.run = run_assembly(stage.preset);
     std::vector<double> modulus, peak;
     for (const AssemblyCurve& c : stage.run.configurations) {
         if (!c.metrics.young_modulus) throw std::runtime_error("the converted packing's run has no modulus (no peak within test.max_strain?)");
@@ -260,7 +256,6 @@ PackingStage run_stage(std::string preset) {
 }
 
 nlohmann::json stage_json(const PackingStage& stage, double micro_modulus, double micro_peak) {
-    const nlohmann::json d = nlohmann::json::parse(stage.preset);
     nlohmann::json configurations = nlohmann::json::array();
     for (const AssemblyCurve& c : stage.run.configurations)
         configurations.push_back({{"young_modulus_pa", *c.metrics.young_modulus}, {"peak_stress_pa", c.metrics.peak_stress}});
@@ -271,32 +266,32 @@ nlohmann::json stage_json(const PackingStage& stage, double micro_modulus, doubl
             {"configurations", configurations},
             {"disks", stage.run.configurations.front().disks},
             {"wall_time_s", stage.run.wall_time_s},
-            {"material", d["material"]}};
+            {"material", stage.preset.document["material"]}};
 }
 
 }  // namespace
 
-PackingCalibration calibrate_packing(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides,
+PackingCalibration calibrate_packing(const Scenario& micro, SpecimenKind kind, const std::vector<Assignment>& changes,
                                      double micro_modulus, double micro_peak) {
     const auto start = std::chrono::steady_clock::now();
     PackingCalibration c;
     c.kind = kind;
     c.micro_modulus = micro_modulus;
     c.micro_peak = micro_peak;
-    const std::string packing = packing_template(micro, kind, overrides);
+    const Scenario packing = packing_template(micro, kind, changes);
     std::string description;
-    if (kind == "square") {
+    if (kind == SpecimenKind::square) {
         description = "the micromodel's parameters on a square packing, converted exactly (model.md §7)";
     } else {
         c.study = run_scaling_study(packing, micro_modulus, micro_peak);
         c.modulus_factor = c.study->modulus.at(c.study->target_size);
         c.strength_factor = c.study->strength.at(c.study->target_size);
-        description = "the micromodel's parameters on a " + kind + " packing, converted by the scaling laws at L/R = " +
+        description = "the micromodel's parameters on a " + kind_name(kind) + " packing, converted by the scaling laws at L/R = " +
                       format_number(c.study->target_size) + " (Phi_E " + format_number(c.modulus_factor) + ", Phi_t " +
                       format_number(c.strength_factor) + ")";
     }
     c.converted = run_stage(converted_preset(packing, c.modulus_factor, c.strength_factor, description));
-    if (kind != "square") {
+    if (kind != SpecimenKind::square) {
         // The laws are fitted over sizes and configurations; the target's own runs may still
         // miss. The law is homogeneous, so a correction of each factor hits the mean again, up
         // to what the rate and the failure pattern change; at most three.
@@ -308,23 +303,22 @@ PackingCalibration calibrate_packing(const Scenario& micro, const std::string& k
             const double k_e = micro_modulus / stage->modulus.mean, k_s = micro_peak / stage->peak.mean;
             stiffness *= k_e;
             strength *= k_s;
-            nlohmann::json d = nlohmann::json::parse(stage->preset);
-            scale_contact_law(d["material"], k_e, k_s, k_s / k_e);
-            d["description"] = description + ", then corrected on its own runs (stiffness x " + format_number(stiffness) + ", strengths x " +
-                               format_number(strength) + ")";
-            c.corrected = run_stage(d.dump(2));
+            std::vector<Assignment> correction = scaled_contact_law(stage->preset, k_e, k_s, k_s / k_e, "the correction");
+            correction.push_back({"description", description + ", then corrected on its own runs (stiffness x " + format_number(stiffness) +
+                                                     ", strengths x " + format_number(strength) + ")", "the correction"});
+            c.corrected = run_stage(assigned(stage->preset, correction));
             ++c.corrections;
         }
         c.converged = within(c.final_stage());
     }
-    const double final_modulus = nlohmann::json::parse(c.final_stage().preset)["material"]["normal_modulus"].get<double>();
+    const double final_modulus = c.final_stage().preset.material.contact.normal_modulus;
     c.stiffness_change_vs_square = final_modulus / micro.material.contact.normal_modulus - 1.0;
     c.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return c;
 }
 
 nlohmann::json packing_json(const PackingCalibration& c) {
-    nlohmann::json j = {{"kind", c.kind},
+    nlohmann::json j = {{"kind", kind_name(c.kind)},
                         {"modulus_factor", c.modulus_factor},
                         {"strength_factor", c.strength_factor},
                         {"micromodel", {{"young_modulus_pa", c.micro_modulus}, {"peak_stress_pa", c.micro_peak}}},

@@ -34,21 +34,20 @@ nlohmann::json law_json(const ExponentialLaw& law);
 // The homogeneous change of a contact law: stresses × `stress`, contact strains ×
 // stress/modulus. Moduli and b2 × modulus; strengths, b1, b3 and cohesion × stress; b4 ×
 // modulus/stress (the exponential's decay in the new strain, b5 kept, as in the paper's
-// tables); the cut-offs × `cutoff`. On `material`, a preset's material block.
-void scale_contact_law(nlohmann::json& material, double modulus, double stress, double cutoff);
+// tables); the cut-offs × `cutoff`. The assignments that make this change to `s`'s material.
+std::vector<Assignment> scaled_contact_law(const Scenario& s, double modulus, double stress, double cutoff, const std::string& origin);
 
 // Configuration O of `kind` (square | hexagonal | irregular | random: 25 × 50, the micromodel's
 // radius; irregular and random five configurations) carrying the micromodel's law with contact
 // strains at failure kept (cut-offs × ½, the packing's contact length R̄ against the
 // micromodel's 2R̄), loaded as the micromodel is (implicit solver on the square packing,
-// explicit at 1/s on the others); then `overrides`.
-std::string packing_template(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides);
+// explicit at 1/s on the others); then `changes`.
+Scenario packing_template(const Scenario& micro, SpecimenKind kind, const std::vector<Assignment>& changes);
 
 // The packing that reproduces the micromodel when its modulus is `modulus_factor` × and its
 // strength `strength_factor` × those of the micromodel's law carried as in packing_template.
 // Square packing: exactly 1 and ½ (model.md §7).
-std::string converted_preset(const std::string& packing_template, double modulus_factor, double strength_factor,
-                             const std::string& description);
+Scenario converted_preset(const Scenario& packing_template, double modulus_factor, double strength_factor, const std::string& description);
 
 struct ScalingRun {
     int columns = 0;
@@ -71,13 +70,13 @@ struct ScalingStudy {
 // proportion) and four stiffness ratios (the preset's, 0.25, 0.5, 1), every configuration at
 // the preset's ratio and the first at the others; each run to just past its peak.
 // `micro_modulus`, `micro_peak`: the micromodel's, which the factors are measured against.
-ScalingStudy run_scaling_study(const std::string& packing_template, double micro_modulus, double micro_peak);
+ScalingStudy run_scaling_study(const Scenario& packing_template, double micro_modulus, double micro_peak);
 nlohmann::json scaling_json(const ScalingStudy& study);
 
 
 // One packing preset and its run, every configuration.
 struct PackingStage {
-    std::string preset;
+    Scenario preset;
     AssemblyRun run;
     Statistics modulus, peak;  // Pa, over the configurations
 };
@@ -87,7 +86,7 @@ struct PackingStage {
 // while its mean E or peak misses the micromodel's by more than 0.5 % the homogeneous
 // correction (stiffness × E_micro/E, strengths × peak_micro/peak) and its run, at most three.
 struct PackingCalibration {
-    std::string kind;
+    SpecimenKind kind = SpecimenKind::square;
     std::optional<ScalingStudy> study;
     double modulus_factor = 1.0, strength_factor = 0.5;  // Φ_E, Φ_t the conversion used
     PackingStage converted;
@@ -102,7 +101,7 @@ struct PackingCalibration {
     double wall_time_s = 0.0;
     const PackingStage& final_stage() const { return corrected ? *corrected : converted; }
 };
-PackingCalibration calibrate_packing(const Scenario& micro, const std::string& kind, const std::vector<std::string>& overrides,
+PackingCalibration calibrate_packing(const Scenario& micro, SpecimenKind kind, const std::vector<Assignment>& changes,
                                      double micro_modulus, double micro_peak);
 nlohmann::json packing_json(const PackingCalibration& c);
 

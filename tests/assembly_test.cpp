@@ -122,7 +122,10 @@ TEST_CASE("irregular packings: five seeded configurations – their scatter repo
         highest = std::max(highest, *c.metrics.young_modulus);
     }
     CHECK(highest > lowest);  // different seeds, different packings
-    const nlohmann::json result = nlohmann::json::parse(workbench::assembly_result_json(s, run));
+    const workbench::RunSummary summary = workbench::summarize(s, run);
+    CHECK(summary.statistics.at("young_modulus_pa").count == 5);
+    CHECK(summary.measures.curve.young_modulus == summary.statistics.at("young_modulus_pa").mean);
+    const nlohmann::json result = nlohmann::json::parse(workbench::assembly_result_json(s, run, summary));
     CHECK(result["statistics"]["young_modulus_pa"]["count"] == 5);
     CHECK(result["statistics"]["young_modulus_pa"]["min"].get<double>() == doctest::Approx(lowest));
     CHECK(result["young_modulus_pa"].get<double>() == doctest::Approx(result["statistics"]["young_modulus_pa"]["mean"].get<double>()));

@@ -13,10 +13,11 @@ using namespace rockdem;
 
 namespace {
 
-void check_report(const workbench::Scenario& s, const std::string& result_text) {
+// The report and result.json are written from the same typed summary: every measure of one
+// appears in the other, as the report formats it.
+void check_report(const workbench::Scenario& s, const workbench::RunSummary& summary, const std::string& result_text) {
     const nlohmann::json result = nlohmann::json::parse(result_text);
-    const std::string html = workbench::report_html(s, result, {"curve.png", "key_peak.png"});
-    // Every measure in result.json appears in the report as the report formats it.
+    const std::string html = workbench::report_html(s, summary, {"curve.png", "key_peak.png"});
     int shown = 0;
     for (const char* key : {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "post_peak_drop_fraction", "broken_tension"}) {
         if (!result.contains(key) || !result[key].is_number()) continue;
@@ -50,9 +51,13 @@ TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("report.html: the measures of result.json – the targets' errors – provenance – only local files") {
     const workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction");
-    check_report(micro, workbench::micro_result_json(micro, workbench::run_micro(micro)));
+    const workbench::MicroRun micro_run = workbench::run_micro(micro);
+    const workbench::RunSummary micro_summary = workbench::summarize(micro, micro_run);
+    check_report(micro, micro_summary, workbench::micro_result_json(micro, micro_run, micro_summary));
     const workbench::Scenario lattice = test::preset("kimachi-sandstone-regular-traction", {"specimen.columns=10", "specimen.rows=20"});
-    check_report(lattice, workbench::assembly_result_json(lattice, workbench::run_assembly(lattice)));
+    const workbench::AssemblyRun lattice_run = workbench::run_assembly(lattice);
+    const workbench::RunSummary lattice_summary = workbench::summarize(lattice, lattice_run);
+    check_report(lattice, lattice_summary, workbench::assembly_result_json(lattice, lattice_run, lattice_summary));
 }
 
 TEST_SUITE_END();

@@ -19,6 +19,7 @@ add_library(rockdem_workbench
   progress.cpp
   report.cpp
   report_common.cpp
+  run_summary.cpp
   run_command.cpp
   scenario.cpp
   session.cpp

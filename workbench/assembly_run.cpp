@@ -110,18 +110,6 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     return built;
 }
 
-Statistics statistics(const std::vector<double>& v) {
-    Statistics s;
-    if (v.empty()) return s;
-    s.min = *std::min_element(v.begin(), v.end());
-    s.max = *std::max_element(v.begin(), v.end());
-    for (double x : v) s.mean += x;
-    s.mean /= double(v.size());
-    for (double x : v) s.deviation += (x - s.mean) * (x - s.mean);
-    s.deviation = v.size() > 1 ? std::sqrt(s.deviation / double(v.size() - 1)) : 0.0;
-    return s;
-}
-
 namespace {
 
 // The curve's measures in the loading sense, from its rows: E, the peak, the drop, Poisson's
@@ -338,7 +326,93 @@ std::string assembly_curve_csv(const AssemblyRun& run) {
     return csv;
 }
 
-std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run) {
+namespace {
+
+Measures configuration_measures(const AssemblyCurve& c) {
+    Measures m = curve_measures(c.metrics);
+    m.poisson_ratio = c.poisson_ratio;
+    m.coordination_number = c.coordination;
+    m.broken_tension = c.result.rows.back().broken_tension;
+    m.broken_shear = c.result.rows.back().broken_shear;
+    m.bonds_gained = std::int64_t(c.bonds.gained);
+    m.bonds_lost = std::int64_t(c.bonds.lost);
+    return m;
+}
+
+BranchMeasures branch_measures(const AssemblyCurve& c, const std::vector<sim::MicroRow>& micromodel, double sign, std::string solver) {
+    return {std::move(solver), c.metrics.peak_stress, c.metrics.final_fraction,
+            100.0 * max_difference_to_micromodel(c.result.rows, micromodel, sign), c.metrics.drop_fraction, c.result.rows.back().broken_tension};
+}
+
+json branch_json(const BranchMeasures& b) {
+    return {{"solver", b.solver},
+            {"peak_stress_pa", b.peak_stress},
+            {"post_peak_drop_fraction", optional_number(b.drop_fraction)},
+            {"final_stress_fraction", b.final_fraction},
+            {"max_difference_to_micromodel_pct", b.max_difference_to_micromodel_pct},
+            {"broken_tension", b.broken_tension}};
+}
+
+}  // namespace
+
+RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
+    const double sign = loading_sign(scenario);
+    const AssemblyCurve& first = run.configurations.front();
+    RunSummary s;
+    for (const AssemblyCurve& c : run.configurations) s.configurations.push_back(configuration_measures(c));
+    s.measures = s.configurations.front();
+    if (run.configurations.size() > 1) {
+        // The means stand for the packing; the other measures stay configuration 0's.
+        const auto mean = [&](const std::string& key) -> std::optional<double> {
+            std::vector<double> values;
+            for (const Measures& m : s.configurations)
+                if (const std::optional<double> v = m.value(key)) values.push_back(*v);
+            s.statistics[key] = statistics(values);
+            return values.empty() ? std::nullopt : std::optional<double>(s.statistics[key].mean);
+        };
+        s.measures.curve.young_modulus = mean("young_modulus_pa");
+        s.measures.curve.peak_stress = *mean("peak_stress_pa");
+        s.measures.curve.strain_at_peak = *mean("strain_at_peak");
+        s.measures.poisson_ratio = mean("poisson_ratio");
+        s.measures.coordination_number = mean("coordination_number");
+    }
+    const sim::FirstCrack& crack = first.result.first_crack;
+    if (crack.step >= 0) s.first_crack = FirstCrack{crack.step, sign * crack.strain, crack.x, crack.y, first.first_crack_row, crack.tension};
+    s.disks = first.disks;
+    s.contacts = first.contacts;
+    for (const AssemblyCurve& c : run.configurations) s.steps += c.result.steps;
+    s.wall_time_s = run.wall_time_s;
+    s.time_step_s = first.result.time_step;
+    if (!run.comparison.empty()) {
+        // Configuration 0 by both solvers: the ratios are this preset's solver over the other.
+        const AssemblyCurve& other = run.comparison.front();
+        SolverComparison c;
+        c.solver = other_solver(scenario);
+        c.other = configuration_measures(other);
+        c.wall_time_s = run.comparison_wall_time_s;
+        c.wall_time_ratio = run.wall_time_s / double(run.configurations.size()) / run.comparison_wall_time_s;
+        c.peak_stress_ratio = first.metrics.peak_stress / other.metrics.peak_stress;
+        if (first.metrics.young_modulus && other.metrics.young_modulus) c.young_modulus_ratio = *first.metrics.young_modulus / *other.metrics.young_modulus;
+        c.max_pre_peak_difference_pct = 100.0 * compare_curves(other, first, sign).max_pre_peak_difference;
+        s.comparison = c;
+    }
+    if (!run.micromodel.empty()) {
+        const LoadingCurve curve = in_loading_sense(run.micromodel, sign);
+        const sim::CurveMetrics micro = sim::measure_curve(curve.strain, curve.stress, {});
+        PostPeakBranches b;
+        b.micromodel_peak_stress = micro.peak_stress;
+        b.micromodel_drop_fraction = micro.drop_fraction;
+        b.branches[kind_name(scenario.test.post_peak)] = branch_measures(first, run.micromodel, sign, kind_name(scenario.solver.kind));
+        b.branches[other_post_peak_branch_name(scenario)] = branch_measures(run.other_branch.front(), run.micromodel, sign, "implicit");
+        s.post_peak_branches = b;
+    }
+    s.interrupted = run.interrupted;
+    if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
+    check_targets_and_provenance(s, scenario, scenario.solver.threads());
+    return s;
+}
+
+std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run, const RunSummary& summary) {
     const double sign = loading_sign(scenario);
     // One configuration: its measures at the top level. Several: their means, with the
     // statistics and each configuration listed.
@@ -346,76 +420,52 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     if (run.configurations.size() > 1) {
         json list = json::array();
         json stats = json::object();
-        for (const char* key : {"young_modulus_pa", "peak_stress_pa", "strain_at_peak", "poisson_ratio", "coordination_number"}) {
-            std::vector<double> values;
-            for (const AssemblyCurve& c : run.configurations) {
-                const json v = configuration_json(c, sign)[key];
-                if (v.is_number()) values.push_back(v.get<double>());
-            }
-            const Statistics s = statistics(values);
-            stats[key] = {{"mean", s.mean}, {"standard_deviation", s.deviation}, {"min", s.min}, {"max", s.max}, {"count", values.size()}};
-            result[key] = values.empty() ? json(nullptr) : json(s.mean);
+        for (const auto& [key, st] : summary.statistics) {
+            stats[key] = statistics_json(st);
+            result[key] = optional_number(summary.measures.value(key));
         }
         for (const AssemblyCurve& c : run.configurations) list.push_back(configuration_json(c, sign));
         result["configurations"] = list;
         result["statistics"] = stats;
     }
-    std::int64_t steps = 0;
-    for (const AssemblyCurve& c : run.configurations) steps += c.result.steps;
-    result["steps"] = steps;
+    result["steps"] = summary.steps;
     result["name"] = scenario.name;
     result["rock"] = scenario.material.rock;
     result["test"] = kind_name(scenario.test.kind);
     result["specimen"] = kind_name(scenario.specimen.kind);
     result["solver"] = kind_name(scenario.solver.kind);
-    result["wall_time_s"] = run.wall_time_s;
-    if (!run.comparison.empty()) {
-        // Configuration 0 by both solvers: the ratios are this preset's solver over the other.
-        const AssemblyCurve &mine = run.configurations.front(), &other = run.comparison.front();
-        const double time_0 = run.wall_time_s / double(run.configurations.size());
-        json c = configuration_json(other, sign);
-        c["solver"] = other_solver(scenario);
-        c["wall_time_s"] = run.comparison_wall_time_s;
-        c["wall_time_ratio"] = time_0 / run.comparison_wall_time_s;
-        c["peak_stress_ratio"] = mine.metrics.peak_stress / other.metrics.peak_stress;
-        if (mine.metrics.young_modulus && other.metrics.young_modulus)
-            c["young_modulus_ratio"] = *mine.metrics.young_modulus / *other.metrics.young_modulus;
-        c["max_pre_peak_difference_pct"] = 100.0 * compare_curves(other, mine, sign).max_pre_peak_difference;
+    result["wall_time_s"] = summary.wall_time_s;
+    if (const std::optional<SolverComparison>& s = summary.comparison) {
+        json c = configuration_json(run.comparison.front(), sign);
+        c["solver"] = s->solver;
+        c["wall_time_s"] = s->wall_time_s;
+        c["wall_time_ratio"] = s->wall_time_ratio;
+        c["peak_stress_ratio"] = s->peak_stress_ratio;
+        if (s->young_modulus_ratio) c["young_modulus_ratio"] = *s->young_modulus_ratio;
+        c["max_pre_peak_difference_pct"] = s->max_pre_peak_difference_pct;
         result["comparison"] = c;
     }
-    if (!run.micromodel.empty()) {
+    if (const std::optional<PostPeakBranches>& b = summary.post_peak_branches) {
         // Which branch follows the micromodel: the paper's fig. 15 is the homogeneous one.
-        const LoadingCurve curve = in_loading_sense(run.micromodel, sign);
-        const sim::CurveMetrics micro = sim::measure_curve(curve.strain, curve.stress, {});
         json branches = {{"paper_shows", "homogeneous"},
-                         {"micromodel", {{"peak_stress_pa", micro.peak_stress}, {"post_peak_drop_fraction", optional_number(micro.drop_fraction)}}}};
-        const auto branch = [&](const AssemblyCurve& c) {
-            return json{{"peak_stress_pa", c.metrics.peak_stress},
-                        {"post_peak_drop_fraction", optional_number(c.metrics.drop_fraction)},
-                        {"final_stress_fraction", c.metrics.final_fraction},
-                        {"max_difference_to_micromodel_pct", 100.0 * max_difference_to_micromodel(c.result.rows, run.micromodel, sign)},
-                        {"broken_tension", c.result.rows.back().broken_tension}};
-        };
-        branches[kind_name(scenario.test.post_peak)] = branch(run.configurations.front());
-        branches[kind_name(scenario.test.post_peak)]["solver"] = kind_name(scenario.solver.kind);
-        branches[other_post_peak_branch_name(scenario)] = branch(run.other_branch.front());
-        branches[other_post_peak_branch_name(scenario)]["solver"] = "implicit";
+                         {"micromodel", {{"peak_stress_pa", b->micromodel_peak_stress}, {"post_peak_drop_fraction", optional_number(b->micromodel_drop_fraction)}}}};
+        for (const auto& [name, branch] : b->branches) branches[name] = branch_json(branch);
         result["post_peak_branches"] = branches;
     }
-    if (run.interrupted) {
+    if (summary.interrupted) {
         result["interrupted"] = true;
-        result["resume_with"] = "rockdem resume " + run.folder;
+        result["resume_with"] = summary.resume_with;
     }
-    add_targets_and_provenance(result, scenario, scenario.solver.threads());
+    add_targets_and_provenance(result, summary, scenario);
     return result.dump(2) + "\n";
 }
 
-std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
+RunSummary write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
     write_assembly_plot(scenario, run, folder);
     write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
     write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
-    std::string result = assembly_result_json(scenario, run);
-    write_file_atomically(folder / "result.json", result);
+    RunSummary summary = summarize(scenario, run);
+    write_file_atomically(folder / "result.json", assembly_result_json(scenario, run, summary));
     for (const AssemblyCurve& c : run.configurations) {
         if (c.result.non_finite_disk < 0) continue;
         throw std::runtime_error("the run went non-finite at step " + std::to_string(c.result.steps) + " (disk " +
@@ -423,7 +473,7 @@ std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& 
                                  "): the time step is too large for the contact stiffness (lower solver.safety) "
                                  "or a parameter is extreme; what was recorded is in " + folder.string());
     }
-    return result;
+    return summary;
 }
 
 }  // namespace rockdem::workbench

@@ -2,6 +2,7 @@
 // explicit solver, and writing its outputs (architecture.md, "Contracts").
 #pragma once
 
+#include "run_summary.h"
 #include "scenario.h"
 #include "sim/curve_metrics.h"
 #include "sim/micromodel.h"
@@ -86,12 +87,6 @@ struct RunControl {
 
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {}, const RunControl& control = {});
 
-// Mean, sample standard deviation and range of one measure over a packing's configurations.
-struct Statistics {
-    double mean = 0, deviation = 0, min = 0, max = 0;
-};
-Statistics statistics(const std::vector<double>& v);
-
 // The name of the solver `solver.compare` runs beside the preset's own.
 std::string other_solver(const Scenario& scenario);
 
@@ -106,9 +101,11 @@ CurveComparison compare_curves(const AssemblyCurve& reference, const AssemblyCur
 std::optional<double> interpolate(const std::vector<double>& x, const std::vector<double>& y, double at);
 
 std::string assembly_curve_csv(const AssemblyRun& run);
-std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run);
-// Writes curve.csv, curve.png, preset.json and result.json; returns the text of result.json.
+// What the run measured (run_summary.h), and result.json: that and the run's details.
+RunSummary summarize(const Scenario& scenario, const AssemblyRun& run);
+std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run, const RunSummary& summary);
+// Writes curve.csv, curve.png, preset.json and result.json; returns what the run measured.
 // A run that went non-finite is reported (throws) after what it recorded is written.
-std::string write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+RunSummary write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
 
 }  // namespace rockdem::workbench

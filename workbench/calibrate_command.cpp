@@ -76,18 +76,63 @@ Scenario over_target(const Scenario& s, const std::vector<CurvePoint>& target, s
     return assigned(s, changes);
 }
 
-// Sensitivity: the objective when one value moves 1 % from the optimum (the larger of ±).
-nlohmann::json sensitivity_json(const Scenario& calibrated, const std::vector<FreeParameter>& free, const MicroFit& fit,
-                                const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics) {
-    nlohmann::json sensitivity = nlohmann::json::object();
+// Sensitivity: per free parameter, the objective when its value moves 1 % from the optimum (the larger of ±).
+std::vector<double> sensitivities(const Scenario& calibrated, const std::vector<FreeParameter>& free, const MicroFit& fit,
+                                  const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics) {
+    std::vector<double> objective_at_1pct;
     for (std::size_t k = 0; k < free.size(); ++k) {
         double worst = 0.0;
         for (double f : {0.99, 1.01})
             worst = std::max(worst, micro_misfit(over_target(calibrated, target, {{free[k].path, f * fit.values[k], "the sensitivity"}}),
                                                  target, nullptr, metrics));
-        sensitivity[free[k].path] = {{"objective_at_1pct", worst}};
+        objective_at_1pct.push_back(worst);
     }
-    return sensitivity;
+    return objective_at_1pct;
+}
+
+// What a calibration found, typed: written to result.json and report.html at the end.
+struct CalibrationResult {
+    MicroFit fit;
+    std::vector<FreeParameter> free;
+    std::vector<MetricTarget> metrics;
+    std::vector<double> objective_at_1pct;  // per free parameter
+    std::optional<PackingCalibration> packing;
+    // The packing's mean curve against the target curve, % of its peak: whole, and up to the peak.
+    std::optional<double> packing_rms_pct, packing_pre_peak_rms_pct;
+    std::vector<double> packing_stress;  // at the target's strains, loading sense
+};
+
+// The model's value of metric target k, none where the curve has none.
+std::optional<double> metric_value(const CalibrationResult& r, std::size_t k) {
+    return std::isnan(r.fit.metric_values[k]) ? std::nullopt : std::optional<double>(r.fit.metric_values[k]);
+}
+double metric_error_pct(const CalibrationResult& r, std::size_t k) {
+    return 100.0 * (r.fit.metric_values[k] - r.metrics[k].value) / r.metrics[k].value;
+}
+
+nlohmann::json calibration_json(const CalibrateOptions& options, const CalibrationResult& r) {
+    nlohmann::json metric_rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < r.metrics.size(); ++k)
+        metric_rows.push_back({{"key", r.metrics[k].key}, {"target", r.metrics[k].value}, {"weight", r.metrics[k].weight},
+                               {"model", optional_number(metric_value(r, k))}, {"error_pct", metric_error_pct(r, k)}});
+    nlohmann::json result = {{"fit_rms_pct_of_peak", r.fit.rms_pct_of_peak}, {"objective", r.fit.objective}, {"metrics", metric_rows},
+                             {"evaluations", r.fit.evaluations}, {"wall_time_s", r.fit.wall_time_s},
+                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"bounds", nlohmann::json::object()},
+                             {"sensitivity", nlohmann::json::object()},
+                             {"target_curve", options.target_curve}, {"base_preset", options.preset}};
+    for (std::size_t k = 0; k < r.free.size(); ++k) {
+        const std::string& path = r.free[k].path;
+        result["fitted"][path] = r.fit.values[k];
+        result["start"][path] = r.free[k].start;
+        result["bounds"][path] = {r.free[k].lower, r.free[k].upper};
+        result["sensitivity"][path] = {{"objective_at_1pct", r.objective_at_1pct[k]}};
+    }
+    if (r.packing) {
+        result["packing"] = packing_json(*r.packing);
+        if (r.packing_rms_pct) result["packing"]["rms_pct_of_peak"] = *r.packing_rms_pct;
+        if (r.packing_pre_peak_rms_pct) result["packing"]["pre_peak_rms_pct_of_peak"] = *r.packing_pre_peak_rms_pct;
+    }
+    return result;
 }
 
 // Five significant digits: the report is read, result.json keeps every digit.
@@ -227,30 +272,27 @@ std::string packing_html(const PackingCalibration& c) {
 }
 
 // report.html: the fit, the micromodel's parameters and measures, the packing's upscaling.
-std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const MicroFit& fit,
-                        const std::vector<FreeParameter>& free, const nlohmann::json& result, const std::optional<PackingCalibration>& packing) {
+std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const CalibrationResult& r) {
+    const MicroFit& fit = r.fit;
     std::string rows;
-    for (std::size_t k = 0; k < free.size(); ++k)
-        rows += "<tr><td>" + free[k].path + "</td>" + cell(free[k].start) + cell(fit.values[k]) +
-                cell(result["sensitivity"][free[k].path]["objective_at_1pct"].get<double>()) + "</tr>\n";
-    for (const nlohmann::json& m : result["metrics"])
-        rows += "<tr><td>target " + m["key"].get<std::string>() + "</td>" + cell(m["target"].get<double>()) + "<td>" +
-                (m["model"].is_number() ? brief(m["model"].get<double>()) : std::string("none")) + "</td><td>" +
-                (m["error_pct"].is_number() ? brief(m["error_pct"].get<double>()) + " %" : std::string()) + "</td></tr>\n";
-    const bool packing_curve = result.contains("packing") && result["packing"].contains("rms_pct_of_peak");
+    for (std::size_t k = 0; k < r.free.size(); ++k)
+        rows += "<tr><td>" + r.free[k].path + "</td>" + cell(r.free[k].start) + cell(fit.values[k]) + cell(r.objective_at_1pct[k]) + "</tr>\n";
+    for (std::size_t k = 0; k < r.metrics.size(); ++k) {
+        const std::optional<double> model = metric_value(r, k);
+        rows += "<tr><td>target " + r.metrics[k].key + "</td>" + cell(r.metrics[k].value) + "<td>" + (model ? brief(*model) : std::string("none")) +
+                "</td><td>" + (model ? brief(metric_error_pct(r, k)) + " %" : std::string()) + "</td></tr>\n";
+    }
     return html_page_start(base.name + " calibration", base.material.rock + ": calibration of " + base.name) + "<p>Target: " +
            html_escape(curve_points == 0 ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(curve_points) + " curve points, " +
-           std::to_string(result["metrics"].size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
+           std::to_string(r.metrics.size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
            brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
            brief(fit.wall_time_s) + " s." +
-           (packing_curve ? " The " + options.packing + " packing with the converted parameters: RMS " +
-                                brief(result["packing"]["rms_pct_of_peak"].get<double>()) + " % of peak over the whole curve, " +
-                                brief(result["packing"]["pre_peak_rms_pct_of_peak"].get<double>()) +
-                                " % up to the target's peak."
-                          : "") +
+           (r.packing_rms_pct ? " The " + options.packing + " packing with the converted parameters: RMS " + brief(*r.packing_rms_pct) +
+                                    " % of peak over the whole curve, " + brief(*r.packing_pre_peak_rms_pct) + " % up to the target's peak."
+                              : "") +
            "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
-           (packing ? packing_html(*packing) : std::string()) +
+           (r.packing ? packing_html(*r.packing) : std::string()) +
            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
            "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p>" + html_page_end;
 }
@@ -281,43 +323,29 @@ int calibrate_command(const CalibrateOptions& options) {
             throw PresetError(options.target_curve, "strain", std::string("expected ") + (sign > 0.0 ? "positive strains (tension positive: a traction curve)" :
                                                                                      "negative strains (tension positive: a compression curve)") +
                                                                   " for the base preset's " + kind_name(base.test.kind) + " test, found " + format_number(sign * p.strain));
-    const std::vector<MetricTarget> metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
-    const std::vector<FreeParameter> free = free_parameters(options, base);
+    CalibrationResult r;
+    r.metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
+    r.free = free_parameters(options, base);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
 
     // Step 1: the micromodel.
-    const MicroFit fit = fit_micromodel(base, target, free, metrics);
+    r.fit = fit_micromodel(base, target, r.free, r.metrics);
+    const MicroFit& fit = r.fit;
     std::vector<Assignment> fitted;
-    for (std::size_t k = 0; k < free.size(); ++k) fitted.push_back({free[k].path, fit.values[k], "the fit"});
+    for (std::size_t k = 0; k < r.free.size(); ++k) fitted.push_back({r.free[k].path, fit.values[k], "the fit"});
     const Scenario calibrated = assigned(base, fitted);
-    const nlohmann::json sensitivity = sensitivity_json(calibrated, free, fit, target, metrics);
-    nlohmann::json metric_rows = nlohmann::json::array();
-    for (std::size_t k = 0; k < metrics.size(); ++k)
-        metric_rows.push_back({{"key", metrics[k].key}, {"target", metrics[k].value}, {"weight", metrics[k].weight},
-                               {"model", optional_number(std::isnan(fit.metric_values[k]) ? std::optional<double>{} : fit.metric_values[k])},
-                               {"error_pct", 100.0 * (fit.metric_values[k] - metrics[k].value) / metrics[k].value}});
-    nlohmann::json result = {{"fit_rms_pct_of_peak", fit.rms_pct_of_peak}, {"objective", fit.objective}, {"metrics", metric_rows},
-                             {"evaluations", fit.evaluations}, {"wall_time_s", fit.wall_time_s},
-                             {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"bounds", nlohmann::json::object()},
-                             {"sensitivity", sensitivity},
-                             {"target_curve", options.target_curve}, {"base_preset", options.preset}};
-    for (std::size_t k = 0; k < free.size(); ++k) {
-        result["fitted"][free[k].path] = fit.values[k];
-        result["start"][free[k].path] = free[k].start;
-        result["bounds"][free[k].path] = {free[k].lower, free[k].upper};
-    }
+    r.objective_at_1pct = sensitivities(calibrated, r.free, fit, target, r.metrics);
     const MicroRun micro = run_micro(over_target(calibrated, target));
 
     // Steps 2 and 3: the packing.
     std::string calibrated_json = calibrated.document_text();
-    std::optional<PackingCalibration> packing;
-    std::vector<double> packing_stress;
+    std::optional<PackingCalibration>& packing = r.packing;
+    std::vector<double>& packing_stress = r.packing_stress;
     if (to_packing) {
         const sim::CurveMetrics& m = micro.curves.front().metrics;
         if (!m.young_modulus) throw std::runtime_error("the calibrated micromodel has no modulus: nothing to upscale");
         packing = calibrate_packing(calibrated, packing_kind, packing_changes, *m.young_modulus, m.peak_stress);
         calibrated_json = packing->final_stage().preset.document_text();
-        result["packing"] = packing_json(*packing);
         if (!packing->converged)
             std::cerr << "rockdem: warning: the " << options.packing << " packing's mean E and peak stay "
                       << brief(100.0 * (packing->final_stage().modulus.mean / packing->micro_modulus - 1.0)) << " % and "
@@ -331,15 +359,14 @@ int calibrate_command(const CalibrateOptions& options) {
                 const std::vector<double> s = stress_at_strains(c.result.rows, target, sign);
                 for (std::size_t k = 0; k < s.size(); ++k) packing_stress[k] += s[k] / double(configurations.size());
             }
-            result["packing"]["rms_pct_of_peak"] = rms_pct_of_peak(packing_stress, target);
+            r.packing_rms_pct = rms_pct_of_peak(packing_stress, target);
             // Up to the target's peak: past it a packing localizes (one row softens while the
             // rest unload), which no single contact shows.
             const std::size_t peak = std::size_t(std::max_element(target.begin(), target.end(), [](const CurvePoint& a, const CurvePoint& b) {
                                                      return a.stress < b.stress;
                                                  }) - target.begin());
             const std::vector<CurvePoint> rising(target.begin(), target.begin() + std::ptrdiff_t(peak + 1));
-            result["packing"]["pre_peak_rms_pct_of_peak"] =
-                rms_pct_of_peak(std::vector<double>(packing_stress.begin(), packing_stress.begin() + std::ptrdiff_t(peak + 1)), rising);
+            r.packing_pre_peak_rms_pct = rms_pct_of_peak(std::vector<double>(packing_stress.begin(), packing_stress.begin() + std::ptrdiff_t(peak + 1)), rising);
         }
     }
 
@@ -365,9 +392,8 @@ int calibrate_command(const CalibrateOptions& options) {
     at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
     if (target.empty()) {
         plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
-        for (const nlohmann::json& m : metric_rows)
-            if (m["key"] == "peak_stress_pa")
-                plot.levels.push_back({m["target"].get<double>() / 1e6, "target peak", render::series_color(2)});
+        for (const MetricTarget& m : r.metrics)
+            if (m.key == "peak_stress_pa") plot.levels.push_back({m.value / 1e6, "target peak", render::series_color(2)});
     }
     at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
     at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
@@ -400,8 +426,8 @@ int calibrate_command(const CalibrateOptions& options) {
 
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
     write_file_atomically(folder / "fit.csv", csv);
-    write_file_atomically(folder / "result.json", result.dump(2) + "\n");
-    write_file_atomically(folder / "report.html", report_html(base, options, target.size(), fit, free, result, packing));
+    write_file_atomically(folder / "result.json", calibration_json(options, r).dump(2) + "\n");
+    write_file_atomically(folder / "report.html", report_html(base, options, target.size(), r));
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
     return 0;
 }

@@ -154,23 +154,33 @@ std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run) {
     return csv;
 }
 
-std::string micro_result_json(const Scenario& scenario, const MicroRun& run) {
-    const MicroCurve& first = run.curves.front();
-    json result = curve_json(scenario, first);
+RunSummary summarize(const Scenario& scenario, const MicroRun& run) {
+    RunSummary s;
+    s.measures = curve_measures(run.curves.front().metrics);
+    if (run.curves.size() > 1)
+        for (const MicroCurve& c : run.curves) s.shear_curves.push_back({c.normal_stress, curve_measures(c.metrics)});
+    s.steps = run.steps;
+    s.wall_time_s = run.wall_time_s;
+    check_targets_and_provenance(s, scenario, 1);
+    return s;
+}
+
+std::string micro_result_json(const Scenario& scenario, const MicroRun& run, const RunSummary& summary) {
+    json result = curve_json(scenario, run.curves.front());
     result["name"] = scenario.name;
     result["rock"] = scenario.material.rock;
     result["test"] = kind_name(scenario.test.kind);
     result["specimen"] = kind_name(scenario.specimen.kind);
-    result["disks"] = 2;
-    result["contacts"] = 1;
-    result["steps"] = run.steps;
-    result["wall_time_s"] = run.wall_time_s;
+    result["disks"] = summary.disks;
+    result["contacts"] = summary.contacts;
+    result["steps"] = summary.steps;
+    result["wall_time_s"] = summary.wall_time_s;
     if (run.curves.size() > 1) {
         json curves = json::array();
         for (const MicroCurve& c : run.curves) curves.push_back(curve_json(scenario, c));
         result["curves"] = curves;
     }
-    add_targets_and_provenance(result, scenario, 1);
+    add_targets_and_provenance(result, summary, scenario);
     return result.dump(2) + "\n";
 }
 
@@ -264,7 +274,7 @@ SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::
     return g;
 }
 
-std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
+RunSummary write_micro_outputs(const Scenario& scenario, const MicroRun& run, const fs::path& folder) {
     // Families first: result.json appears last, when everything else is complete.
     for (const Family& family : scenario.test.families) {
         std::vector<MicroRun> runs;
@@ -278,9 +288,9 @@ std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, c
     write_micro_plots(scenario, run, folder);
     write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
     write_file_atomically(folder / "curve.csv", micro_curve_csv(scenario, run));
-    std::string result = micro_result_json(scenario, run);
-    write_file_atomically(folder / "result.json", result);
-    return result;
+    RunSummary summary = summarize(scenario, run);
+    write_file_atomically(folder / "result.json", micro_result_json(scenario, run, summary));
+    return summary;
 }
 
 }  // namespace rockdem::workbench

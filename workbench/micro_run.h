@@ -1,6 +1,7 @@
 // Running a micromodel scenario and writing its outputs (architecture.md, "Contracts").
 #pragma once
 
+#include "run_summary.h"
 #include "scenario.h"
 #include "sim/curve_metrics.h"
 #include "sim/micromodel.h"
@@ -29,8 +30,10 @@ MicroRun run_micro(const Scenario& scenario);
 // the peak, every row with an event and the last row of each curve.
 std::string micro_curve_csv(const Scenario& scenario, const MicroRun& run);
 
-// result.json: metrics, targets with errors, provenance and the preset that ran.
-std::string micro_result_json(const Scenario& scenario, const MicroRun& run);
+// What the run measured (run_summary.h); result.json: that, each curve's details, provenance
+// and the preset that ran.
+RunSummary summarize(const Scenario& scenario, const MicroRun& run);
+std::string micro_result_json(const Scenario& scenario, const MicroRun& run, const RunSummary& summary);
 
 // H(α) of the loading branch over α and the family's parameters, interpolated linearly
 // between its first and last member (41 parameter points × 101 α points).
@@ -44,7 +47,7 @@ SurfaceGrid surface_grid(const Scenario& base, const Family& family, const std::
 
 // Writes curve.csv, result.json, preset.json, the plots and key frames and, for sensitivity
 // families, family_<name>.{csv,png} (a stress column per member) and surface_<name>.{csv,png}
-// (H over α and the family's parameter) each. Returns the text of result.json.
-std::string write_micro_outputs(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
+// (H over α and the family's parameter) each. Returns what the run measured.
+RunSummary write_micro_outputs(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
 
 }  // namespace rockdem::workbench

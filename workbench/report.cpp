@@ -73,81 +73,69 @@ std::string format_measure(const std::string& key, double value) {
     return number(value);
 }
 
-std::string report_html(const Scenario& s, const json& r, const std::vector<std::string>& images) {
+std::string report_html(const Scenario& s, const RunSummary& r, const std::vector<std::string>& images) {
     std::string html = html_page_start(s.name, s.material.rock + ": " + kind_name(s.test.kind) + " (" + kind_name(s.specimen.kind) + ")");
     html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
-    if (r.value("interrupted", false))
-        html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r["steps"].get<long long>()) +
-                ": what follows is the run so far; <code>" + html_escape(r.value("resume_with", std::string())) +
-                "</code> continues it from its checkpoint.</p>\n";
+    if (r.interrupted)
+        html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r.steps) + ": what follows is the run so far; <code>" +
+                html_escape(r.resume_with) + "</code> continues it from its checkpoint.</p>\n";
 
     html += "<h2>Measures against the laboratory</h2>\n<table>\n" + row({"measure", "rockdem", "target", "error"}, true);
-    const json& targets = r.contains("targets") ? r["targets"] : json::object();
     for (const Measure& m : measures) {
-        if (!r.contains(m.key) || !r[m.key].is_number()) continue;
-        std::vector<std::string> cells = {m.label, format_measure(m.key, r[m.key].get<double>()), "", ""};
-        if (targets.contains(m.key)) {
-            const json& t = targets[m.key];
-            cells[2] = format_measure(m.key, t["target"].get<double>());
-            if (t["error_pct"].is_number()) {
-                const double e = t["error_pct"].get<double>();
-                cells[3] = std::string("<span class=\"") + (std::abs(e) <= 5.0 ? "ok" : "bad") + "\">" + number(e, "%+.2f") + " %</span>";
-            }
+        const std::optional<double> value = r.measures.value(m.key);
+        if (!value) continue;
+        std::vector<std::string> cells = {m.label, format_measure(m.key, *value), "", ""};
+        if (const auto t = r.targets.find(m.key); t != r.targets.end()) {
+            cells[2] = format_measure(m.key, t->second.target);
+            if (const std::optional<double> e = t->second.error_pct)
+                cells[3] = std::string("<span class=\"") + (std::abs(*e) <= 5.0 ? "ok" : "bad") + "\">" + number(*e, "%+.2f") + " %</span>";
         }
         html += row(cells);
     }
-    if (r.contains("first_crack") && r["first_crack"].is_object()) {
-        const json& c = r["first_crack"];
-        html += row({"first crack", "in " + c["mode"].get<std::string>() + " between rows " + std::to_string(c["between_rows"][0].get<int>()) +
-                                        " and " + std::to_string(c["between_rows"][1].get<int>()) + " at strain " +
-                                        number(c["strain"].get<double>() * 1e3) + " ‰",
+    if (const std::optional<FirstCrack>& c = r.first_crack)
+        html += row({"first crack", std::string("in ") + (c->tension ? "tension" : "shear") + " between rows " + std::to_string(c->lower_row) +
+                                        " and " + std::to_string(c->lower_row + 1) + " at strain " + number(c->strain * 1e3) + " ‰",
                      "", ""});
-    }
     html += "</table>\n<p>Targets: " + html_escape(s.targets_source.empty() ? "none" : s.targets_source) + "</p>\n";
-    if (r.contains("statistics")) {
-        html += "<h3>Scatter over " + std::to_string(r["configurations"].size()) + " configurations</h3>\n<table>\n" +
+    if (!r.statistics.empty()) {
+        html += "<h3>Scatter over " + std::to_string(r.configurations.size()) + " configurations</h3>\n<table>\n" +
                 row({"measure", "mean", "standard deviation", "min", "max"}, true);
-        for (const auto& [key, st] : r["statistics"].items())
-            html += row({html_escape(key), format_measure(key, st["mean"].get<double>()), format_measure(key, st["standard_deviation"].get<double>()),
-                         format_measure(key, st["min"].get<double>()), format_measure(key, st["max"].get<double>())});
+        for (const auto& [key, st] : r.statistics)
+            html += row({html_escape(key), format_measure(key, st.mean), format_measure(key, st.deviation), format_measure(key, st.min),
+                         format_measure(key, st.max)});
         html += "</table>\n";
     }
 
-    if (r.contains("comparison")) {
+    if (const std::optional<SolverComparison>& c = r.comparison) {
         // solver.compare: the same specimen by the other solver (the curve plot shows both).
-        const json& c = r["comparison"];
-        const auto ratio = [&](const char* key) { return c.contains(key) && c[key].is_number() ? number(c[key].get<double>(), "%.4f") : std::string("—"); };
-        html += "<h2>" + html_escape(kind_name(s.solver.kind)) + " against the " + html_escape(c["solver"].get<std::string>()) + " solver</h2>\n<table>\n" +
-                row({"measure", html_escape(kind_name(s.solver.kind)), html_escape(c["solver"].get<std::string>()), "ratio"}, true);
-        for (const char* key : {"young_modulus_pa", "peak_stress_pa"}) {
-            if (!r[key].is_number() || !c[key].is_number()) continue;
-            html += row({key == std::string("peak_stress_pa") ? "peak stress" : "Young's modulus", format_measure(key, r[key].get<double>()),
-                         format_measure(key, c[key].get<double>()), ratio(key == std::string("peak_stress_pa") ? "peak_stress_ratio" : "young_modulus_ratio")});
+        const auto ratio = [](const std::optional<double>& v) { return v ? number(*v, "%.4f") : std::string("—"); };
+        html += "<h2>" + html_escape(kind_name(s.solver.kind)) + " against the " + html_escape(c->solver) + " solver</h2>\n<table>\n" +
+                row({"measure", html_escape(kind_name(s.solver.kind)), html_escape(c->solver), "ratio"}, true);
+        const struct { const char* key; const char* label; std::optional<double> ratio; } compared[] = {
+            {"young_modulus_pa", "Young's modulus", c->young_modulus_ratio}, {"peak_stress_pa", "peak stress", c->peak_stress_ratio}};
+        for (const auto& m : compared) {
+            const std::optional<double> mine = r.measures.value(m.key), other = c->other.value(m.key);
+            if (mine && other) html += row({m.label, format_measure(m.key, *mine), format_measure(m.key, *other), ratio(m.ratio)});
         }
-        html += row({"wall time", number(r["wall_time_s"].get<double>()) + " s", number(c["wall_time_s"].get<double>()) + " s", ratio("wall_time_ratio")});
-        html += row({"largest pre-peak difference", number(c["max_pre_peak_difference_pct"].get<double>(), "%.3g") + " % of peak", "", ""});
+        html += row({"wall time", number(r.wall_time_s) + " s", number(c->wall_time_s) + " s", ratio(c->wall_time_ratio)});
+        html += row({"largest pre-peak difference", number(c->max_pre_peak_difference_pct, "%.3g") + " % of peak", "", ""});
         html += "</table>\n";
     }
 
-    if (r.contains("post_peak_branches")) {
+    if (const std::optional<PostPeakBranches>& b = r.post_peak_branches) {
         // output.post_peak_branches: which branch follows the micromodel (post_peak.png).
-        const json& b = r["post_peak_branches"];
         html += "<h2>Post-peak branches</h2>\n<p>On a perfect lattice every row reaches its peak together. The <b>homogeneous</b> "
                 "branch keeps them together (every row softens as one contact does): it follows the micromodel of the packing's "
                 "law, and it is what the paper shows (fig. 15 ≈ fig. 11, “specially … for the softening branch”). The "
                 "<b>localized</b> branch is what a dynamic run does: one row softens and opens while the others unload.</p>\n<table>\n" +
                 row({"branch", "solver", "peak", "drop to", "final", "largest difference to the micromodel"}, true);
+        const auto drop = [](const std::optional<double>& v) { return v ? format_measure("post_peak_drop_fraction", *v) : std::string("—"); };
         for (const char* name : {"homogeneous", "localized"}) {
-            const json& c = b[name];
-            html += row({name, html_escape(c["solver"].get<std::string>()), format_measure("peak_stress_pa", c["peak_stress_pa"].get<double>()),
-                         c["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", c["post_peak_drop_fraction"].get<double>()) : "—",
-                         format_measure("final_stress_fraction", c["final_stress_fraction"].get<double>()),
-                         number(c["max_difference_to_micromodel_pct"].get<double>(), "%.3g") + " % of peak"});
+            const BranchMeasures& c = b->branches.at(name);
+            html += row({name, html_escape(c.solver), format_measure("peak_stress_pa", c.peak_stress), drop(c.drop_fraction),
+                         format_measure("final_stress_fraction", c.final_fraction), number(c.max_difference_to_micromodel_pct, "%.3g") + " % of peak"});
         }
-        const json& m = b["micromodel"];
-        html += row({"micromodel (law taken back)", "exact", format_measure("peak_stress_pa", m["peak_stress_pa"].get<double>()),
-                     m["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", m["post_peak_drop_fraction"].get<double>()) : "—",
-                     "", ""});
+        html += row({"micromodel (law taken back)", "exact", format_measure("peak_stress_pa", b->micromodel_peak_stress), drop(b->micromodel_drop_fraction), "", ""});
         html += "</table>\n<p>“Drop to” is the first recorded point after the fall: the lattice's load steps land further down the "
                 "softening branch than the micromodel's fine ones, so the levels differ where the curves do not.</p>\n";
     }
@@ -188,19 +176,19 @@ std::string report_html(const Scenario& s, const json& r, const std::vector<std:
     if (s.specimen.is_assembly())
         test += ", " + html_escape(kind_name(s.test.loading)) + " (lateral " + html_escape(kind_name(s.test.lateral)) + "), explicit solver: local damping " +
                 number(s.solver.explicit_settings.local_damping) + ", safety " + number(s.solver.explicit_settings.safety) +
-                ", time step " + (r.contains("time_step_s") ? number(r["time_step_s"].get<double>()) + " s" : std::string("—"));
+                ", time step " + (r.time_step_s ? number(*r.time_step_s) + " s" : std::string("—"));
     html += row({"test", test});
     html += "</table>\n";
 
-    const json& v = r["provenance"];
+    const Provenance& v = r.provenance;
     html += "<h2>Provenance</h2>\n<table>\n";
-    html += row({"rockdem", html_escape(v["rockdem_version"].get<std::string>()) + ", commit " + html_escape(v["git_commit"].get<std::string>())});
-    html += row({"preset", html_escape(v["preset_file"].get<std::string>()) + " (hash " + html_escape(v["preset_hash"].get<std::string>()) +
+    html += row({"rockdem", html_escape(v.rockdem_version) + ", commit " + html_escape(v.git_commit)});
+    html += row({"preset", html_escape(v.preset_file) + " (hash " + html_escape(v.preset_hash) +
                                "); the exact preset that ran: <a href=\"preset.json\">preset.json</a>"});
     if (s.specimen.kind == SpecimenKind::irregular || s.specimen.kind == SpecimenKind::random) html += row({"seed", std::to_string(s.specimen.perturbation.seed)});
-    html += row({"threads", std::to_string(v["threads"].get<int>())});
-    html += row({"run time", number(r["wall_time_s"].get<double>(), "%.3g") + " s, " + std::to_string(r["steps"].get<long long>()) + " steps"});
-    html += row({"machine", html_escape(v["machine"].get<std::string>())});
+    html += row({"threads", std::to_string(v.threads)});
+    html += row({"run time", number(r.wall_time_s, "%.3g") + " s, " + std::to_string(r.steps) + " steps"});
+    html += row({"machine", html_escape(v.machine)});
     html += "</table>\n<p>Data: <a href=\"curve.csv\">curve.csv</a>, <a href=\"result.json\">result.json</a></p>\n" + html_page_end;
     return html;
 }

@@ -4,17 +4,16 @@
 // the peak and the end, the parameters in the paper's units, and the provenance.
 #pragma once
 
+#include "run_summary.h"
 #include "scenario.h"
-
-#include <nlohmann/json_fwd.hpp>
 
 #include <string>
 #include <vector>
 
 namespace rockdem::workbench {
 
-// `result` is result.json as written; `images` the pictures in the folder to show, by name.
-std::string report_html(const Scenario& scenario, const nlohmann::json& result, const std::vector<std::string>& images);
+// `summary`: what the run measured; `images` the pictures in the folder to show, by name.
+std::string report_html(const Scenario& scenario, const RunSummary& summary, const std::vector<std::string>& images);
 
 // How a measure is shown in the report: "3.499 MPa", "4.82 GPa", "0.726 ‰", "23.6 %".
 std::string format_measure(const std::string& key, double value);

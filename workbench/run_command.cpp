@@ -9,8 +9,6 @@
 #include "scenario.h"
 #include "sweep.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <iostream>
 
@@ -22,39 +20,30 @@ namespace {
 
 std::string mpa(double pa) { return format_number(pa / 1e6, "%.4g MPa"); }
 
-void print_measures(const nlohmann::json& r, const std::string& indent) {
-    std::cout << indent << "peak " << mpa(r["peak_stress_pa"].get<double>()) << " at strain " << r["strain_at_peak"].get<double>();
-    if (r["young_modulus_pa"].is_number()) std::cout << ", modulus " << r["young_modulus_pa"].get<double>() / 1e9 << " GPa";
-    if (r.contains("poisson_ratio") && r["poisson_ratio"].is_number()) std::cout << ", Poisson " << r["poisson_ratio"].get<double>();
-    if (r["post_peak_drop_fraction"].is_number())
-        std::cout << ", sudden drop to " << r["post_peak_drop_fraction"].get<double>() * 100.0 << " % of peak";
+void print_measures(const Measures& m, const std::string& indent) {
+    std::cout << indent << "peak " << mpa(m.curve.peak_stress) << " at strain " << m.curve.strain_at_peak;
+    if (m.curve.young_modulus) std::cout << ", modulus " << *m.curve.young_modulus / 1e9 << " GPa";
+    if (m.poisson_ratio) std::cout << ", Poisson " << *m.poisson_ratio;
+    if (m.curve.drop_fraction) std::cout << ", sudden drop to " << *m.curve.drop_fraction * 100.0 << " % of peak";
     std::cout << "\n";
 }
 
-// A few lines from result.json: the measures, the first crack, the targets.
-void print_summary(const std::string& result_text) {
-    const nlohmann::json r = nlohmann::json::parse(result_text);
-    if (r.contains("curves")) {
-        for (const auto& c : r["curves"]) {
-            std::cout << "  p = " << mpa(c["normal_stress_pa"].get<double>()) << ": ";
-            print_measures(c, "");
-        }
-    } else {
-        print_measures(r, "  ");
+// A few lines of what the run measured: the measures, the first crack, the targets.
+void print_summary(const RunSummary& r) {
+    for (const ShearCurve& c : r.shear_curves) {
+        std::cout << "  p = " << mpa(c.normal_stress) << ": ";
+        print_measures(c.measures, "");
     }
-    if (r.contains("first_crack") && r["first_crack"].is_object()) {
-        const auto& c = r["first_crack"];
+    if (r.shear_curves.empty()) print_measures(r.measures, "  ");
+    if (const std::optional<FirstCrack>& c = r.first_crack)
         std::printf("  first crack: in %s between rows %d and %d at strain %.4g; %lld contacts broken in tension, %lld in shear\n",
-                    c["mode"].get<std::string>().c_str(), c["between_rows"][0].get<int>(), c["between_rows"][1].get<int>(),
-                    c["strain"].get<double>(), r["broken_tension"].get<long long>(), r["broken_shear"].get<long long>());
-    }
-    if (r.contains("disks") && r["disks"].get<long long>() > 2)
-        std::printf("  %lld disks, %lld contacts, %lld steps, %.3g s\n", r["disks"].get<long long>(),
-                    r["contacts"].get<long long>(), r["steps"].get<long long>(), r["wall_time_s"].get<double>());
-    for (const auto& [key, t] : r["targets"].items()) {
-        if (!t["error_pct"].is_number()) continue;
-        std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), t["measured"].get<double>(),
-                    t["target"].get<double>(), t["error_pct"].get<double>());
+                    c->tension ? "tension" : "shear", c->lower_row, c->lower_row + 1, c->strain, static_cast<long long>(*r.measures.broken_tension),
+                    static_cast<long long>(*r.measures.broken_shear));
+    if (r.disks > 2)
+        std::printf("  %zu disks, %zu contacts, %lld steps, %.3g s\n", r.disks, r.contacts, static_cast<long long>(r.steps), r.wall_time_s);
+    for (const auto& [key, t] : r.targets) {
+        if (!t.error_pct) continue;
+        std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), *t.measured, t.target, *t.error_pct);
     }
 }
 
@@ -63,7 +52,7 @@ void print_summary(const std::string& result_text) {
 int checkpointed_run(const Scenario& scenario, const fs::path& folder, bool quiet, const RunControl& control) {
     const InterruptHandlers handlers;
     const RunOutcome outcome = run_into(scenario, folder, quiet, control);
-    if (!quiet) print_summary(outcome.result);
+    if (!quiet) print_summary(outcome.summary);
     if (outcome.interrupted)
         std::cerr << "rockdem: interrupted: the run so far is in " << folder.string() << "; rockdem resume " << folder.string()
                   << " continues it\n";

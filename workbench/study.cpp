@@ -70,31 +70,30 @@ double StudyPoint::score(const Study& study) const {
     return std::max(std::abs(modulus_error_pct()) / study.modulus_tolerance_pct, std::abs(peak_error_pct()) / study.peak_tolerance_pct);
 }
 
-StudyPoint study_point(const std::vector<std::string>& values, const json& r) {
+StudyPoint study_point(const std::vector<std::string>& values, const RunSummary& r) {
     StudyPoint p;
     p.values = values;
-    const auto number = [](const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0; };
-    p.modulus = number(r, "young_modulus_pa");
-    p.peak = number(r, "peak_stress_pa");
-    p.coordination = number(r, "coordination_number");
-    if (r.contains("statistics")) {
-        p.modulus_sd = r["statistics"]["young_modulus_pa"]["standard_deviation"].get<double>();
-        p.peak_sd = r["statistics"]["peak_stress_pa"]["standard_deviation"].get<double>();
+    p.modulus = r.measures.value("young_modulus_pa").value_or(0.0);
+    p.peak = r.measures.curve.peak_stress;
+    p.coordination = r.measures.coordination_number.value_or(0.0);
+    if (!r.statistics.empty()) {
+        p.modulus_sd = r.statistics.at("young_modulus_pa").deviation;
+        p.peak_sd = r.statistics.at("peak_stress_pa").deviation;
     }
-    const json configurations = r.contains("configurations") ? r["configurations"] : json::array({r});
+    const std::vector<Measures> configurations = r.configurations.empty() ? std::vector<Measures>{r.measures} : r.configurations;
     p.configurations = configurations.size();
-    for (const json& c : configurations) {
+    const auto mean = [&](const std::optional<std::int64_t> Measures::*count) {
         const double share = 1.0 / double(configurations.size());
-        if (c.contains("bonds")) {
-            p.bonds_gained += share * c["bonds"]["gained"].get<double>();
-            p.bonds_lost += share * c["bonds"]["lost"].get<double>();
-        }
-        p.broken_tension += share * number(c, "broken_tension");
-        p.broken_shear += share * number(c, "broken_shear");
-    }
-    const json& targets = r["targets"];
-    if (targets.contains("young_modulus_pa")) p.modulus_target = targets["young_modulus_pa"]["target"].get<double>();
-    if (targets.contains("peak_stress_pa")) p.peak_target = targets["peak_stress_pa"]["target"].get<double>();
+        double sum = 0.0;
+        for (const Measures& c : configurations) sum += share * double((c.*count).value_or(0));
+        return sum;
+    };
+    p.bonds_gained = mean(&Measures::bonds_gained);
+    p.bonds_lost = mean(&Measures::bonds_lost);
+    p.broken_tension = mean(&Measures::broken_tension);
+    p.broken_shear = mean(&Measures::broken_shear);
+    if (const auto t = r.targets.find("young_modulus_pa"); t != r.targets.end()) p.modulus_target = t->second.target;
+    if (const auto t = r.targets.find("peak_stress_pa"); t != r.targets.end()) p.peak_target = t->second.target;
     return p;
 }
 
@@ -187,7 +186,7 @@ StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMem
         const auto starting = [&](std::size_t m) {
             if (!quiet) std::cout << "  case " << k << ", point " << m + 1 << " of " << members[k].size() << ": " << members[k][m].label << std::endl;
         };
-        const std::vector<json> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true, starting);
+        const std::vector<RunSummary> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true, starting);
         std::vector<StudyPoint> case_points;
         for (std::size_t m = 0; m < results.size(); ++m) case_points.push_back(study_point(members[k][m].values, results[m]));
         points.push_back(std::move(case_points));

@@ -32,7 +32,7 @@ struct Study {
 // applied to every run after the study's own.
 Study load_study(const std::string& file, const std::vector<Assignment>& changes = {});
 
-// One grid point of one case, from its result.json (means over the configurations).
+// One grid point of one case, from what its run measured (means over the configurations).
 struct StudyPoint {
     std::vector<std::string> values;  // one per axis
     std::size_t configurations = 1;
@@ -44,7 +44,7 @@ struct StudyPoint {
     // max(|E error| / its tolerance, |peak error| / its tolerance): ≤ 1 reproduces.
     double score(const Study& study) const;
 };
-StudyPoint study_point(const std::vector<std::string>& values, const nlohmann::json& result);
+StudyPoint study_point(const std::vector<std::string>& values, const RunSummary& result);
 
 struct StudyResult {
     std::vector<std::vector<StudyPoint>> points;  // [case][grid point]

@@ -42,19 +42,19 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
         if (!control.folder.empty()) write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
         const AssemblyRun run = run_assembly(scenario, observer, control);
         outcome.interrupted = run.interrupted;
-        outcome.result = write_assembly_outputs(scenario, run, folder);
+        outcome.summary = write_assembly_outputs(scenario, run, folder);
         if (!run.interrupted && !control.folder.empty()) fs::remove(folder / checkpoint_file_name);
         for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(r.strain, r.stress);
     } else {
         const MicroRun run = run_micro(scenario);
-        outcome.result = write_micro_outputs(scenario, run, folder);
+        outcome.summary = write_micro_outputs(scenario, run, folder);
         for (const sim::MicroRow& r : run.curves.front().rows) add_point(r.strain, r.stress);
     }
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;
     for (const char* name : {"curve.png", "post_peak.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
         if (fs::exists(folder / name)) images.push_back(name);
-    write_file_atomically(folder / "report.html", report_html(scenario, nlohmann::json::parse(outcome.result), images));
+    write_file_atomically(folder / "report.html", report_html(scenario, outcome.summary, images));
     return outcome;
 }
 
@@ -100,10 +100,9 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
     return members;
 }
 
-std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
-                                      const std::vector<SweepMember>& members, const fs::path& folder, bool quiet,
-                                      const std::function<void(std::size_t member)>& starting) {
-    std::vector<nlohmann::json> results;
+std::vector<RunSummary> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes, const std::vector<SweepMember>& members,
+                                  const fs::path& folder, bool quiet, const std::function<void(std::size_t member)>& starting) {
+    std::vector<RunSummary> results;
     std::string combined = "member,strain,stress_pa\n";
     std::string summary = "member,label";
     for (const SweepAxis& axis : axes) summary += "," + axis.path;
@@ -121,28 +120,30 @@ std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<Sw
         if (!quiet) std::cout << "running " << name << ": " << members[m].label << std::endl;
         fs::create_directories(folder / name);
         RunOutcome outcome = run_into(members[m].scenario, folder / name, quiet);
-        const nlohmann::json r = nlohmann::json::parse(outcome.result);
+        const RunSummary& r = outcome.summary;
         const double sign = loading_sign(base);
         for (std::size_t k = 0; k < outcome.curve.x.size(); ++k)
             combined += std::to_string(m) + "," + format_number(sign * outcome.curve.x[k] * 1e-3) + "," + format_number(sign * outcome.curve.y[k] * 1e6) + "\n";
-        const auto value = [&](const char* key) { return r.contains(key) && r[key].is_number() ? format_number(r[key].get<double>()) : std::string(); };
-        const auto deviation = [&](const char* key) {
-            return r.contains("statistics") ? format_number(r["statistics"][key]["standard_deviation"].get<double>()) : std::string("0");
+        const auto value = [&](const char* key) {
+            const std::optional<double> v = r.measures.value(key);
+            return v ? format_number(*v) : std::string();
+        };
+        const auto deviation = [&](const char* key) { return r.statistics.empty() ? std::string("0") : format_number(r.statistics.at(key).deviation); };
+        const auto measure = [&](const char* key, const char* none) {
+            const std::optional<double> v = r.measures.value(key);
+            return v ? format_measure(key, *v) : std::string(none);
         };
         summary += std::to_string(m) + ",\"" + members[m].label + "\"";
         for (const std::string& v : members[m].values) summary += "," + v;
         summary += "," + value("young_modulus_pa") + "," + value("peak_stress_pa") + "," + value("strain_at_peak") + "," +
-                   value("post_peak_drop_fraction") + "," + std::to_string(r.contains("configurations") ? r["configurations"].size() : 1) +
+                   value("post_peak_drop_fraction") + "," + std::to_string(std::max<std::size_t>(1, r.configurations.size())) +
                    "," + deviation("young_modulus_pa") + "," + deviation("peak_stress_pa") + "," + value("coordination_number") + "\n";
         outcome.curve.label = members[m].label;
         outcome.curve.color = render::series_color(m);
         plot.series.push_back(outcome.curve);
         rows += "<tr><td><a href=\"" + name + "/report.html\">" + name + "</a></td><td>" + members[m].label + "</td><td>" +
-                (r["young_modulus_pa"].is_number() ? format_measure("young_modulus_pa", r["young_modulus_pa"].get<double>()) : "") +
-                "</td><td>" + format_measure("peak_stress_pa", r["peak_stress_pa"].get<double>()) + "</td><td>" +
-                format_measure("strain_at_peak", r["strain_at_peak"].get<double>()) + "</td><td>" +
-                (r["post_peak_drop_fraction"].is_number() ? format_measure("post_peak_drop_fraction", r["post_peak_drop_fraction"].get<double>()) : "—") +
-                "</td></tr>\n";
+                measure("young_modulus_pa", "") + "</td><td>" + measure("peak_stress_pa", "") + "</td><td>" + measure("strain_at_peak", "") +
+                "</td><td>" + measure("post_peak_drop_fraction", "—") + "</td></tr>\n";
         results.push_back(r);
     }
     write_file_atomically(folder / "sweep.csv", combined);

@@ -5,8 +5,6 @@
 #include "render/plot.h"
 #include "scenario.h"
 
-#include <nlohmann/json.hpp>
-
 #include "assembly_run.h"
 
 #include <filesystem>
@@ -19,7 +17,7 @@ namespace rockdem::workbench {
 // One run into `folder`: outputs, report, and the curve in the loading sense for a family plot;
 // `control` checkpoints an assembly run, stops it when interrupted, or resumes it.
 struct RunOutcome {
-    std::string result;  // result.json
+    RunSummary summary;  // what result.json holds, typed
     render::Series curve;
     bool interrupted = false;
 };
@@ -45,8 +43,8 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
                                        const std::vector<Assignment>& changes);
 
 // Runs every member into folder/member_N/ and writes summary.csv, sweep.csv, family.png and
-// report.html there; returns each member's result.json. `starting` hears of each member first.
-std::vector<nlohmann::json> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
+// report.html there; returns what each member measured. `starting` hears of each member first.
+std::vector<RunSummary> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
                                       const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet,
                                       const std::function<void(std::size_t member)>& starting = {});
 

@@ -237,7 +237,7 @@ nlohmann::json scaling_json(const ScalingStudy& study) {
 
 namespace {
 
-nlohmann::json statistics_json(const Statistics& s) {
+nlohmann::json mean_sd_json(const Statistics& s) {
     return {{"mean", s.mean}, {"sd", s.deviation}, {"min", s.min}, {"max", s.max}};
 }
 
@@ -259,8 +259,8 @@ nlohmann::json stage_json(const PackingStage& stage, double micro_modulus, doubl
     nlohmann::json configurations = nlohmann::json::array();
     for (const AssemblyCurve& c : stage.run.configurations)
         configurations.push_back({{"young_modulus_pa", *c.metrics.young_modulus}, {"peak_stress_pa", c.metrics.peak_stress}});
-    return {{"young_modulus_pa", statistics_json(stage.modulus)},
-            {"peak_stress_pa", statistics_json(stage.peak)},
+    return {{"young_modulus_pa", mean_sd_json(stage.modulus)},
+            {"peak_stress_pa", mean_sd_json(stage.peak)},
             {"modulus_error_pct", 100.0 * (stage.modulus.mean / micro_modulus - 1.0)},
             {"peak_error_pct", 100.0 * (stage.peak.mean / micro_peak - 1.0)},
             {"configurations", configurations},

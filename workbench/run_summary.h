@@ -1,0 +1,116 @@
+// What one run measured, typed: the printed summary, the report, sweeps and studies read it,
+// and result.json is written from it (with the run's details) at the output edge
+// (architecture.md, "Data flow of one run").
+#pragma once
+
+#include "scenario.h"
+#include "sim/curve_metrics.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+// The measures of one curve, in the loading sense (magnitudes).
+struct Measures {
+    sim::CurveMetrics curve;
+    std::optional<double> poisson_ratio;                       // packings
+    std::optional<double> coordination_number;                 // packings
+    std::optional<std::int64_t> broken_tension, broken_shear;  // packings: contacts broken by the end
+    std::optional<std::int64_t> bonds_gained, bonds_lost;      // packings: against the unperturbed lattice
+
+    // By result.json key (target_keys() and poisson_ratio, coordination_number, broken_tension,
+    // broken_shear); none where the measure has no value or is not one of this run's.
+    std::optional<double> value(const std::string& key) const;
+};
+
+// result.json keys measured over several configurations, with their spread.
+const std::vector<std::string>& statistics_keys();
+
+// Mean, sample standard deviation and range of one measure over a packing's configurations.
+struct Statistics {
+    double mean = 0, deviation = 0, min = 0, max = 0;
+    std::size_t count = 0;  // values it is taken over
+};
+Statistics statistics(const std::vector<double>& values);
+
+struct FirstCrack {
+    std::int64_t step = 0;
+    double strain = 0.0;     // loading sense
+    double x = 0.0, y = 0.0; // m
+    std::int32_t lower_row = 0;  // between this row and the next
+    bool tension = true;     // else shear
+};
+
+struct TargetCheck {
+    double target = 0.0;
+    std::optional<double> measured, error_pct;
+};
+
+struct Provenance {
+    std::string rockdem_version, git_commit, preset_file, preset_hash, machine;
+    int threads = 1;
+};
+
+// solver.compare: configuration 0 by the other solver, and this preset's solver over it.
+struct SolverComparison {
+    std::string solver;
+    Measures other;
+    double wall_time_s = 0.0, wall_time_ratio = 0.0, peak_stress_ratio = 0.0;
+    std::optional<double> young_modulus_ratio;
+    double max_pre_peak_difference_pct = 0.0;
+};
+
+// output.post_peak_branches: each branch against the micromodel of the square packing's law.
+struct BranchMeasures {
+    std::string solver;
+    double peak_stress = 0.0, final_fraction = 0.0, max_difference_to_micromodel_pct = 0.0;
+    std::optional<double> drop_fraction;
+    std::int64_t broken_tension = 0;
+};
+struct PostPeakBranches {
+    std::map<std::string, BranchMeasures> branches;  // "homogeneous", "localized"
+    double micromodel_peak_stress = 0.0;
+    std::optional<double> micromodel_drop_fraction;
+};
+
+struct ShearCurve {
+    double normal_stress = 0.0;  // p, Pa
+    Measures measures;
+};
+
+struct RunSummary {
+    // Configuration 0's measures; with several configurations the statistics_keys() are their means.
+    Measures measures;
+    std::vector<Measures> configurations;     // packings: each configuration's
+    std::map<std::string, Statistics> statistics; // several configurations: by result.json key
+    std::vector<ShearCurve> shear_curves;     // micromodel shear: one per p
+    std::optional<FirstCrack> first_crack;    // configuration 0's
+    std::size_t disks = 2, contacts = 1;
+    std::int64_t steps = 0;
+    double wall_time_s = 0.0;
+    std::optional<double> time_step_s;        // explicit packings
+    std::map<std::string, TargetCheck> targets;  // the preset's targets against the measures
+    std::optional<SolverComparison> comparison;
+    std::optional<PostPeakBranches> post_peak_branches;
+    bool interrupted = false;
+    std::string resume_with;                  // interrupted: the command that continues the run
+    Provenance provenance;
+};
+
+// The measures of a curve's metrics alone (the micromodel's).
+Measures curve_measures(const sim::CurveMetrics& metrics);
+
+// The preset's targets against `measures`, and where and how the run ran: filled in `summary`.
+void check_targets_and_provenance(RunSummary& summary, const Scenario& scenario, int threads);
+
+// result.json pieces every run writes: targets, targets_source, provenance and the preset.
+void add_targets_and_provenance(nlohmann::json& result, const RunSummary& summary, const Scenario& scenario);
+nlohmann::json statistics_json(const Statistics& s);  // mean, standard_deviation, min, max, count
+
+}  // namespace rockdem::workbench

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace rockdem::sim {
 
@@ -88,15 +91,30 @@ public:
             if (to_limit > 1e-9 * increment && to_limit < step) step = to_limit;
             const double d = sign * step * length_;
             shear ? displace(0.0, d) : displace(d, 0.0);
+            check_progress(current, shear ? state_.tangential_strain : state_.normal_strain);
         }
+    }
+
+    // Every step must move the controlled strain and keep the state finite: a step lost to
+    // rounding, or an overflow, would otherwise repeat for ever.
+    void check_progress(double before, double after) const {
+        const MicroRow& r = rows_.back();
+        const bool finite = std::isfinite(r.strain) && std::isfinite(r.stress) && std::isfinite(r.normal_stress) && std::isfinite(r.tangential_stress);
+        if (finite && after != before) return;
+        char at[160];
+        std::snprintf(at, sizeof at, " at step %lld (strain %.6g, stress %.6g Pa)", static_cast<long long>(step_), r.strain, r.stress);
+        throw std::runtime_error(std::string("the micromodel ") + (finite ? "made no progress" : "went non-finite") + at +
+                                 ": a parameter is extreme for the contact (radius, moduli, strain_increment); see rockdem parameters");
     }
 
     // Elastic unloading to zero force: ε = ε^p exactly in the last step.
     void unload_to_zero_force() {
         const double du = protocol_.strain_increment * length_;
         while (state_.normal_stress > 0.0) {
+            const double before = state_.normal_strain;
             const double to_zero = (state_.normal_strain - state_.normal_plastic_strain) * length_;
             displace(-std::min(du, to_zero), 0.0);
+            check_progress(before, state_.normal_strain);
         }
     }
 

@@ -95,7 +95,7 @@ void run_fields(Stream& s, S& state) {
       p.controlled, p.last_increment, p.last_force, p.limit_fraction, i.factorizations, i.evaluations, i.softening_contacts);
     search_fields(s, i.search);
     auto& t = state.test;
-    s(t.running, t.below_since, t.path_length);
+    s(t.running, t.below_since, t.path_length, t.still_since);
     result_fields(s, t.result);
 }
 

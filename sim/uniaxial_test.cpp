@@ -173,11 +173,16 @@ bool UniaxialTest::step() {
                        std::abs(s_.running.stress) < protocol_.stop_fraction * std::abs(s_.result.peak.stress);
     s_.below_since = below ? (s_.below_since < 0 ? step : s_.below_since) : -1;
 
+    const bool still = implicit_ && s_.running.strain == strain_before;
+    s_.still_since = still ? (s_.still_since < 0 ? step : s_.still_since) : -1;
+
     const std::int32_t bad = implicit_ || step % 64 == 0 || broke ? first_non_finite_disk(a_.disks) : -1;
     std::string stop;
     if (bad >= 0) {
         s_.result.non_finite_disk = bad;
         stop = "non-finite state";
+    } else if (s_.still_since >= 0 && step - s_.still_since >= no_progress_steps) {
+        stop = no_progress;
     } else if (std::abs(s_.running.strain) >= protocol_.max_strain) {
         stop = "max_strain";
     } else if (s_.below_since >= 0 && (implicit_ || step - s_.below_since >= protocol_.stop_hold_steps)) {

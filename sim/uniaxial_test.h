@@ -59,9 +59,14 @@ struct UniaxialResult {
     std::int64_t steps = 0;
     double time_step = 0.0;          // s (explicit)
     std::int64_t newton_iterations = 0, factorizations = 0, evaluations = 0, relaxation_steps = 0;  // implicit
-    std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", …
+    std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", no_progress, …
     std::int32_t non_finite_disk = -1;
 };
+
+// An implicit test that leaves the strain where it was for this many load steps in a row
+// stops, with this as its reason: a path the controller cannot follow on, not a run to spin.
+inline constexpr std::int64_t no_progress_steps = 1000;
+inline constexpr const char* no_progress = "no progress: 1000 load steps in a row left the strain where it was";
 
 struct SpecimenFrame {
     double width = 0.0;   // L, m
@@ -85,6 +90,7 @@ struct TestState {
     MacroRow running;               // cumulative counts and the light measures of every step
     std::int64_t below_since = -1;  // first step of the current run below stop_fraction past the peak
     double path_length = 0.0;       // implicit: Σ |Δε| of the load steps
+    std::int64_t still_since = -1;  // implicit: first load step of the current run that left the strain where it was
     UniaxialResult result;          // rows so far
 };
 

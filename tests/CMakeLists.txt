@@ -88,7 +88,7 @@ add_test(NAME cli_calibrate_refuses_bad_curve
 add_test(NAME cli_refuses_bad_set
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-micro-traction.json;--out;${test_out}/refused;--set;material.tension.b4=x"
-                 "-DEXPECT=--set material.tension.b4=x: material.tension.b4: expected a finite number, found the string \"x\""
+                 "-DEXPECT=--set material.tension.b4=x: material.tension.b4: expected a number in [-1e+06, 1e+06], found the string \"x\""
                  -DOUT=${test_out}/refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_refuses_missing_file
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=run;no-such.json;--out;${test_out}/missing"

@@ -52,6 +52,22 @@ double step_dependence(const std::string& name, double sign) {
 
 TEST_SUITE_BEGIN("physics");
 
+TEST_CASE("the micromodel stops with a diagnosis where a step cannot move it – never spins (issue 19's radius 1e200)") {
+    // Below the registry's ranges (rockdem refuses radius 1e200): sim itself must not hang.
+    const workbench::Scenario s = preset("akiyoshi-marble-micro-compression");
+    sim::MicroSpecimen huge;
+    huge.radius_i = huge.radius_j = 1e200;
+    huge.thickness = s.specimen.thickness;
+    try {
+        sim::run_micromodel(s.material.contact, huge, s.test.protocol);
+        FAIL("ran");
+    } catch (const std::runtime_error& e) {
+        const std::string message = e.what();
+        MESSAGE(message);
+        CHECK((message.find("made no progress") != std::string::npos || message.find("went non-finite") != std::string::npos));
+    }
+}
+
 TEST_CASE("Kimachi micro traction: peak 3.5 MPa – sudden drop to 20 % of peak") {
     const auto c = run("kimachi-sandstone-micro-traction").curves.front();
     CHECK(c.metrics.peak_stress == doctest::Approx(3.5e6).epsilon(0.005));

@@ -179,12 +179,12 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
     const std::string good = preset_text("kimachi-sandstone-micro-traction");
     REQUIRE(refusal(good).empty());
     const BadInput cases[] = {
-        {{"material.normal_modulus=-4.9e9"}, "--set material.normal_modulus=-4.9e9: material.normal_modulus: expected a number > 0 Pa, found -4.9e+09"},
-        {{"material.normal_modulus=\"stiff\""}, "material.normal_modulus: expected a number > 0 Pa, found the string \"stiff\""},
-        {{"material.tension.b4=null"}, "material.tension.b4: expected a finite number, found null"},
+        {{"material.normal_modulus=-4.9e9"}, "--set material.normal_modulus=-4.9e9: material.normal_modulus: expected a number in [1000, 1e+14] Pa, found -4.9e+09"},
+        {{"material.normal_modulus=\"stiff\""}, "material.normal_modulus: expected a number in [1000, 1e+14] Pa, found the string \"stiff\""},
+        {{"material.tension.b4=null"}, "material.tension.b4: expected a number in [-1e+06, 1e+06], found null"},
         {{"material.tension.b5=0"}, "material.tension.b5: expected a number > 0 when b1 ≠ 0 and b4 < 1"},
         {{"material.friction=12"}, "material.friction: expected a number in [0, 10], found 12"},
-        {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number > 0 m, found 0"},
+        {{"material.normal_cutoff=0"}, "material.normal_cutoff: expected a number in [1e-15, 1] m, found 0"},
         {{"material.tension.strenght=3e6"}, "--set material.tension.strenght=3e6: material.tension.strenght: unknown parameter (did you mean \"material.tension.strength\"?); `rockdem parameters` lists them"},
         {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", \"random\", found \"sqare\" (did you mean \"square\"?)"},
         {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
@@ -203,7 +203,7 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
         {{"material.rock.name=x"}, "--set material.rock.name=x: material.rock.name: unknown parameter (did you mean \"material.rock\"?)"},
         {{"material.tension"}, "--set material.tension: expected PATH=VALUE"},
         {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"test.max_strain\":0.1}}]}]"}, "test.families[0].members[0].set.test.max_strain: a family varies the material or specimen, not the test"},
-        {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"material.normal_modulus\":-1}}]}]"}, "bad.json (family \"b2\", member \"x\"): material.normal_modulus: expected a number > 0 Pa, found -1"},
+        {{"test.families=[{\"name\":\"b2\",\"members\":[{\"label\":\"x\",\"set\":{\"material.normal_modulus\":-1}}]}]"}, "bad.json (family \"b2\", member \"x\"): material.normal_modulus: expected a number in [1000, 1e+14] Pa, found -1"},
     };
     check_refusals(good, cases);
 }
@@ -227,7 +227,7 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"test.post_peak=homogeneous"}, "test.post_peak: \"homogeneous\" needs solver.kind \"implicit\""},
         {{"output.post_peak_branches=true", "specimen.kind=hexagonal"}, "output.post_peak_branches: expected false unless the specimen is a square packing"},
         {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", found \"shear\""},
-        {{"test.strain_rate=-1"}, "test.strain_rate: expected a number > 0 1/s, found -1"},
+        {{"test.strain_rate=-1"}, "test.strain_rate: expected a number in [1e-12, 10000] 1/s, found -1"},
         {{"test.affine_start=1"}, "test.affine_start: expected true or false, found the number 1"},
         {{"specimen.seed=3"}, "specimen.seed: unknown field"},
         {{"output.frames=30"}, "output.frames: expected a multiple of output.record_every (20: frames are drawn at recorded steps), found 30"},

@@ -467,6 +467,11 @@ RunSummary write_assembly_outputs(const Scenario& scenario, const AssemblyRun& r
     RunSummary summary = summarize(scenario, run);
     write_file_atomically(folder / "result.json", assembly_result_json(scenario, run, summary));
     for (const AssemblyCurve& c : run.configurations) {
+        if (c.result.stopped_because == sim::no_progress)
+            throw std::runtime_error("the run stopped at step " + std::to_string(c.result.steps) + " with " + sim::no_progress +
+                                     " (strain " + format_number(c.result.rows.back().strain, "%.6g") +
+                                     "): a path the implicit solver cannot follow; try solver.kind explicit. What was recorded is in " +
+                                     folder.string());
         if (c.result.non_finite_disk < 0) continue;
         throw std::runtime_error("the run went non-finite at step " + std::to_string(c.result.steps) + " (disk " +
                                  std::to_string(c.result.non_finite_disk) +

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* magic = "RDMCKPT";
-constexpr std::uint32_t format_version = 1;
+constexpr std::uint32_t format_version = 2;  // 2: TestState::still_since
 
 void write_curve(sim::ByteWriter& out, const AssemblyCurve& c) {
     sim::write(out, c.result);

@@ -35,6 +35,13 @@ Parameter numbers(std::string path, Range range, std::string help) {
 Range above(double lo, double hi, const char* unit) { return {lo, hi, true, false, unit}; }
 Range below(double lo, double hi, const char* unit) { return {lo, hi, false, true, unit}; }
 
+// Physical ranges (presets/README.md, "Ranges"): wide enough for any rock and any laboratory,
+// narrow enough that no product of them (forces σ ℓ t, masses ρ π R² t, stiffnesses E t, the
+// time step) overflows or underflows a double. A strength of 1e12 Pa stands for "never breaks".
+const Range stress_range = Range::between(0.0, 1e12, "Pa");
+const Range modulus_range = Range::between(1e3, 1e14, "Pa");
+const Range length_range = Range::between(1e-7, 10.0, "m");
+
 Value assembly_only(const Scenario& s, double v) { return s.specimen.is_assembly() ? Value(v) : std::nullopt; }
 Value for_kinds(const Scenario& s, std::initializer_list<SpecimenKind> kinds, double v) {
     return std::find(kinds.begin(), kinds.end(), s.specimen.kind) != kinds.end() ? Value(v) : std::nullopt;
@@ -50,11 +57,13 @@ Value plastic_coefficient(const Scenario& s) {
 template <sim::PlasticFunction sim::ContactParams::*branch>
 void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name) {
     const std::string of = " of " + name + "'s H(α) = b1 (α + b5)^b4 + b2 α + b3";
-    list.push_back(number(block + ".b1", Range::any("Pa"), "b1" + of, plastic_coefficient<branch, &sim::PlasticFunction::b1>));
-    list.push_back(number(block + ".b2", Range::any("Pa"), "b2" + of + " (Pa per unit plastic strain)", plastic_coefficient<branch, &sim::PlasticFunction::b2>));
-    list.push_back(number(block + ".b3", Range::any("Pa"), "b3" + of, plastic_coefficient<branch, &sim::PlasticFunction::b3>));
-    list.push_back(number(block + ".b4", Range::any(""), "exponent b4" + of, plastic_coefficient<branch, &sim::PlasticFunction::b4>));
-    list.push_back(number(block + ".b5", Range::any(""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1",
+    list.push_back(number(block + ".b1", Range::between(-1e12, 1e12, "Pa"), "b1" + of, plastic_coefficient<branch, &sim::PlasticFunction::b1>));
+    list.push_back(number(block + ".b2", Range::between(-1e16, 1e16, "Pa"), "b2" + of + " (Pa per unit plastic strain)",
+                          plastic_coefficient<branch, &sim::PlasticFunction::b2>));
+    list.push_back(number(block + ".b3", Range::between(-1e12, 1e12, "Pa"), "b3" + of, plastic_coefficient<branch, &sim::PlasticFunction::b3>));
+    list.push_back(number(block + ".b4", Range::between(-1e6, 1e6, ""), "exponent b4" + of + "; b1 (α + b5)^b4 must be finite at α = 0 and 1",
+                          plastic_coefficient<branch, &sim::PlasticFunction::b4>));
+    list.push_back(number(block + ".b5", Range::between(-1e3, 1e3, ""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1",
                           plastic_coefficient<branch, &sim::PlasticFunction::b5>));
 }
 
@@ -65,33 +74,33 @@ std::vector<Parameter> make_parameters() {
     p.push_back(text("source", "where its numbers come from"));
 
     p.push_back(text("material.rock", "the rock's name, for the reports"));
-    p.push_back(number("material.density", Range::positive("kg/m³"), "the disks' density",
+    p.push_back(number("material.density", Range::between(100.0, 30000.0, "kg/m³"), "the disks' density",
                        [](const Scenario& s) -> Value { return s.material.density; }));
-    p.push_back(number("material.normal_modulus", Range::positive("Pa"), "E_n, the contact element's normal modulus",
+    p.push_back(number("material.normal_modulus", modulus_range, "E_n, the contact element's normal modulus",
                        [](const Scenario& s) -> Value { return s.material.contact.normal_modulus; }));
-    p.push_back(number("material.tangential_modulus", Range::positive("Pa"), "E_t, the contact element's tangential modulus",
+    p.push_back(number("material.tangential_modulus", modulus_range, "E_t, the contact element's tangential modulus",
                        [](const Scenario& s) -> Value { return s.material.contact.tangential_modulus; }));
-    p.push_back(number("material.tension.strength", Range::non_negative("Pa"), "σ_T, the contact's tension strength",
+    p.push_back(number("material.tension.strength", stress_range, "σ_T, the contact's tension strength",
                        [](const Scenario& s) -> Value { return s.material.contact.tension_strength; }));
     add_plastic_function<&sim::ContactParams::tension>(p, "material.tension", "tension");
-    p.push_back(number("material.compression.strength", Range::non_negative("Pa"), "σ_C, the contact's compression strength",
+    p.push_back(number("material.compression.strength", stress_range, "σ_C, the contact's compression strength",
                        [](const Scenario& s) -> Value { return s.material.contact.compression_strength; }));
     add_plastic_function<&sim::ContactParams::compression>(p, "material.compression", "compression");
     add_plastic_function<&sim::ContactParams::shear>(p, "material.shear", "shear");
-    p.push_back(number("material.cohesion", Range::non_negative("Pa"), "c in the shear limit ñ(p) = η (c + p)",
+    p.push_back(number("material.cohesion", stress_range, "c in the shear limit ñ(p) = η (c + p)",
                        [](const Scenario& s) -> Value { return s.material.contact.cohesion; }));
     p.push_back(number("material.friction", Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken",
                        [](const Scenario& s) -> Value { return s.material.contact.friction; }));
     p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3); default compression_only"));
-    p.push_back(number("material.normal_cutoff", Range::positive("m"), "g_n,crit: the opening at which a bond breaks in tension",
+    p.push_back(number("material.normal_cutoff", Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension",
                        [](const Scenario& s) -> Value { return s.material.contact.normal_cutoff; }));
-    p.push_back(number("material.tangential_cutoff", Range::positive("m"), "g_t,crit: the slip at which a bond breaks in shear",
+    p.push_back(number("material.tangential_cutoff", Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear",
                        [](const Scenario& s) -> Value { return s.material.contact.tangential_cutoff; }));
 
     p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing"));
-    p.push_back(number("specimen.radius", Range::positive("m"), "R, the disks' (mean) radius",
+    p.push_back(number("specimen.radius", length_range, "R, the disks' (mean) radius",
                        [](const Scenario& s) -> Value { return s.specimen.radius; }));
-    p.push_back(number("specimen.thickness", Range::positive("m"), "t, the out-of-plane thickness",
+    p.push_back(number("specimen.thickness", Range::between(1e-7, 100.0, "m"), "t, the out-of-plane thickness",
                        [](const Scenario& s) -> Value { return s.specimen.thickness; }));
     p.push_back(integer("specimen.columns", 2, 2000, "packings: disks across",
                         [](const Scenario& s) { return assembly_only(s, s.specimen.columns); }));
@@ -115,7 +124,7 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) { return for_kinds(s, {SpecimenKind::random}, s.specimen.radius_spread); }));
 
     p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction or compression)"));
-    p.push_back(number("test.strain_rate", Range::positive("1/s"), "the imposed strain rate (the micromodel's pseudo-time)",
+    p.push_back(number("test.strain_rate", Range::between(1e-12, 1e4, "1/s"), "the imposed strain rate (the micromodel's pseudo-time)",
                        [](const Scenario& s) -> Value { return s.test.strain_rate; }));
     p.push_back(number("test.max_strain", above(0.0, 1.0, ""), "the strain magnitude at which the test ends",
                        [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? s.test.uniaxial.max_strain : s.test.protocol.max_strain; }));
@@ -136,7 +145,7 @@ std::vector<Parameter> make_parameters() {
     p.push_back(number("test.strain_increment", above(0.0, 1e-2, ""), "micromodel: the strain step",
                        [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? std::nullopt : Value(s.test.protocol.strain_increment); }));
     p.push_back(numbers("test.unload_at_strains", {0.0, 1.0, true, true, ""}, "cyclic_traction: increasing strains at which to unload, below max_strain"));
-    p.push_back(numbers("test.normal_stresses", Range::non_negative("Pa"), "shear: the normal stresses p of the family, below the compression strength"));
+    p.push_back(numbers("test.normal_stresses", stress_range, "shear: the normal stresses p of the family, below the compression strength"));
 
     p.push_back({"test.families", ParameterType::families, {}, {}, "sensitivity families (micromodel, paper §3): members that set material or specimen numbers", nullptr});
 

@@ -25,6 +25,7 @@ std::vector<fs::path> preset_files(const std::string& dir) {
 int validate_command(const ValidateOptions& options) {
     const Scenario scenario = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
     std::cout << options.preset << ": valid (" << scenario.name << ")\n";
+    for (const std::string& warning : scenario.warnings) std::cerr << "rockdem: warning: " << options.preset << ": " << warning << "\n";
     return 0;
 }
 

@@ -76,6 +76,7 @@ std::string format_measure(const std::string& key, double value) {
 std::string report_html(const Scenario& s, const RunSummary& r, const std::vector<std::string>& images) {
     std::string html = html_page_start(s.name, s.material.rock + ": " + kind_name(s.test.kind) + " (" + kind_name(s.specimen.kind) + ")");
     html += "<p><b>" + html_escape(s.name) + "</b> — " + html_escape(s.description) + "<br>Parameters: " + html_escape(s.source) + "</p>\n";
+    for (const std::string& warning : r.warnings) html += "<p class=\"bad\"><b>Warning</b>: " + html_escape(warning) + "</p>\n";
     if (r.interrupted)
         html += "<p class=\"bad\"><b>Interrupted</b> at step " + std::to_string(r.steps) + ": what follows is the run so far; <code>" +
                 html_escape(r.resume_with) + "</code> continues it from its checkpoint.</p>\n";

@@ -21,10 +21,11 @@ namespace {
 std::string mpa(double pa) { return format_number(pa / 1e6, "%.4g MPa"); }
 
 void print_measures(const Measures& m, const std::string& indent) {
-    std::cout << indent << "peak " << mpa(m.curve.peak_stress) << " at strain " << m.curve.strain_at_peak;
-    if (m.curve.young_modulus) std::cout << ", modulus " << *m.curve.young_modulus / 1e9 << " GPa";
-    if (m.poisson_ratio) std::cout << ", Poisson " << *m.poisson_ratio;
-    if (m.curve.drop_fraction) std::cout << ", sudden drop to " << *m.curve.drop_fraction * 100.0 << " % of peak";
+    const auto g = [](double v) { return format_number(v, "%.6g"); };  // the stream's default, −0 as 0
+    std::cout << indent << "peak " << mpa(m.curve.peak_stress) << " at strain " << g(m.curve.strain_at_peak);
+    if (m.curve.young_modulus) std::cout << ", modulus " << g(*m.curve.young_modulus / 1e9) << " GPa";
+    if (m.poisson_ratio) std::cout << ", Poisson " << g(*m.poisson_ratio);
+    if (m.curve.drop_fraction) std::cout << ", sudden drop to " << g(*m.curve.drop_fraction * 100.0) << " % of peak";
     std::cout << "\n";
 }
 
@@ -43,7 +44,7 @@ void print_summary(const RunSummary& r) {
         std::printf("  %zu disks, %zu contacts, %lld steps, %.3g s\n", r.disks, r.contacts, static_cast<long long>(r.steps), r.wall_time_s);
     for (const auto& [key, t] : r.targets) {
         if (!t.error_pct) continue;
-        std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), *t.measured, t.target, *t.error_pct);
+        std::printf("  %-24s measured %-12.5g target %-12.5g error %+.2f %%\n", key.c_str(), *t.measured + 0.0, t.target, *t.error_pct);
     }
 }
 

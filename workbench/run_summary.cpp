@@ -66,6 +66,7 @@ void check_targets_and_provenance(RunSummary& summary, const Scenario& scenario,
         if (t.measured && target != 0.0) t.error_pct = (*t.measured - target) / std::abs(target) * 100.0;
         summary.targets[key] = t;
     }
+    summary.warnings = scenario.warnings;
     char host[256] = "unknown";
     gethostname(host, sizeof host - 1);
     summary.provenance = {ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario.file, preset_hash(scenario.document_text()), host, threads};
@@ -81,6 +82,7 @@ void add_targets_and_provenance(json& result, const RunSummary& summary, const S
         targets[key] = {{"target", t.target}, {"measured", optional_number(t.measured)}, {"error_pct", optional_number(t.error_pct)}};
     result["targets"] = targets;
     result["targets_source"] = scenario.targets_source;
+    result["warnings"] = summary.warnings;
     const Provenance& p = summary.provenance;
     result["provenance"] = {
         {"rockdem_version", p.rockdem_version}, {"git_commit", p.git_commit}, {"preset_file", p.preset_file},

@@ -98,6 +98,7 @@ struct RunSummary {
     std::map<std::string, TargetCheck> targets;  // the preset's targets against the measures
     std::optional<SolverComparison> comparison;
     std::optional<PostPeakBranches> post_peak_branches;
+    std::vector<std::string> warnings;        // the preset's (Scenario::warnings)
     bool interrupted = false;
     std::string resume_with;                  // interrupted: the command that continues the run
     Provenance provenance;
@@ -109,7 +110,7 @@ Measures curve_measures(const sim::CurveMetrics& metrics);
 // The preset's targets against `measures`, and where and how the run ran: filled in `summary`.
 void check_targets_and_provenance(RunSummary& summary, const Scenario& scenario, int threads);
 
-// result.json pieces every run writes: targets, targets_source, provenance and the preset.
+// result.json pieces every run writes: targets, targets_source, warnings, provenance and the preset.
 void add_targets_and_provenance(nlohmann::json& result, const RunSummary& summary, const Scenario& scenario);
 nlohmann::json statistics_json(const Statistics& s);  // mean, standard_deviation, min, max, count
 

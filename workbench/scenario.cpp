@@ -2,6 +2,7 @@
 
 #include "parameters.h"
 #include "preset_reader.h"
+#include "report_common.h"
 #include "render/packing_view.h"
 
 #include <nlohmann/json.hpp>
@@ -137,6 +138,12 @@ sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
         if (h.b4 < 1.0 && h.b5 <= 0.0) r.fail("b5", "expected a number > 0 when b1 ≠ 0 and b4 < 1 (H(0) = b1 b5^b4 and H' must be finite), found " + r.raw("b5").dump());
         if (h.b5 < 0.0) r.fail("b5", "expected a number >= 0 when b1 ≠ 0 (the power of a negative base), found " + r.raw("b5").dump());
     }
+    // Within their ranges b1 (α + b5)^b4 may still overflow: over α in [0, 1] it must not.
+    for (double alpha : {0.0, 1.0})
+        if (!std::isfinite(sim::plastic_function(h, alpha)) || !std::isfinite(sim::plastic_function_slope(h, alpha)))
+            r.fail("b4", "expected H(α) = b1 (α + b5)^b4 + b2 α + b3 and its slope finite for α in [0, 1], found " +
+                             format_number(sim::plastic_function(h, alpha), "%.6g") + " at α = " + format_number(alpha, "%g") +
+                             " (b1 " + format_number(h.b1, "%.6g") + ", b4 " + format_number(h.b4, "%.6g") + ", b5 " + format_number(h.b5, "%.6g") + ")");
     r.finish();
     return h;
 }
@@ -341,6 +348,29 @@ void read_targets(const ObjectReader& r, Scenario& s) {
     r.finish();
 }
 
+// A branch whose yield strength is max(0, …) = 0 from the start yields at once: legal, but
+// rarely meant (e.g. b3 below −σ), so the run says so.
+std::vector<std::string> degenerate_branches(const Scenario& s) {
+    const sim::ContactParams& p = s.material.contact;
+    const bool assembly = s.specimen.is_assembly();
+    const TestKind test = s.test.kind;
+    std::vector<std::string> warnings;
+    const auto check = [&](bool loaded, const char* block, const char* symbol, double start) {
+        if (loaded && start <= 0.0)
+            warnings.push_back(std::string(block) + ": the yield strength " + symbol + " = " + format_number(start, "%.6g") +
+                               " Pa from the start, floored at 0: the branch is plastic from the first step");
+    };
+    check(assembly || test == TestKind::traction || test == TestKind::cyclic_traction, "material.tension", "σ_T + H_T(0)",
+          p.tension_strength + sim::plastic_function(p.tension, 0.0));
+    check(assembly || test == TestKind::compression, "material.compression", "σ_C + H_C(0)",
+          p.compression_strength + sim::plastic_function(p.compression, 0.0));
+    const std::vector<double> pressures = test == TestKind::shear ? s.test.normal_stresses : std::vector<double>{0.0};
+    for (double pressure : pressures)
+        check(assembly || test == TestKind::shear, "material.shear", ("ñ(" + format_number(pressure, "%.6g") + " Pa) + H_S(0)").c_str(),
+              sim::shear_limit(p, -pressure) + sim::plastic_function(p.shear, 0.0));
+    return warnings;
+}
+
 Scenario read_scenario(const std::string& file, const json& document) {
     const ObjectReader top(file, document, "");
     Scenario s;
@@ -393,6 +423,7 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document;
+    s.warnings = degenerate_branches(s);
     return s;
 }
 

@@ -131,6 +131,9 @@ struct Scenario {
     Output output;
     std::map<std::string, double> targets;  // result.json key -> laboratory value
     std::string targets_source;
+    // Accepted values that make the run degenerate (a branch whose yield strength is floored at
+    // zero from the first step): said on stderr, in result.json and in the report.
+    std::vector<std::string> warnings;
     nlohmann::json document;     // the preset as it runs (after assignments)
     std::string document_text() const { return document.dump(2); }  // preset.json, without its final newline
 };

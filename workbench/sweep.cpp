@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 
 RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet, const RunControl& control) {
     RunOutcome outcome;
+    for (const std::string& warning : scenario.warnings) std::cerr << "rockdem: warning: " << scenario.file << ": " << warning << "\n";
     const double sign = loading_sign(scenario);
     const auto add_point = [&](double strain, double stress) {
         outcome.curve.x.push_back(sign * strain * 1e3);

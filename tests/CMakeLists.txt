@@ -173,5 +173,29 @@ add_test(NAME cli_interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.
 add_test(NAME cli_concurrent_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_concurrent_runs.sh $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json ${test_out}/concurrent/out 6)
 
+# presets/README.md's Ranges table is the registry's.
+add_test(NAME cli_readme_ranges COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DREADME=${PROJECT_SOURCE_DIR}/presets/README.md
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_ranges.cmake)
+# Issue 19's inputs: a radius no rock has is refused; a branch floored at zero from the start warns.
+add_test(NAME cli_refuses_unphysical_radius
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--out;${test_out}/radius-refused;--set;specimen.radius=1e200"
+                 "-DEXPECT=--set specimen.radius=1e200: specimen.radius: expected a number in [1e-07, 10] m, found 1e+200"
+                 -DOUT=${test_out}/radius-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_warns_degenerate_branch
+         COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json --out ${test_out}/degenerate
+                 --force --quiet --set material.compression.b3=-1e9)
+set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESSION
+                     "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
+
+# The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;
+# for a longer local run: build/tests/rockdem_fuzz --cases 20000 --runs 300 --rockdem build/rockdem.
+add_executable(rockdem_fuzz fuzz_presets.cpp)
+target_link_libraries(rockdem_fuzz PRIVATE rockdem::workbench rockdem_options)
+target_compile_definitions(rockdem_fuzz PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME fuzz_presets COMMAND rockdem_fuzz --cases 3000 --runs 40 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/fuzz
+         --rockdem $<TARGET_FILE:rockdem>)
+set_tests_properties(fuzz_presets PROPERTIES LABELS fuzz TIMEOUT 600)

@@ -43,6 +43,7 @@ struct PresetsOptions {
 struct ParametersOptions {
     std::string prefix;  // only the paths that start with this
     std::string preset;  // also each number's value in this preset
+    bool markdown = false;  // a Markdown table (presets/README.md, "Ranges")
 };
 
 struct BenchOptions {

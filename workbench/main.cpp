@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     CLI::App* parameters_cmd = app.add_subcommand("parameters", "List the preset fields --set, --vary and --free take: type, unit, range, help");
     parameters_cmd->add_option("prefix", parameters.prefix, "Only the paths that start with this, e.g. material.tension");
     parameters_cmd->add_option("--preset", parameters.preset, "Also show each number's value in this preset");
+    parameters_cmd->add_flag("--markdown", parameters.markdown, "A Markdown table (as in presets/README.md)");
 
     BenchOptions bench;
     CLI::App* bench_cmd = app.add_subcommand("bench", "Measure speed: micromodel curves and assembly steps per second, memory");

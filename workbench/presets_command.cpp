@@ -40,14 +40,22 @@ int presets_command(const PresetsOptions& options) {
 int parameters_command(const ParametersOptions& options) {
     std::optional<Scenario> preset;
     if (!options.preset.empty()) preset = load_scenario(options.preset);
+    const auto cell = [](std::string text) {
+        for (std::size_t at = 0; (at = text.find('|', at)) != std::string::npos; at += 2) text.insert(at, "\\");
+        return text;
+    };
     std::size_t shown = 0;
+    if (options.markdown) std::cout << "| path | accepts | what it is |" << (preset ? " value |" : "") << "\n|---|---|---|" << (preset ? "---|" : "") << "\n";
     for (const Parameter& p : parameters()) {
         if (p.path.rfind(options.prefix, 0) != 0) continue;
         ++shown;
         std::string value;
         if (preset && p.value)
-            if (const std::optional<double> v = p.value(*preset)) value = " = " + format_number(*v);
-        std::cout << p.path << value << "\n    " << p.expected() << "; " << p.help << "\n";
+            if (const std::optional<double> v = p.value(*preset)) value = format_number(*v);
+        if (options.markdown)
+            std::cout << "| `" << p.path << "` | " << cell(p.expected()) << " | " << cell(p.help) << " |" << (preset ? " " + value + " |" : "") << "\n";
+        else
+            std::cout << p.path << (value.empty() ? "" : " = " + value) << "\n    " << p.expected() << "; " << p.help << "\n";
     }
     if (shown == 0) throw PresetError("rockdem parameters " + options.prefix, "", "no parameter path starts so; try material, specimen, test, solver, output or targets");
     return 0;

@@ -403,7 +403,8 @@ Scenario read_scenario(const std::string& file, const json& document) {
     if (!s.output.laboratory_curve.empty()) {
         std::filesystem::path curve = s.output.laboratory_curve;
         if (curve.is_relative()) curve = std::filesystem::path(file).parent_path() / curve;
-        if (!std::filesystem::is_regular_file(curve))
+        std::error_code unreadable;  // a name too long or not a path at all is "no file" too
+        if (!std::filesystem::is_regular_file(curve, unreadable))
             throw PresetError(file, "output.laboratory_curve", "expected a CSV file (strain,stress_pa), found no file at " + curve.string());
         s.output.laboratory_curve = curve.string();
         try {

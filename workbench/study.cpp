@@ -28,7 +28,8 @@ Study load_study(const std::string& file, const std::vector<Assignment>& changes
         StudyCase entry;
         entry.label = c.text("label");
         entry.preset = (folder / c.text("preset")).lexically_normal().string();
-        if (!fs::is_regular_file(entry.preset)) c.fail("preset", "expected a preset file, found no file at " + entry.preset);
+        std::error_code unreadable;
+        if (!fs::is_regular_file(entry.preset, unreadable)) c.fail("preset", "expected a preset file, found no file at " + entry.preset);
         entry.shared = c.boolean_or("shared", true);
         c.finish();
         study.cases.push_back(entry);

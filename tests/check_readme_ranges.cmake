@@ -1,0 +1,23 @@
+# ctest helper: presets/README.md's "Ranges" table is `rockdem parameters --markdown`, so the
+# documented ranges are the ones the registry enforces.
+# Usage: cmake -DROCKDEM=… -DREADME=… -P check_readme_ranges.cmake
+execute_process(COMMAND "${ROCKDEM}" parameters --markdown RESULT_VARIABLE status OUTPUT_VARIABLE table)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "rockdem parameters --markdown failed (${status})")
+endif()
+file(READ "${README}" readme)
+set(begin "<!-- rockdem parameters --markdown: begin -->\n")
+set(end "<!-- rockdem parameters --markdown: end -->")
+string(FIND "${readme}" "${begin}" from)
+string(FIND "${readme}" "${end}" to)
+if(from EQUAL -1 OR to EQUAL -1)
+  message(FATAL_ERROR "${README} lacks the markers of the generated table")
+endif()
+string(LENGTH "${begin}" skip)
+math(EXPR from "${from} + ${skip}")
+math(EXPR length "${to} - ${from}")
+string(SUBSTRING "${readme}" ${from} ${length} documented)
+if(NOT documented STREQUAL table)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/ranges-expected.md" "${table}")
+  message(FATAL_ERROR "${README}'s Ranges table differs from `rockdem parameters --markdown` (written to ranges-expected.md): paste it in")
+endif()

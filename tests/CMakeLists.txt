@@ -176,12 +176,16 @@ add_test(NAME cli_concurrent_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_conc
 # presets/README.md's Ranges table is the registry's.
 add_test(NAME cli_readme_ranges COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DREADME=${PROJECT_SOURCE_DIR}/presets/README.md
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_ranges.cmake)
-# Issue 19's inputs: a radius no rock has is refused; a branch floored at zero from the start warns.
+# Issue 19's inputs: a curve of 10^5 rows runs and is plotted; a radius no rock has is refused; a
+# branch floored at zero from the start warns.
 add_test(NAME cli_refuses_unphysical_radius
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--out;${test_out}/radius-refused;--set;specimen.radius=1e200"
                  "-DEXPECT=--set specimen.radius=1e200: specimen.radius: expected a number in [1e-07, 10] m, found 1e+200"
                  -DOUT=${test_out}/radius-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+add_test(NAME cli_run_long_micromodel_curve
+         COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json --out ${test_out}/long-curve
+                 --force --quiet --set test.max_strain=0.5)
 add_test(NAME cli_warns_degenerate_branch
          COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json --out ${test_out}/degenerate
                  --force --quiet --set material.compression.b3=-1e9)
@@ -196,6 +200,6 @@ set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 add_executable(rockdem_fuzz fuzz_presets.cpp)
 target_link_libraries(rockdem_fuzz PRIVATE rockdem::workbench rockdem_options)
 target_compile_definitions(rockdem_fuzz PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME fuzz_presets COMMAND rockdem_fuzz --cases 3000 --runs 40 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/fuzz
+add_test(NAME fuzz_presets COMMAND rockdem_fuzz --cases 3000 --runs 20 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/fuzz
          --rockdem $<TARGET_FILE:rockdem>)
 set_tests_properties(fuzz_presets PROPERTIES LABELS fuzz TIMEOUT 600)

@@ -1,8 +1,11 @@
 #include "assembly.h"
 
+#include "serialize.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace rockdem::sim {
 
@@ -175,6 +178,47 @@ std::int32_t first_non_finite_disk(const Disks& d) {
     for (std::size_t k = 0; k < d.size(); ++k)
         if (!std::isfinite(d.x[k] + d.y[k] + d.theta[k] + d.vx[k] + d.vy[k] + d.omega[k])) return std::int32_t(k);
     return -1;
+}
+
+AssemblyState state_of(const Assembly& a) {
+    const Disks& d = a.disks;
+    AssemblyState s{d.x, d.y, d.theta, d.vx, d.vy, d.omega, d.fx, d.fy, d.moment, a.contacts, {}, a.wall_contacts};
+    for (const Wall& w : a.walls) s.wall_y.push_back(w.y);
+    return s;
+}
+
+void restore(Assembly& a, const AssemblyState& s) {
+    Disks& d = a.disks;
+    for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.moment})
+        if (v->size() != d.size())
+            throw std::invalid_argument("the saved state has " + std::to_string(v->size()) + " disks, the assembly " + std::to_string(d.size()));
+    if (s.wall_y.size() != a.walls.size())
+        throw std::invalid_argument("the saved state has " + std::to_string(s.wall_y.size()) + " platens, the assembly " + std::to_string(a.walls.size()));
+    d.x = s.x;
+    d.y = s.y;
+    d.theta = s.theta;
+    d.vx = s.vx;
+    d.vy = s.vy;
+    d.omega = s.omega;
+    d.fx = s.fx;
+    d.fy = s.fy;
+    d.moment = s.moment;
+    a.contacts = s.contacts;
+    a.wall_contacts = s.wall_contacts;
+    for (std::size_t k = 0; k < a.walls.size(); ++k) a.walls[k].y = s.wall_y[k];
+}
+
+std::uint64_t model_fingerprint(const Assembly& a) {
+    const Disks& d = a.disks;
+    ByteWriter model;
+    for (const std::vector<double>* v : {&d.radius, &d.mass, &d.inertia, &d.x0, &d.y0}) model.put(*v);
+    model.put(d.role);
+    model.put(a.thickness);
+    for (const Wall& w : a.walls) {
+        model.put(w.y0);
+        model.put(w.facing);
+    }
+    return fnv1a(model.bytes());
 }
 
 }  // namespace rockdem::sim

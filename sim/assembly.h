@@ -11,6 +11,8 @@ namespace rockdem::sim {
 enum class DiskRole : std::uint8_t { free, bottom_grip, top_grip };
 
 // Per disk, index i. Positions m, angles rad, velocities m/s and rad/s, forces N, moments N m.
+// radius, mass, inertia, x0, y0 and role are the model (fixed once the specimen is built); the
+// rest is the run's state (AssemblyState).
 struct Disks {
     std::vector<double> x, y, theta;
     std::vector<double> vx, vy, omega;
@@ -70,6 +72,9 @@ struct WallContacts {
 
 double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d);  // m, negative when overlapping
 
+// A built specimen. Its model — each disk's radius, mass, inertia, role and initial position,
+// the platens' initial positions and facing, the thickness — is fixed once it is built; the
+// run changes only its AssemblyState.
 struct Assembly {
     Disks disks;
     Contacts contacts;
@@ -77,6 +82,22 @@ struct Assembly {
     WallContacts wall_contacts;
     double thickness = 1.0;  // t, m
 };
+
+// What a run changes in an assembly: the disks' motion and resultants, the contact elements
+// (the list grows as disks touch) with their states and forces, the platens' positions.
+struct AssemblyState {
+    std::vector<double> x, y, theta, vx, vy, omega, fx, fy, moment;
+    Contacts contacts;
+    std::vector<double> wall_y;
+    WallContacts wall_contacts;
+};
+
+AssemblyState state_of(const Assembly& a);
+// Puts `state` into `a`; refuses (std::invalid_argument) a state of another number of disks or platens.
+void restore(Assembly& a, const AssemblyState& state);
+// FNV-1a of the model's fields: equal for the specimen a state was taken from and the same
+// specimen built again from its preset.
+std::uint64_t model_fingerprint(const Assembly& a);
 
 // Coordination number: 2 × bonded-or-touching contacts / disks.
 double coordination_number(const Assembly& a);

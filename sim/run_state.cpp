@@ -80,10 +80,19 @@ void search_fields(Stream& s, S& search) {
     s(search.margin, search.x_searched, search.y_searched, search.pair_keys, search.wall_contact_of, search.top_wall_searched);
 }
 
+template <class Stream, class A>
+void assembly_state_fields(Stream& s, A& a) {
+    s(a.x, a.y, a.theta, a.vx, a.vy, a.omega, a.fx, a.fy, a.moment);
+    auto& c = a.contacts;
+    s(c.i, c.j, c.length, c.rest_distance, c.state, c.fx, c.fy, c.moment_i, c.moment_j);
+    auto& w = a.wall_contacts;
+    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment, a.wall_y);
+}
+
 template <class Stream, class S>
 void run_fields(Stream& s, S& state) {
-    assembly_fields(s, state.assembly);
-    walls_fields(s, state.assembly.walls);
+    s(state.model);
+    assembly_state_fields(s, state.assembly);
     s(state.implicit);
     auto& e = state.explicit_state;
     s(e.time_step, e.top_velocity, e.bottom_velocity, e.moved_since_search);

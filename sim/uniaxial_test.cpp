@@ -59,13 +59,13 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactParams& params, cons
                            const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record,
                            const RunState* resumed)
     : a_(assembly), params_(params), protocol_(protocol), frame_(frame), on_record_(std::move(on_record)) {
-    if (const auto problems = model_problems(resumed ? resumed->assembly : assembly, params); !problems.empty())
-        throw std::invalid_argument(describe_problems(problems));
     if (resumed) {
         if (resumed->implicit != solver.implicit) throw std::invalid_argument("the saved run state is of the other solver");
-        a_ = resumed->assembly;
+        if (resumed->model != model_fingerprint(assembly)) throw std::invalid_argument("the saved run state is of another specimen");
+        restore(a_, resumed->assembly);
         s_ = resumed->test;
     }
+    if (const auto problems = model_problems(assembly, params); !problems.empty()) throw std::invalid_argument(describe_problems(problems));
     if (solver.implicit)
         implicit_ = std::make_unique<ImplicitSolver>(assembly, params, solver.implicit_settings, frame.height, protocol.tension ? 1.0 : -1.0,
                                                      resumed ? &resumed->implicit_state : nullptr);
@@ -96,7 +96,8 @@ UniaxialTest::~UniaxialTest() = default;
 
 RunState UniaxialTest::checkpoint() const {
     RunState s;
-    s.assembly = a_;
+    s.model = model_fingerprint(a_);
+    s.assembly = state_of(a_);
     s.implicit = implicit_ != nullptr;
     if (implicit_) s.implicit_state = implicit_->state();
     else s.explicit_state = explicit_->state();

@@ -94,11 +94,13 @@ struct TestState {
     UniaxialResult result;          // rows so far
 };
 
-// A run's whole state between two steps: the assembly, its solver's state and the test's.
+// A run's whole state between two steps: the assembly's state (its model is the specimen's,
+// rebuilt and checked by fingerprint on resume), its solver's state and the test's.
 // A test built from it continues bit for bit as the run it was taken from would have
 // (run_state.h writes and reads it).
 struct RunState {
-    Assembly assembly;
+    std::uint64_t model = 0;  // model_fingerprint of the assembly it was taken from
+    AssemblyState assembly;
     bool implicit = false;
     ExplicitState explicit_state;  // when !implicit
     ImplicitState implicit_state;  // when implicit
@@ -109,7 +111,8 @@ struct RunState {
 class UniaxialTest {
 public:
     // With `resumed` (taken by checkpoint() of a test of the same assembly, parameters, solver,
-    // protocol and frame), `assembly` becomes its assembly and the test goes on from there.
+    // protocol and frame), `assembly` takes its state and the test goes on from there; a state
+    // of another model (fingerprint) is refused.
     UniaxialTest(Assembly& assembly, const ContactParams& params, const SolverChoice& solver,
                  const UniaxialProtocol& protocol, const SpecimenFrame& frame, RecordCallback on_record = {},
                  const RunState* resumed = nullptr);

@@ -61,11 +61,11 @@ std::string result_bytes(const UniaxialResult& r) {
 }
 
 // The test run to its end, or stopped after `stop_after` steps and continued from the state
-// written to bytes and read back into a fresh assembly.
+// written to bytes and read back into the specimen built afresh (its model, the state's start).
 UniaxialResult run(bool implicit, int threads, std::optional<std::int64_t> stop_after) {
     const Bonded b = small_packing(6, 12);
     const ContactParams params = rockdem::test::kimachi();
-    Assembly assembly = b.assembly, elsewhere;
+    Assembly assembly = b.assembly, elsewhere = b.assembly;
     std::optional<UniaxialTest> test;
     test.emplace(assembly, params, solver(implicit, threads), traction(), b.frame);
     for (std::int64_t k = 0; test->step(); ++k) {
@@ -124,6 +124,22 @@ TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on wit
     for (int k = 0; k < 50; ++k) test.step();
     CHECK(state_bytes(saved) == bytes);
     CHECK(state_bytes(test.checkpoint()) != bytes);
+}
+
+TEST_CASE("a state carries no model: it is refused by another specimen – and its bytes hold no radius") {
+    Bonded b = small_packing(4, 8);
+    UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
+    for (int k = 0; k < 20; ++k) test.step();
+    const RunState saved = test.checkpoint();
+    CHECK(saved.model == model_fingerprint(b.assembly));
+    Bonded other = small_packing(4, 8);
+    other.assembly.disks.radius[3] *= 1.01;
+    CHECK_THROWS_WITH_AS(UniaxialTest(other.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), other.frame, RecordCallback{}, &saved),
+                         "the saved run state is of another specimen", std::invalid_argument);
+    // The same specimen built again takes it.
+    Bonded again = small_packing(4, 8);
+    CHECK_NOTHROW(UniaxialTest(again.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), again.frame, RecordCallback{}, &saved));
+    CHECK(again.assembly.disks.x == b.assembly.disks.x);
 }
 
 TEST_CASE("sealed state files: a truncated – corrupted or other-version file is refused with the reason") {

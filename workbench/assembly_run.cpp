@@ -145,7 +145,7 @@ public:
     const sim::RunState* resumed(int index, const sim::Assembly& built) const {
         const AssemblyCheckpoint* c = control_.resume;
         if (!c || c->configuration != index) return nullptr;
-        if (c->state.assembly.disks.radius != built.disks.radius)
+        if (c->state.model != sim::model_fingerprint(built))
             throw std::runtime_error((control_.folder / checkpoint_file_name).string() +
                                      ": its state is not of the specimen its preset builds: it cannot be resumed");
         return &c->state;

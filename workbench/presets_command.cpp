@@ -40,9 +40,10 @@ int presets_command(const PresetsOptions& options) {
 int parameters_command(const ParametersOptions& options) {
     std::optional<Scenario> preset;
     if (!options.preset.empty()) preset = load_scenario(options.preset);
-    const auto cell = [](std::string text) {
-        for (std::size_t at = 0; (at = text.find('|', at)) != std::string::npos; at += 2) text.insert(at, "\\");
-        return text;
+    const auto cell = [](const std::string& text) {  // a | inside a Markdown cell is \|
+        std::string escaped;
+        for (char c : text) escaped += c == '|' ? std::string("\\|") : std::string(1, c);
+        return escaped;
     };
     std::size_t shown = 0;
     if (options.markdown) std::cout << "| path | accepts | what it is |" << (preset ? " value |" : "") << "\n|---|---|---|" << (preset ? "---|" : "") << "\n";

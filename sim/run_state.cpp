@@ -50,14 +50,18 @@ struct In {
     }
 };
 
+template <class Stream, class C, class W>
+void contact_lists(Stream& s, C& c, W& w) {
+    s(c.i, c.j, c.length, c.rest_distance, c.state, c.fx, c.fy, c.moment_i, c.moment_j);
+    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment);
+}
+
 template <class Stream, class A>
 void assembly_fields(Stream& s, A& a) {
     auto& d = a.disks;
     s(d.x, d.y, d.theta, d.vx, d.vy, d.omega, d.fx, d.fy, d.moment, d.radius, d.mass, d.inertia, d.x0, d.y0, d.role);
-    auto& c = a.contacts;
-    s(c.i, c.j, c.length, c.rest_distance, c.state, c.fx, c.fy, c.moment_i, c.moment_j);
-    auto& w = a.wall_contacts;
-    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment, a.thickness);
+    contact_lists(s, a.contacts, a.wall_contacts);
+    s(a.thickness);
 }
 
 template <class Stream, class W>
@@ -83,10 +87,8 @@ void search_fields(Stream& s, S& search) {
 template <class Stream, class A>
 void assembly_state_fields(Stream& s, A& a) {
     s(a.x, a.y, a.theta, a.vx, a.vy, a.omega, a.fx, a.fy, a.moment);
-    auto& c = a.contacts;
-    s(c.i, c.j, c.length, c.rest_distance, c.state, c.fx, c.fy, c.moment_i, c.moment_j);
-    auto& w = a.wall_contacts;
-    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment, a.wall_y);
+    contact_lists(s, a.contacts, a.wall_contacts);
+    s(a.wall_y);
 }
 
 template <class Stream, class S>

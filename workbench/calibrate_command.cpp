@@ -297,6 +297,70 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
            "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p>" + html_page_end;
 }
 
+// fit.csv: the target's points with the fit (and the packing's mean) there, or the calibrated
+// model's own curve when the target is metrics only.
+std::string fit_csv(const std::vector<CurvePoint>& target, const CalibrationResult& r, const MicroRun& micro, double sign) {
+    const MicroFit& fit = r.fit;
+    const std::vector<double>& packing_stress = r.packing_stress;
+    std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
+    for (std::size_t k = 0; k < target.size(); ++k) {
+        csv += format_number(sign * target[k].strain) + "," + format_number(sign * target[k].stress) + "," + format_number(sign * fit.fitted_stress[k]);
+        if (!packing_stress.empty()) csv.append(",").append(format_number(sign * packing_stress[k]));
+        csv += "\n";
+    }
+    if (target.empty())  // metrics only: the calibrated model's own curve
+        for (const sim::MicroRow& row : micro.curves.front().rows) csv += format_number(row.strain) + ",," + format_number(row.stress) + "\n";
+    return csv;
+}
+
+// fit.png: the target, the fit and the packing's mean; beside them, with a target curve, the residuals.
+void write_fit_plot(const fs::path& file, const Scenario& base, const CalibrateOptions& options, const std::vector<CurvePoint>& target,
+                    const CalibrationResult& r, const MicroRun& micro, double sign) {
+    const MicroFit& fit = r.fit;
+    const std::vector<double>& packing_stress = r.packing_stress;
+    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
+    const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
+        if (stress.empty()) return;
+        std::vector<double> x, y;
+        for (std::size_t k = 0; k < target.size(); ++k) {
+            x.push_back(target[k].strain * 1e3);
+            y.push_back(stress[k] / 1e6);
+        }
+        plot.series.push_back(series_of(label, x, y, colour, thickness));
+    };
+    std::vector<double> target_stress;
+    for (const CurvePoint& p : target) target_stress.push_back(p.stress);
+    at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
+    if (target.empty()) {
+        plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
+        for (const MetricTarget& m : r.metrics)
+            if (m.key == "peak_stress_pa") plot.levels.push_back({m.value / 1e6, "target peak", render::series_color(2)});
+    }
+    at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
+    at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
+    const int width = base.output.frame_width, height = base.output.frame_height;
+    if (target.empty()) {
+        write_plots(file, {plot}, width, height);
+    } else {
+        // Beside the fit, its residuals in % of the target's peak.
+        double peak = 0.0;
+        for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
+        render::PlotSpec residuals{"residuals", "axial strain (‰)", "model − target (% of the target's peak)", false, false, {}, {}, {}};
+        const auto residual = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour) {
+            if (stress.empty()) return;
+            std::vector<double> x, y;
+            for (std::size_t k = 0; k < target.size(); ++k) {
+                x.push_back(target[k].strain * 1e3);
+                y.push_back(100.0 * (stress[k] - target[k].stress) / peak);
+            }
+            residuals.series.push_back(series_of(label, x, y, colour));
+        };
+        residual("micromodel fit", fit.fitted_stress, 0);
+        residual(options.packing + " packing", packing_stress, 1);
+        write_plots(file, {plot, residuals}, 2 * width, height);
+    }
+}
+
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& options) {
@@ -370,54 +434,8 @@ int calibrate_command(const CalibrateOptions& options) {
         }
     }
 
-    std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
-    for (std::size_t k = 0; k < target.size(); ++k)
-        csv += format_number(sign * target[k].strain) + "," + format_number(sign * target[k].stress) + "," +
-               format_number(sign * fit.fitted_stress[k]) + (packing_stress.empty() ? "" : "," + format_number(sign * packing_stress[k])) + "\n";
-    if (target.empty())  // metrics only: the calibrated model's own curve
-        for (const sim::MicroRow& r : micro.curves.front().rows) csv += format_number(r.strain) + ",," + format_number(r.stress) + "\n";
-
-    render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
-    const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
-        if (stress.empty()) return;
-        std::vector<double> x, y;
-        for (std::size_t k = 0; k < target.size(); ++k) {
-            x.push_back(target[k].strain * 1e3);
-            y.push_back(stress[k] / 1e6);
-        }
-        plot.series.push_back(series_of(label, x, y, colour, thickness));
-    };
-    std::vector<double> target_stress;
-    for (const CurvePoint& p : target) target_stress.push_back(p.stress);
-    at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
-    if (target.empty()) {
-        plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
-        for (const MetricTarget& m : r.metrics)
-            if (m.key == "peak_stress_pa") plot.levels.push_back({m.value / 1e6, "target peak", render::series_color(2)});
-    }
-    at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
-    at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
+    write_fit_plot(folder / "fit.png", base, options, target, r, micro, sign);
     const int width = base.output.frame_width, height = base.output.frame_height;
-    if (target.empty()) {
-        write_plots(folder / "fit.png", {plot}, width, height);
-    } else {
-        // Beside the fit, its residuals in % of the target's peak.
-        double peak = 0.0;
-        for (const CurvePoint& p : target) peak = std::max(peak, std::abs(p.stress));
-        render::PlotSpec residuals{"residuals", "axial strain (‰)", "model − target (% of the target's peak)", false, false, {}, {}, {}};
-        const auto residual = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour) {
-            if (stress.empty()) return;
-            std::vector<double> x, y;
-            for (std::size_t k = 0; k < target.size(); ++k) {
-                x.push_back(target[k].strain * 1e3);
-                y.push_back(100.0 * (stress[k] - target[k].stress) / peak);
-            }
-            residuals.series.push_back(series_of(label, x, y, colour));
-        };
-        residual("micromodel fit", fit.fitted_stress, 0);
-        residual(options.packing + " packing", packing_stress, 1);
-        write_plots(folder / "fit.png", {plot, residuals}, 2 * width, height);
-    }
     if (packing) {
         write_scatter_plot(folder / "scatter.png", base.material.rock + " on the " + options.packing + " packing", packing->final_stage(),
                            micro, target, sign, width, height);
@@ -425,7 +443,7 @@ int calibrate_command(const CalibrateOptions& options) {
     }
 
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
-    write_file_atomically(folder / "fit.csv", csv);
+    write_file_atomically(folder / "fit.csv", fit_csv(target, r, micro, sign));
     write_file_atomically(folder / "result.json", calibration_json(options, r).dump(2) + "\n");
     write_file_atomically(folder / "report.html", report_html(base, options, target.size(), r));
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";

@@ -169,6 +169,16 @@ public:
         interrupted_ = true;
         return true;
     }
+    // After the configurations, in the runs that follow them (the other solver, the other
+    // post-peak branch): an interrupt stops them without checkpoints of their own; the
+    // checkpoint after the last configuration lets resume run them again. True if so.
+    bool interrupted_after_configurations() {
+        if (control_.folder.empty() || !interrupt_requested()) return false;
+        write_checkpoint(control_.folder, {ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario_.file, scenario_.document_text(), control_.checkpoint_every,
+                                           std::int32_t(done_.size()), done_, sim::RunState{}, std::string()});
+        interrupted_ = true;
+        return true;
+    }
     bool interrupted() const { return interrupted_; }
     const std::string& observer_state() const { return control_.resume->observer; }
 
@@ -190,8 +200,14 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     const sim::RunState* resumed = checkpointing ? checkpointing->resumed(index, built.assembly) : nullptr;
     if (resumed && observer.restore) observer.restore(checkpointing->observer_state());
     sim::UniaxialTest test(built.assembly, scenario.material.contact, solver, scenario.test.uniaxial, built.frame, observer.record, resumed);
-    while (test.step())
+    while (test.step()) {
         if (checkpointing && checkpointing->after_step(test, index, observer)) break;
+        // The runs after the configurations have no checkpoints: an interrupt just stops them.
+        if (!checkpointing && interrupt_requested()) {
+            test.interrupt();
+            break;
+        }
+    }
     curve.result = test.finish();
     if (observer.finish) observer.finish(built.assembly);
     const sim::Contacts& contacts = built.assembly.contacts;
@@ -274,6 +290,13 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer, 
     if (scenario.output.post_peak_branches) {
         run.other_branch.push_back(other_post_peak_branch(scenario));
         run.micromodel = micromodel_of_square_packing(scenario);
+    }
+    if (checkpointing.interrupted_after_configurations()) {
+        // What the interrupt cut short is dropped: the outputs are those of the configurations.
+        run.comparison.clear();
+        run.other_branch.clear();
+        run.micromodel.clear();
+        run.interrupted = true;
     }
     return run;
 }

@@ -83,7 +83,9 @@ int resume_command(const ResumeOptions& options) {
     const AssemblyCheckpoint checkpoint = read_checkpoint(folder);
     Scenario scenario = parse_scenario((folder / "preset.json").string(), checkpoint.document);
     scenario.file = checkpoint.preset_file;
-    if (!options.quiet)
+    if (!options.quiet && checkpoint.configuration == scenario.specimen.configurations)
+        std::cout << "resuming " << scenario.name << " after its configurations\n";
+    else if (!options.quiet)
         std::cout << "resuming " << scenario.name << " at step " << checkpoint.state.test.running.step << " of configuration "
                   << checkpoint.configuration << "\n";
     RunControl control;

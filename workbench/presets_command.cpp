@@ -1,4 +1,4 @@
-// rockdem validate, rockdem presets and rockdem parameters: what a preset is and may hold.
+// rockdem presets and rockdem parameters: the bundled presets, and what a preset may hold.
 #include "commands.h"
 
 #include "parameters.h"
@@ -20,13 +20,6 @@ std::vector<fs::path> preset_files(const std::string& dir) {
         if (entry.path().extension() == ".json") files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     return files;
-}
-
-int validate_command(const ValidateOptions& options) {
-    const Scenario scenario = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
-    std::cout << options.preset << ": valid (" << scenario.name << ")\n";
-    for (const std::string& warning : scenario.warnings) std::cerr << "rockdem: warning: " << options.preset << ": " << warning << "\n";
-    return 0;
 }
 
 int presets_command(const PresetsOptions& options) {

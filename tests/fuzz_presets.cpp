@@ -92,8 +92,8 @@ public:
     // One JSON-level mutation of `d`, in place.
     void mutate_json(json& d) {
         std::vector<json::json_pointer> leaf, object;
-        leaves(d, {}, leaf);
-        objects(d, {}, object);
+        leaves(d, json::json_pointer(), leaf);
+        objects(d, json::json_pointer(), object);
         const json::json_pointer& at = leaf[below(leaf.size())];
         switch (below(9)) {
         case 0: d[at] = value(); break;

@@ -208,7 +208,7 @@ StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMem
             for (double v : {double(p.configurations), p.modulus, p.modulus_sd, p.peak, p.peak_sd, p.modulus_target, p.peak_target,
                              p.modulus_error_pct(), p.peak_error_pct(), p.coordination, p.bonds_gained, p.bonds_lost,
                              p.broken_tension, p.broken_shear, p.score(study)})
-                csv += "," + format_number(v);
+                csv.append(",").append(format_number(v));
             csv += "\n";
         }
         const auto point_json = [&](std::size_t m) {

@@ -7,7 +7,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include <regex>
+#include <string>
 
 using namespace rockdem;
 
@@ -35,12 +35,15 @@ void check_report(const workbench::Scenario& s, const workbench::RunSummary& sum
     CHECK(html.find(result["provenance"]["git_commit"].get<std::string>()) != std::string::npos);
     CHECK(html.find(result["provenance"]["preset_hash"].get<std::string>()) != std::string::npos);
     // Self-contained: every link and picture names a file beside report.html.
-    const std::regex reference(R"re((?:src|href)="([^"]*)")re");
     int references = 0;
-    for (auto it = std::sregex_iterator(html.begin(), html.end(), reference); it != std::sregex_iterator(); ++it, ++references) {
-        const std::string target = (*it)[1];
-        CHECK(target.find('/') == std::string::npos);
-        CHECK(target.find("..") == std::string::npos);
+    for (const std::string attribute : {" src=\"", " href=\""}) {
+        for (std::size_t at = html.find(attribute); at != std::string::npos; at = html.find(attribute, at + 1), ++references) {
+            const std::size_t from = at + attribute.size();
+            const std::string target = html.substr(from, html.find('"', from) - from);
+            CAPTURE(target);
+            CHECK(target.find('/') == std::string::npos);
+            CHECK(target.find("..") == std::string::npos);
+        }
     }
     CHECK(references >= 4);
 }

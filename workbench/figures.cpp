@@ -52,9 +52,10 @@ void add_laboratory_curve(render::PlotSpec& plot, const Scenario& s, double sign
     plot.series.push_back(lab);
 }
 
+// A label of up to two numbers; −0 is written as 0, as format_number writes it.
 std::string printf_string(const char* format, double a, double b) {
     char text[128];
-    std::snprintf(text, sizeof text, format, a, b);
+    std::snprintf(text, sizeof text, format, a + 0.0, b + 0.0);
     return text;
 }
 

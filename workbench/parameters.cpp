@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace rockdem::workbench {
 
@@ -225,9 +226,14 @@ const std::vector<Parameter>& parameters() {
 }
 
 const Parameter* find_parameter(const std::string& path) {
-    for (const Parameter& p : parameters())
-        if (p.path == path) return &p;
-    return nullptr;
+    // The reader looks up every field of every preset it reads (a calibration reads thousands).
+    static const std::map<std::string, const Parameter*> by_path = [] {
+        std::map<std::string, const Parameter*> index;
+        for (const Parameter& p : parameters()) index[p.path] = &p;
+        return index;
+    }();
+    const auto it = by_path.find(path);
+    return it == by_path.end() ? nullptr : it->second;
 }
 
 const Parameter& parameter(const std::string& path, const std::string& origin) {

@@ -6,7 +6,9 @@ build=build
 options=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build=build-sanitize
-  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DROCKDEM_SANITIZE=ON)
+  # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles in two thirds
+  # of the time of -O2 -g.
+  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DROCKDEM_SANITIZE=ON)
 fi
 scripts/install-deps.sh
 cmake -S . -B "$build" "${options[@]}" >/dev/null

@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Builds rockdem and runs the whole test suite with ctest. With --sanitize the build uses
-# AddressSanitizer and UndefinedBehaviorSanitizer and any report fails the run.
+# AddressSanitizer and UndefinedBehaviorSanitizer and any report fails the run; it leaves out
+# the slow tiers (labels physics_slow, cli_slow: longer runs of code the other tests cover).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh "$@"
 build=build
-[ "${1:-}" = "--sanitize" ] && build=build-sanitize
+tiers=()
+if [ "${1:-}" = "--sanitize" ]; then
+  build=build-sanitize
+  tiers=(-LE slow)
+fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export LSAN_OPTIONS=suppressions="$(pwd)/tests/lsan.supp":print_suppressions=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" "${tiers[@]}"

@@ -1,16 +1,18 @@
 include(doctest)
+# doctest's main, compiled once for both test programs.
+add_library(rockdem_test_main OBJECT main_test.cpp)
+target_link_libraries(rockdem_test_main PUBLIC doctest::doctest rockdem_options)
+
 # The DEM core alone: these tests link sim/ and nothing above it.
 add_executable(rockdem_sim_tests
-  main_test.cpp
   contact_law_test.cpp
   explicit_solver_test.cpp
   run_state_test.cpp
 )
-target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim doctest::doctest rockdem_options)
+target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim rockdem_test_main rockdem_options)
 doctest_discover_tests(rockdem_sim_tests TEST_PREFIX "sim." ADD_LABELS 1 PROPERTIES TIMEOUT 600)
 
 add_executable(rockdem_tests
-  main_test.cpp
   micromodel_test.cpp
   scenario_test.cpp
   assembly_test.cpp
@@ -21,7 +23,7 @@ add_executable(rockdem_tests
   report_test.cpp
   packing_results_test.cpp
 )
-target_link_libraries(rockdem_tests PRIVATE rockdem::workbench doctest::doctest rockdem_options)
+target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels are the doctest suites: unit (pure checks, fast), physics (solver results against exact
 # ones and the paper; physics_slow: seconds each), snapshot (golden pictures), and cli for the
@@ -198,6 +200,10 @@ set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESS
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
+# The long variants of what faster cli tests already cover (a second thread, a second
+# configuration): the sanitizer tier leaves the labels matching "slow" out (scripts/test.sh).
+set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resume_implicit_2_threads
+                     cli_interrupt_after_configurations PROPERTIES LABELS "cli;cli_slow")
 
 # The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;
 # for a longer local run: build/tests/rockdem_fuzz --cases 20000 --runs 300 --rockdem build/rockdem.

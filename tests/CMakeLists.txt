@@ -22,6 +22,7 @@ add_executable(rockdem_tests
   snapshot_test.cpp
   report_test.cpp
   packing_results_test.cpp
+  reproduce_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -180,8 +181,11 @@ add_test(NAME cli_concurrent_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_conc
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json ${test_out}/concurrent/out 6)
 
 # presets/README.md's Ranges table is the registry's.
-add_test(NAME cli_readme_ranges COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DREADME=${PROJECT_SOURCE_DIR}/presets/README.md
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_ranges.cmake)
+add_test(NAME cli_readme_ranges COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=parameters;--markdown"
+         -DDOC=${PROJECT_SOURCE_DIR}/presets/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_table.cmake)
+# docs/reproduction.md's statements are the ones `rockdem reproduce` judges.
+add_test(NAME cli_reproduction_statements COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=reproduce;--list"
+         -DDOC=${PROJECT_SOURCE_DIR}/docs/reproduction.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_table.cmake)
 # Issue 19's inputs: a curve of 10^5 rows runs and is plotted; a radius no rock has is refused; a
 # branch floored at zero from the start warns.
 add_test(NAME cli_refuses_unphysical_radius
@@ -198,12 +202,16 @@ add_test(NAME cli_warns_degenerate_branch
 set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESSION
                      "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
 
+# The whole paper, rerun: every statement's verdict the known one (issue 20).
+add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/reproduce
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 # The long variants of what faster cli tests already cover (a second thread, a second
 # configuration): the sanitizer tier leaves the labels matching "slow" out (scripts/test.sh).
 set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resume_implicit_2_threads
-                     cli_interrupt_after_configurations PROPERTIES LABELS "cli;cli_slow")
+                     cli_interrupt_after_configurations cli_reproduce_quick PROPERTIES LABELS "cli;cli_slow")
 
 # The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;
 # for a longer local run: build/tests/rockdem_fuzz --cases 20000 --runs 300 --rockdem build/rockdem.

@@ -15,6 +15,8 @@ add_library(rockdem_workbench
   output_files.cpp
   post_peak.cpp
   presets_command.cpp
+  reproduce.cpp
+  reproduce_report.cpp
   preset_reader.cpp
   progress.cpp
   report.cpp

@@ -3,12 +3,11 @@
 #include "calibration.h"
 #include "report.h"
 #include "commands.h"
+#include "figures.h"
 #include "micro_run.h"
 #include "output_files.h"
 #include "preset_reader.h"
-#include "render/canvas.h"
 #include "render/plot.h"
-#include "render/png.h"
 #include "report_common.h"
 #include "upscaling.h"
 
@@ -137,59 +136,6 @@ nlohmann::json calibration_json(const CalibrateOptions& options, const Calibrati
 
 // Five significant digits: the report is read, result.json keeps every digit.
 std::string brief(double v) { return format_number(v, "%.5g"); }
-
-render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
-                         float thickness = 2.0f, bool dashed = false) {
-    render::Series s;
-    s.label = label;
-    s.x = x;
-    s.y = y;
-    s.color = render::series_color(colour);
-    s.thickness = thickness;
-    s.dashed = dashed;
-    return s;
-}
-
-void write_plots(const fs::path& file, const std::vector<render::PlotSpec>& panels, int width, int height) {
-    render::Canvas canvas(width, height);
-    ImDrawList* list = canvas.begin();
-    const float panel_width = float(width) / float(panels.size());
-    for (std::size_t k = 0; k < panels.size(); ++k)
-        render::draw_plot(list, canvas.fonts(), ImVec2(float(k) * panel_width, 0), ImVec2(float(k + 1) * panel_width, float(height)), panels[k]);
-    write_file_atomically(file, render::encode_png(canvas.finish()));
-}
-
-// scaling.png: Φ_E and Φ_t over L/R, the runs, the fitted laws and the paper's modulus law.
-void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int width, int height) {
-    double x_min = 1e300, x_max = 0.0;
-    for (const ScalingRun& r : study.runs) {
-        x_min = std::min(x_min, r.size);
-        x_max = std::max(x_max, r.size);
-    }
-    std::vector<double> x;
-    // The laws drawn on to 1.5 × the largest size: the legend, top right, then covers no run.
-    for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.5 * x_max - 0.8 * x_min) * k / 100.0);
-    const auto law_curve = [&](const ExponentialLaw& law, double scale) {
-        std::vector<double> y;
-        for (double v : x) y.push_back(law.at(v * scale));
-        return y;
-    };
-    ExponentialLaw paper;
-    paper.a = -2.0, paper.b = 0.98, paper.c = 0.26, paper.size_effect = true;
-    render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", false, false, {}, {}, {}};
-    render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", false, false, {}, {}, {}};
-    for (std::size_t k = 0; k < study.ratios.size(); ++k)
-        modulus.series.push_back(series_of("fit, E_t/E_n " + brief(study.ratios[k]), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
-    modulus.series.push_back(series_of("paper (x = L/R)", x, law_curve(paper, 1.0), 7, 2.0f, true));
-    modulus.series.push_back(series_of("paper (x = L/2R)", x, law_curve(paper, 0.5), 8, 2.0f, true));
-    strength.series.push_back(series_of("fit", x, law_curve(study.strength, 1.0), 0));
-    for (const ScalingRun& r : study.runs) {
-        const std::size_t k = std::size_t(std::find(study.ratios.begin(), study.ratios.end(), r.ratio) - study.ratios.begin());
-        modulus.markers.push_back({r.size, r.modulus_factor, "", render::series_color(k)});
-        if (k == 0) strength.markers.push_back({r.size, r.strength_factor, "", render::series_color(0)});
-    }
-    write_plots(file, {modulus, strength}, width, height);
-}
 
 std::string stress_label(double sign) { return sign > 0.0 ? "tensile stress (MPa)" : "compressive stress (MPa)"; }
 

@@ -5,9 +5,11 @@
 #include "post_peak.h"
 
 #include "output_files.h"
+#include "report_common.h"
 #include "render/animation.h"
 #include "render/png.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <cstdio>
@@ -400,6 +402,58 @@ void write_family_plots(const Scenario& scenario, const Family& family, const st
     }
     render::draw_map(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), map);
     write_png(folder / ("surface_" + name + ".png"), canvas.finish());
+}
+
+render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
+                         float thickness, bool dashed) {
+    render::Series s;
+    s.label = label;
+    s.x = x;
+    s.y = y;
+    s.color = render::series_color(colour);
+    s.thickness = thickness;
+    s.dashed = dashed;
+    return s;
+}
+
+void write_plots(const fs::path& file, const std::vector<render::PlotSpec>& panels, int width, int height) {
+    render::Canvas canvas(width, height);
+    ImDrawList* list = canvas.begin();
+    const float panel_width = float(width) / float(panels.size());
+    for (std::size_t k = 0; k < panels.size(); ++k)
+        render::draw_plot(list, canvas.fonts(), ImVec2(float(k) * panel_width, 0), ImVec2(float(k + 1) * panel_width, float(height)), panels[k]);
+    write_file_atomically(file, render::encode_png(canvas.finish()));
+}
+
+void write_scaling_plot(const fs::path& file, const ScalingStudy& study, int width, int height) {
+    double x_min = 1e300, x_max = 0.0;
+    for (const ScalingRun& r : study.runs) {
+        x_min = std::min(x_min, r.size);
+        x_max = std::max(x_max, r.size);
+    }
+    std::vector<double> x;
+    // The laws drawn on to 1.5 × the largest size: the legend, top right, then covers no run.
+    for (int k = 0; k <= 100; ++k) x.push_back(0.8 * x_min + (1.5 * x_max - 0.8 * x_min) * k / 100.0);
+    const auto law_curve = [&](const ExponentialLaw& law, double scale) {
+        std::vector<double> y;
+        for (double v : x) y.push_back(law.at(v * scale));
+        return y;
+    };
+    ExponentialLaw paper;
+    paper.a = -2.0, paper.b = 0.98, paper.c = 0.26, paper.size_effect = true;
+    render::PlotSpec modulus{"modulus factor E / E_micro", "L/R (L specimen width, R disk radius)", "Phi_E", false, false, {}, {}, {}};
+    render::PlotSpec strength{"strength factor peak / peak_micro", "L/R (L specimen width, R disk radius)", "Phi_t", false, false, {}, {}, {}};
+    for (std::size_t k = 0; k < study.ratios.size(); ++k)
+        modulus.series.push_back(series_of("fit, E_t/E_n " + format_number(study.ratios[k], "%.5g"), x, law_curve(study.modulus_by_ratio[k], 1.0), k));
+    modulus.series.push_back(series_of("paper (x = L/R)", x, law_curve(paper, 1.0), 7, 2.0f, true));
+    modulus.series.push_back(series_of("paper (x = L/2R)", x, law_curve(paper, 0.5), 8, 2.0f, true));
+    strength.series.push_back(series_of("fit", x, law_curve(study.strength, 1.0), 0));
+    for (const ScalingRun& r : study.runs) {
+        const std::size_t k = std::size_t(std::find(study.ratios.begin(), study.ratios.end(), r.ratio) - study.ratios.begin());
+        modulus.markers.push_back({r.size, r.modulus_factor, "", render::series_color(k)});
+        if (k == 0) strength.markers.push_back({r.size, r.strength_factor, "", render::series_color(0)});
+    }
+    write_plots(file, {modulus, strength}, width, height);
 }
 
 }  // namespace rockdem::workbench

@@ -4,6 +4,7 @@
 
 #include "assembly_run.h"
 #include "micro_run.h"
+#include "upscaling.h"
 #include "render/canvas.h"
 #include "render/packing_view.h"
 #include "render/plot.h"
@@ -62,5 +63,15 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const std:
 // (H over α and the parameter, figs. 4, 6).
 void write_family_plots(const Scenario& scenario, const Family& family, const std::vector<MicroRun>& runs,
                         const SurfaceGrid& grid, const std::filesystem::path& folder, const std::string& name);
+
+
+// A series of `colour` (render::series_color's index).
+render::Series series_of(const std::string& label, const std::vector<double>& x, const std::vector<double>& y, std::size_t colour,
+                         float thickness = 2.0f, bool dashed = false);
+// The panels side by side in one PNG.
+void write_plots(const std::filesystem::path& file, const std::vector<render::PlotSpec>& panels, int width, int height);
+// scaling.png: Φ_E and Φ_t over L/R, the runs, the fitted laws and the paper's modulus law
+// under both readings of x.
+void write_scaling_plot(const std::filesystem::path& file, const ScalingStudy& study, int width, int height);
 
 }  // namespace rockdem::workbench

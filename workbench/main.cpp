@@ -1,5 +1,6 @@
 // rockdem: the command-line workbench (architecture.md, "Contracts").
 #include "commands.h"
+#include "reproduce.h"
 #include "session.h"
 
 #include <CLI/CLI.hpp>
@@ -69,6 +70,16 @@ int main(int argc, char** argv) {
     study_cmd->add_flag("--force", study.force, "Write into an existing non-empty folder");
     study_cmd->add_flag("--quiet", study.quiet, "Print only the output folder");
 
+    ReproduceOptions reproduce;
+    CLI::App* reproduce_cmd = app.add_subcommand("reproduce", "Rerun every experiment of the paper and judge each of its checkable statements, in one report");
+    reproduce_cmd->add_option("--out", reproduce.out, "Output folder")->capture_default_str();
+    reproduce_cmd->add_flag("--quick", reproduce.quick, "Two configurations per irregular packing and a smaller scaling study (the test suite's)");
+    reproduce_cmd->add_option("--threads", reproduce.threads, "Threads per packing run (default: every core; results do not depend on it)")
+        ->check(CLI::Range(1, 256));
+    reproduce_cmd->add_flag("--force", reproduce.force, "Write into an existing non-empty folder");
+    reproduce_cmd->add_flag("--quiet", reproduce.quiet, "No progress lines");
+    reproduce_cmd->add_flag("--list", reproduce.list, "Print the statements judged, as a Markdown table, and run nothing");
+
     WorkbenchOptions session;
     CLI::App* session_cmd = app.add_subcommand("workbench", "Interactive session: one command per line, a frame after each");
     session_cmd->add_option("preset", session.preset, "Preset JSON file to load first");
@@ -113,6 +124,7 @@ int main(int argc, char** argv) {
         if (*sweep_cmd) return sweep_command(sweep);
         if (*study_cmd) return study_command(study);
         if (*calibrate_cmd) return calibrate_command(calibrate);
+        if (*reproduce_cmd) return reproduce_command(reproduce);
         if (*session_cmd) return workbench_command(session);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);

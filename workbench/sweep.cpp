@@ -21,9 +21,9 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
     RunOutcome outcome;
     for (const std::string& warning : scenario.warnings) std::cerr << "rockdem: warning: " << scenario.file << ": " << warning << "\n";
     const double sign = loading_sign(scenario);
-    const auto add_point = [&](double strain, double stress) {
-        outcome.curve.x.push_back(sign * strain * 1e3);
-        outcome.curve.y.push_back(sign * stress / 1e6);
+    const auto add_point = [&](render::Series& series, double strain, double stress) {
+        series.x.push_back(sign * strain * 1e3);
+        series.y.push_back(sign * stress / 1e6);
     };
     if (scenario.specimen.is_assembly()) {
         FrameRecorder frames(scenario, folder);
@@ -45,11 +45,13 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
         outcome.interrupted = run.interrupted;
         outcome.summary = write_assembly_outputs(scenario, run, folder);
         if (!run.interrupted && !control.folder.empty()) fs::remove(folder / checkpoint_file_name);
-        for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(r.strain, r.stress);
+        for (const sim::MacroRow& r : run.configurations.front().result.rows) add_point(outcome.curve, r.strain, r.stress);
+        if (!run.other_branch.empty())
+            for (const sim::MacroRow& r : run.other_branch.front().result.rows) add_point(outcome.other_branch, r.strain, r.stress);
     } else {
         const MicroRun run = run_micro(scenario);
         outcome.summary = write_micro_outputs(scenario, run, folder);
-        for (const sim::MicroRow& r : run.curves.front().rows) add_point(r.strain, r.stress);
+        for (const sim::MicroRow& r : run.curves.front().rows) add_point(outcome.curve, r.strain, r.stress);
     }
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;

@@ -19,6 +19,7 @@ namespace rockdem::workbench {
 struct RunOutcome {
     RunSummary summary;  // what result.json holds, typed
     render::Series curve;
+    render::Series other_branch;  // output.post_peak_branches: configuration 0 on the other branch
     bool interrupted = false;
 };
 RunOutcome run_into(const Scenario& scenario, const std::filesystem::path& folder, bool quiet, const RunControl& control = {});

@@ -1,0 +1,26 @@
+# ctest helper: a Markdown table in the docs is what a rockdem command prints, so what is
+# documented is what the program does (presets/README.md's Ranges: `rockdem parameters
+# --markdown`; docs/reproduction.md's statements: `rockdem reproduce --list`).
+# Usage: cmake -DROCKDEM=… "-DARGS=parameters;--markdown" -DDOC=… -P check_generated_table.cmake
+execute_process(COMMAND "${ROCKDEM}" ${ARGS} RESULT_VARIABLE status OUTPUT_VARIABLE table)
+string(REPLACE ";" " " command "rockdem ${ARGS}")
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "${command} failed (${status})")
+endif()
+file(READ "${DOC}" doc)
+set(begin "<!-- ${command}: begin -->\n")
+set(end "<!-- ${command}: end -->")
+string(FIND "${doc}" "${begin}" from)
+string(FIND "${doc}" "${end}" to)
+if(from EQUAL -1 OR to EQUAL -1)
+  message(FATAL_ERROR "${DOC} lacks the markers of the generated table (${begin})")
+endif()
+string(LENGTH "${begin}" skip)
+math(EXPR from "${from} + ${skip}")
+math(EXPR length "${to} - ${from}")
+string(SUBSTRING "${doc}" ${from} ${length} documented)
+if(NOT documented STREQUAL table)
+  get_filename_component(name "${DOC}" NAME_WE)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${name}-expected.md" "${table}")
+  message(FATAL_ERROR "${DOC}'s table differs from `${command}` (written to ${name}-expected.md): paste it in")
+endif()

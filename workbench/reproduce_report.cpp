@@ -176,11 +176,32 @@ void write_reproduction(const fs::path& folder, const Evidence& evidence, const 
                    : "")
          << "Wall time " << format_number(wall_time_s, "%.0f") << " s; rockdem " << ROCKDEM_VERSION << " (" << ROCKDEM_GIT_COMMIT
          << "). Every number of the tables is in <a href=\"reproduction.csv\">reproduction.csv</a>.</p>\n";
-    html << "<h2>What differs</h2>\n<ul>\n";
+    // Per section, then what differs: statements that share a reason in one line.
+    html << "<table><tr><th>section</th><th>reproduced</th><th>differ</th></tr>\n";
+    for (const std::string& section : paper_sections()) {
+        std::size_t in_section = 0, ok = 0;
+        for (const Judgement& j : judgements)
+            if (j.statement->section == section) {
+                ++in_section;
+                ok += j.verdict == Verdict::reproduced;
+            }
+        html << "<tr><td>" << html_escape(section) << "</td><td>" << ok << "</td><td>" << in_section - ok << "</td></tr>\n";
+    }
+    html << "</table>\n<h2>What differs</h2>\n<ul>\n";
+    std::vector<std::string> reasons;
     for (const Judgement& j : judgements)
-        if (j.verdict == Verdict::differs)
-            html << "<li><a href=\"#" << j.statement->id << "\"><code>" << j.statement->id << "</code></a>: " << html_escape(j.statement->reason.empty()
-                    ? "no reason recorded: this statement was reproduced before" : j.statement->reason) << "</li>\n";
+        if (j.verdict == Verdict::differs && std::find(reasons.begin(), reasons.end(), j.statement->reason) == reasons.end())
+            reasons.push_back(j.statement->reason);
+    for (const std::string& reason : reasons) {
+        html << "<li>";
+        bool first = true;
+        for (const Judgement& j : judgements)
+            if (j.verdict == Verdict::differs && j.statement->reason == reason) {
+                html << (first ? "" : ", ") << "<a href=\"#" << j.statement->id << "\"><code>" << j.statement->id << "</code></a>";
+                first = false;
+            }
+        html << ": " << html_escape(reason.empty() ? "no reason recorded: this statement was reproduced before" : reason) << "</li>\n";
+    }
     html << "</ul>\n";
 
     for (const std::string& section : paper_sections()) {
@@ -205,7 +226,7 @@ void write_reproduction(const fs::path& folder, const Evidence& evidence, const 
         }
         html << ".</p>\n";
         for (const Figure& f : section_figures(folder, section, evidence))
-            html << "<figure><img src=\"" << f.file << "\" alt=\"" << html_escape(f.caption) << "\"><figcaption>" << html_escape(f.caption)
+            html << "<figure style=\"display:inline-block;vertical-align:top;width:46%;margin:0.5em\"><img src=\"" << f.file << "\" alt=\"" << html_escape(f.caption) << "\"><figcaption>" << html_escape(f.caption)
                  << "</figcaption></figure>\n";
         html << "<table><tr><th>statement</th><th>the paper</th><th>quantity</th><th>paper</th><th>ours</th><th>difference</th><th>tolerance</th>"
                 "<th>verdict</th></tr>\n";

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The default job: builds rockdem (installing what is missing), runs the default preset
 # (Kimachi sandstone, Configuration O, traction) and the micromodel presets of the paper's
-# four rock tests, then the whole paper (`rockdem reproduce`, under a minute on 2 cores), and
+# four rock tests, then the whole paper (`rockdem reproduce`, under two minutes on 2 cores), and
 # ends by telling where the default preset's report and the reproduction's are.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -5,6 +5,7 @@
 #include "figures.h"
 #include "render/png.h"
 #include "micro_run.h"
+#include "reproduce.h"
 #include "report_common.h"
 #include "scenario.h"
 
@@ -220,11 +221,36 @@ void bench_rendering(const BenchOptions& options) {
 
 }  // namespace
 
+// `rockdem reproduce` (quick on one thread, full on two) end to end, the median of three. Long
+// (half a minute to a minute each): only with --case naming them.
+void bench_reproduction(const BenchOptions& options) {
+    if (options.only.empty() || options.quick) return;
+    const fs::path folder = fs::temp_directory_path() / "rockdem-bench-reproduce";
+    for (const bool quick : {true, false}) {
+        const int threads = quick ? 1 : 2;
+        const std::string name = std::string("reproduce") + (quick ? " --quick" : "") + " (end to end)";
+        if (!wanted(options, name)) continue;
+        std::vector<double> times;
+        std::size_t statements = 0;
+        for (int k = 0; k < std::min(3, options.repeat); ++k) {
+            const Reproduction r = reproduce({.out = folder.string(), .quick = quick, .force = true, .quiet = true, .threads = threads});
+            times.push_back(r.wall_time_s);
+            statements = r.judgements.size();
+        }
+        fs::remove_all(folder);
+        const double t = median(times);
+        print_bench(options, {{"case", name}, {"disks", 0}, {"contacts", 0}, {"threads", threads}, {"steps", 0}, {"statements", statements},
+                              {"repeat", times.size()}, {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", 0.0},
+                              {"contact_updates_per_s", 0.0}, {"peak_rss_mb", peak_rss_mb()}});
+    }
+}
+
 int bench_command(const BenchOptions& options) {
     bench_micromodels(options);
     bench_assemblies(options);
     bench_implicit(options);
     bench_rendering(options);
+    bench_reproduction(options);
     return 0;
 }
 

@@ -167,6 +167,10 @@ const std::vector<Experiment>& reproduction_experiments() {
             return a;
         };
         const std::vector<Assignment> two_configurations = {set("specimen.configurations", 2)};
+        // §7 under the literal readings of ñ(σ_n) = η(c + σ_n): σ_n positive in compression (signed) or in tension (paper_sign).
+        const auto read = [](const std::string& reading) {
+            return std::vector<Assignment>{set("material.shear_pressure", reading), set("output.frames", 0)};
+        };
         return std::vector<Experiment>{
             {"s3-sensitivity", s3, "families of b2, b1 = |b3| and b4, compression (figs. 4–8)", "ideal-material-micro-sensitivity", {}, {}},
             {"s4-akiyoshi-traction", s4, "Akiyoshi marble, traction (fig. 9, table 1)", "akiyoshi-marble-micro-traction", {}, {}},
@@ -183,6 +187,16 @@ const std::vector<Experiment>& reproduction_experiments() {
             {"s7-akiyoshi-traction", s7, "Akiyoshi marble, traction (fig. 18, table 7)", "akiyoshi-marble-irregular-traction", {}, two_configurations},
             {"s7-akiyoshi-compression", s7, "Akiyoshi marble, compression (table 7)", "akiyoshi-marble-irregular-compression", {}, two_configurations},
             {"s7-tako-traction", s7, "Tako sandstone, traction (fig. 19, table 8)", "tako-sandstone-irregular-traction", {}, two_configurations},
+            {"s7-akiyoshi-traction-signed", s7, "Akiyoshi marble, traction, p = −σ_n", "akiyoshi-marble-irregular-traction", read("signed"), two_configurations},
+            {"s7-akiyoshi-compression-signed", s7, "Akiyoshi marble, compression, p = −σ_n", "akiyoshi-marble-irregular-compression", read("signed"),
+             two_configurations},
+            {"s7-tako-traction-signed", s7, "Tako sandstone, traction, p = −σ_n", "tako-sandstone-irregular-traction", read("signed"), two_configurations},
+            {"s7-akiyoshi-traction-paper-sign", s7, "Akiyoshi marble, traction, p = +σ_n", "akiyoshi-marble-irregular-traction", read("paper_sign"),
+             two_configurations},
+            {"s7-akiyoshi-compression-paper-sign", s7, "Akiyoshi marble, compression, p = +σ_n", "akiyoshi-marble-irregular-compression",
+             read("paper_sign"), two_configurations},
+            {"s7-tako-traction-paper-sign", s7, "Tako sandstone, traction, p = +σ_n", "tako-sandstone-irregular-traction", read("paper_sign"),
+             two_configurations},
         };
     }();
     return experiments;
@@ -409,7 +423,7 @@ const std::vector<Statement>& paper_statements() {
              "E, mean of the configurations", "GPa", 4.0, {K::relative, 0.05}, mean_modulus("s7-tako-traction"), Verdict::differs, lattice_stiff,
              packing_doc});
         add({"s7.stiffness", s7, "it is necessary change the value of the normal and tangential contact stiffness in a range of ≈20 %", "§7, tables 4 and 7",
-             "change of E_n from the square packing's that our scaling law gives (1/Φ_E − 1 at L/R = 50)", "%", -19.4, {K::absolute, 5.0},
+             "change of E_n from the square packing's that our scaling law gives (1/Φ_E − 1 at the §7 packing's L/R)", "%", -19.4, {K::absolute, 5.0},
              [=](const Evidence& e) { return 100.0 * (1.0 / law(e).at(e.scaling->target_size) - 1.0); }, Verdict::differs, lattice_stiff,
              packing_doc});
         // The paper's regular curve is the homogeneous branch (docs/packing-results.md §5); ours drop to the mean over the configurations.
@@ -458,11 +472,7 @@ std::string statements_markdown() {
     return md;
 }
 
-int reproduce_command(const ReproduceOptions& options) {
-    if (options.list) {
-        std::cout << statements_markdown();
-        return 0;
-    }
+Reproduction reproduce(const ReproduceOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     const fs::path folder = output_folder(options.out, "reproduce", options.force);
@@ -518,20 +528,28 @@ int reproduce_command(const ReproduceOptions& options) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_reproduction(folder, evidence, judgements, options.quick, wall);
+    return {folder, judgements, wall};
+}
 
+int reproduce_command(const ReproduceOptions& options) {
+    if (options.list) {
+        std::cout << statements_markdown();
+        return 0;
+    }
+    const Reproduction r = reproduce(options);
     std::size_t reproduced = 0;
     std::vector<const Judgement*> unexpected;
-    for (const Judgement& j : judgements) {
+    for (const Judgement& j : r.judgements) {
         if (j.verdict == Verdict::reproduced) ++reproduced;
         if (!j.as_expected()) unexpected.push_back(&j);
     }
-    std::cout << reproduced << " of " << judgements.size() << " statements of the paper reproduced, " << judgements.size() - reproduced
-              << " differ (" << format_number(wall, "%.0f") << " s)\n";
+    std::cout << reproduced << " of " << r.judgements.size() << " statements of the paper reproduced, " << r.judgements.size() - reproduced
+              << " differ (" << format_number(r.wall_time_s, "%.0f") << " s)\n";
     for (const Judgement* j : unexpected)
         std::cout << "  " << j->statement->id << ": " << verdict_name(j->verdict) << ", expected " << verdict_name(j->statement->expected)
                   << " (paper " << format_number(j->statement->paper, "%.4g") << ", ours " << format_number(j->ours, "%.4g") << " "
                   << j->statement->unit << ")\n";
-    std::cout << "report: " << (folder / "report.html").string() << "\n";
+    std::cout << "report: " << (r.folder / "report.html").string() << "\n";
     if (!unexpected.empty()) {
         std::cerr << "rockdem reproduce: " << unexpected.size() << " statement(s) gave another verdict than this version's known one\n";
         return 3;

@@ -88,6 +88,14 @@ struct ReproduceOptions {
     bool list = false;  // print statements_markdown() and run nothing
     int threads = 0;  // 0: every core (results do not depend on it)
 };
+struct Reproduction {
+    std::filesystem::path folder;
+    std::vector<Judgement> judgements;  // in paper_statements()'s order
+    double wall_time_s = 0.0;
+};
+// Runs every experiment into options.out and writes the report (progress on stderr unless quiet).
+Reproduction reproduce(const ReproduceOptions& options);
+// reproduce(), then the summary on stdout; exit status 3 when a verdict is not the known one.
 int reproduce_command(const ReproduceOptions& options);
 
 // report.html, reproduction.csv and the figures into `folder` (reproduce_report.cpp).

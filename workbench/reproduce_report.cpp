@@ -142,6 +142,35 @@ void copy_docs(const fs::path& folder) {
         fs::copy_file(f.path(), folder / "docs" / "figures" / f.path().filename(), fs::copy_options::overwrite_existing);
 }
 
+// §7's five configurations (mean ± sd and range) under our reading of the shear limit's pressure
+// and the two literal ones, against the laboratory.
+std::string scatter_table(const Evidence& e) {
+    struct Case {
+        const char* label;
+        const char* id;
+        double laboratory_peak;  // MPa
+    };
+    const Case cases[] = {{"Akiyoshi marble, traction (table 7)", "s7-akiyoshi-traction", 2.6},
+                          {"Akiyoshi marble, compression (table 7)", "s7-akiyoshi-compression", 67.0},
+                          {"Tako sandstone, traction (table 8)", "s7-tako-traction", 3.0}};
+    const std::pair<const char*, const char*> readings[] = {
+        {"", "p = max(0, −σ_n), ours (compression_only)"}, {"-signed", "p = −σ_n (signed)"}, {"-paper-sign", "p = +σ_n (paper_sign)"}};
+    std::ostringstream t;
+    t << "<p>The scatter of the configurations, and the shear limit ñ = η(c + p) read literally (σ_n positive in compression or in "
+         "tension; <a href=\"docs/packing-results.md\">docs/packing-results.md</a> §1):</p>\n<table><tr><th>case</th><th>reading</th>"
+         "<th>configurations</th><th>peak, mean ± sd (range)</th><th>against the laboratory</th><th>E, mean ± sd</th></tr>\n";
+    for (const Case& c : cases)
+        for (const auto& [suffix, reading] : readings) {
+            const RunSummary& s = e.run(std::string(c.id) + suffix).summary;
+            const Statistics peak = s.statistics.at("peak_stress_pa"), modulus = s.statistics.at("young_modulus_pa");
+            t << "<tr><td>" << c.label << "</td><td>" << reading << "</td><td>" << peak.count << "</td><td>" << number(peak.mean / 1e6) << " ± "
+              << number(peak.deviation / 1e6) << " MPa (" << number(peak.min / 1e6) << "–" << number(peak.max / 1e6) << ")</td><td>"
+              << format_number(100.0 * (peak.mean / 1e6 / c.laboratory_peak - 1.0), "%+.1f") << " %</td><td>" << number(modulus.mean / 1e9) << " ± "
+              << number(modulus.deviation / 1e9) << " GPa</td></tr>\n";
+        }
+    return t.str() + "</table>\n";
+}
+
 }  // namespace
 
 void write_reproduction(const fs::path& folder, const Evidence& evidence, const std::vector<Judgement>& judgements, bool quick, double wall_time_s) {
@@ -228,6 +257,7 @@ void write_reproduction(const fs::path& folder, const Evidence& evidence, const 
         for (const Figure& f : section_figures(folder, section, evidence))
             html << "<figure style=\"display:inline-block;vertical-align:top;width:46%;margin:0.5em\"><img src=\"" << f.file << "\" alt=\"" << html_escape(f.caption) << "\"><figcaption>" << html_escape(f.caption)
                  << "</figcaption></figure>\n";
+        if (section == paper_sections()[4]) html << scatter_table(evidence);
         html << "<table><tr><th>statement</th><th>the paper</th><th>quantity</th><th>paper</th><th>ours</th><th>difference</th><th>tolerance</th>"
                 "<th>verdict</th></tr>\n";
         for (const Judgement& j : judgements) {

@@ -2,6 +2,8 @@
 
 #include "plot.h"
 
+#include "sim/assembly_fields.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,54 +42,26 @@ namespace {
 
 const ImU32 ink = IM_COL32(30, 30, 30, 255);
 
-// Contact states as the open-contact views need them.
-enum class Shown { elastic, yielding, softened, broken_tension, broken_shear, reclosed, touching, open };
+using sim::ContactView;
 
-Shown shown_state(const sim::ContactState& s) {
-    using namespace sim;
-    if (s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear) {
-        if (s.in_touch) return Shown::reclosed;
-        return s.mode == ContactMode::broken_tension ? Shown::broken_tension : Shown::broken_shear;
-    }
-    if (s.mode == ContactMode::frictional) return s.in_touch ? Shown::touching : Shown::open;
-    if (s.history & (event_softened_tension | event_softened_compression | event_softened_shear)) return Shown::softened;
-    if (s.history & (event_yield_tension | event_yield_compression | event_yield_shear)) return Shown::yielding;
-    return Shown::elastic;
-}
-
-ImU32 state_color(Shown s) {
+ImU32 state_color(ContactView s) {
     switch (s) {
-    case Shown::elastic: return IM_COL32(70, 70, 70, 200);
-    case Shown::yielding: return IM_COL32(255, 150, 0, 255);
-    case Shown::softened: return IM_COL32(160, 60, 200, 255);
-    case Shown::broken_tension: return IM_COL32(220, 20, 30, 255);
-    case Shown::broken_shear: return IM_COL32(20, 90, 230, 255);
-    case Shown::reclosed: return IM_COL32(20, 170, 60, 255);
-    case Shown::touching: return IM_COL32(130, 130, 130, 200);
-    case Shown::open: return 0;
+    case ContactView::elastic: return IM_COL32(70, 70, 70, 200);
+    case ContactView::yielding: return IM_COL32(255, 150, 0, 255);
+    case ContactView::softened: return IM_COL32(160, 60, 200, 255);
+    case ContactView::broken_tension: return IM_COL32(220, 20, 30, 255);
+    case ContactView::broken_shear: return IM_COL32(20, 90, 230, 255);
+    case ContactView::reclosed: return IM_COL32(20, 170, 60, 255);
+    case ContactView::frictional: return IM_COL32(130, 130, 130, 200);
+    case ContactView::open: return 0;
     }
     return 0;
-}
-
-const char* state_label(Shown s) {
-    switch (s) {
-    case Shown::elastic: return "elastic";
-    case Shown::yielding: return "yielding";
-    case Shown::softened: return "softened to zero";
-    case Shown::broken_tension: return "broken in tension";
-    case Shown::broken_shear: return "broken in shear";
-    case Shown::reclosed: return "re-closed";
-    case Shown::touching: return "frictional";
-    case Shown::open: return "";
-    }
-    return "";
 }
 
 // Per-disk values of the field (Love–Weber stress for σyy: Σ f_y l_y / (π R² t)).
 std::vector<double> field_values(const sim::Assembly& a, DiskField field) {
     const sim::Disks& d = a.disks;
-    const sim::Contacts& c = a.contacts;
-    std::vector<double> v(d.size(), 0.0), count(d.size(), 0.0);
+    std::vector<double> v(d.size(), 0.0);
     switch (field) {
     case DiskField::displacement:
         for (std::size_t k = 0; k < d.size(); ++k) v[k] = std::hypot(d.x[k] - d.x0[k], d.y[k] - d.y0[k]) * 1e6;
@@ -96,26 +70,10 @@ std::vector<double> field_values(const sim::Assembly& a, DiskField field) {
         for (std::size_t k = 0; k < d.size(); ++k) v[k] = d.theta[k] * 1e3;
         break;
     case DiskField::axial_stress:
-        for (std::size_t k = 0; k < c.size(); ++k) {
-            const std::int32_t i = c.i[k], j = c.j[k];
-            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i], dist = std::hypot(dx, dy);
-            // Force on i is (fx, fy) at its branch R_i n; on j the opposite at −R_j n.
-            v[i] += c.fy[k] * d.radius[i] * dy / dist;
-            v[j] += c.fy[k] * d.radius[j] * dy / dist;
-        }
-        for (std::size_t k = 0; k < d.size(); ++k) v[k] = v[k] / (M_PI * d.radius[k] * d.radius[k] * a.thickness) / 1e6;
+        v = sim::disk_axial_stress(a);
+        for (double& value : v) value /= 1e6;
         break;
-    case DiskField::damage:
-        for (std::size_t k = 0; k < c.size(); ++k) {
-            const sim::ContactState& s = c.state[k];
-            const double alpha = s.alpha_tension + s.alpha_compression + s.alpha_shear;
-            v[c.i[k]] += alpha;
-            v[c.j[k]] += alpha;
-            count[c.i[k]] += 1.0;
-            count[c.j[k]] += 1.0;
-        }
-        for (std::size_t k = 0; k < d.size(); ++k) v[k] = count[k] > 0 ? v[k] / count[k] : 0.0;
-        break;
+    case DiskField::damage: v = sim::disk_damage(a); break;
     case DiskField::none: break;
     }
     return v;
@@ -185,19 +143,19 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
 
     // Contacts: at a few pixels per disk the elastic network is a grey fog, so only the
     // contacts that changed state are drawn then.
-    std::vector<int> counts(8, 0);
+    std::vector<int> counts(sim::contact_view_count, 0);
     if (style.contacts) {
         const sim::Contacts& c = a.contacts;
         double largest = 0.0;
         for (const sim::ContactState& s : c.state) largest = std::max(largest, std::abs(s.normal_stress));
         const bool dense = mean_radius_px < 4.0;
         for (std::size_t k = 0; k < c.size(); ++k) {
-            const Shown s = shown_state(c.state[k]);
+            const ContactView s = sim::contact_view(c.state[k]);
             ++counts[int(s)];
-            if (s == Shown::open || (dense && (s == Shown::elastic || s == Shown::touching))) continue;
+            if (s == ContactView::open || (dense && (s == ContactView::elastic || s == ContactView::frictional))) continue;
             const ImVec2 p = to_px(drawn_x(c.i[k]), drawn_y(c.i[k])), q = to_px(drawn_x(c.j[k]), drawn_y(c.j[k]));
             const double force = largest > 0.0 ? std::abs(c.state[k].normal_stress) / largest : 0.0;
-            const bool broken = s == Shown::broken_tension || s == Shown::broken_shear;
+            const bool broken = s == ContactView::broken_tension || s == ContactView::broken_shear;
             const float width = broken ? std::max(1.5f, float(0.2 * mean_radius_px)) : float(0.6 + 0.25 * mean_radius_px * force);
             canvas.segments.push_back({p.x, p.y, q.x, q.y, std::min(width, std::max(1.0f, float(0.3 * mean_radius_px))), state_color(s)});
         }
@@ -233,8 +191,8 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     if (style.contacts) {
         for (int s = 0; s < 7; ++s) {
             if (counts[s] == 0) continue;
-            list->AddLine(ImVec2(lx, ly + 0.55f * body), ImVec2(lx + 1.4f * body, ly + 0.55f * body), state_color(Shown(s)), 4.0f);
-            std::snprintf(text, sizeof text, "%s %d", state_label(Shown(s)), counts[s]);
+            list->AddLine(ImVec2(lx, ly + 0.55f * body), ImVec2(lx + 1.4f * body, ly + 0.55f * body), state_color(ContactView(s)), 4.0f);
+            std::snprintf(text, sizeof text, "%s %d", sim::contact_view_label(ContactView(s)), counts[s]);
             list->AddText(fonts.body, body * 0.85f, ImVec2(lx + 1.8f * body, ly + 0.1f * body), ink, text);
             ly += 1.25f * body;
         }

@@ -4,6 +4,7 @@
 # the slow tiers (labels physics_slow, cli_slow: longer runs of code the other tests cover).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/install-deps.sh --tests
 scripts/build.sh "$@"
 build=build
 tiers=()

@@ -1,6 +1,7 @@
 # The DEM core: no rendering, no JSON, no files.
 add_library(rockdem_sim
   assembly.cpp
+  assembly_fields.cpp
   contact_events.cpp
   contact_law.cpp
   contact_search.cpp

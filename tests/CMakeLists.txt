@@ -153,7 +153,8 @@ add_test(NAME cli_workbench_script
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 
 # Checkpoint and resume: stopped part-way and resumed, the bytes of the run never stopped, for
-# both solvers on 1 and 2 threads, within a configuration and in the second of two; bad
+# both solvers on 1 and 2 threads, within a configuration and in the second of two (the frames
+# run stopped after its first breaks, so the VTK frames carry broken_by_step across); bad
 # checkpoints refused.
 set(small specimen.columns=8 specimen.rows=16 output.frames=0)
 function(resume_test name preset stop)
@@ -164,8 +165,8 @@ function(resume_test name preset stop)
   add_test(NAME cli_resume_${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh $<TARGET_FILE:rockdem>
            ${PROJECT_SOURCE_DIR}/presets/${preset}.json ${test_out}/resume-${name} ${stop} ${sets})
 endfunction()
-resume_test(explicit_frames kimachi-sandstone-regular-traction 1000 specimen.columns=10 specimen.rows=20 output.frames=200
-            output.frame_width=320 output.frame_height=240)
+resume_test(explicit_frames kimachi-sandstone-regular-traction 5500 specimen.columns=10 specimen.rows=20 output.frames=200
+            output.frame_width=320 output.frame_height=240 output.vtk=true)
 resume_test(explicit_2_threads_second_configuration tako-sandstone-irregular-traction 32000 specimen.configurations=2 solver.threads=2)
 resume_test(implicit_1_thread kimachi-sandstone-regular-traction 6 solver.kind=implicit)
 resume_test(implicit_2_threads kimachi-sandstone-regular-traction 5 solver.kind=implicit solver.threads=2)
@@ -201,6 +202,14 @@ add_test(NAME cli_warns_degenerate_branch
                  --force --quiet --set material.compression.b3=-1e9)
 set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESSION
                      "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
+
+# VTK frames as VTK's own reader reads them (Debian python3-vtk9, for Debian's /usr/bin/python3).
+execute_process(COMMAND /usr/bin/python3 -c "import vtk" RESULT_VARIABLE vtk_missing OUTPUT_QUIET ERROR_QUIET)
+if(vtk_missing)
+  message(FATAL_ERROR "rockdem's tests need the Debian package 'python3-vtk9': apt-get install -y python3-vtk9")
+endif()
+add_test(NAME cli_vtk_frames COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:rockdem>
+         ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/vtk)
 
 # The whole paper, rerun: every statement's verdict the known one (issue 20).
 add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/reproduce

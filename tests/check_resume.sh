@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ctest: a run stopped part-way (--stop-after-steps) and resumed gives the bytes of the run
-# never stopped: curve.csv, result.json (wall times aside), the animation and key frames.
+# never stopped: curve.csv, result.json (wall times aside), the animation, key frames and VTK files.
 # Then a truncated, a corrupted and another preset's checkpoint are refused with the reason.
 # Usage: check_resume.sh ROCKDEM PRESET OUT STOP_AFTER [--set path=value …]
 set -euo pipefail
@@ -21,9 +21,11 @@ same <(grep -v '"wall_time' "$out/whole/result.json") <(grep -v '"wall_time' "$o
 for f in animation.gif key_initial.png key_peak.png key_final.png; do
   [ -e "$out/whole/$f" ] && same "$out/whole/$f" "$out/part/$f"
 done
-if [ -d "$out/whole/frames" ]; then
-  diff -r "$out/whole/frames" "$out/part/frames" >/dev/null || { echo "frames differ"; exit 1; }
-fi
+for folder in frames vtk; do
+  if [ -d "$out/whole/$folder" ]; then
+    diff -r "$out/whole/$folder" "$out/part/$folder" >/dev/null || { echo "$folder differ"; exit 1; }
+  fi
+done
 # Bad checkpoints: refused with the reason, nothing changed.
 refuse() {  # expected-text
   if "$rockdem" resume "$out/bad" --quiet >/dev/null 2>"$out/bad.log"; then echo "resumed a bad checkpoint ($1)"; exit 1; fi
@@ -38,7 +40,7 @@ printf 'X' | dd of="$out/bad/checkpoint.rdck" bs=1 seek=3000 conv=notrunc status
 refuse "corrupted"
 cp "$out/saved.rdck" "$out/bad/checkpoint.rdck"
 printf '\x07' | dd of="$out/bad/checkpoint.rdck" bs=1 seek=8 conv=notrunc status=none
-refuse "format version 7, this rockdem reads version 3"
+refuse "format version 7, this rockdem reads version 4"
 cp "$out/saved.rdck" "$out/bad/checkpoint.rdck"
 sed 's/"rows": [0-9]*/"rows": 4/' "$out/part/preset.json" > "$out/bad/preset.json"
 refuse "written by a run of another preset"

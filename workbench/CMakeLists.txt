@@ -30,6 +30,7 @@ add_library(rockdem_workbench
   sweep_command.cpp
   upscaling.cpp
   validate_command.cpp
+  vtk_output.cpp
 )
 add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

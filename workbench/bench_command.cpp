@@ -5,7 +5,9 @@
 #include "figures.h"
 #include "render/png.h"
 #include "micro_run.h"
+#include "output_files.h"
 #include "reproduce.h"
+#include "vtk_output.h"
 #include "report_common.h"
 #include "scenario.h"
 
@@ -219,7 +221,42 @@ void bench_rendering(const BenchOptions& options) {
     }
 }
 
-}  // namespace
+// A VTK frame (output.vtk) of a lattice after 20 steps, written to a file: the median of three.
+void bench_vtk(const BenchOptions& options) {
+    const Scenario base = load_scenario((fs::path(options.dir) / "kimachi-sandstone-regular-traction.json").string());
+    struct Case { int columns, rows; };
+    std::vector<Case> cases = {{25, 50}, {400, 500}};
+    if (options.quick) cases = {{25, 50}};
+    const fs::path file = fs::temp_directory_path() / "rockdem-bench-frame.vtp";
+    for (const Case& c : cases) {
+        const std::string name = "vtk-frame-" + std::to_string(c.columns * c.rows) + "-disks";
+        if (!wanted(options, name)) continue;
+        Scenario s = base;
+        s.specimen.columns = c.columns;
+        s.specimen.rows = c.rows;
+        BuiltSpecimen built = build_specimen(s, 0);
+        sim::ExplicitSolver solver(built.assembly, s.material.contact, s.solver.explicit_settings);
+        for (int step = 0; step < 20; ++step) solver.step(s.test.uniaxial.strain_rate * built.frame.height, 0.0);
+        const std::vector<std::int64_t> broken(built.assembly.contacts.size(), -1);
+        std::vector<double> times;
+        std::size_t bytes = 0;
+        for (int k = 0; k < 3; ++k) {
+            const auto start = std::chrono::steady_clock::now();
+            const std::string vtp = vtk_polydata(built.assembly, sim::MacroRow{}, broken);
+            write_file_atomically(file, vtp);
+            times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            bytes = vtp.size();
+        }
+        fs::remove(file);
+        const double t = median(times);
+        const nlohmann::json line = {{"case", name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
+                                     {"threads", 1}, {"steps", int(times.size())}, {"steps_per_s", 1.0 / t}, {"contact_updates_per_s", 0.0},
+                                     {"ms_per_frame", t * 1e3}, {"vtp_bytes", bytes}, {"peak_rss_mb", peak_rss_mb()}};
+        if (options.json) std::cout << line.dump() << "\n";
+        else std::printf("%-44s %7zu disks  %8.1f ms per frame (%.1f MB written, median of %zu)\n", name.c_str(), built.assembly.disks.size(),
+                         t * 1e3, double(bytes) / 1e6, times.size());
+    }
+}
 
 // `rockdem reproduce` (quick on one thread, full on two) end to end, the median of three. Long
 // (half a minute to a minute each): only with --case naming them.
@@ -245,11 +282,14 @@ void bench_reproduction(const BenchOptions& options) {
     }
 }
 
+}  // namespace
+
 int bench_command(const BenchOptions& options) {
     bench_micromodels(options);
     bench_assemblies(options);
     bench_implicit(options);
     bench_rendering(options);
+    bench_vtk(options);
     bench_reproduction(options);
     return 0;
 }

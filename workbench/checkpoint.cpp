@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* magic = "RDMCKPT";
-constexpr std::uint32_t format_version = 3;  // 2: TestState::still_since; 3: the state without the model
+constexpr std::uint32_t format_version = 4;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step
 
 void write_curve(sim::ByteWriter& out, const AssemblyCurve& c) {
     sim::write(out, c.result);

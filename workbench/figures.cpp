@@ -6,6 +6,7 @@
 
 #include "output_files.h"
 #include "report_common.h"
+#include "vtk_output.h"
 #include "render/animation.h"
 #include "render/png.h"
 
@@ -137,6 +138,7 @@ FrameRecorder::FrameRecorder(const Scenario& scenario, const fs::path& folder)
       canvas_(std::make_unique<render::Canvas>(scenario.output.frame_width, scenario.output.frame_height)),
       gif_(std::make_unique<Gif>()) {
     if (scenario.output.frames > 0) fs::create_directories(folder / "frames");
+    if (scenario.output.vtk) fs::create_directories(folder / "vtk");
 }
 
 FrameRecorder::~FrameRecorder() = default;
@@ -152,20 +154,40 @@ render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::Mac
     return render_frame(*canvas_, scenario_, assembly, so_far, row, style);
 }
 
+long long FrameRecorder::frame_every() const {
+    // Implicit steps are load steps, each one recorded: a frame every frames/record_every.
+    return scenario_.solver.kind == SolverKind::implicit ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
+}
+
+void FrameRecorder::write_vtk(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) const {
+    // A key state shows the contacts broken by its own step only.
+    std::vector<std::int64_t> broken = broken_by_step_;
+    for (std::int64_t& step : broken)
+        if (step > row.step) step = -1;
+    write_file_atomically(folder_ / "vtk" / name, vtk_polydata(assembly, row, broken));
+}
+
 void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assembly) {
     rows_.push_back(row);
+    if (scenario_.output.vtk) {
+        broken_by_step_.resize(assembly.contacts.size(), -1);
+        for (std::size_t k = 0; k < assembly.contacts.size(); ++k)
+            if (broken_by_step_[k] < 0 && (assembly.contacts.state[k].mode == sim::ContactMode::broken_tension ||
+                                           assembly.contacts.state[k].mode == sim::ContactMode::broken_shear))
+                broken_by_step_[k] = row.step;
+    }
     if (!initial_) initial_ = std::make_unique<sim::Assembly>(assembly);
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
         peak_ = std::make_unique<sim::Assembly>(assembly);
         peak_row_ = row;
     }
-    // Implicit steps are load steps, each one recorded: a frame every frames/record_every.
-    const long long every = scenario_.solver.kind == SolverKind::implicit ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
+    const long long every = frame_every();
     if (every <= 0 || row.step % every != 0) return;
     const render::Image image = frame(assembly, row);
     char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", written_++);
-    write_png(folder_ / "frames" / name, image);
+    std::snprintf(name, sizeof name, "frame_%05d", written_++);
+    write_png(folder_ / "frames" / (std::string(name) + ".png"), image);
+    if (scenario_.output.vtk) write_vtk(std::string(name) + ".vtp", assembly, row);
     gif_->animation.add(image);
 }
 
@@ -182,6 +204,8 @@ std::string FrameRecorder::save() const {
     }
     out.put(std::int32_t(written_));
     out.put(std::string_view(gif_->animation.bytes_so_far()));
+    out.put(std::uint64_t(broken_by_step_.size()));
+    for (std::int64_t step : broken_by_step_) out.put(step);
     return out.bytes();
 }
 
@@ -201,6 +225,8 @@ void FrameRecorder::restore(const std::string& saved) {
     std::string gif;
     in.get(gif);
     gif_->animation.continue_from(std::move(gif));
+    broken_by_step_.assign(in.get<std::uint64_t>(), -1);
+    for (std::int64_t& step : broken_by_step_) step = in.get<std::int64_t>();
 }
 
 void FrameRecorder::finish(const sim::Assembly& final_state) {
@@ -213,6 +239,21 @@ void FrameRecorder::finish(const sim::Assembly& final_state) {
         gif_->animation.add(final_image);
         write_file_atomically(folder_ / "animation.gif", gif_->animation.finish());
     }
+    if (!scenario_.output.vtk) return;
+    write_vtk("key_initial.vtp", *initial_, rows_.front());
+    write_vtk("key_peak.vtp", *peak_, peak_row_);
+    write_vtk("key_final.vtp", final_state, last);
+    // The time series: the frames as record() wrote them, then the final state.
+    std::vector<VtkCollectionEntry> series;
+    const long long every = frame_every();
+    char name[32];
+    for (const sim::MacroRow& r : rows_)
+        if (every > 0 && r.step % every == 0) {
+            std::snprintf(name, sizeof name, "frame_%05d.vtp", int(series.size()));
+            series.push_back({name, r.time});
+        }
+    if (series.empty() || last.time > series.back().time) series.push_back({"key_final.vtp", last.time});
+    write_file_atomically(folder_ / "vtk" / "run.pvd", vtk_collection(series));
 }
 
 void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const fs::path& folder) {

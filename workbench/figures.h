@@ -16,8 +16,9 @@
 
 namespace rockdem::workbench {
 
-// Frames of an assembly run as it goes: every `every` steps a frame into folder/frames/,
-// a copy of the state at the peak, and the animation at the end.
+// Frames of an assembly run as it goes: every `every` steps a frame into folder/frames/ (and
+// with output.vtk its VTK state into folder/vtk/), a copy of the state at the peak, and the
+// animation (and vtk/run.pvd) at the end.
 class FrameRecorder {
 public:
     FrameRecorder(const Scenario& scenario, const std::filesystem::path& folder);
@@ -25,7 +26,8 @@ public:
 
     // Called with every recorded row: renders when the row's step is a multiple of `every`.
     void record(const sim::MacroRow& row, const sim::Assembly& assembly);
-    // Writes key_initial.png, key_peak.png, key_final.png and animation.gif.
+    // Writes key_initial.png, key_peak.png, key_final.png and animation.gif (with output.vtk
+    // also vtk/key_*.vtp and vtk/run.pvd: every frame and the final state).
     void finish(const sim::Assembly& final_state);
     // What it holds so far (rows, key states, frame count, the animation), for a checkpoint.
     std::string save() const;
@@ -33,6 +35,8 @@ public:
 
 private:
     render::Image frame(const sim::Assembly& assembly, const sim::MacroRow& row);
+    long long frame_every() const;  // steps between frames (≤ 0: none)
+    void write_vtk(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) const;
 
     const Scenario& scenario_;
     std::filesystem::path folder_;
@@ -41,6 +45,7 @@ private:
     std::unique_ptr<sim::Assembly> initial_, peak_;
     sim::MacroRow peak_row_;
     int written_ = 0;
+    std::vector<std::int64_t> broken_by_step_;  // per contact: the first recorded step that saw it broken (−1: not yet)
     struct Gif;
     std::unique_ptr<Gif> gif_;
 };

@@ -191,6 +191,7 @@ std::vector<Parameter> make_parameters() {
                         [](const Scenario& s) -> Value { return s.output.frame_height; }));
     p.push_back(text("output.laboratory_curve", "a CSV (strain,stress_pa; tension positive) drawn over the curve plots"));
     p.push_back(boolean("output.post_peak_branches", "square packings: also the other post-peak branch and the micromodel"));
+    p.push_back(boolean("output.vtk", "packings: VTK frames (disks as points, contacts as lines) and run.pvd for ParaView"));
 
     p.push_back(text("targets.source", "where the laboratory values come from"));
     for (const std::string& key : target_keys())

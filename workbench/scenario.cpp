@@ -333,6 +333,7 @@ Output read_output(const ObjectReader& r) {
     o.frame_height = int(integer_or(r, "frame_height", o.frame_height));
     o.laboratory_curve = r.text_or("laboratory_curve", "");
     o.post_peak_branches = r.boolean_or("post_peak_branches", o.post_peak_branches);
+    o.vtk = r.boolean_or("vtk", o.vtk);
     r.finish();
     return o;
 }
@@ -421,6 +422,8 @@ Scenario read_scenario(const std::string& file, const json& document) {
                           "expected false unless the specimen is a square packing between grips (the micromodel it is drawn "
                           "against is the square packing's law taken back), found true with specimen.kind \"" + kind_name(s.specimen.kind) +
                               "\" and test.loading \"" + kind_name(s.test.loading) + "\"");
+    if (s.output.vtk && !s.specimen.is_assembly())
+        throw PresetError(file, "output.vtk", "expected false for a micromodel (two disks: curve.csv holds its whole state), found true");
     if (top.has("targets")) read_targets(top.object("targets"), s);
     top.finish();
     s.document = document;

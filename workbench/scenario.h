@@ -119,6 +119,7 @@ struct Output {
     std::string laboratory_curve;  // CSV (strain,stress_pa; tension positive) drawn over the curve plots
     std::vector<CurvePoint> laboratory;  // its points, read when the preset is loaded
     bool post_peak_branches = false;  // square packings: also the other post-peak branch and the micromodel (post_peak.png)
+    bool vtk = false;  // packings: vtk/frame_NNNNN.vtp with every frame, vtk/key_*.vtp and vtk/run.pvd (ParaView)
 };
 
 struct Scenario {

@@ -12,7 +12,15 @@ namespace rockdem::render {
 
 std::string font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
 
+namespace {
+std::mutex& render_lock() {
+    static std::mutex lock;
+    return lock;
+}
+}  // namespace
+
 Canvas::Canvas(int width, int height) : context_(width, height) {
+    const std::lock_guard<std::mutex> lock(render_lock());
     // AddFontFromFileTTF aborts on a missing file: check first.
     if (!std::filesystem::exists(font_path()))
         throw std::runtime_error("font " + font_path() + " not found: apt-get install -y fonts-dejavu-core");
@@ -40,6 +48,9 @@ Canvas::Canvas(int width, int height) : context_(width, height) {
 }
 
 Canvas::~Canvas() {
+    // A frame begun and not finished (an exception between) still holds the lock.
+    const std::unique_lock<std::mutex> lock = frame_lock_.owns_lock() ? std::move(frame_lock_) : std::unique_lock<std::mutex>(render_lock());
+    context_.make_current();
     primitives_.reset();
     ImGui::SetCurrentContext(imgui_);
     ImGui_ImplOpenGL3_Shutdown();
@@ -47,6 +58,7 @@ Canvas::~Canvas() {
 }
 
 ImDrawList* Canvas::begin() {
+    frame_lock_ = std::unique_lock<std::mutex>(render_lock());
     context_.make_current();
     ImGui::SetCurrentContext(imgui_);
     disks.clear();
@@ -66,7 +78,9 @@ Image Canvas::finish(std::uint32_t background) {
     primitives_->draw(disks, segments, width(), height(), std::max(0.0f, clip.x), std::max(0.0f, clip.y),
                       std::min(float(width()), clip.z), std::min(float(height()), clip.w));
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    return context_.read_pixels();
+    Image image = context_.read_pixels();
+    frame_lock_.unlock();
+    return image;
 }
 
 }  // namespace rockdem::render

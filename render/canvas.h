@@ -9,6 +9,7 @@
 #include <imgui.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,9 @@ public:
     int height() const { return context_.height(); }
     const Fonts& fonts() const { return fonts_; }
 
-    // Starts a frame; the returned list draws over the disk/segment layer.
+    // Starts a frame; the returned list draws over the disk/segment layer. ImGui's current
+    // context is one global: from begin() to finish() this canvas holds the one render lock, so
+    // canvases in several threads (two runs at once from Python) draw in turn.
     ImDrawList* begin();
     Image finish(std::uint32_t background = 0xffffffff);
 
@@ -44,6 +47,7 @@ private:
     ImVector<ImWchar> glyph_ranges_;  // must outlive the font atlas
     Fonts fonts_;
     std::unique_ptr<PrimitiveRenderer> primitives_;
+    std::unique_lock<std::mutex> frame_lock_;  // held from begin() to finish()
 };
 
 // The DejaVu font rockdem draws its labels with (Debian fonts-dejavu-core).

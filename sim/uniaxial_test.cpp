@@ -133,6 +133,12 @@ void UniaxialTest::record(MacroRow row) {
     if (on_record_) on_record_(row, a_);
 }
 
+void UniaxialTest::set_grip_speed_factor(double factor) {
+    if (implicit_) throw std::invalid_argument("custom grip speeds need the explicit solver (solver.kind \"explicit\")");
+    if (!std::isfinite(factor)) throw std::invalid_argument("the grip speed factor must be finite");
+    speed_factor_ = factor;
+}
+
 bool UniaxialTest::step() {
     if (!s_.result.stopped_because.empty()) return false;
     const std::int64_t step = ++s_.running.step;
@@ -150,7 +156,7 @@ bool UniaxialTest::step() {
         s_.result.factorizations = implicit_->factorizations();
         s_.result.evaluations = implicit_->evaluations();
     } else {
-        report = explicit_->step(full_speed_ * ramp, 0.0);
+        report = explicit_->step(full_speed_ * ramp * speed_factor_, 0.0);
         s_.running.time = double(step) * s_.result.time_step;
     }
     s_.running.unstable = report.unstable;

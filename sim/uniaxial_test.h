@@ -119,6 +119,9 @@ public:
     ~UniaxialTest();
 
     bool step();                                   // one step; false once the test has stopped
+    // Custom loading (explicit solver): the grips move at `factor` × the protocol's rate from the
+    // next step (−1 unloads, 0 holds). Not part of a checkpoint. The implicit solver refuses it.
+    void set_grip_speed_factor(double factor);
     bool stopped() const { return !s_.result.stopped_because.empty(); }
     const MacroRow& current() const { return s_.running; }
     const UniaxialResult& so_far() const { return s_.result; }  // rows recorded so far
@@ -141,6 +144,7 @@ private:
     RecordCallback on_record_;
     std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
     double full_speed_ = 0.0, top0_ = 0.0, bottom0_ = 0.0, width0_ = 0.0;
+    double speed_factor_ = 1.0;
     bool platens_ = false;
     TestState s_;
 };

@@ -211,6 +211,22 @@ endif()
 add_test(NAME cli_vtk_frames COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/vtk)
 
+# The Python module against the command line (pytest from Debian's python3-pytest).
+if(TARGET rockdem_python)
+  add_test(NAME python_module COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ROCKDEM=$<TARGET_FILE:rockdem>;ROCKDEM_PRESETS=${PROJECT_SOURCE_DIR}/presets")
+  # The examples as a user runs them, each with what it must print.
+  set(expect_sensitivity_b4 "b4 = +-9000: peak 3.500 MPa")
+  set(expect_calibrate_scipy "E_n 4.9[0-9]* GPa, sigma_T 3.5[0-9]* MPa, b2 -469.[0-9]+ MPa: RMS 0.0[0-9]* % of peak")
+  set(expect_cyclic_loading "cycle to 0.3 ‰: [0-9.]+ MPa, unloaded at -?0.00[0-9]+ ‰")
+  foreach(example sensitivity_b4 calibrate_scipy cyclic_loading)
+    add_test(NAME python_example_${example} COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/python/${example}.py ${test_out}/python-${example})
+    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                         PASS_REGULAR_EXPRESSION "${expect_${example}}")
+  endforeach()
+endif()
+
 # The whole paper, rerun: every statement's verdict the known one (issue 20).
 add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/reproduce
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)

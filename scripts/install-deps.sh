@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rockdem builds with, when any is missing (Debian 12, root);
-# with --tests also those the test suite reads its outputs with (VTK's Python reader).
+# with --tests also those the test suite reads its outputs and runs the Python examples with.
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libbox2d-dev libimgui-dev libosmesa6-dev libstb-dev
           nlohmann-json3-dev doctest-dev libcli11-dev libgif-dev zlib1g-dev fonts-dejavu-core pybind11-dev python3-dev
           python3-numpy)
-[ "${1:-}" = "--tests" ] && packages+=(python3-vtk9 python3-pytest)
+[ "${1:-}" = "--tests" ] && packages+=(python3-vtk9 python3-pytest python3-scipy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

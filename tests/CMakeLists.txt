@@ -54,7 +54,8 @@ add_test(NAME cli_calibrate
 # its square packing.
 add_test(NAME cli_calibrate_compression
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-compression -DTRUE_MODULUS=9629000000
-                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--free;material.normal_modulus,material.compression.strength,material.compression.b2;--set;material.normal_modulus=8e9;--set;material.compression.strength=80e6;--set;material.compression.b2=-3e9;--packing;square;--packing-set;specimen.columns=10;--packing-set;specimen.rows=20;--quiet;--force"
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--free;material.normal_modulus,material.compression.strength,material.compression.b2;--set;material.normal_modulus=8e9;--set;material.compression.strength=80e6;--set;material.compression.b2=-3e9;--packing;square;--packing-set;specimen.columns=10;--packing-set;specimen.rows=20;--packing-set;output.vtk=true;--quiet;--force"
+                 -DPACKING_RUN=1
                  -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 add_test(NAME cli_calibrate_refuses_curve_of_other_sense
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
@@ -234,9 +235,11 @@ add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FI
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 # The long variants of what faster cli tests already cover (a second thread, a second
-# configuration): the sanitizer tier leaves the labels matching "slow" out (scripts/test.sh).
+# configuration, other packings through the same calibration code, the study's grid, the whole
+# paper): the sanitizer tier leaves the labels matching "slow" out (scripts/test.sh).
 set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resume_implicit_2_threads
-                     cli_interrupt_after_configurations cli_reproduce_quick PROPERTIES LABELS "cli;cli_slow")
+                     cli_interrupt_after_configurations cli_reproduce_quick cli_calibrate_hexagonal cli_calibrate_irregular
+                     cli_calibrate_metrics cli_study PROPERTIES LABELS "cli;cli_slow")
 
 # The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;
 # for a longer local run: build/tests/rockdem_fuzz --cases 20000 --runs 300 --rockdem build/rockdem.

@@ -179,6 +179,14 @@ void bench_implicit(const BenchOptions& options) {
     }
 }
 
+// The preset's packing after 20 steps of its traction test, so contacts have states.
+BuiltSpecimen stepped_lattice(const Scenario& s) {
+    BuiltSpecimen built = build_specimen(s, 0);
+    sim::ExplicitSolver solver(built.assembly, s.material.contact, s.solver.explicit_settings);
+    for (int step = 0; step < 20; ++step) solver.step(s.test.uniaxial.strain_rate * built.frame.height, 0.0);
+    return built;
+}
+
 // Milliseconds per frame, render and PNG encoding, of the run frame (packing view beside
 // the curve) at 1920 × 1080, after a short traction run so contacts have states.
 void bench_rendering(const BenchOptions& options) {
@@ -192,9 +200,7 @@ void bench_rendering(const BenchOptions& options) {
         Scenario s = base;
         s.specimen.columns = c.columns;
         s.specimen.rows = c.rows;
-        BuiltSpecimen built = build_specimen(s, 0);
-        sim::ExplicitSolver solver(built.assembly, s.material.contact, s.solver.explicit_settings);
-        for (int step = 0; step < 20; ++step) solver.step(s.test.uniaxial.strain_rate * built.frame.height, 0.0);
+        const BuiltSpecimen built = stepped_lattice(s);
         std::vector<sim::MacroRow> rows(50);
         for (std::size_t k = 0; k < rows.size(); ++k) {
             rows[k].strain = 1e-5 * double(k);
@@ -234,9 +240,7 @@ void bench_vtk(const BenchOptions& options) {
         Scenario s = base;
         s.specimen.columns = c.columns;
         s.specimen.rows = c.rows;
-        BuiltSpecimen built = build_specimen(s, 0);
-        sim::ExplicitSolver solver(built.assembly, s.material.contact, s.solver.explicit_settings);
-        for (int step = 0; step < 20; ++step) solver.step(s.test.uniaxial.strain_rate * built.frame.height, 0.0);
+        const BuiltSpecimen built = stepped_lattice(s);
         const std::vector<std::int64_t> broken(built.assembly.contacts.size(), -1);
         std::vector<double> times;
         std::size_t bytes = 0;

@@ -9,6 +9,7 @@
 #include "preset_reader.h"
 #include "render/plot.h"
 #include "report_common.h"
+#include "sweep.h"
 #include "upscaling.h"
 
 #include <nlohmann/json.hpp>
@@ -388,6 +389,12 @@ int calibrate_command(const CalibrateOptions& options) {
         if (packing->study) write_scaling_plot(folder / "scaling.png", *packing->study, 2 * width, height);
     }
 
+    // The calibration's packing runs write no folders; with --packing-set output.vtk=true the
+    // calibrated packing runs once more into packing/ with every output of `rockdem run`.
+    if (packing && packing->final_stage().preset.output.vtk) {
+        fs::create_directories(folder / "packing");
+        run_into(packing->final_stage().preset, folder / "packing", true);
+    }
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
     write_file_atomically(folder / "fit.csv", fit_csv(target, r, micro, sign));
     write_file_atomically(folder / "result.json", calibration_json(options, r).dump(2) + "\n");

@@ -15,6 +15,8 @@ namespace {
 // the values. Offsets count from the byte after the block's '_'.
 class Appended {
 public:
+    explicit Appended(std::size_t expected_bytes) { data_.reserve(expected_bytes); }  // no regrowth: a 200,000-disk frame is 57 MB
+
     // The DataArray element of `values`, its bytes appended.
     template <class T>
     std::string array(const char* type, const std::string& name, int components, const std::vector<T>& values) {
@@ -45,7 +47,8 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
     const sim::Disks& d = a.disks;
     const sim::Contacts& c = a.contacts;
     const std::size_t n = d.size(), m = c.size();
-    Appended out;
+    // 14 doubles and an int per disk; 6 doubles, an int and four int64 per contact; headers.
+    Appended out(n * (14 * 8 + 4) + m * (6 * 8 + 4 + 4 * 8) + 64 * 32);
 
     std::string field_data = "<FieldData>\n";
     field_data += out.field("Int64", "step", std::vector<std::int64_t>{row.step});
@@ -127,6 +130,7 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
     xml += "<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfVerts=\"0\" NumberOfLines=\"" + std::to_string(m) +
            "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
     xml += point_data + cell_data + geometry + "</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+    xml.reserve(xml.size() + out.data().size() + 32);
     xml += out.data();
     xml += "\n</AppendedData>\n</VTKFile>\n";
     return xml;

@@ -232,6 +232,12 @@ endif()
 add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/reproduce
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
 
+# The bench's case list, and a run against an earlier run's --json rows.
+add_test(NAME cli_bench_list COMMAND rockdem bench --list)
+set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "vtk-frame-200000-disks\nreproduce --quick \\(end to end\\)")
+add_test(NAME cli_bench_compare COMMAND sh -c "'$<TARGET_FILE:rockdem>' bench --quick --json --case micro-traction --repeat 3 > '${test_out}/bench.json' && '$<TARGET_FILE:rockdem>' bench --quick --case micro-traction --repeat 3 --compare '${test_out}/bench.json'")
+set_tests_properties(cli_bench_compare PROPERTIES PASS_REGULAR_EXPRESSION "\nkimachi-sandstone-micro-traction +[0-9.]+  \\(then [0-9a-f]+, [0-9]+ cores")
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 # The long variants of what faster cli tests already cover (a second thread, a second

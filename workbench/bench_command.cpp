@@ -10,13 +10,19 @@
 #include "vtk_output.h"
 #include "report_common.h"
 #include "scenario.h"
+#include "version.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
 #include <sys/resource.h>
 
 namespace rockdem::workbench {
@@ -31,11 +37,43 @@ double peak_rss_mb() {
     return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
+// The machine a row was measured on (cores, CPU model, memory) and the commit: in every row.
+const nlohmann::json& bench_context() {
+    static const nlohmann::json context = [] {
+        std::string model = "unknown CPU", memory = "unknown memory";
+        std::ifstream cpu("/proc/cpuinfo"), mem("/proc/meminfo");
+        for (std::string line; std::getline(cpu, line);)
+            if (line.rfind("model name", 0) == 0) {
+                model = line.substr(line.find(':') + 2);
+                break;
+            }
+        for (std::string line; std::getline(mem, line);)
+            if (line.rfind("MemTotal:", 0) == 0) {
+                memory = format_number(std::stod(line.substr(9)) / (1024.0 * 1024.0), "%.1f") + " GiB";
+                break;
+            }
+        return nlohmann::json{{"machine", std::to_string(std::thread::hardware_concurrency()) + " cores, " + model + ", " + memory},
+                              {"commit", ROCKDEM_GIT_COMMIT}};
+    }();
+    return context;
+}
+
+// Every row of this run, for --compare.
+std::vector<nlohmann::json>& rows_measured() {
+    static std::vector<nlohmann::json> rows;
+    return rows;
+}
+
+// A row kept for --compare, and printed as JSON (with the machine and commit) under --json.
+void emit(const BenchOptions& options, nlohmann::json line) {
+    line.update(bench_context());
+    rows_measured().push_back(line);
+    if (options.json) std::cout << line.dump() << "\n";
+}
+
 void print_bench(const BenchOptions& options, const nlohmann::json& line) {
-    if (options.json) {
-        std::cout << line.dump() << "\n";
-        return;
-    }
+    emit(options, line);
+    if (options.json) return;
     std::printf("%-44s %7lld disks %8lld contacts %2d thr %7lld steps  %9.3g steps/s  %9.3g contact-updates/s  %7.1f MB",
                 line["case"].get<std::string>().c_str(), line["disks"].get<long long>(), line["contacts"].get<long long>(),
                 line["threads"].get<int>(), line["steps"].get<long long>(), line["steps_per_s"].get<double>(),
@@ -45,8 +83,14 @@ void print_bench(const BenchOptions& options, const nlohmann::json& line) {
     std::printf("\n");
 }
 
-// --case: a case runs when its name contains the given text (all of them without it).
-bool wanted(const BenchOptions& options, const std::string& name) { return name.find(options.only) != std::string::npos; }
+// --case: a case runs when its name contains one of the given texts (all of them without any).
+// --list: names it and runs nothing.
+bool wanted(const BenchOptions& options, const std::string& name) {
+    const bool named = options.only.empty() ||
+                       std::any_of(options.only.begin(), options.only.end(), [&](const std::string& o) { return name.find(o) != std::string::npos; });
+    if (named && options.list) std::cout << name << "\n";
+    return named && !options.list;
+}
 
 double median(std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -221,8 +265,8 @@ void bench_rendering(const BenchOptions& options) {
                                      {"threads", 1}, {"steps", int(times.size())}, {"steps_per_s", 1.0 / t},
                                      {"contact_updates_per_s", 0.0}, {"ms_per_frame", t * 1e3}, {"png_bytes", bytes},
                                      {"peak_rss_mb", peak_rss_mb()}};
-        if (options.json) std::cout << line.dump() << "\n";
-        else std::printf("%-44s %7zu disks  %8.1f ms per frame (render + PNG, median of %zu)\n", line["case"].get<std::string>().c_str(),
+        emit(options, line);
+        if (!options.json) std::printf("%-44s %7zu disks  %8.1f ms per frame (render + PNG, median of %zu)\n", line["case"].get<std::string>().c_str(),
                          built.assembly.disks.size(), t * 1e3, times.size());
     }
 }
@@ -256,16 +300,17 @@ void bench_vtk(const BenchOptions& options) {
         const nlohmann::json line = {{"case", name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
                                      {"threads", 1}, {"steps", int(times.size())}, {"steps_per_s", 1.0 / t}, {"contact_updates_per_s", 0.0},
                                      {"ms_per_frame", t * 1e3}, {"vtp_bytes", bytes}, {"peak_rss_mb", peak_rss_mb()}};
-        if (options.json) std::cout << line.dump() << "\n";
-        else std::printf("%-44s %7zu disks  %8.1f ms per frame (%.1f MB written, median of %zu)\n", name.c_str(), built.assembly.disks.size(),
+        emit(options, line);
+        if (!options.json) std::printf("%-44s %7zu disks  %8.1f ms per frame (%.1f MB written, median of %zu)\n", name.c_str(), built.assembly.disks.size(),
                          t * 1e3, double(bytes) / 1e6, times.size());
     }
 }
 
 // `rockdem reproduce` (quick on one thread, full on two) end to end, the median of three. Long
-// (half a minute to a minute each): only with --case naming them.
+// (half a minute to a minute each): only with --case naming them (and in --list).
 void bench_reproduction(const BenchOptions& options) {
-    if (options.only.empty() || options.quick) return;
+    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("reproduce") != std::string::npos; });
+    if (options.quick || (!named && !options.list)) return;
     const fs::path folder = fs::temp_directory_path() / "rockdem-bench-reproduce";
     for (const bool quick : {true, false}) {
         const int threads = quick ? 1 : 2;
@@ -286,15 +331,59 @@ void bench_reproduction(const BenchOptions& options) {
     }
 }
 
+// An earlier `rockdem bench --json` file's rows by case (read before any case runs).
+std::map<std::string, nlohmann::json> read_bench_file(const std::string& file) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error(file + ": cannot open the earlier bench file (--compare)");
+    std::map<std::string, nlohmann::json> earlier;
+    int line_number = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++line_number;
+        if (line.empty()) continue;
+        try {
+            const nlohmann::json row = nlohmann::json::parse(line);
+            earlier[row.at("case").get<std::string>()] = row;
+        } catch (const nlohmann::json::exception& e) {
+            throw std::runtime_error(file + ": line " + std::to_string(line_number) + ": expected a `rockdem bench --json` row (" + e.what() + ")");
+        }
+    }
+    return earlier;
+}
+
+// --compare: each case of this run against the same case of the earlier file, as the ratio of
+// its rate (steps/s, or 1/wall time where a case has no steps).
+void compare_with(const std::string& file, const std::map<std::string, nlohmann::json>& earlier) {
+    const auto rate = [](const nlohmann::json& row) {
+        const double steps = row.value("steps_per_s", 0.0);
+        return steps > 0.0 ? steps : 1.0 / row.value("median_wall_s", std::numeric_limits<double>::infinity());
+    };
+    std::printf("\nagainst %s (ratio of rates, > 1: faster now)\n", file.c_str());
+    for (const nlohmann::json& row : rows_measured()) {
+        const std::string name = row["case"].get<std::string>();
+        const auto old = earlier.find(name);
+        if (old == earlier.end()) {
+            std::printf("%-60s  (not in the earlier file)\n", name.c_str());
+            continue;
+        }
+        std::printf("%-60s  %6.3f  (then %s, %s)\n", name.c_str(), rate(row) / rate(old->second),
+                    old->second.value("commit", std::string("?")).c_str(), old->second.value("machine", std::string("?")).c_str());
+    }
+}
+
 }  // namespace
 
 int bench_command(const BenchOptions& options) {
+    const std::map<std::string, nlohmann::json> earlier = options.compare.empty() ? std::map<std::string, nlohmann::json>{} : read_bench_file(options.compare);
+    if (!options.json && !options.list)
+        std::printf("rockdem bench on %s, commit %s\n", bench_context()["machine"].get<std::string>().c_str(),
+                    bench_context()["commit"].get<std::string>().c_str());
     bench_micromodels(options);
     bench_assemblies(options);
     bench_implicit(options);
     bench_rendering(options);
     bench_vtk(options);
     bench_reproduction(options);
+    if (!options.compare.empty() && !options.list) compare_with(options.compare, earlier);
     return 0;
 }
 

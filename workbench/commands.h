@@ -50,7 +50,9 @@ struct BenchOptions {
     bool json = false;
     bool quick = false;  // small cases only (for the test suite)
     int repeat = 21;
-    std::string only;    // --case: only the cases whose name contains this
+    std::vector<std::string> only;  // --case (repeatable): only the cases whose name contains one of these
+    bool list = false;   // --list: the case names, and nothing run
+    std::string compare; // --compare OLD.json: each case's rate against an earlier `bench --json` file
     std::string dir = ROCKDEM_PRESET_DIR;
 };
 

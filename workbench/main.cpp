@@ -105,7 +105,9 @@ int main(int argc, char** argv) {
     CLI::App* bench_cmd = app.add_subcommand("bench", "Measure speed: micromodel curves and assembly steps per second, memory");
     bench_cmd->add_flag("--json", bench.json, "One JSON object per line, one per case");
     bench_cmd->add_flag("--quick", bench.quick, "Small cases only, few steps");
-    bench_cmd->add_option("--case", bench.only, "Only the cases whose name contains this text, e.g. irregular");
+    bench_cmd->add_option("--case", bench.only, "Only the cases whose name contains this text, e.g. irregular (repeatable)");
+    bench_cmd->add_flag("--list", bench.list, "List the case names and run nothing");
+    bench_cmd->add_option("--compare", bench.compare, "An earlier `rockdem bench --json` output: each case's rate against it");
     bench_cmd->add_option("--repeat", bench.repeat, "Repetitions per case (the median is reported)")
         ->check(CLI::Range(1, 100000))->capture_default_str();
     bench_cmd->add_option("--dir", bench.dir, "Folder of presets")->capture_default_str();

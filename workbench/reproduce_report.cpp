@@ -241,9 +241,8 @@ void write_reproduction(const fs::path& folder, const Evidence& evidence, const 
                 html << (first ? "" : "; ") << "<a href=\"runs/" << x.id << "/report.html\">" << html_escape(x.title) << "</a>";
                 first = false;
             }
-        if (section == paper_sections()[2] && evidence.scaling)
-            html << (first ? "" : "; ") << "the scaling study: " << evidence.scaling->runs.size() << " runs of table 1's law on the §7 packing at L/R = ";
         if (section == paper_sections()[2] && evidence.scaling) {
+            html << (first ? "" : "; ") << "the scaling study: " << evidence.scaling->runs.size() << " runs of table 1's law on the §7 packing at L/R = ";
             std::vector<double> sizes;
             for (const ScalingRun& r : evidence.scaling->runs)
                 if (std::find(sizes.begin(), sizes.end(), r.size) == sizes.end()) sizes.push_back(r.size);

@@ -62,7 +62,7 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
     }
     field_data += "</FieldData>\n";
 
-    std::vector<double> radius(d.radius), displacement(3 * n, 0.0), velocity(3 * n, 0.0), rotation(d.theta), points(3 * n, 0.0);
+    std::vector<double> displacement(3 * n, 0.0), velocity(3 * n, 0.0), points(3 * n, 0.0);
     std::vector<std::int32_t> role(n);
     for (std::size_t k = 0; k < n; ++k) {
         points[3 * k] = d.x[k];
@@ -74,10 +74,10 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
         role[k] = std::int32_t(d.role[k]);
     }
     std::string point_data = "<PointData Scalars=\"radius_m\">\n";
-    point_data += out.array("Float64", "radius_m", 1, radius);
+    point_data += out.array("Float64", "radius_m", 1, d.radius);
     point_data += out.array("Float64", "displacement_m", 3, displacement);
     point_data += out.array("Float64", "velocity_m_per_s", 3, velocity);
-    point_data += out.array("Float64", "rotation_rad", 1, rotation);
+    point_data += out.array("Float64", "rotation_rad", 1, d.theta);
     point_data += out.array("Float64", "angular_velocity_rad_per_s", 1, d.omega);
     point_data += out.array("Float64", "axial_stress_pa", 1, sim::disk_axial_stress(a));
     point_data += out.array("Float64", "damage", 1, sim::disk_damage(a));

@@ -23,6 +23,7 @@ add_executable(rockdem_tests
   report_test.cpp
   packing_results_test.cpp
   reproduce_test.cpp
+  distribute_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -119,11 +120,43 @@ add_test(NAME cli_sweep
                  "summary.csv sweep.csv family.png report.html member_3/report.html member_3/curve.csv"
                  $<TARGET_FILE:rockdem> sweep ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json
                  --vary material.tension.b2=-8e8,0 --vary material.tension.b4=-5000,-2000)
+# Every value of the grid bad: nothing to run, so the sweep is refused before any work.
 add_test(NAME cli_sweep_refuses_bad_value
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
-                 "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=1,0"
+                 "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--out;${test_out}/sweep-refused;--vary;material.tension.b5=0,-1"
                  "-DEXPECT=--vary material.tension.b5=…0…: material.tension.b5: expected a number > 0"
                  -DOUT=${test_out}/sweep-refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+# A member whose value makes no valid preset fails alone: its reason in summary.csv and the
+# report, the others run, exit status 4.
+add_test(NAME cli_sweep_failed_member
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/sweep-failed-member
+                 "-DARGS=sweep;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--vary;material.tension.b5=1,0;--quiet"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_failed_member.cmake)
+# Under mpirun (docs/cluster.md): the same files, the same bytes as on one process.
+if(ROCKDEM_MPI_FOUND AND MPIEXEC_EXECUTABLE)
+  set(mpi_check ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_same.sh ${MPIEXEC_EXECUTABLE})
+  add_test(NAME cli_mpi_sweep
+           COMMAND ${mpi_check} ${test_out}/mpi-sweep "1 2 3" $<TARGET_FILE:rockdem> sweep
+                   ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json --set specimen.columns=10 --set specimen.rows=20
+                   --set output.frames=200 --vary material.tension.b4=-5000,-3000 --vary material.tension.b2=-8e8,-4e8,0)
+  add_test(NAME cli_mpi_scaling_study
+           COMMAND ${mpi_check} ${test_out}/mpi-scaling-study 2 $<TARGET_FILE:rockdem> calibrate
+                   ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json
+                   --target-curve ${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv --set material.normal_modulus=5.9e9
+                   --set material.tension.strength=3e6 --packing irregular --packing-set specimen.columns=8 --packing-set specimen.rows=16)
+  add_test(NAME cli_mpi_run_configurations
+           COMMAND ${mpi_check} ${test_out}/mpi-run 2 $<TARGET_FILE:rockdem> run
+                   ${PROJECT_SOURCE_DIR}/presets/tako-sandstone-irregular-traction.json --set specimen.columns=10 --set specimen.rows=20
+                   --set specimen.configurations=3 --set solver.compare=true)
+  # What has nothing to spread prints once, from rank 0.
+  add_test(NAME cli_mpi_validate
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:rockdem> validate
+                   ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json)
+  set_tests_properties(cli_mpi_validate PROPERTIES
+                       PASS_REGULAR_EXPRESSION "^[^\n]*kimachi-sandstone-regular-traction.json: valid \\(kimachi-sandstone-regular-traction\\)\n$")
+  set_tests_properties(cli_mpi_sweep cli_mpi_scaling_study cli_mpi_run_configurations cli_mpi_validate PROPERTIES
+                       LABELS "cli;mpi" ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+endif()
 # The paper's §7 map made small: two rocks, two readings, two bond tolerances.
 add_test(NAME cli_study
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DSTUDY=${PROJECT_SOURCE_DIR}/tests/data/small-packing-study.json

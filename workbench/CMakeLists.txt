@@ -8,6 +8,7 @@ add_library(rockdem_workbench
   calibration.cpp
   checkpoint.cpp
   curve_file.cpp
+  distribute.cpp
   figures.cpp
   interrupt.cpp
   micro_run.cpp
@@ -39,4 +40,13 @@ target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nloh
 
 add_executable(rockdem main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)
+target_include_directories(rockdem PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# MPI spreads a command's runs over the ranks of a job (docs/cluster.md); only the program links
+# it, so the tests and the Python module do not. Left out of sanitizer builds (its libraries'
+# own allocations are no finding of ours).
+if(ROCKDEM_MPI_FOUND)
+  target_sources(rockdem PRIVATE mpi_cluster.cpp)
+  target_compile_definitions(rockdem PRIVATE ROCKDEM_MPI)
+  target_link_libraries(rockdem PRIVATE MPI::MPI_CXX)
+endif()
 set_target_properties(rockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,7 @@
 #include "assembly_run.h"
 
 #include "checkpoint.h"
+#include "distribute.h"
 #include "interrupt.h"
 #include "version.h"
 
@@ -265,8 +266,107 @@ void check_packings(const Scenario& scenario) {
     for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
 }
 
+namespace {
+
+std::string encoded(const AssemblyCurve& curve) {
+    sim::ByteWriter out;
+    write_curve(out, curve);
+    return out.bytes();
+}
+
+// The curve a configuration task sent back, measured as `scenario` measures it.
+AssemblyCurve decoded(const std::string& value, const Scenario& scenario) {
+    sim::ByteReader in(value);
+    AssemblyCurve curve = read_curve(in);
+    measure(curve, scenario);
+    return curve;
+}
+
+// Every configuration, then the solver comparison and the other post-peak branch, as tasks: over
+// the ranks of an MPI job, else one after another here. No checkpoints; configuration 0 runs
+// here, under `observer`.
+AssemblyRun run_as_tasks(const Scenario& scenario, const RunObserver& observer) {
+    const int configurations = scenario.specimen.configurations;
+    std::vector<Task> tasks;
+    for (int k = 0; k < configurations; ++k) tasks.push_back(configuration_task(scenario, k, false));
+    if (scenario.solver.compare) tasks.push_back(configuration_task(scenario, 0, true));
+    const std::optional<Scenario> other_branch =
+        scenario.output.post_peak_branches ? std::optional<Scenario>(other_post_peak_branch_scenario(scenario)) : std::nullopt;
+    if (other_branch) tasks.push_back(configuration_task(*other_branch, 0, false));
+    const FirstTask first = [&] { return encoded(run_configuration(scenario, 0, observer, solver_choice(scenario))); };
+    const std::vector<TaskOutcome> outcomes = run_tasks(tasks, {}, observer.record || observer.finish ? first : FirstTask{});
+    throw_first_error(outcomes, [](std::size_t) { return std::string(); });
+    if (interrupt_requested()) throw std::runtime_error("interrupted (a run spread over MPI ranks keeps no checkpoint)");
+    AssemblyRun run;
+    for (int k = 0; k < configurations; ++k) {
+        run.configurations.push_back(decoded(outcomes[k].value, scenario));
+        run.wall_time_s += outcomes[k].seconds;
+    }
+    std::size_t next = std::size_t(configurations);
+    if (scenario.solver.compare) {
+        run.comparison.push_back(decoded(outcomes[next].value, scenario));
+        run.comparison_wall_time_s = outcomes[next++].seconds;
+    }
+    if (other_branch) {
+        run.other_branch.push_back(decoded(outcomes[next].value, *other_branch));
+        run.micromodel = micromodel_of_square_packing(scenario);
+    }
+    return run;
+}
+
+}  // namespace
+
+Task configuration_task(const Scenario& scenario, int index, bool other_solver) {
+    sim::ByteWriter out;
+    out.put(std::string_view(scenario.file));
+    out.put(std::string_view(scenario.document_text()));
+    out.put(std::int32_t(index));
+    out.put(std::uint8_t(other_solver));
+    return {"configuration", out.bytes(), {}};
+}
+
+std::string run_configuration_task(const std::string& input) {
+    sim::ByteReader in(input);
+    std::string file, document;
+    in.get(file);
+    in.get(document);
+    const int index = in.get<std::int32_t>();
+    const bool other = in.get<std::uint8_t>() != 0;
+    Scenario scenario = parse_scenario(file, document);
+    scenario.file = file;
+    return encoded(run_configuration(scenario, index, RunObserver{}, solver_choice(scenario, other)));
+}
+
+std::vector<AssemblyRun> run_assemblies(const std::vector<Scenario>& scenarios) {
+    std::vector<Task> tasks;
+    std::vector<std::size_t> owner;  // the scenario of each task
+    for (std::size_t s = 0; s < scenarios.size(); ++s) {
+        check_packings(scenarios[s]);
+        for (int k = 0; k < scenarios[s].specimen.configurations; ++k) {
+            tasks.push_back(configuration_task(scenarios[s], k, false));
+            owner.push_back(s);
+        }
+    }
+    const std::vector<TaskOutcome> outcomes = run_tasks(tasks);
+    throw_first_error(outcomes, [](std::size_t) { return std::string(); });
+    std::vector<AssemblyRun> runs(scenarios.size());
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+        runs[owner[t]].configurations.push_back(decoded(outcomes[t].value, scenarios[owner[t]]));
+        runs[owner[t]].wall_time_s += outcomes[t].seconds;
+    }
+    return runs;
+}
+
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer, const RunControl& control) {
     check_packings(scenario);
+    // Checkpoints need the configurations in order in one process: elsewhere they are tasks.
+    const bool checkpointed = !control.folder.empty() && (cluster_ranks() == 1 || control.resume || control.checkpoint_every > 0 ||
+                                                           control.stop_after_steps > 0);
+    if (!checkpointed) {
+        AssemblyRun run = run_as_tasks(scenario, observer);
+        run.folder = control.folder.string();
+        return run;
+    }
     const auto start = std::chrono::steady_clock::now();
     AssemblyRun run;
     run.folder = control.folder.string();
@@ -288,7 +388,8 @@ AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer, 
         run.comparison_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - end).count();
     }
     if (scenario.output.post_peak_branches) {
-        run.other_branch.push_back(other_post_peak_branch(scenario));
+        const Scenario other = other_post_peak_branch_scenario(scenario);
+        run.other_branch.push_back(run_configuration(other, 0, RunObserver{}, solver_choice(other)));
         run.micromodel = micromodel_of_square_packing(scenario);
     }
     if (checkpointing.interrupted_after_configurations()) {

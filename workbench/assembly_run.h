@@ -2,6 +2,7 @@
 // explicit solver, and writing its outputs (architecture.md, "Contracts").
 #pragma once
 
+#include "distribute.h"
 #include "run_summary.h"
 #include "scenario.h"
 #include "sim/curve_metrics.h"
@@ -85,7 +86,16 @@ struct RunControl {
     const AssemblyCheckpoint* resume = nullptr;
 };
 
+// Every configuration of `scenario`, then the runs that follow them (solver.compare,
+// output.post_peak_branches). With checkpoints (a folder in `control`, on one process) in
+// order here; otherwise as tasks (distribute.h), spread over the ranks of an MPI job.
 AssemblyRun run_assembly(const Scenario& scenario, const RunObserver& observer = {}, const RunControl& control = {});
+// Every configuration of every scenario as one list of tasks (no comparison, no branches).
+std::vector<AssemblyRun> run_assemblies(const std::vector<Scenario>& scenarios);
+// The task "configuration": configuration `index` of `scenario` by its solver (or the other
+// one); the curve back (write_curve), without its measures.
+Task configuration_task(const Scenario& scenario, int index, bool other_solver);
+std::string run_configuration_task(const std::string& input);
 
 // The name of the solver `solver.compare` runs beside the preset's own.
 std::string other_solver(const Scenario& scenario);

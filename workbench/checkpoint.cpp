@@ -17,6 +17,8 @@ namespace {
 constexpr const char* magic = "RDMCKPT";
 constexpr std::uint32_t format_version = 4;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step
 
+}  // namespace
+
 void write_curve(sim::ByteWriter& out, const AssemblyCurve& c) {
     sim::write(out, c.result);
     for (std::size_t n : {c.disks, c.contacts, c.bonded, c.frictional, c.bonds.lattice, c.bonds.lost, c.bonds.gained})
@@ -36,8 +38,6 @@ AssemblyCurve read_curve(sim::ByteReader& in) {
     in.get(c.first_crack_row);
     return c;
 }
-
-}  // namespace
 
 void write_checkpoint(const fs::path& folder, const AssemblyCheckpoint& c) {
     sim::ByteWriter out;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "assembly_run.h"
+#include "sim/serialize.h"
 
 #include <filesystem>
 #include <string>
@@ -24,6 +25,11 @@ struct AssemblyCheckpoint {
     sim::RunState state;                      // of the configuration in progress
     std::string observer;                     // the frame recorder's state (configuration 0)
 };
+
+// One finished configuration, as checkpoints and the ranks of an MPI job pass it on; its
+// measures are taken again from its rows where it is read (measure()).
+void write_curve(sim::ByteWriter& out, const AssemblyCurve& curve);
+AssemblyCurve read_curve(sim::ByteReader& in);
 
 void write_checkpoint(const std::filesystem::path& folder, const AssemblyCheckpoint& checkpoint);
 // Refuses (std::runtime_error naming the file) a missing, truncated, corrupted or

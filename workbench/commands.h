@@ -57,6 +57,7 @@ struct BenchOptions {
 };
 
 // Each returns the process exit status; bad input throws (main prints it on one line).
+inline constexpr int some_runs_failed = 4;  // a sweep whose other members completed
 struct CalibrateOptions {
     std::string preset, target_curve, target_metrics, out, packing;
     std::vector<std::string> free;       // PATH or PATH=LOW:HIGH; default E_n, σ_T and b2 of tension

@@ -2,11 +2,32 @@
 #include "commands.h"
 #include "reproduce.h"
 #include "session.h"
+#include "version.h"
+#ifdef ROCKDEM_MPI
+#include "mpi_cluster.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <malloc.h>
+#include <optional>
+
+namespace {
+
+std::string version_text() {
+    std::string text = std::string("rockdem ") + ROCKDEM_VERSION + " (commit " + ROCKDEM_GIT_COMMIT + ")\nMPI: ";
+#ifdef ROCKDEM_MPI
+    text += rockdem::workbench::mpi_library_version() +
+            "; under mpirun or srun, sweep, study, calibrate --packing, reproduce and run of several configurations spread "
+            "their runs over the ranks (docs/cluster.md)";
+#else
+    text += "not built in (no MPI when it was configured: apt-get install libopenmpi-dev, then rebuild); every run is in one process";
+#endif
+    return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     // Frame-sized buffers (8 MB at 1920 × 1080) would otherwise be mmapped and returned on
@@ -14,7 +35,17 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     using namespace rockdem::workbench;
+#ifdef ROCKDEM_MPI
+    // Under mpirun every rank but 0 only runs the tasks rank 0 hands out (distribute.h).
+    std::optional<MpiCluster> cluster;
+    if (launched_by_mpi()) {
+        cluster.emplace(argc, argv);
+        if (cluster->rank() != 0) return cluster->serve();
+        install_cluster(&*cluster);
+    }
+#endif
     CLI::App app{"rockdem: rock as rigid disks bonded by elasto-plastic contact elements", "rockdem"};
+    app.set_version_flag("--version", version_text());
     app.require_subcommand(1);
 
     RunOptions run;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 #include <iostream>
+#include <mutex>
 #include <stdexcept>
 
 namespace rockdem::workbench {
@@ -14,6 +15,10 @@ namespace rockdem::workbench {
 namespace fs = std::filesystem;
 
 void write_file_atomically(const fs::path& path, const std::string& content) {
+    // One at a time: the interrupt handler knows of one file in progress, and rank 0 of an MPI
+    // job writes what other ranks sent while its own task writes (mpi_cluster.h).
+    static std::mutex one_at_a_time;
+    const std::lock_guard<std::mutex> guard(one_at_a_time);
     const fs::path temporary = path.string() + ".tmp";
     set_file_in_progress(temporary);
     {

@@ -26,12 +26,11 @@ const char* other_post_peak_branch_name(const Scenario& packing) {
     return packing.test.post_peak == PostPeak::homogeneous ? "localized" : "homogeneous";
 }
 
-AssemblyCurve other_post_peak_branch(const Scenario& packing) {
+Scenario other_post_peak_branch_scenario(const Scenario& packing) {
     const std::string origin = "the other post-peak branch";
-    const Scenario other = assigned(packing, {{"solver.kind", "implicit", origin}, {"solver.compare", false, origin},
+    return assigned(packing, {{"solver.kind", "implicit", origin}, {"solver.compare", false, origin},
                                               {"output.post_peak_branches", false, origin}, {"output.frames", 0, origin},
                                               {"test.post_peak", other_post_peak_branch_name(packing), origin}});
-    return run_assembly(other).configurations.front();
 }
 
 double max_difference_to_micromodel(const std::vector<sim::MacroRow>& rows, const std::vector<sim::MicroRow>& micro, double sign) {

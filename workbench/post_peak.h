@@ -16,8 +16,9 @@ namespace rockdem::workbench {
 // cohesion ÷ 2, b4 × 2, moduli and cut-offs kept), loaded as the packing to its max_strain.
 std::vector<sim::MicroRow> micromodel_of_square_packing(const Scenario& packing);
 
-// Configuration 0 by the implicit solver on the branch the preset does not take.
-AssemblyCurve other_post_peak_branch(const Scenario& packing);
+// The preset run by the implicit solver on the branch it does not take (its configuration 0
+// is the other branch).
+Scenario other_post_peak_branch_scenario(const Scenario& packing);
 const char* other_post_peak_branch_name(const Scenario& packing);
 
 // max |σ(ε) − σ_micro(ε)| over the rows (the micromodel interpolated linearly in strain),

@@ -4,6 +4,8 @@
 #include "version.h"
 
 #include <algorithm>
+#include <concepts>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
@@ -89,6 +91,110 @@ void add_targets_and_provenance(json& result, const RunSummary& summary, const S
         {"preset_hash", p.preset_hash},         {"threads", p.threads},        {"machine", p.machine},
     };
     result["preset"] = scenario.document;
+}
+
+// One list of fields per struct serves both directions: Save and Load below call fields()
+// with const and non-const structs.
+template <class T, class U>
+concept Is = std::same_as<std::remove_const_t<T>, U>;
+
+template <class A, Is<Measures> T>
+void fields(A& a, T& m) {
+    auto& c = m.curve;
+    a(c.peak_stress, c.strain_at_peak, c.peak_index, c.young_modulus, c.drop_fraction, c.strain_after_drop, c.post_peak_slope,
+      c.final_fraction, m.poisson_ratio, m.coordination_number, m.broken_tension, m.broken_shear, m.bonds_gained, m.bonds_lost);
+}
+template <class A, Is<Statistics> T>
+void fields(A& a, T& s) { a(s.mean, s.deviation, s.min, s.max, s.count); }
+template <class A, Is<FirstCrack> T>
+void fields(A& a, T& c) { a(c.step, c.strain, c.x, c.y, c.lower_row, c.tension); }
+template <class A, Is<TargetCheck> T>
+void fields(A& a, T& t) { a(t.target, t.measured, t.error_pct); }
+template <class A, Is<Provenance> T>
+void fields(A& a, T& p) { a(p.rockdem_version, p.git_commit, p.preset_file, p.preset_hash, p.machine, p.threads); }
+template <class A, Is<SolverComparison> T>
+void fields(A& a, T& c) { a(c.solver, c.other, c.wall_time_s, c.wall_time_ratio, c.peak_stress_ratio, c.young_modulus_ratio, c.max_pre_peak_difference_pct); }
+template <class A, Is<BranchMeasures> T>
+void fields(A& a, T& b) { a(b.solver, b.peak_stress, b.final_fraction, b.max_difference_to_micromodel_pct, b.drop_fraction, b.broken_tension); }
+template <class A, Is<PostPeakBranches> T>
+void fields(A& a, T& p) { a(p.branches, p.micromodel_peak_stress, p.micromodel_drop_fraction); }
+template <class A, Is<ShearCurve> T>
+void fields(A& a, T& c) { a(c.normal_stress, c.measures); }
+template <class A, Is<RunSummary> T>
+void fields(A& a, T& s) {
+    a(s.measures, s.configurations, s.statistics, s.shear_curves, s.first_crack, s.disks, s.contacts, s.steps, s.wall_time_s, s.time_step_s,
+      s.targets, s.comparison, s.post_peak_branches, s.warnings, s.interrupted, s.resume_with, s.provenance);
+}
+
+namespace {
+
+struct Save {
+    sim::ByteWriter& out;
+    template <class... T>
+    void operator()(const T&... values) { (item(values), ...); }
+    template <class T> requires std::is_arithmetic_v<T>
+    void item(const T& v) { out.put(v); }
+    void item(const std::string& text) { out.put(std::string_view(text)); }
+    template <class T>
+    void item(const std::optional<T>& v) {
+        out.put(std::uint8_t(v.has_value()));
+        if (v) item(*v);
+    }
+    template <class T>
+    void item(const std::vector<T>& v) {
+        out.put(std::uint64_t(v.size()));
+        for (const T& x : v) item(x);
+    }
+    template <class V>
+    void item(const std::map<std::string, V>& m) {
+        out.put(std::uint64_t(m.size()));
+        for (const auto& [key, value] : m) (*this)(key, value);
+    }
+    template <class T> requires std::is_class_v<T>
+    void item(const T& s) { fields(*this, s); }
+};
+
+struct Load {
+    sim::ByteReader& in;
+    template <class... T>
+    void operator()(T&... values) { (item(values), ...); }
+    template <class T> requires std::is_arithmetic_v<T>
+    void item(T& v) { in.get(v); }
+    void item(std::string& text) { in.get(text); }
+    template <class T>
+    void item(std::optional<T>& v) {
+        v.reset();
+        if (in.get<std::uint8_t>()) item(v.emplace());
+    }
+    template <class T>
+    void item(std::vector<T>& v) {
+        v.resize(in.count(1));
+        for (T& x : v) item(x);
+    }
+    template <class V>
+    void item(std::map<std::string, V>& m) {
+        for (std::size_t n = in.count(1); n > 0; --n) {
+            std::string key;
+            item(key);
+            item(m[key]);
+        }
+    }
+    template <class T> requires std::is_class_v<T>
+    void item(T& s) { fields(*this, s); }
+};
+
+}  // namespace
+
+std::string summary_bytes(const RunSummary& summary) {
+    sim::ByteWriter out;
+    Save{out}(summary);
+    return out.bytes();
+}
+
+RunSummary summary_from_bytes(sim::ByteReader& in) {
+    RunSummary summary;
+    Load{in}(summary);
+    return summary;
 }
 
 }  // namespace rockdem::workbench

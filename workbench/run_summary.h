@@ -5,6 +5,7 @@
 
 #include "scenario.h"
 #include "sim/curve_metrics.h"
+#include "sim/serialize.h"
 
 #include <nlohmann/json.hpp>
 
@@ -113,5 +114,9 @@ void check_targets_and_provenance(RunSummary& summary, const Scenario& scenario,
 // result.json pieces every run writes: targets, targets_source, warnings, provenance and the preset.
 void add_targets_and_provenance(nlohmann::json& result, const RunSummary& summary, const Scenario& scenario);
 nlohmann::json statistics_json(const Statistics& s);  // mean, standard_deviation, min, max, count
+
+// Every field, as a rank of an MPI job sends a run's summary to rank 0 (distribute.h).
+std::string summary_bytes(const RunSummary& summary);
+RunSummary summary_from_bytes(sim::ByteReader& in);
 
 }  // namespace rockdem::workbench

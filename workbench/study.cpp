@@ -174,7 +174,12 @@ void write_map(const Study& study, std::size_t k, const std::vector<StudyPoint>&
 
 std::vector<std::vector<SweepMember>> study_members(const Study& study) {
     std::vector<std::vector<SweepMember>> members;
-    for (const StudyCase& c : study.cases) members.push_back(sweep_members(c.preset, study.axes, study.changes));
+    for (const StudyCase& c : study.cases) {
+        members.push_back(sweep_members(c.preset, study.axes, study.changes));
+        // A study compares every case at every grid point: one bad point refuses it.
+        for (const SweepMember& m : members.back())
+            if (m.refusal) std::rethrow_exception(m.refusal);
+    }
     return members;
 }
 
@@ -187,9 +192,14 @@ StudyResult run_study(const Study& study, const std::vector<std::vector<SweepMem
         const auto starting = [&](std::size_t m) {
             if (!quiet) std::cout << "  case " << k << ", point " << m + 1 << " of " << members[k].size() << ": " << members[k][m].label << std::endl;
         };
-        const std::vector<RunSummary> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true, starting);
+        const std::vector<MemberResult> results = run_sweep(members[k].front().scenario, study.axes, members[k], case_folder, true, starting);
         std::vector<StudyPoint> case_points;
-        for (std::size_t m = 0; m < results.size(); ++m) case_points.push_back(study_point(members[k][m].values, results[m]));
+        for (std::size_t m = 0; m < results.size(); ++m) {
+            if (!results[m].error.empty())
+                throw std::runtime_error("case " + std::to_string(k) + " (" + study.cases[k].label + "), point " + std::to_string(m) + " (" +
+                                         members[k][m].label + ") failed: " + results[m].error + "; its runs are in " + case_folder.string());
+            case_points.push_back(study_point(members[k][m].values, results[m].summary));
+        }
         points.push_back(std::move(case_points));
     }
     const StudyResult result = choose(study, std::move(points));

@@ -2,6 +2,7 @@
 
 #include "assembly_run.h"
 #include "checkpoint.h"
+#include "distribute.h"
 #include "figures.h"
 #include "micro_run.h"
 #include "output_files.h"
@@ -11,6 +12,7 @@
 #include "report.h"
 #include "report_common.h"
 
+#include <algorithm>
 #include <iostream>
 
 namespace rockdem::workbench {
@@ -92,7 +94,13 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
             values.push_back(value);
             label += (label.empty() ? "" : ", ") + axes[a].path.substr(axes[a].path.rfind('.') + 1) + "=" + value;
         }
-        members.push_back({label, values, load_scenario(preset, member)});
+        SweepMember point{label, values, {}, nullptr};
+        try {
+            point.scenario = load_scenario(preset, member);
+        } catch (const PresetError&) {
+            point.refusal = std::current_exception();
+        }
+        members.push_back(std::move(point));
         more = false;
         for (std::size_t a = axes.size(); a-- > 0;) {
             if (++index[a] < axes[a].values.size()) { more = true; break; }
@@ -100,33 +108,114 @@ std::vector<SweepMember> sweep_members(const std::string& preset, const std::vec
         }
     }
     if (members.empty()) throw PresetError("rockdem sweep", "", "expected at least one --vary PATH=V1,V2,…");
+    if (std::all_of(members.begin(), members.end(), [](const SweepMember& m) { return bool(m.refusal); }))
+        std::rethrow_exception(members.front().refusal);
     return members;
 }
 
-std::vector<RunSummary> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes, const std::vector<SweepMember>& members,
-                                  const fs::path& folder, bool quiet, const std::function<void(std::size_t member)>& starting) {
-    std::vector<RunSummary> results;
+std::string refusal_reason(const SweepMember& member) {
+    if (!member.refusal) return {};
+    try {
+        std::rethrow_exception(member.refusal);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+namespace {
+
+std::string csv_quoted(const std::string& text) {
+    std::string quoted = "\"";
+    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    return quoted + "\"";
+}
+
+}  // namespace
+
+Task member_task(const Scenario& scenario, const fs::path& folder) {
+    sim::ByteWriter out;
+    out.put(std::string_view(scenario.file));
+    out.put(std::string_view(scenario.document_text()));
+    return {"member", out.bytes(), folder};
+}
+
+std::string run_member_task(const std::string& input, const fs::path& folder) {
+    sim::ByteReader in(input);
+    std::string file, document;
+    in.get(file);
+    in.get(document);
+    Scenario scenario = parse_scenario(file, document);
+    scenario.file = file;
+    fs::create_directories(folder);
+    const RunOutcome outcome = run_into(scenario, folder, true);
+    sim::ByteWriter out;
+    out.put(std::string_view(summary_bytes(outcome.summary)));
+    out.put(outcome.curve.x);
+    out.put(outcome.curve.y);
+    return out.bytes();
+}
+
+std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes, const std::vector<SweepMember>& members,
+                                    const fs::path& folder, bool quiet, const std::function<void(std::size_t member)>& starting) {
+    const auto name_of = [](std::size_t m) { return "member_" + std::to_string(m); };
+    std::vector<Task> tasks;
+    std::vector<std::size_t> member_of;  // by task
+    for (std::size_t m = 0; m < members.size(); ++m) {
+        if (members[m].refusal) continue;
+        tasks.push_back(member_task(members[m].scenario, folder / name_of(m)));
+        member_of.push_back(m);
+    }
+    const bool spread = cluster_ranks() > 1;
+    const std::vector<TaskOutcome> outcomes = run_tasks(tasks, [&](std::size_t t, int rank) {
+        const std::size_t m = member_of[t];
+        if (starting) starting(m);
+        if (!quiet) std::cout << "running " << name_of(m) << ": " << members[m].label << (spread ? " (rank " + std::to_string(rank) + ")" : "") << std::endl;
+    });
+    std::vector<MemberResult> results(members.size());
+    std::vector<render::Series> curves(members.size());
+    for (std::size_t m = 0; m < members.size(); ++m) results[m].error = refusal_reason(members[m]);
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+        const std::size_t m = member_of[t];
+        results[m].error = outcomes[t].error;
+        if (!outcomes[t].error.empty()) continue;
+        sim::ByteReader in(outcomes[t].value);
+        std::string summary;
+        in.get(summary);
+        sim::ByteReader summary_in(summary);
+        results[m].summary = summary_from_bytes(summary_in);
+        in.get(curves[m].x);
+        in.get(curves[m].y);
+    }
+
     std::string combined = "member,strain,stress_pa\n";
     std::string summary = "member,label";
     for (const SweepAxis& axis : axes) summary += "," + axis.path;
-    // Columns added at the end: members of several configurations report their scatter there.
+    // Columns added at the end: members of several configurations report their scatter there,
+    // failed members their reason.
     summary += ",young_modulus_pa,peak_stress_pa,strain_at_peak,post_peak_drop_fraction,configurations,young_modulus_sd_pa,"
-               "peak_stress_sd_pa,coordination_number\n";
+               "peak_stress_sd_pa,coordination_number,error\n";
     render::PlotSpec plot;
     plot.title = base.name + ": sweep";
     plot.x_label = "strain (‰)";
     plot.y_label = base.test.kind == TestKind::compression ? "compressive stress (MPa)" : "stress (MPa)";
     std::string rows;
+    const double sign = loading_sign(base);
     for (std::size_t m = 0; m < members.size(); ++m) {
-        const std::string name = "member_" + std::to_string(m);
-        if (starting) starting(m);
-        if (!quiet) std::cout << "running " << name << ": " << members[m].label << std::endl;
-        fs::create_directories(folder / name);
-        RunOutcome outcome = run_into(members[m].scenario, folder / name, quiet);
-        const RunSummary& r = outcome.summary;
-        const double sign = loading_sign(base);
-        for (std::size_t k = 0; k < outcome.curve.x.size(); ++k)
-            combined += std::to_string(m) + "," + format_number(sign * outcome.curve.x[k] * 1e-3) + "," + format_number(sign * outcome.curve.y[k] * 1e6) + "\n";
+        const std::string name = name_of(m);
+        summary += std::to_string(m) + ",\"" + members[m].label + "\"";
+        for (const std::string& v : members[m].values) summary += "," + v;
+        const std::string& error = results[m].error;
+        const std::string link = fs::exists(folder / name / "report.html") ? "<a href=\"" + name + "/report.html\">" + name + "</a>" : name;
+        if (!error.empty()) {
+            summary += ",,,,,,,,," + csv_quoted(error) + "\n";
+            rows += "<tr><td>" + link + "</td><td>" + html_escape(members[m].label) + "</td><td colspan=\"4\" class=\"bad\">failed: " +
+                    html_escape(error) + "</td></tr>\n";
+            continue;
+        }
+        const RunSummary& r = results[m].summary;
+        render::Series& curve = curves[m];
+        for (std::size_t k = 0; k < curve.x.size(); ++k)
+            combined += std::to_string(m) + "," + format_number(sign * curve.x[k] * 1e-3) + "," + format_number(sign * curve.y[k] * 1e6) + "\n";
         const auto value = [&](const char* key) {
             const std::optional<double> v = r.measures.value(key);
             return v ? format_number(*v) : std::string();
@@ -136,18 +225,15 @@ std::vector<RunSummary> run_sweep(const Scenario& base, const std::vector<SweepA
             const std::optional<double> v = r.measures.value(key);
             return v ? format_measure(key, *v) : std::string(none);
         };
-        summary += std::to_string(m) + ",\"" + members[m].label + "\"";
-        for (const std::string& v : members[m].values) summary += "," + v;
         summary += "," + value("young_modulus_pa") + "," + value("peak_stress_pa") + "," + value("strain_at_peak") + "," +
                    value("post_peak_drop_fraction") + "," + std::to_string(std::max<std::size_t>(1, r.configurations.size())) +
-                   "," + deviation("young_modulus_pa") + "," + deviation("peak_stress_pa") + "," + value("coordination_number") + "\n";
-        outcome.curve.label = members[m].label;
-        outcome.curve.color = render::series_color(m);
-        plot.series.push_back(outcome.curve);
-        rows += "<tr><td><a href=\"" + name + "/report.html\">" + name + "</a></td><td>" + members[m].label + "</td><td>" +
+                   "," + deviation("young_modulus_pa") + "," + deviation("peak_stress_pa") + "," + value("coordination_number") + ",\n";
+        curve.label = members[m].label;
+        curve.color = render::series_color(m);
+        plot.series.push_back(curve);
+        rows += "<tr><td>" + link + "</td><td>" + members[m].label + "</td><td>" +
                 measure("young_modulus_pa", "") + "</td><td>" + measure("peak_stress_pa", "") + "</td><td>" + measure("strain_at_peak", "") +
                 "</td><td>" + measure("post_peak_drop_fraction", "—") + "</td></tr>\n";
-        results.push_back(r);
     }
     write_file_atomically(folder / "sweep.csv", combined);
     write_file_atomically(folder / "summary.csv", summary);

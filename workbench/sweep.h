@@ -6,7 +6,9 @@
 #include "scenario.h"
 
 #include "assembly_run.h"
+#include "distribute.h"
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -36,17 +38,31 @@ struct SweepMember {
     std::string label;                // "b2=-8e8, b4=-5000"
     std::vector<std::string> values;  // one per axis
     Scenario scenario;
+    std::exception_ptr refusal;       // its values make no valid preset (then `scenario` is empty)
 };
 
 // Every point of the grid over `axes` (the last axis fastest), each validated before any work;
-// a bad value is reported as coming from its axis. `changes` apply to every member first.
+// a bad value is reported as coming from its axis. A member with a bad value is kept with its
+// refusal; when every member has one, the first is thrown. `changes` apply to every member first.
 std::vector<SweepMember> sweep_members(const std::string& preset, const std::vector<SweepAxis>& axes,
                                        const std::vector<Assignment>& changes);
+std::string refusal_reason(const SweepMember& member);  // empty without a refusal
 
-// Runs every member into folder/member_N/ and writes summary.csv, sweep.csv, family.png and
-// report.html there; returns what each member measured. `starting` hears of each member first.
-std::vector<RunSummary> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
-                                      const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet,
-                                      const std::function<void(std::size_t member)>& starting = {});
+struct MemberResult {
+    RunSummary summary;
+    std::string error;  // why the member failed (a bad value, a run that stopped); empty if it did not
+};
+
+// Runs every member into folder/member_N/ (as tasks: over the ranks of an MPI job, if any) and
+// writes summary.csv, sweep.csv, family.png and report.html there, failed members with their
+// reason; returns what each member measured. `starting` hears of each member as it starts.
+std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
+                                    const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet,
+                                    const std::function<void(std::size_t member)>& starting = {});
+
+// The task "member": `scenario` run into `folder` as `rockdem run` does; its summary
+// (summary_bytes) and curve back.
+Task member_task(const Scenario& scenario, const std::filesystem::path& folder);
+std::string run_member_task(const std::string& input, const std::filesystem::path& folder);
 
 }  // namespace rockdem::workbench

@@ -20,9 +20,17 @@ int sweep_command(const SweepOptions& options) {
     const Scenario base = load_scenario(options.preset, changes);
     const std::vector<SweepMember> members = sweep_members(options.preset, axes, changes);
     const fs::path folder = output_folder(options.out, base.name + "-sweep", options.force);
-    run_sweep(base, axes, members, folder, options.quiet);
+    const std::vector<MemberResult> results = run_sweep(base, axes, members, folder, options.quiet);
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
-    return 0;
+    std::size_t failed = 0;
+    for (std::size_t m = 0; m < results.size(); ++m) {
+        if (results[m].error.empty()) continue;
+        std::cerr << "rockdem: member_" << m << " (" << members[m].label << ") failed: " << results[m].error << "\n";
+        ++failed;
+    }
+    if (failed == 0) return 0;
+    std::cerr << "rockdem: " << failed << " of " << results.size() << " members failed; the others are in " << folder.string() << "\n";
+    return some_runs_failed;
 }
 
 int study_command(const StudyOptions& options) {

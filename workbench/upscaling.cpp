@@ -174,8 +174,9 @@ ScalingStudy run_scaling_study(const Scenario& packing, double micro_modulus, do
         const int c = std::max(3, int(std::lround(f * columns)));
         if (sizes.empty() || c > sizes.back()) sizes.push_back(c);
     }
+    // Every run of the study first, as one list of tasks (spread over the ranks of an MPI job).
+    std::vector<Scenario> presets;
     for (std::size_t k = 0; k < study.ratios.size(); ++k) {
-        std::vector<double> x, phi_e, phi_t;
         for (int c : sizes) {
             const std::string origin = "the scaling study";
             std::vector<Assignment> changes = {
@@ -185,7 +186,15 @@ ScalingStudy run_scaling_study(const Scenario& packing, double micro_modulus, do
                 {"test.stop_fraction", 0.5, origin},  // just past the peak
                 {"output.frames", 0, origin}};
             if (k > 0 && packing.specimen.configurations > 1) changes.push_back({"specimen.configurations", 1, origin});
-            const AssemblyRun run = run_assembly(assigned(packing, changes));
+            presets.push_back(assigned(packing, changes));
+        }
+    }
+    const std::vector<AssemblyRun> runs = run_assemblies(presets);
+    for (std::size_t k = 0; k < study.ratios.size(); ++k) {
+        std::vector<double> x, phi_e, phi_t;
+        for (std::size_t s = 0; s < sizes.size(); ++s) {
+            const int c = sizes[s];
+            const AssemblyRun& run = runs[k * sizes.size() + s];
             for (std::size_t n = 0; n < run.configurations.size(); ++n) {
                 const sim::CurveMetrics& m = run.configurations[n].metrics;
                 if (!m.young_modulus)

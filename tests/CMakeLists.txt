@@ -154,8 +154,8 @@ if(ROCKDEM_MPI_FOUND AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json)
   set_tests_properties(cli_mpi_validate PROPERTIES
                        PASS_REGULAR_EXPRESSION "^[^\n]*kimachi-sandstone-regular-traction.json: valid \\(kimachi-sandstone-regular-traction\\)\n$")
-  set_tests_properties(cli_mpi_sweep cli_mpi_scaling_study cli_mpi_run_configurations cli_mpi_validate PROPERTIES
-                       LABELS "cli;mpi" ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+  set(mpi_tests cli_mpi_sweep cli_mpi_scaling_study cli_mpi_run_configurations cli_mpi_validate)
+  set_tests_properties(${mpi_tests} PROPERTIES ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endif()
 # The paper's §7 map made small: two rocks, two readings, two bond tolerances.
 add_test(NAME cli_study
@@ -279,6 +279,9 @@ set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resume_implicit_2_threads
                      cli_interrupt_after_configurations cli_reproduce_quick cli_calibrate_hexagonal cli_calibrate_irregular
                      cli_calibrate_metrics cli_study PROPERTIES LABELS "cli;cli_slow")
+if(mpi_tests)
+  set_tests_properties(${mpi_tests} PROPERTIES LABELS "cli;mpi")
+endif()
 
 # The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;
 # for a longer local run: build/tests/rockdem_fuzz --cases 20000 --runs 300 --rockdem build/rockdem.

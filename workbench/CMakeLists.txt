@@ -45,6 +45,7 @@ target_include_directories(rockdem PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # it, so the tests and the Python module do not. Left out of sanitizer builds (its libraries'
 # own allocations are no finding of ours).
 if(ROCKDEM_MPI_FOUND)
+  target_compile_definitions(rockdem_workbench PRIVATE ROCKDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")  # the bench's MPI case
   target_sources(rockdem PRIVATE mpi_cluster.cpp)
   target_compile_definitions(rockdem PRIVATE ROCKDEM_MPI)
   target_link_libraries(rockdem PRIVATE MPI::MPI_CXX)

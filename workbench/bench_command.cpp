@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -331,6 +332,61 @@ void bench_reproduction(const BenchOptions& options) {
     }
 }
 
+// A 12-member sweep of the 1,250-disk Kimachi preset under mpirun on 1 and 2 ranks, end to
+// end (launch, runs, rank 0 writing every member's files), one thread per run; the 2-rank row
+// gives the speed-up and rank 0's account of the job (mpi_cluster.h). Beside them the split a
+// user could make by hand: the grid's two halves as two one-process sweeps at once. Only with
+// --case naming them.
+void bench_mpi_sweep(const BenchOptions& options) {
+    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("mpi") != std::string::npos; });
+    if (options.quick || (!named && !options.list)) return;
+    const std::string preset = options.dir + "/kimachi-sandstone-regular-traction.json";
+    const fs::path folder = fs::temp_directory_path() / "rockdem-bench-mpi";
+    const std::string values = "-6000,-5500,-5000,-4500,-4000,-3500,-3000,-2500,-2000,-1500,-1000,-500";
+    const std::string half = values.substr(0, values.find(",-3000")), other_half = values.substr(values.find(",-3000") + 1);
+    const auto sweep = [&](const std::string& grid, const std::string& out) {
+        return fs::read_symlink("/proc/self/exe").string() + " sweep " + preset + " --vary material.tension.b4=" + grid +
+               " --set solver.threads=1 --force --quiet --out " + (folder / out).string() + " >/dev/null 2>>" + (folder / "stderr.txt").string();
+    };
+    std::map<std::string, double> one_rank;  // by what the speed-up is over
+    for (const int ranks : {1, 2, 0}) {
+        const std::string name = ranks == 0 ? "mpi sweep of 12 members, by hand: two 6-member sweeps at once, one process each"
+                                            : "mpi sweep of 12 members, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "") +
+                                                  " (kimachi-sandstone-regular-traction)";
+        if (!wanted(options, name)) continue;
+#ifdef ROCKDEM_MPIEXEC
+        fs::create_directories(folder);
+        const std::string mpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + ROCKDEM_MPIEXEC +
+                                   " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+        std::string command = mpirun + sweep(values, std::to_string(ranks));
+        if (ranks == 0) command = sweep(half, "a").append(" & ").append(sweep(other_half, "b")).append("; wait");
+        std::vector<double> times;
+        for (int k = 0; k < std::min(3, options.repeat); ++k) {
+            fs::remove(folder / "stderr.txt");
+            const auto start = std::chrono::steady_clock::now();
+            if (std::system(command.c_str()) != 0) throw std::runtime_error("bench: " + command + " failed: see " + (folder / "stderr.txt").string());
+            times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        }
+        const double t = median(times);
+        if (ranks == 1) one_rank["1 rank"] = t;
+        const Specimen& specimen = load_scenario(preset).specimen;
+        nlohmann::json row = {{"case", name}, {"disks", specimen.columns * specimen.rows}, {"contacts", 0}, {"threads", 1}, {"steps", 0},
+                              {"ranks", ranks}, {"members", 12}, {"repeat", times.size()}, {"median_wall_s", t}, {"end_to_end_s", t},
+                              {"steps_per_s", 0.0}, {"contact_updates_per_s", 0.0}, {"peak_rss_mb", peak_rss_mb()}};
+        if (ranks != 1 && one_rank.count("1 rank")) row["speed_up"] = one_rank["1 rank"] / t;
+        std::ifstream account(folder / "stderr.txt");
+        for (std::string line; std::getline(account, line);)
+            if (line.rfind("rockdem: MPI: ", 0) == 0) row["rank0_account"] = line.substr(9);
+        print_bench(options, row);
+        if (!options.json && row.contains("speed_up")) std::printf("%44s speed-up %.3g over 1 rank\n", "", row["speed_up"].get<double>());
+        if (!options.json && row.contains("rank0_account")) std::printf("%44s %s\n", "", row["rank0_account"].get<std::string>().c_str());
+#else
+        std::printf("%-44s skipped: this rockdem was built without MPI\n", name.c_str());
+#endif
+    }
+    fs::remove_all(folder);
+}
+
 // An earlier `rockdem bench --json` file's rows by case (read before any case runs).
 std::map<std::string, nlohmann::json> read_bench_file(const std::string& file) {
     std::ifstream in(file);
@@ -383,6 +439,7 @@ int bench_command(const BenchOptions& options) {
     bench_rendering(options);
     bench_vtk(options);
     bench_reproduction(options);
+    bench_mpi_sweep(options);
     if (!options.compare.empty() && !options.list) compare_with(options.compare, earlier);
     return 0;
 }

@@ -124,6 +124,9 @@ MpiCluster::MpiCluster(int& argc, char**& argv) {
     MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    // Ranks are one per core: llvmpipe's own render threads (one per core by default) would only
+    // contend with the other ranks' runs. Pixels are the same on any count (stack-notes.md).
+    if (size_ > 1) setenv("LP_NUM_THREADS", "1", 0);
     if (provided < MPI_THREAD_SERIALIZED) {
         if (rank_ == 0) std::fprintf(stderr, "rockdem: this MPI library offers no thread support: every run stays on rank 0\n");
         size_ = 1;
@@ -139,6 +142,10 @@ MpiCluster::~MpiCluster() {
             idle_.push_back(status.MPI_SOURCE);
         }
         for (int worker = 1; worker < size_; ++worker) send(worker, stop, {});
+        if (remote_tasks_ > 0)
+            std::fprintf(stderr, "rockdem: MPI: %zu tasks over %d ranks (%.4g s of runs in all), %zu of them on other ranks; rank 0 took "
+                                 "%.4g MB of their results and files in %.4g s\n",
+                         tasks_, size_, task_seconds_, remote_tasks_, double(gathered_bytes_) / 1e6, gather_seconds_);
     }
     MPI_Finalize();
 }
@@ -163,14 +170,25 @@ int MpiCluster::serve() {
         // A message that names the folder names the one its files go to, as on one process.
         for (std::size_t at; !destination.empty() && (at = outcome.error.find(scratch.string())) != std::string::npos;)
             outcome.error.replace(at, scratch.string().size(), destination);
-        sim::ByteWriter out;
-        out.put(index);
-        out.put(std::string_view(outcome.value));
-        out.put(std::string_view(outcome.error));
-        out.put(outcome.seconds);
-        put_files(out, scratch);
+        const auto result_of = [&](const TaskOutcome& o, bool with_files) {
+            sim::ByteWriter out;
+            out.put(index);
+            out.put(std::string_view(o.value));
+            out.put(std::string_view(o.error));
+            out.put(o.seconds);
+            if (with_files) put_files(out, scratch);
+            else out.put(std::uint64_t(0));
+            return out.bytes();
+        };
+        std::string reply = result_of(outcome, true);
+        if (reply.size() > std::size_t(INT_MAX)) {
+            TaskOutcome too_big = outcome;
+            too_big.error = "its files (" + std::to_string(reply.size() / 1000000) + " MB) are more than one MPI message carries (2 GB): " +
+                            "fewer frames (output.frames) make them smaller";
+            reply = result_of(too_big, false);
+        }
         fs::remove_all(scratch);
-        send(0, result, out.bytes());
+        send(0, result, reply);
     }
     return 0;
 }
@@ -193,7 +211,7 @@ std::vector<TaskOutcome> MpiCluster::run(const std::vector<Task>& tasks, const F
         if (starting) starting(k, rank);
     };
     // The other thread talks to the workers; this one runs tasks, as they all do.
-    std::thread coordinator([&] {
+    const auto coordinate = [&] {
         int outstanding = 0;
         for (;;) {
             while (!idle_.empty()) {
@@ -215,13 +233,26 @@ std::vector<TaskOutcome> MpiCluster::run(const std::vector<Task>& tasks, const F
                 std::this_thread::sleep_for(poll_interval);
                 continue;
             }
+            const auto taking = std::chrono::steady_clock::now();
             const std::string message = receive(*status);
             if (status->MPI_TAG == result) {
                 auto [index, outcome] = take_result(message, tasks, status->MPI_SOURCE);
                 outcomes[index] = std::move(outcome);
                 --outstanding;
+                ++remote_tasks_;
+                gathered_bytes_ += message.size();
+                gather_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - taking).count();
             }
             idle_.push_back(status->MPI_SOURCE);
+        }
+    };
+    std::thread coordinator([&] {
+        // A coordinator that cannot go on leaves tasks nobody collects: the job ends, saying why.
+        try {
+            coordinate();
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "rockdem: MPI: rank 0 cannot hand out tasks: %s\n", e.what());
+            MPI_Abort(MPI_COMM_WORLD, 1);
         }
     });
     for (std::optional<std::size_t> k = 0; k; k = take()) {
@@ -229,6 +260,8 @@ std::vector<TaskOutcome> MpiCluster::run(const std::vector<Task>& tasks, const F
         outcomes[*k] = *k == 0 && first ? run_as_task(first) : run_task(tasks[*k], tasks[*k].folder);
     }
     coordinator.join();
+    tasks_ += tasks.size();
+    for (const TaskOutcome& o : outcomes) task_seconds_ += o.seconds;
     return outcomes;
 }
 

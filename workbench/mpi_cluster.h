@@ -33,6 +33,10 @@ public:
 private:
     int rank_ = 0, size_ = 1;
     std::vector<int> idle_;  // rank 0: workers known to wait for a task
+    // Rank 0's account of the job, printed at its end (the bench reads it): tasks, those
+    // other ranks ran, their wall time in all, and the bytes and time of taking their results.
+    std::size_t tasks_ = 0, remote_tasks_ = 0, gathered_bytes_ = 0;
+    double task_seconds_ = 0.0, gather_seconds_ = 0.0;
 };
 
 }  // namespace rockdem::workbench

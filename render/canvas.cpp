@@ -57,10 +57,13 @@ Canvas::~Canvas() {
     ImGui::DestroyContext(imgui_);
 }
 
-ImDrawList* Canvas::begin() {
+ImDrawList* Canvas::begin() { return begin({}); }
+
+ImDrawList* Canvas::begin(const std::function<void(ImGuiIO&)>& input) {
     frame_lock_ = std::unique_lock<std::mutex>(render_lock());
     context_.make_current();
     ImGui::SetCurrentContext(imgui_);
+    if (input) input(ImGui::GetIO());
     disks.clear();
     segments.clear();
     clip = ImVec4(0, 0, float(width()), float(height()));

@@ -8,6 +8,7 @@
 
 #include <imgui.h>
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -35,6 +36,8 @@ public:
     // context is one global: from begin() to finish() this canvas holds the one render lock, so
     // canvases in several threads (two runs at once from Python) draw in turn.
     ImDrawList* begin();
+    // The same, with `input` setting ImGui's IO (mouse, keys, text) for the frame first.
+    ImDrawList* begin(const std::function<void(ImGuiIO&)>& input);
     Image finish(std::uint32_t background = 0xffffffff);
 
     std::vector<DiskInstance> disks;

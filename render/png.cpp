@@ -59,6 +59,16 @@ std::string encode_png(const Image& image) {
     return bytes;
 }
 
+std::string encode_jpeg(const Image& image, int quality) {
+    std::string bytes;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+    };
+    if (!stbi_write_jpg_to_func(append, &bytes, image.width, image.height, 4, image.rgba.data(), quality))
+        throw std::runtime_error("JPEG encoding failed");
+    return bytes;
+}
+
 Image decode_png(const std::string& bytes) {
     int w = 0, h = 0, channels = 0;
     unsigned char* pixels = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), int(bytes.size()), &w,

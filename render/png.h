@@ -9,6 +9,8 @@
 namespace rockdem::render {
 
 std::string encode_png(const Image& image);
+// JPEG (quality 1–100) for frames that must travel fast (`rockdem serve`): ≈10× smaller, no deflate.
+std::string encode_jpeg(const Image& image, int quality);
 Image decode_png(const std::string& bytes);  // for the snapshot tests; throws on bad data
 
 }  // namespace rockdem::render

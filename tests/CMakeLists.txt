@@ -24,6 +24,7 @@ add_executable(rockdem_tests
   packing_results_test.cpp
   reproduce_test.cpp
   distribute_test.cpp
+  live_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -157,6 +158,18 @@ if(ROCKDEM_MPI_FOUND AND MPIEXEC_EXECUTABLE)
   set(mpi_tests cli_mpi_sweep cli_mpi_scaling_study cli_mpi_run_configurations cli_mpi_validate)
   set_tests_properties(${mpi_tests} PROPERTIES ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endif()
+# rockdem serve in a real browser: Debian's chromium driven by puppeteer-core (scripts/test.sh
+# installs it into build/node): click Run, drag b4, screenshot, the peak against rockdem run,
+# a busy second page, the event endpoint fuzzed. Its latencies: build/tests/out/browser/latency.json.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium)
+  add_test(NAME browser_serve
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/serve_test.cjs $<TARGET_FILE:rockdem>
+                   ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/browser 18087)
+  set(browser_tests browser_serve)
+else()
+  message(STATUS "node or /usr/bin/chromium missing: the browser test of rockdem serve is left out")
+endif()
 # The paper's §7 map made small: two rocks, two readings, two bond tolerances.
 add_test(NAME cli_study
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DSTUDY=${PROJECT_SOURCE_DIR}/tests/data/small-packing-study.json
@@ -281,6 +294,11 @@ set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resu
                      cli_calibrate_metrics cli_study PROPERTIES LABELS "cli;cli_slow")
 if(mpi_tests)
   set_tests_properties(${mpi_tests} PROPERTIES LABELS "cli;mpi")
+endif()
+if(browser_tests)
+  # A release-tier test: chromium and the sanitizers' slow frames make it long (cli_slow).
+  set_tests_properties(${browser_tests} PROPERTIES LABELS "cli;browser;cli_slow" TIMEOUT 600
+                       ENVIRONMENT "NODE_PATH=${PROJECT_BINARY_DIR}/node/node_modules")
 endif()
 
 # The preset fuzzer (fuzz_presets.cpp): a fixed, seeded number of cases per run of the suite;

@@ -16,6 +16,7 @@ add_library(rockdem_workbench
   output_files.cpp
   post_peak.cpp
   presets_command.cpp
+  live.cpp
   reproduce.cpp
   reproduce_report.cpp
   preset_reader.cpp
@@ -24,6 +25,7 @@ add_library(rockdem_workbench
   report_common.cpp
   run_summary.cpp
   run_command.cpp
+  serve_command.cpp
   scenario.cpp
   session.cpp
   study.cpp
@@ -36,7 +38,8 @@ add_library(rockdem_workbench
 add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(rockdem_workbench PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
-target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen rockdem_options)
+target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json
+                      PRIVATE Eigen3::Eigen PkgConfig::HTTPLIB rockdem_options)
 
 add_executable(rockdem main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)

@@ -56,6 +56,12 @@ struct BenchOptions {
     std::string dir = ROCKDEM_PRESET_DIR;
 };
 
+struct ServeOptions {
+    std::string preset;  // default: the bundled Kimachi Configuration O
+    std::string bind = "127.0.0.1", out = "out/serve";
+    int port = 8080;
+};
+
 // Each returns the process exit status; bad input throws (main prints it on one line).
 inline constexpr int some_runs_failed = 4;  // a sweep whose other members completed
 struct CalibrateOptions {
@@ -84,5 +90,6 @@ int validate_command(const ValidateOptions& options);
 int presets_command(const PresetsOptions& options);
 int parameters_command(const ParametersOptions& options);
 int bench_command(const BenchOptions& options);
+int serve_command(const ServeOptions& options);
 
 }  // namespace rockdem::workbench

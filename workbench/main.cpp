@@ -117,6 +117,13 @@ int main(int argc, char** argv) {
     session_cmd->add_option("--script", session.script, "Read the commands from this file instead of the terminal");
     session_cmd->add_option("--frames", session.frames, "Folder for the frames")->capture_default_str();
 
+    ServeOptions serve;
+    CLI::App* serve_cmd = app.add_subcommand("serve", "The workbench live in a browser: ImGui drawn offscreen, driven by the page (docs/serve.md)");
+    serve_cmd->add_option("preset", serve.preset, "Packing preset to load first (default: Kimachi, Configuration O)");
+    serve_cmd->add_option("--port", serve.port, "TCP port")->check(CLI::Range(1, 65535))->capture_default_str();
+    serve_cmd->add_option("--bind", serve.bind, "Address to listen on (anything but loopback is warned about)")->capture_default_str();
+    serve_cmd->add_option("--out", serve.out, "Folder for snapshots and written outputs")->capture_default_str();
+
     ValidateOptions validate;
     CLI::App* validate_cmd = app.add_subcommand("validate", "Check a preset without running it");
     validate_cmd->add_option("preset", validate.preset, "Preset JSON file")->required();
@@ -159,6 +166,7 @@ int main(int argc, char** argv) {
         if (*calibrate_cmd) return calibrate_command(calibrate);
         if (*reproduce_cmd) return reproduce_command(reproduce);
         if (*session_cmd) return workbench_command(session);
+        if (*serve_cmd) return serve_command(serve);
         if (*validate_cmd) return validate_command(validate);
         if (*presets_cmd) return presets_command(presets);
         if (*parameters_cmd) return parameters_command(parameters);

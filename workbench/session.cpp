@@ -111,76 +111,118 @@ void Session::advance(std::int64_t steps, double to_strain, bool to_failure) {
     status_ = test_->stopped() ? "stopped: " + test_->so_far().stopped_because : "running";
 }
 
-bool Session::execute(const std::string& raw) {
-    ++line_;
+std::optional<SessionCommand> parse_session_command(const std::string& raw) {
+    using Verb = SessionCommand::Verb;
     const std::string line = raw.substr(0, raw.find('#'));  // '#' starts a comment
     const std::vector<std::string> w = words(line);
-    if (w.empty()) return true;
+    if (w.empty()) return std::nullopt;
     const std::string& command = w[0];
-    try {
-        if (command == "quit" || command == "exit") return false;
-        if (command == "help") {
-            out_ << help_text();
-        } else if (command == "load") {
-            if (w.size() != 2) throw std::runtime_error("usage: load PRESET.json");
-            load(w[1]);
-        } else if (command == "set") {
-            if (w.size() != 2 || w[1].find('=') == std::string::npos) throw std::runtime_error("usage: set PATH=VALUE");
-            if (file_.empty()) throw std::runtime_error("no scenario loaded: load PRESET.json");
-            overrides_.push_back(w[1]);
-            try {
-                load(file_);
-            } catch (...) {
-                overrides_.pop_back();  // the session keeps its last valid scenario
-                throw;
-            }
-        } else if (command == "reset") {
-            reset();
-        } else if (command == "step") {
-            if (w.size() != 2) throw std::runtime_error("usage: step N");
-            const double n = number(w[1], "a number of steps");
-            if (n < 1 || n > 1e9 || n != std::floor(n)) throw std::runtime_error("expected a whole number of steps in [1, 1e9], found " + w[1]);
-            advance(std::int64_t(n), 0.0, false);
-        } else if (command == "run") {
-            if (w.size() == 2 && w[1] == "failure") advance(-1, 0.0, true);
-            else if (w.size() == 3 && w[1] == "strain") {
-                const double s = number(w[2], "a strain");
-                if (s <= 0.0) throw std::runtime_error("expected a strain > 0, found " + w[2]);
-                advance(-1, s, true);
-            } else throw std::runtime_error("usage: run strain S | run failure");
-        } else if (command == "pause") {
-            paused_ = true;
-            status_ = "paused";
-        } else if (command == "view") {
-            if (w.size() != 2 || (w[1] != "workbench" && w[1] != "packing" && w[1] != "curve"))
-                throw std::runtime_error("usage: view workbench|packing|curve");
-            view_ = w[1];
-        } else if (command == "field") {
-            if (w.size() != 2) throw std::runtime_error("usage: field none|axial_stress|displacement|rotation|damage");
-            style_.field = field_of(w[1]);
-        } else if (command == "magnify") {
-            if (w.size() != 2) throw std::runtime_error("usage: magnify M");
-            const double m = number(w[1], "a magnification");
-            if (m < 1.0 || m > 1e6) throw std::runtime_error("expected a magnification in [1, 1e6], found " + w[1]);
-            style_.magnification = m;
-        } else if (command == "zoom") {
-            if (w.size() != 2) throw std::runtime_error("usage: zoom F");
-            const double z = number(w[1], "a zoom factor");
-            if (z < 1.0 || z > 1000.0) throw std::runtime_error("expected a zoom factor in [1, 1000], found " + w[1]);
-            zoom_ = z;
-            if (z == 1.0) pan_x_ = pan_y_ = 0.0;
-        } else if (command == "pan") {
-            if (w.size() != 3) throw std::runtime_error("usage: pan DX DY (mm)");
-            pan_x_ += number(w[1], "DX in mm") * 1e-3;
-            pan_y_ += number(w[2], "DY in mm") * 1e-3;
-        } else if (command == "snapshot") {
-            if (w.size() != 2) throw std::runtime_error("usage: snapshot FILE.png");
-            write_file_atomically(w[1], render::encode_png(render()));
-            out_ << "snapshot: " << w[1] << "\n";
+    SessionCommand c;
+    const auto argument = [&](std::size_t n, const char* usage) {
+        if (w.size() != n + 1) throw std::runtime_error(std::string("usage: ") + usage);
+    };
+    if (command == "quit" || command == "exit") {
+        c.verb = Verb::quit;
+    } else if (command == "help") {
+        c.verb = Verb::help;
+    } else if (command == "load") {
+        argument(1, "load PRESET.json");
+        c = {Verb::load, w[1]};
+    } else if (command == "set") {
+        if (w.size() != 2 || w[1].find('=') == std::string::npos) throw std::runtime_error("usage: set PATH=VALUE");
+        c = {Verb::set, w[1]};
+    } else if (command == "reset") {
+        c.verb = Verb::reset;
+    } else if (command == "step") {
+        argument(1, "step N");
+        c = {Verb::step, "", number(w[1], "a number of steps")};
+        if (c.value < 1 || c.value > 1e9 || c.value != std::floor(c.value))
+            throw std::runtime_error("expected a whole number of steps in [1, 1e9], found " + w[1]);
+    } else if (command == "run") {
+        if (w.size() == 2 && w[1] == "failure") {
+            c.verb = Verb::run_failure;
+        } else if (w.size() == 3 && w[1] == "strain") {
+            c = {Verb::run_strain, "", number(w[2], "a strain")};
+            if (c.value <= 0.0) throw std::runtime_error("expected a strain > 0, found " + w[2]);
         } else {
-            const std::string near = nearest_name(command, commands);
-            throw std::runtime_error("unknown command \"" + command + "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
-                                     "; help lists them");
+            throw std::runtime_error("usage: run strain S | run failure");
+        }
+    } else if (command == "pause") {
+        c.verb = Verb::pause;
+    } else if (command == "view") {
+        if (w.size() != 2 || (w[1] != "workbench" && w[1] != "packing" && w[1] != "curve"))
+            throw std::runtime_error("usage: view workbench|packing|curve");
+        c = {Verb::view, w[1]};
+    } else if (command == "field") {
+        argument(1, "field none|axial_stress|displacement|rotation|damage");
+        field_of(w[1]);
+        c = {Verb::field, w[1]};
+    } else if (command == "magnify") {
+        argument(1, "magnify M");
+        c = {Verb::magnify, "", number(w[1], "a magnification")};
+        if (c.value < 1.0 || c.value > 1e6) throw std::runtime_error("expected a magnification in [1, 1e6], found " + w[1]);
+    } else if (command == "zoom") {
+        argument(1, "zoom F");
+        c = {Verb::zoom, "", number(w[1], "a zoom factor")};
+        if (c.value < 1.0 || c.value > 1000.0) throw std::runtime_error("expected a zoom factor in [1, 1000], found " + w[1]);
+    } else if (command == "pan") {
+        argument(2, "pan DX DY (mm)");
+        c = {Verb::pan, "", number(w[1], "DX in mm"), number(w[2], "DY in mm")};
+    } else if (command == "snapshot") {
+        argument(1, "snapshot FILE.png");
+        c = {Verb::snapshot, w[1]};
+    } else {
+        const std::string near = nearest_name(command, commands);
+        throw std::runtime_error("unknown command \"" + command + "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                 "; help lists them");
+    }
+    return c;
+}
+
+bool Session::execute(const std::string& raw) {
+    using Verb = SessionCommand::Verb;
+    ++line_;
+    try {
+        const std::optional<SessionCommand> parsed = parse_session_command(raw);
+        if (!parsed) return true;
+        const SessionCommand& c = *parsed;
+        switch (c.verb) {
+            case Verb::quit: return false;
+            case Verb::help: out_ << help_text(); break;
+            case Verb::load: load(c.text); break;
+            case Verb::set:
+                if (file_.empty()) throw std::runtime_error("no scenario loaded: load PRESET.json");
+                overrides_.push_back(c.text);
+                try {
+                    load(file_);
+                } catch (...) {
+                    overrides_.pop_back();  // the session keeps its last valid scenario
+                    throw;
+                }
+                break;
+            case Verb::reset: reset(); break;
+            case Verb::step: advance(std::int64_t(c.value), 0.0, false); break;
+            case Verb::run_failure: advance(-1, 0.0, true); break;
+            case Verb::run_strain: advance(-1, c.value, true); break;
+            case Verb::pause:
+                paused_ = true;
+                status_ = "paused";
+                break;
+            case Verb::view: view_ = c.text; break;
+            case Verb::field: style_.field = field_of(c.text); break;
+            case Verb::magnify: style_.magnification = c.value; break;
+            case Verb::zoom:
+                zoom_ = c.value;
+                if (zoom_ == 1.0) pan_x_ = pan_y_ = 0.0;
+                break;
+            case Verb::pan:
+                pan_x_ += c.value * 1e-3;
+                pan_y_ += c.value2 * 1e-3;
+                break;
+            case Verb::snapshot:
+                write_file_atomically(c.text, render::encode_png(render()));
+                out_ << "snapshot: " << c.text << "\n";
+                break;
         }
     } catch (const std::exception& e) {
         fail(e.what());
@@ -191,6 +233,54 @@ bool Session::execute(const std::string& raw) {
     write_file_atomically(last_frame_, render::encode_png(render()));
     out_ << last_frame_.string() << "\n";
     return true;
+}
+
+RunViewLayout draw_run_views(render::Canvas& canvas, ImDrawList* list, float left, const Scenario& scenario, const sim::Assembly& assembly,
+                             std::vector<sim::MacroRow> rows, const sim::MacroRow& now, const RunView& view,
+                             const std::vector<render::Level>& levels) {
+    const sim::Disks& d = assembly.disks;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        x0 = std::min(x0, d.x0[k] - d.radius[k]);
+        x1 = std::max(x1, d.x0[k] + d.radius[k]);
+        y0 = std::min(y0, d.y0[k] - d.radius[k]);
+        y1 = std::max(y1, d.y0[k] + d.radius[k]);
+    }
+    const double cx = 0.5 * (x0 + x1) + view.pan_x, cy = 0.5 * (y0 + y1) + view.pan_y;
+    const double hw = 0.5 * (x1 - x0) / view.zoom, hh = 0.5 * (y1 - y0) / view.zoom;
+    render::PackingStyle style = view.style;
+    if (view.zoom > 1.0 || view.pan_x != 0.0 || view.pan_y != 0.0) {
+        style.view_x0 = cx - hw;
+        style.view_x1 = cx + hw;
+        style.view_y0 = cy - hh;
+        style.view_y1 = cy + hh;
+    }
+    char title[160];
+    std::snprintf(title, sizeof title, "step %lld  ·  ε %.3f ‰  ·  σ %.3f MPa", static_cast<long long>(now.step), now.strain * 1e3,
+                  now.stress / 1e6);
+    style.title = title;
+    const float right = float(canvas.width()), height = float(canvas.height());
+    RunViewLayout layout;
+    layout.packing_from = ImVec2(left, 0);
+    layout.packing_to = ImVec2(view.view == "packing" ? right : 0.66f * right, height);
+    // The packing fills its box at the view's aspect: metres per pixel along the tighter side.
+    layout.metres_per_pixel = std::max(2.0 * hw / (layout.packing_to.x - layout.packing_from.x), 2.0 * hh / height);
+    if (view.view != "curve") render::draw_packing(canvas, list, layout.packing_from, layout.packing_to, assembly, style);
+    if (view.view != "packing") {
+        render::PlotSpec plot;
+        plot.title = "stress–strain";
+        plot.x_label = "strain (‰)";
+        plot.y_label = "stress (MPa)";
+        // In the loading sense, as the run's own frames draw it (a compression curve positive).
+        const double sign = loading_sign(scenario);
+        rows.push_back(now);
+        plot.series.push_back(curve_series(rows, sign, scenario.name, render::Series{}.color));
+        plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
+        plot.levels = levels;
+        const ImVec2 from(view.view == "curve" ? left : 0.66f * right, 0), to(right, view.view == "curve" ? height : 0.5f * height);
+        render::draw_plot(list, canvas.fonts(), from, to, plot);
+    }
+    return layout;
 }
 
 render::Image Session::render() {
@@ -250,47 +340,9 @@ render::Image Session::render() {
     ImGui::End();
 
     if (built_) {
-        const sim::Disks& d = built_->assembly.disks;
-        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-        for (std::size_t k = 0; k < d.size(); ++k) {
-            x0 = std::min(x0, d.x0[k] - d.radius[k]);
-            x1 = std::max(x1, d.x0[k] + d.radius[k]);
-            y0 = std::min(y0, d.y0[k] - d.radius[k]);
-            y1 = std::max(y1, d.y0[k] + d.radius[k]);
-        }
-        const double cx = 0.5 * (x0 + x1) + pan_x_, cy = 0.5 * (y0 + y1) + pan_y_;
-        const double hw = 0.5 * (x1 - x0) / zoom_, hh = 0.5 * (y1 - y0) / zoom_;
-        render::PackingStyle style = style_;
-        if (zoom_ > 1.0 || pan_x_ != 0.0 || pan_y_ != 0.0) {
-            style.view_x0 = cx - hw;
-            style.view_x1 = cx + hw;
-            style.view_y0 = cy - hh;
-            style.view_y1 = cy + hh;
-        }
-        const sim::MacroRow& now = test_->current();
-        char title[160];
-        std::snprintf(title, sizeof title, "step %lld  ·  ε %.3f ‰  ·  σ %.3f MPa", static_cast<long long>(now.step), now.strain * 1e3,
-                      now.stress / 1e6);
-        style.title = title;
-        const float right = float(width);
-        if (view_ != "curve")
-            render::draw_packing(canvas_, list, ImVec2(panel, 0), ImVec2(view_ == "packing" ? right : 0.66f * right, float(height)),
-                                 built_->assembly, style);
-        if (view_ != "packing") {
-            render::PlotSpec plot;
-            plot.title = "stress–strain";
-            plot.x_label = "strain (‰)";
-            plot.y_label = "stress (MPa)";
-            // In the loading sense, as the run's own frames draw it (a compression curve positive).
-            const double sign = loading_sign(*scenario_);
-            std::vector<sim::MacroRow> rows = test_->so_far().rows;
-            rows.push_back(now);
-            render::Series s = curve_series(rows, sign, scenario_->name, render::Series{}.color);
-            plot.series.push_back(s);
-            plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
-            const ImVec2 from(view_ == "curve" ? panel : 0.66f * right, 0), to(right, view_ == "curve" ? float(height) : 0.5f * height);
-            render::draw_plot(list, canvas_.fonts(), from, to, plot);
-        }
+        RunView view{view_, zoom_, pan_x_, pan_y_, style_};
+        std::vector<sim::MacroRow> rows = test_->so_far().rows;
+        draw_run_views(canvas_, list, panel, *scenario_, built_->assembly, rows, test_->current(), view, {});
     }
     return canvas_.finish(IM_COL32(246, 246, 246, 255));
 }

@@ -7,6 +7,7 @@
 #include "assembly_run.h"
 #include "render/canvas.h"
 #include "render/packing_view.h"
+#include "render/plot.h"
 
 #include <filesystem>
 #include <iosfwd>
@@ -16,6 +17,32 @@
 #include <vector>
 
 namespace rockdem::workbench {
+
+// One line of the session's command set: `workbench --script` and `serve`'s console share it.
+struct SessionCommand {
+    enum class Verb { help, load, set, reset, step, run_strain, run_failure, pause, view, field, magnify, zoom, pan, snapshot, quit };
+    Verb verb = Verb::help;
+    std::string text;              // load: the preset; set: PATH=VALUE; view; field; snapshot: the file
+    double value = 0, value2 = 0;  // step N, run strain S, magnify M, zoom F, pan DX DY (mm)
+};
+// None for a blank or comment line; a bad line throws std::runtime_error with its usage.
+std::optional<SessionCommand> parse_session_command(const std::string& line);
+
+// What the packing and curve views show: which of them, the zoom and pan (m) and the style.
+struct RunView {
+    std::string view = "workbench";  // workbench | packing | curve
+    double zoom = 1.0, pan_x = 0.0, pan_y = 0.0;
+    render::PackingStyle style;
+};
+struct RunViewLayout {
+    ImVec2 packing_from, packing_to;  // where the packing was drawn, pixels
+    double metres_per_pixel = 0.0;
+};
+// The packing and the live curve (with `levels`) right of x = `left`, as the session and
+// `serve` draw them.
+RunViewLayout draw_run_views(render::Canvas& canvas, ImDrawList* list, float left, const Scenario& scenario, const sim::Assembly& assembly,
+                             std::vector<sim::MacroRow> rows, const sim::MacroRow& now, const RunView& view,
+                             const std::vector<render::Level>& levels);
 
 class Session {
 public:

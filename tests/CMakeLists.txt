@@ -167,6 +167,11 @@ if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium)
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/serve_test.cjs $<TARGET_FILE:rockdem>
                    ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/browser 18087)
   set(browser_tests browser_serve)
+  # Anything but loopback is warned about.
+  add_test(NAME cli_serve_warns_off_loopback
+           COMMAND sh -c "timeout 3 '$<TARGET_FILE:rockdem>' serve --bind 0.0.0.0 --port 18089 --out '${test_out}/serve-bind' 2>&1; true")
+  set_tests_properties(cli_serve_warns_off_loopback PROPERTIES
+                       PASS_REGULAR_EXPRESSION "warning: serving on 0.0.0.0: anyone who can reach this port drives the workbench")
 else()
   message(STATUS "node or /usr/bin/chromium missing: the browser test of rockdem serve is left out")
 endif()

@@ -302,13 +302,14 @@ void LiveWorkbench::draw() {
             };
             if (only_moves()) ui_wake_.wait_for(lock, move_grace, [&] { return stopping_ || !only_moves(); });
             view = view_;
-            // Input up to the first button change: a press and its release need frames of their own.
+            // Input up to the first button or key change: a press and its release need frames of
+            // their own, or ImGui sees neither.
             while (!events_.empty()) {
                 events.push_back(events_.front());
                 events_.pop_front();
                 ++events_taken_;
                 const InputEvent::Kind k = events.back().kind;
-                if (k == InputEvent::Kind::down || k == InputEvent::Kind::up) break;
+                if (k != InputEvent::Kind::move && k != InputEvent::Kind::wheel && k != InputEvent::Kind::text) break;
             }
         }
         if (!view) continue;
@@ -336,6 +337,7 @@ void LiveWorkbench::draw() {
             frame->id = (frame_ ? frame_->id : 0) + 1;
             frame_ = std::move(frame);
             rects_ = drawn_rects_;
+            drawn_view_ = run_view_;
         }
         frame_ready_.notify_all();
     }
@@ -375,12 +377,13 @@ render::Image LiveWorkbench::render_frame(const View& view, std::vector<InputEve
         const bool over = io.MousePos.x >= layout.packing_from.x && io.MousePos.x < layout.packing_to.x && io.MousePos.y >= layout.packing_from.y &&
                           io.MousePos.y < layout.packing_to.y && !io.WantCaptureMouse && run_view_.view != "curve";
         if (over && io.MouseWheel != 0.0f) run_view_.zoom = std::clamp(run_view_.zoom * std::pow(1.25, double(io.MouseWheel)), 1.0, 1000.0);
-        if (over && io.MouseClicked[0]) dragging_ = true;
-        if (!io.MouseDown[0]) dragging_ = false;
+        // A drag's last moves may come in the frame of its release: pan by them first.
         if (dragging_) {
             run_view_.pan_x -= double(io.MouseDelta.x) * layout.metres_per_pixel;
             run_view_.pan_y += double(io.MouseDelta.y) * layout.metres_per_pixel;
         }
+        if (over && io.MouseClicked[0]) dragging_ = true;
+        if (!io.MouseDown[0]) dragging_ = false;
         drawn_rects_["packing"] = {layout.packing_from.x, layout.packing_from.y, layout.packing_to.x, layout.packing_to.y};
     }
     return canvas_.finish(IM_COL32(246, 246, 246, 255));
@@ -669,6 +672,8 @@ json LiveWorkbench::state() {
         for (const auto& [name, r] : rects_) widgets[name] = {r[0], r[1], r[2], r[3]};
         out["widgets"] = widgets;
         out["console"] = console_reply_;
+        out["view"] = {{"view", drawn_view_.view}, {"zoom", drawn_view_.zoom}, {"pan_m", {drawn_view_.pan_x, drawn_view_.pan_y}},
+                       {"field", render::field_keys()[std::size_t(drawn_view_.style.field)]}, {"magnification", drawn_view_.style.magnification}};
         out["outputs"] = outputs_status_;
     }
     if (!view) return out;

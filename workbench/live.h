@@ -117,6 +117,7 @@ private:
     std::uint64_t taken_ = 0;  // the newest frame a page has taken
     bool stopping_ = false;
     std::map<std::string, std::array<float, 4>> rects_;
+    RunView drawn_view_;  // the packing view as last drawn (zoom, pan, field), for state()
     std::string console_reply_, outputs_status_;
 
     // The UI thread's own.

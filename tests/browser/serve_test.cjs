@@ -29,7 +29,7 @@ async function until(what, test, seconds) {
   for (;;) {
     const s = await state();
     if (test(s)) return s;
-    if (Date.now() > end) throw new Error(`timed out waiting for ${what}: ${JSON.stringify({status: s.status, step: s.step, frame: s.frame})}`);
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}: ${JSON.stringify({status: s.status, step: s.step, frame: s.frame, view: s.view, console: s.console})}`);
     await sleep(100);
   }
 }
@@ -100,6 +100,25 @@ const centre = r => ({x: (r[0] + r[2]) / 2, y: (r[1] + r[3]) / 2});
     const secondStop = [s.step, s.strain, s.stress_pa];
     check(JSON.stringify(firstStop) !== JSON.stringify(secondStop),
           `the curve changed with b4: it stopped at step ${firstStop[0]}, now at ${secondStop[0]} (peak ${(firstPeak / 1e6).toFixed(4)} -> ${(secondPeak / 1e6).toFixed(4)} MPa)`);
+
+    // The mouse on the packing: the wheel zooms, a drag pans; the console runs a session command.
+    const packing = centre(s.widgets.packing);
+    await page.mouse.move(frameBox.x + packing.x, frameBox.y + packing.y);
+    await page.mouse.wheel({deltaY: -100});
+    await page.mouse.down();
+    await page.mouse.move(frameBox.x + packing.x + 40, frameBox.y + packing.y + 20, {steps: 5});
+    await page.mouse.up();
+    s = await until("the zoomed, panned packing", s => s.view.zoom > 1.2 && s.view.pan_m[0] !== 0, 10);
+    check(s.view.pan_m[0] < 0 && s.view.pan_m[1] > 0, `the wheel zoomed the packing ${s.view.zoom}x and the drag panned it (${s.view.pan_m.map(v => (v * 1e3).toFixed(2))} mm)`);
+    await click(s.widgets.console);
+    await page.keyboard.type("field damage");
+    await page.keyboard.press("Enter");
+    s = await until("the console's reply and its frame", s => s.console === "field damage" && s.view.field === "damage", 10);
+    check(true, "the console ran `field damage`");
+    await click(s.widgets["Write outputs"]);
+    s = await until("the written outputs", s => s.outputs.startsWith("outputs: "), 120);
+    const written = s.outputs.slice("outputs: ".length);
+    check(fs.existsSync(written) && fs.existsSync(path.join(path.dirname(written), "curve.csv")), "Write outputs wrote a rockdem run folder: " + written);
 
     // Latency: from each input to the first displayed frame that has seen it.
     for (let k = 0; k < 20; ++k) {

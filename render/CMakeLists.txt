@@ -20,4 +20,6 @@ set_source_files_properties(${imgui_backends}/imgui_impl_opengl3.cpp PROPERTIES
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/gl.h;-w")
 find_package(ZLIB REQUIRED)
 find_package(GIF REQUIRED)
-target_link_libraries(rockdem_render PUBLIC rockdem::sim PkgConfig::IMGUI PkgConfig::STB PRIVATE PkgConfig::OSMESA ZLIB::ZLIB GIF::GIF rockdem_options)
+find_package(JPEG REQUIRED)
+target_link_libraries(rockdem_render PUBLIC rockdem::sim PkgConfig::IMGUI PkgConfig::STB PRIVATE PkgConfig::OSMESA ZLIB::ZLIB GIF::GIF JPEG::JPEG
+                      rockdem_options)

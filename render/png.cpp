@@ -39,6 +39,10 @@ unsigned char* zlib_compress(unsigned char* data, int length, int* out_length, i
 
 #include <stb/stb_image.h>  // implementation in libstb
 
+#include <cstdio>  // jpeglib.h needs FILE
+#include <cstdlib>
+#include <jpeglib.h>
+
 namespace rockdem::render {
 
 std::string encode_png(const Image& image) {
@@ -60,12 +64,30 @@ std::string encode_png(const Image& image) {
 }
 
 std::string encode_jpeg(const Image& image, int quality) {
-    std::string bytes;
-    const auto append = [](void* context, void* data, int size) {
-        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
-    };
-    if (!stbi_write_jpg_to_func(append, &bytes, image.width, image.height, 4, image.rgba.data(), quality))
-        throw std::runtime_error("JPEG encoding failed");
+    jpeg_compress_struct compress{};
+    jpeg_error_mgr errors{};
+    compress.err = jpeg_std_error(&errors);
+    errors.error_exit = [](j_common_ptr) { throw std::runtime_error("JPEG encoding failed"); };
+    jpeg_create_compress(&compress);
+    unsigned char* buffer = nullptr;
+    unsigned long size = 0;
+    jpeg_mem_dest(&compress, &buffer, &size);
+    compress.image_width = JDIMENSION(image.width);
+    compress.image_height = JDIMENSION(image.height);
+    compress.input_components = 4;
+    compress.in_color_space = JCS_EXT_RGBA;
+    jpeg_set_defaults(&compress);
+    jpeg_set_quality(&compress, quality, TRUE);
+    compress.dct_method = JDCT_IFAST;
+    jpeg_start_compress(&compress, TRUE);
+    for (int row = 0; row < image.height; ++row) {
+        JSAMPROW line = const_cast<JSAMPROW>(image.rgba.data() + std::size_t(row) * std::size_t(image.width) * 4);
+        jpeg_write_scanlines(&compress, &line, 1);
+    }
+    jpeg_finish_compress(&compress);
+    jpeg_destroy_compress(&compress);
+    std::string bytes(reinterpret_cast<const char*>(buffer), size);
+    std::free(buffer);
     return bytes;
 }
 

@@ -9,7 +9,8 @@
 namespace rockdem::render {
 
 std::string encode_png(const Image& image);
-// JPEG (quality 1–100) for frames that must travel fast (`rockdem serve`): ≈10× smaller, no deflate.
+// JPEG (quality 1–100) for frames that must travel fast (`rockdem serve`): libjpeg-turbo's SIMD
+// encoder, several times faster than stb's and ≈10× smaller than the PNG.
 std::string encode_jpeg(const Image& image, int quality);
 Image decode_png(const std::string& bytes);  // for the snapshot tests; throws on bad data
 

@@ -576,7 +576,9 @@ void LiveWorkbench::parameter_widgets(const Scenario& scenario) {
 
 void LiveWorkbench::write_outputs(const View& view) {
     if (!view.scenario) return;
-    if (writer_.joinable()) writer_.join();  // one at a time
+    if (writing_) return;  // one at a time; the panel says where it is writing
+    if (writer_.joinable()) writer_.join();
+    writing_ = true;
     // The current settings run as `rockdem run` runs them, into a folder of its own.
     const Scenario scenario = *view.scenario;
     const fs::path folder = output_folder((out_ / scenario.name).string(), scenario.name, false);
@@ -596,6 +598,7 @@ void LiveWorkbench::write_outputs(const View& view) {
             const std::lock_guard<std::mutex> lock(mutex_);
             outputs_status_ = said;
         }
+        writing_ = false;
         ui_wake_.notify_all();
     });
 }

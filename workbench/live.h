@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -132,6 +133,7 @@ private:
     bool dragging_ = false;
     std::map<std::string, std::array<float, 4>> drawn_rects_;
     std::thread writer_;
+    std::atomic<bool> writing_{false};
 
     std::thread simulation_, ui_;
 };

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstdio>
@@ -177,6 +178,42 @@ void bench_assemblies(const BenchOptions& options) {
                                   {"contact_updates_per_s", rate * double(built.assembly.contacts.size())},
                                   {"peak_rss_mb", peak_rss_mb()}});
         }
+    }
+    // The same 25 × 50 steps while a busy loop holds one core (a shared machine): 2 threads
+    // against 1 (issue 18: two threads should never be slower than 0.9 × one).
+    const std::string busy_name = "square-25x50-traction, one core busy";
+    if (!options.quick && wanted(options, busy_name)) {
+        std::atomic<bool> done{false};
+        std::thread busy([&] {
+            for (volatile std::uint64_t x = 1; !done.load(std::memory_order_relaxed);) x = x * 2862933555777941757ull + 3037000493ull;
+        });
+        std::map<int, double> rate;
+        for (int threads : {1, 2}) {
+            Scenario s = base;
+            s.specimen.columns = 25;
+            s.specimen.rows = 50;
+            s.solver.explicit_settings.threads = threads;
+            const BuiltSpecimen built = build_specimen(s, 0);
+            const double speed = s.test.uniaxial.strain_rate * built.frame.height;
+            std::vector<double> times;
+            for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
+                sim::Assembly assembly = built.assembly;
+                sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
+                const auto start = std::chrono::steady_clock::now();
+                for (std::int64_t step = 0; step < 4000; ++step) solver.step(speed, 0.0);
+                times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            }
+            const double t = median(times);
+            rate[threads] = 4000.0 / t;
+            nlohmann::json row = {{"case", busy_name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
+                                  {"threads", threads}, {"steps", 4000}, {"median_wall_s", t}, {"steps_per_s", rate[threads]},
+                                  {"contact_updates_per_s", rate[threads] * double(built.assembly.contacts.size())}, {"peak_rss_mb", peak_rss_mb()}};
+            if (threads == 2) row["against_one_thread"] = rate[2] / rate[1];
+            print_bench(options, row);
+            if (threads == 2 && !options.json) std::printf("%44s 2 threads at %.3g x one thread's rate\n", "", rate[2] / rate[1]);
+        }
+        done = true;
+        busy.join();
     }
     // The 1250-disk Kimachi traction test end to end, as `rockdem run` does it; the irregular
     // presets (five configurations each, paper §7) too, but for the quick suite.

@@ -143,6 +143,32 @@ void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int
                           {"peak_rss_mb", peak_rss_mb()}});
 }
 
+// `steps` explicit steps of the columns × rows lattice of `base` on `threads`, the solver's
+// steps alone (set-up, adjacency and critical time step, not timed): the bench row.
+nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, const std::string& name, int columns, int rows,
+                             std::int64_t steps, int threads) {
+    Scenario s = base;
+    s.specimen.columns = columns;
+    s.specimen.rows = rows;
+    s.solver.explicit_settings.threads = threads;
+    const BuiltSpecimen built = build_specimen(s, 0);
+    const double speed = s.test.uniaxial.strain_rate * built.frame.height;
+    std::vector<double> times;
+    for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
+        sim::Assembly assembly = built.assembly;
+        sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
+        const auto start = std::chrono::steady_clock::now();
+        for (std::int64_t step = 0; step < steps; ++step) solver.step(speed, 0.0);
+        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    const double t = median(times);
+    const double rate = double(steps) / t;
+    return {{"case", name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
+            {"threads", threads}, {"steps", steps}, {"median_wall_s", t}, {"steps_per_s", rate},
+            {"disk_steps_per_s", rate * double(built.assembly.disks.size())},
+            {"contact_updates_per_s", rate * double(built.assembly.contacts.size())}, {"peak_rss_mb", peak_rss_mb()}};
+}
+
 // Bonded square packings with the full elasto-plastic law (Kimachi, table 5), loaded in
 // traction in the elastic range: the steady cost of a step.
 void bench_assemblies(const BenchOptions& options) {
@@ -153,31 +179,7 @@ void bench_assemblies(const BenchOptions& options) {
     for (const Case& c : cases) {
         const std::string name = "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction";
         if (!wanted(options, name)) continue;
-        for (int threads : {1, 2}) {
-            Scenario s = base;
-            s.specimen.columns = c.columns;
-            s.specimen.rows = c.rows;
-            s.solver.explicit_settings.threads = threads;
-            const BuiltSpecimen built = build_specimen(s, 0);
-            // The solver's steps alone: set-up (adjacency, critical time step) is not timed.
-            const double speed = s.test.uniaxial.strain_rate * built.frame.height;
-            std::vector<double> times;
-            for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
-                sim::Assembly assembly = built.assembly;
-                sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
-                const auto start = std::chrono::steady_clock::now();
-                for (std::int64_t step = 0; step < c.steps; ++step) solver.step(speed, 0.0);
-                times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-            }
-            const double t = median(times);
-            const double rate = double(c.steps) / t;
-            print_bench(options, {{"case", name},
-                                  {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
-                                  {"threads", threads}, {"steps", c.steps}, {"median_wall_s", t}, {"steps_per_s", rate},
-                                  {"disk_steps_per_s", rate * double(built.assembly.disks.size())},
-                                  {"contact_updates_per_s", rate * double(built.assembly.contacts.size())},
-                                  {"peak_rss_mb", peak_rss_mb()}});
-        }
+        for (int threads : {1, 2}) print_bench(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, threads));
     }
     // The same 25 × 50 steps while a busy loop holds one core (a shared machine): 2 threads
     // against 1 (issue 18: two threads should never be slower than 0.9 × one).
@@ -187,31 +189,13 @@ void bench_assemblies(const BenchOptions& options) {
         std::thread busy([&] {
             for (volatile std::uint64_t x = 1; !done.load(std::memory_order_relaxed);) x = x * 2862933555777941757ull + 3037000493ull;
         });
-        std::map<int, double> rate;
-        for (int threads : {1, 2}) {
-            Scenario s = base;
-            s.specimen.columns = 25;
-            s.specimen.rows = 50;
-            s.solver.explicit_settings.threads = threads;
-            const BuiltSpecimen built = build_specimen(s, 0);
-            const double speed = s.test.uniaxial.strain_rate * built.frame.height;
-            std::vector<double> times;
-            for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
-                sim::Assembly assembly = built.assembly;
-                sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
-                const auto start = std::chrono::steady_clock::now();
-                for (std::int64_t step = 0; step < 4000; ++step) solver.step(speed, 0.0);
-                times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-            }
-            const double t = median(times);
-            rate[threads] = 4000.0 / t;
-            nlohmann::json row = {{"case", busy_name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
-                                  {"threads", threads}, {"steps", 4000}, {"median_wall_s", t}, {"steps_per_s", rate[threads]},
-                                  {"contact_updates_per_s", rate[threads] * double(built.assembly.contacts.size())}, {"peak_rss_mb", peak_rss_mb()}};
-            if (threads == 2) row["against_one_thread"] = rate[2] / rate[1];
-            print_bench(options, row);
-            if (threads == 2 && !options.json) std::printf("%44s 2 threads at %.3g x one thread's rate\n", "", rate[2] / rate[1]);
-        }
+        const nlohmann::json one = lattice_steps(options, base, busy_name, 25, 50, 4000, 1);
+        nlohmann::json two = lattice_steps(options, base, busy_name, 25, 50, 4000, 2);
+        const double ratio = two["steps_per_s"].get<double>() / one["steps_per_s"].get<double>();
+        two["against_one_thread"] = ratio;
+        print_bench(options, one);
+        print_bench(options, two);
+        if (!options.json) std::printf("%44s 2 threads at %.3g x one thread's rate\n", "", ratio);
         done = true;
         busy.join();
     }

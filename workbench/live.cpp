@@ -389,6 +389,11 @@ render::Image LiveWorkbench::render_frame(const View& view, std::vector<InputEve
     return canvas_.finish(IM_COL32(246, 246, 246, 255));
 }
 
+std::shared_ptr<const LiveFrame> LiveWorkbench::latest_frame() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return frame_;
+}
+
 void LiveWorkbench::remember(const std::string& name) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     drawn_rects_[name] = {a.x, a.y, b.x, b.y};
@@ -437,11 +442,11 @@ void LiveWorkbench::widgets(const View& view) {
     if (ImGui::SliderFloat("magnify", &magnification, 1.0f, 1000.0f, "%.0f x", ImGuiSliderFlags_Logarithmic))
         run_view_.style.magnification = magnification;
     if (ImGui::Button("Save snapshot")) {
-        const std::lock_guard<std::mutex> lock(mutex_);
-        if (frame_) {
+        if (const std::shared_ptr<const LiveFrame> frame = latest_frame()) {
             char name[40];
-            std::snprintf(name, sizeof name, "snapshot_%05llu.png", static_cast<unsigned long long>(frame_->id));
-            write_file_atomically(out_ / name, render::encode_png(frame_->image));
+            std::snprintf(name, sizeof name, "snapshot_%05llu.png", static_cast<unsigned long long>(frame->id));
+            write_file_atomically(out_ / name, render::encode_png(frame->image));
+            const std::lock_guard<std::mutex> lock(mutex_);
             outputs_status_ = "saved " + (out_ / name).string();
         }
     }
@@ -644,9 +649,9 @@ std::string LiveWorkbench::console(const std::string& line) {
                 const fs::path name(c.text);
                 if (name.filename() != name || name.extension() != ".png" || c.text.find("..") != std::string::npos)
                     return "snapshot takes a file name like view.png: it goes into " + out_.string();
-                const std::lock_guard<std::mutex> lock(mutex_);
-                if (!frame_) return "no frame yet";
-                write_file_atomically(out_ / name, render::encode_png(frame_->image));
+                const std::shared_ptr<const LiveFrame> frame = latest_frame();
+                if (!frame) return "no frame yet";
+                write_file_atomically(out_ / name, render::encode_png(frame->image));
                 return "snapshot: " + (out_ / name).string();
             }
         }

@@ -101,6 +101,7 @@ private:
     void parameter_widgets(const Scenario& scenario);
     void write_outputs(const View& view);
     void remember(const std::string& name);  // the last item's rectangle under `name`
+    std::shared_ptr<const LiveFrame> latest_frame();  // the PNG is encoded outside the lock
 
     const int width_, height_;
     const std::filesystem::path out_;

@@ -23,13 +23,6 @@ namespace {
 
 std::string number(double v) { return std::isfinite(v) ? format_number(v, "%.4g") : "undetermined"; }
 
-std::string csv_field(const std::string& text) {
-    if (text.find_first_of(",\"\n") == std::string::npos) return text;
-    std::string quoted = "\"";
-    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return quoted + "\"";
-}
-
 std::string difference_text(const Judgement& j) {
     if (!std::isfinite(j.ours)) return "—";
     const bool relative = j.statement->tolerance.kind == Tolerance::Kind::relative && j.statement->paper != 0.0;

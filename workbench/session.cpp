@@ -340,9 +340,8 @@ render::Image Session::render() {
     ImGui::End();
 
     if (built_) {
-        RunView view{view_, zoom_, pan_x_, pan_y_, style_};
-        std::vector<sim::MacroRow> rows = test_->so_far().rows;
-        draw_run_views(canvas_, list, panel, *scenario_, built_->assembly, rows, test_->current(), view, {});
+        const RunView view{view_, zoom_, pan_x_, pan_y_, style_};
+        draw_run_views(canvas_, list, panel, *scenario_, built_->assembly, test_->so_far().rows, test_->current(), view, {});
     }
     return canvas_.finish(IM_COL32(246, 246, 246, 255));
 }

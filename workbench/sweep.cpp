@@ -122,16 +122,6 @@ std::string refusal_reason(const SweepMember& member) {
     }
 }
 
-namespace {
-
-std::string csv_quoted(const std::string& text) {
-    std::string quoted = "\"";
-    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-    return quoted + "\"";
-}
-
-}  // namespace
-
 Task member_task(const Scenario& scenario, const fs::path& folder) {
     sim::ByteWriter out;
     out.put(std::string_view(scenario.file));
@@ -207,7 +197,7 @@ std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<Swee
         const std::string& error = results[m].error;
         const std::string link = fs::exists(folder / name / "report.html") ? "<a href=\"" + name + "/report.html\">" + name + "</a>" : name;
         if (!error.empty()) {
-            summary += ",,,,,,,,," + csv_quoted(error) + "\n";
+            summary += ",,,,,,,,," + csv_field(error) + "\n";
             rows += "<tr><td>" + link + "</td><td>" + html_escape(members[m].label) + "</td><td colspan=\"4\" class=\"bad\">failed: " +
                     html_escape(error) + "</td></tr>\n";
             continue;

@@ -194,7 +194,7 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
         for (std::size_t k = 0; k < s.x.size(); ++k) points.emplace_back(px(s.x[k]), py(s.y[k]));
         if (s.points) {
             // Each later series a smaller dot, so points that coincide show as rings.
-            const float radius = std::max(0.12f, 0.42f - 0.08f * float(&s - plot.series.data())) * body;
+            const float radius = (s.point_radius > 0.0f ? s.point_radius : std::max(0.12f, 0.42f - 0.08f * float(&s - plot.series.data()))) * body;
             for (const ImVec2& p : points) list->AddCircleFilled(p, radius, s.color);
         } else if (s.dashed) {
             for (std::size_t k = 0; k + 1 < points.size(); k += 2) list->AddLine(points[k], points[k + 1], s.color, s.thickness);

@@ -19,6 +19,7 @@ struct Series {
     float thickness = 2.0f;
     bool dashed = false;
     bool points = false;  // a scatter: a dot at each point, no line
+    float point_radius = 0.0f;  // × the body font size; 0: each later series a smaller dot, so coinciding points show as rings
 };
 
 struct Marker {

@@ -142,6 +142,37 @@ double platen_force(const Assembly& a, std::size_t wall) {
     return f;
 }
 
+Extent initial_extent(const Disks& d) {
+    Extent e{1e300, -1e300, 1e300, -1e300};
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        e.left = std::min(e.left, d.x0[k] - d.radius[k]);
+        e.right = std::max(e.right, d.x0[k] + d.radius[k]);
+        e.bottom = std::min(e.bottom, d.y0[k] - d.radius[k]);
+        e.top = std::max(e.top, d.y0[k] + d.radius[k]);
+    }
+    return e;
+}
+
+AverageStress average_stress(const Assembly& a, double cx, double cy, double radius) {
+    const Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    AverageStress s;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::int32_t i = c.i[k], j = c.j[k];
+        if (std::hypot(0.5 * (d.x[i] + d.x[j]) - cx, 0.5 * (d.y[i] + d.y[j]) - cy) > radius) continue;
+        const double lx = d.x[j] - d.x[i], ly = d.y[j] - d.y[i];
+        s.xx += c.fx[k] * lx;
+        s.yy += c.fy[k] * ly;
+        s.xy += 0.5 * (c.fx[k] * ly + c.fy[k] * lx);
+        ++s.contacts;
+    }
+    const double volume = std::numbers::pi * radius * radius * a.thickness;
+    s.xx /= volume;
+    s.yy /= volume;
+    s.xy /= volume;
+    return s;
+}
+
 double strain_energy(const Assembly& a, const ContactParams& params) {
     const Contacts& c = a.contacts;
     double e = 0.0;
@@ -154,14 +185,14 @@ double strain_energy(const Assembly& a, const ContactParams& params) {
     return e;
 }
 
-double unbalanced_force_ratio(const Assembly& a) {
+double unbalanced_force_ratio(const Assembly& a, const std::vector<double>* external_fx) {
     const Disks& d = a.disks;
     const Contacts& c = a.contacts;
     double unbalanced = 0.0, contact = 0.0;
     std::size_t free_disks = 0, loaded = 0;
     for (std::size_t k = 0; k < d.size(); ++k) {
         if (d.role[k] != DiskRole::free) continue;
-        unbalanced += std::hypot(d.fx[k], d.fy[k]);
+        unbalanced += std::hypot(external_fx ? d.fx[k] + (*external_fx)[k] : d.fx[k], d.fy[k]);
         ++free_disks;
     }
     for (std::size_t k = 0; k < c.size(); ++k) {

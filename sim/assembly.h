@@ -99,6 +99,12 @@ void restore(Assembly& a, const AssemblyState& state);
 // specimen built again from its preset.
 std::uint64_t model_fingerprint(const Assembly& a);
 
+// The box the disks' surfaces fill at their initial positions (x0, y0), m.
+struct Extent {
+    double left = 0.0, right = 0.0, bottom = 0.0, top = 0.0;
+};
+Extent initial_extent(const Disks& d);
+
 // Coordination number: 2 × bonded-or-touching contacts / disks.
 double coordination_number(const Assembly& a);
 
@@ -110,13 +116,23 @@ void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads)
 // The y force the specimen exerts on platen `wall` (N): compression pushes the top one up.
 double platen_force(const Assembly& a, std::size_t wall);
 
+// The Love–Weber average stress σ = (1/(A t)) Σ f ⊗ l over the disk–disk contacts whose midpoint
+// lies within `radius` of (cx, cy): f the contact's force on disk i, l the branch vector from i
+// to j, A the circle's area (Pa, tension positive).
+struct AverageStress {
+    double xx = 0.0, yy = 0.0, xy = 0.0;
+    std::size_t contacts = 0;  // averaged over
+};
+AverageStress average_stress(const Assembly& a, double cx, double cy, double radius);
+
 // Elastic energy stored in the disk–disk contacts (J).
 double strain_energy(const Assembly& a, const ContactParams& params);
 
 // The first disk with a non-finite state, or −1 (a run stops with this as its diagnosis).
 std::int32_t first_non_finite_disk(const Disks& d);
 
-// Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts.
-double unbalanced_force_ratio(const Assembly& a);
+// Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts; with
+// `external_fx`, per disk, the x forces applied besides the contacts' count as unbalanced too.
+double unbalanced_force_ratio(const Assembly& a, const std::vector<double>* external_fx = nullptr);
 
 }  // namespace rockdem::sim

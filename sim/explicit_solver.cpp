@@ -195,12 +195,14 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     const bool lateral_fixed = settings_.lateral_grips_fixed;
     double moved = moved_since_search_;
     const std::vector<double>&x_searched = search_.x_searched(), &y_searched = search_.y_searched();
+    const double* external_fx = external_fx_ ? external_fx_->data() : nullptr;
 #pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(max : moved)
     for (std::int64_t k = 0; k < n; ++k) {
         // Cundall's local damping: each force component reduced by a |F| against the motion
         // relative to the grips' affine field.
         const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height_[k];
-        const double fx = d.fx[k] - damping * std::abs(d.fx[k]) * sign(d.vx[k]);
+        const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
+        const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
         const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
         const double m = d.moment[k] - damping * std::abs(d.moment[k]) * sign(d.omega[k]);
         const DiskRole role = d.role[k];

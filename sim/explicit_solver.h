@@ -58,6 +58,10 @@ public:
     // One step with the grips' prescribed vertical velocities (m/s).
     StepReport step(double top_velocity, double bottom_velocity);
 
+    // Forces applied to the disks besides their contacts' (x components, N, per disk; a
+    // biaxial test's confinement), read at every step from `fx`, which outlives the solver; null: none.
+    void set_external_forces(const std::vector<double>* fx) { external_fx_ = fx; }
+
     // Σ ½ m |v − v_ref|² + ½ I ω² (J): the kinetic energy of the departure from the grips'
     // affine velocity field (the imposed quasi-static motion), and the elastic energy stored
     // in the contacts (J). Their ratio shows whether a run is quasi-static.
@@ -83,6 +87,7 @@ private:
     ContactSearch search_;
     double moved_since_search_ = 0.0;  // m, the largest displacement since the last search
     ContactParams wall_params_;        // the law with the platens' friction
+    const std::vector<double>* external_fx_ = nullptr;
 };
 
 }  // namespace rockdem::sim

@@ -47,6 +47,21 @@ void perturb(Specimen& s, const Perturbation& p) {
     }
 }
 
+void cut_disc(Specimen& s, double diameter) {
+    const Disks& d = s.disks;
+    const Extent box = initial_extent(d);
+    const double cx = 0.5 * (box.left + box.right), cy = 0.5 * (box.bottom + box.top);
+    Disks disc;
+    std::vector<std::int32_t> rows;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        if (std::hypot(d.x0[k] - cx, d.y0[k] - cy) + d.radius[k] > 0.5 * diameter) continue;
+        disc.add(d.x0[k], d.y0[k], d.radius[k], DiskRole::free);
+        if (k < s.row.size()) rows.push_back(s.row[k]);
+    }
+    s.disks = std::move(disc);
+    s.row = std::move(rows);
+}
+
 double porosity(const Specimen& s) {
     double solid = 0.0;
     for (double r : s.disks.radius) solid += std::numbers::pi * r * r;

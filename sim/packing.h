@@ -41,6 +41,10 @@ struct Specimen {
 Specimen lattice_specimen(const LatticeSpec& spec);
 void perturb(Specimen& specimen, const Perturbation& p);
 
+// A Brazilian disc: keeps the disks wholly inside the circle of `diameter` centred on the
+// specimen's box (width × box height), every one free; their rows are kept.
+void cut_disc(Specimen& specimen, double diameter);
+
 // Porosity of the specimen's bounding box width × box height: 1 − Σ π R² / (L H_box).
 double porosity(const Specimen& specimen);
 

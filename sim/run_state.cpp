@@ -15,7 +15,12 @@ void contact_fields(Stream& s, State& c) {
 template <class Stream, class Row>
 void row_fields(Stream& s, Row& r) {
     s(r.step, r.time, r.strain, r.stress, r.lateral_strain, r.kinetic_ratio, r.unbalanced_ratio, r.control, r.iterations,
-      r.unstable, r.yielded, r.softened, r.broken_tension, r.broken_shear, r.reclosed);
+      r.unstable, r.yielded, r.softened, r.broken_tension, r.broken_shear, r.reclosed, r.confining);
+}
+
+template <class Stream, class C>
+void crack_fields(Stream& s, C& c) {
+    s(c.contact, c.step, c.strain, c.x, c.y, c.tension);
 }
 
 struct Out {
@@ -26,6 +31,7 @@ struct Out {
     void put(const T& v) { w.put(v); }
     void put(const ContactState& c) { contact_fields(*this, c); }
     void put(const MacroRow& r) { row_fields(*this, r); }
+    void put(const Crack& c) { crack_fields(*this, c); }
     template <class T>
         requires std::is_class_v<T>
     void put(const std::vector<T>& v) {
@@ -42,6 +48,7 @@ struct In {
     void get(T& v) { r.get(v); }
     void get(ContactState& c) { contact_fields(*this, c); }
     void get(MacroRow& row) { row_fields(*this, row); }
+    void get(Crack& c) { crack_fields(*this, c); }
     template <class T>
         requires std::is_class_v<T>
     void get(std::vector<T>& v) {
@@ -77,6 +84,8 @@ void result_fields(Stream& s, R& r) {
     auto& c = r.first_crack;
     s(r.rows, r.peak, c.step, c.contact, c.x, c.y, c.strain, c.tension, r.steps, r.time_step, r.newton_iterations,
       r.factorizations, r.evaluations, r.relaxation_steps, r.stopped_because, r.non_finite_disk);
+    auto& f = r.confinement;
+    s(f.steps, f.axial_strain, f.lateral_strain, f.axial_stress, f.unbalanced_ratio, f.settled, r.cracks);
 }
 
 template <class Stream, class S>
@@ -106,7 +115,7 @@ void run_fields(Stream& s, S& state) {
       p.controlled, p.last_increment, p.last_force, p.limit_fraction, i.factorizations, i.evaluations, i.softening_contacts);
     search_fields(s, i.search);
     auto& t = state.test;
-    s(t.running, t.below_since, t.path_length, t.still_since);
+    s(t.running, t.top_start, t.bottom_start, t.width_start, t.confining, t.below_since, t.path_length, t.still_since);
     result_fields(s, t.result);
 }
 

@@ -27,6 +27,14 @@ struct UniaxialProtocol {
     std::int64_t ramp_steps = 200;
     std::int64_t record_every = 20;    // a curve row every n steps (and at every break)
     std::int64_t max_steps = 20'000'000;
+    // Biaxial compression (platens, explicit solver), with confining > 0: both sides held at σ3
+    // (Pa, compression positive) by forces on the side disks — a flexible boundary, like a
+    // laboratory membrane, exact as a boundary condition. First the confinement: σ3 ramps up on
+    // the sides and, through a servo on the top platen, axially, at the test's strain rate;
+    // then it is held until the unbalanced-force ratio is below confinement_tolerance; then
+    // the axial loading, whose strain and deviatoric stress start there.
+    double confining = 0.0;
+    double confinement_tolerance = 1e-3;
 };
 
 // One recorded state (SI, tension positive).
@@ -42,6 +50,26 @@ struct MacroRow {
     std::int32_t iterations = 0;     // Newton iterations of an implicit load step
     std::int64_t unstable = 0;       // contacts whose law snapped (E + H' < 0) in this step
     std::int64_t yielded = 0, softened = 0, broken_tension = 0, broken_shear = 0, reclosed = 0;  // cumulative
+    double confining = 0.0;          // Pa, biaxial: σ3 the specimen's sides actually carry (compression positive)
+};
+
+// One contact's break (crack statistics: by mode, where, when).
+struct Crack {
+    std::int32_t contact = -1;
+    std::int64_t step = 0;
+    double strain = 0.0;             // the test's strain when it broke
+    double x = 0.0, y = 0.0;         // the contact's point at creation, m
+    bool tension = true;             // broken in tension (else in shear)
+};
+
+// The confinement phase of a biaxial test, from the start to the start of axial loading.
+struct Confinement {
+    std::int64_t steps = 0;
+    double axial_strain = 0.0;       // platen gap change / H (tension positive)
+    double lateral_strain = 0.0;     // change of the side disks' mean distance / its start
+    double axial_stress = 0.0;       // Pa, the platens' mean compression at its end
+    double unbalanced_ratio = 0.0;   // at its end
+    bool settled = false;            // the ratio fell below the tolerance (else it ended at its step limit)
 };
 
 struct FirstCrack {
@@ -61,6 +89,8 @@ struct UniaxialResult {
     std::int64_t newton_iterations = 0, factorizations = 0, evaluations = 0, relaxation_steps = 0;  // implicit
     std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", no_progress, …
     std::int32_t non_finite_disk = -1;
+    Confinement confinement;         // biaxial tests
+    std::vector<Crack> cracks;       // every break, by step and then contact index
 };
 
 // An implicit test that leaves the strain where it was for this many load steps in a row
@@ -88,6 +118,10 @@ using RecordCallback = std::function<void(const MacroRow&, const Assembly&)>;
 // What the test itself carries from step to step.
 struct TestState {
     MacroRow running;               // cumulative counts and the light measures of every step
+    // Where strain and lateral strain count from: the platens (or grips) and the side disks'
+    // mean distance at the start of axial loading.
+    double top_start = 0.0, bottom_start = 0.0, width_start = 0.0;
+    bool confining = false;         // biaxial: still in the confinement phase
     std::int64_t below_since = -1;  // first step of the current run below stop_fraction past the peak
     double path_length = 0.0;       // implicit: Σ |Δε| of the load steps
     std::int64_t still_since = -1;  // implicit: first load step of the current run that left the strain where it was
@@ -133,6 +167,7 @@ public:
 
 private:
     void measure(MacroRow& row) const;
+    void add_cracks(std::int64_t step);  // the contacts that broke in this step
     void record(MacroRow row);
 
     Assembly& a_;
@@ -143,9 +178,25 @@ private:
     const SpecimenFrame frame_;
     RecordCallback on_record_;
     std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
-    double full_speed_ = 0.0, top0_ = 0.0, bottom0_ = 0.0, width0_ = 0.0;
+    // Every disk's vy from the loading's affine field (from `bottom`, over `height`), as the loading starts.
+    void start_affine_motion(const std::vector<double>& y, double bottom, double height);
+    void confinement_step(std::int64_t step, StepReport& report);
+    void start_axial_loading(std::int64_t step, double unbalanced, bool settled);
+    double side_width() const;                  // m, between the side disks' mean x
+    double gap_ratio() const;                   // platen gap / its start
+    double platen_stress() const;               // Pa, the platens' mean reaction over L t (tension positive)
+    void set_confining_forces(double sigma);    // σ × t × tributary height × gap ratio, inwards
+    double confining_stress_held() const;       // Pa, what the sides' contacts push back with
+    std::int64_t confinement_ramp_steps() const;
+    double confining_target(std::int64_t step) const;  // Pa, σ3 as the confinement ramps it up
+
+    double full_speed_ = 0.0;
     double speed_factor_ = 1.0;
     bool platens_ = false;
+    std::vector<double> tributary_;   // per side disk (left_ then right_): its share of the initial platen gap, m
+    std::vector<double> confining_fx_;  // per disk, N: the confining forces (empty unless biaxial)
+    double servo_time_ = 0.0;           // s, the top platen servo's time constant in the confinement
+    std::vector<std::uint8_t> cracked_;  // per contact: already in the result's cracks
     TestState s_;
 };
 

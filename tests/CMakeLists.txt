@@ -25,6 +25,7 @@ add_executable(rockdem_tests
   reproduce_test.cpp
   distribute_test.cpp
   live_test.cpp
+  biaxial_test.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

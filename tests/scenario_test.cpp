@@ -91,7 +91,8 @@ TEST_CASE("the parameter registry: every field of every bundled preset is a para
 TEST_CASE("the parameter registry: each parameter is taken by the reader – and a value outside its range is refused with the registry's words") {
     const std::vector<std::string> kinds = {"kimachi-sandstone-micro-traction", "kimachi-sandstone-regular-traction",
                                             "tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-compression",
-                                            "kimachi-sandstone-random-traction"};
+                                            "kimachi-sandstone-random-traction", "kimachi-sandstone-hexagonal-biaxial",
+                                            "kimachi-sandstone-regular-brazilian"};
     std::vector<workbench::Scenario> presets;
     for (const std::string& name : kinds) presets.push_back(test::preset(name));
     int numbers = 0, taken = 0, refused = 0;
@@ -188,7 +189,9 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
         {{"material.tension.strenght=3e6"}, "--set material.tension.strenght=3e6: material.tension.strenght: unknown parameter (did you mean \"material.tension.strength\"?); `rockdem parameters` lists them"},
         {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", \"random\", found \"sqare\" (did you mean \"square\"?)"},
         {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
-        {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", found \"tracton\" (did you mean \"traction\"?)"},
+        {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", \"biaxial\", \"brazilian\", found \"tracton\" (did you mean \"traction\"?)"},
+        {{"test.kind=brazilian"}, "test.kind: a Brazilian disc is cut from a packing; the micromodel is one contact element"},
+        {{"test.kind=biaxial"}, "test.kind: a biaxial test confines the sides of a packing; the micromodel is one contact element"},
         {{"test.strain_increment=0"}, "test.strain_increment: expected a number in (0, 0.01], found 0"},
         {{"test.strain_increment=1e-12"}, "test.strain_increment: expected at most 50000000 steps up to max_strain"},
         {{"test.max_strain=2"}, "test.max_strain: expected a number in (0, 1], found 2"},
@@ -226,7 +229,21 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"material.shear_pressure=tension"}, "material.shear_pressure: expected one of \"signed\", \"compression_only\", \"paper_sign\", \"magnitude\", found \"tension\""},
         {{"test.post_peak=homogeneous"}, "test.post_peak: \"homogeneous\" needs solver.kind \"implicit\""},
         {{"output.post_peak_branches=true", "specimen.kind=hexagonal"}, "output.post_peak_branches: expected false unless the specimen is a square packing"},
-        {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", found \"shear\""},
+        {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", \"biaxial\", \"brazilian\", found \"shear\""},
+        {{"test.kind=biaxial"}, "test.confining: expected the confining stress σ3 (Pa), or a list of them for the envelope"},
+        {{"test.kind=biaxial", "test.confining=4e7"},
+         "test.confining: expected a number in [0, 3.2e+07) Pa (σ3, below half the contacts' compression strength σ_C + H_C(0), which the side "
+         "contacts reach under the confinement alone), found 4e+07"},
+        {{"test.kind=biaxial", "test.confining=[0, -1e6]"}, "test.confining: expected an array of a number in [0, 1e+12] Pa, found [0,-1000000.0]"},
+        {{"test.kind=biaxial", "test.confining=[0, 5e7]"}, "test.confining[1]: expected a number in [0, 3.2e+07) Pa"},
+        {{"test.kind=biaxial", "test.confining=1e6", "test.loading=grips"}, "test.loading: a biaxial test loads between platens"},
+        {{"test.kind=biaxial", "test.confining=1e6", "solver.kind=implicit"},
+         "solver.kind: a biaxial test needs the explicit solver alone: the implicit solver has no force-controlled boundary"},
+        {{"test.kind=biaxial", "test.confining=1e6", "solver.compare=true"}, "solver.compare: a biaxial test needs the explicit solver alone"},
+        {{"test.confining=1e6"}, "test.confining: unknown field"},
+        {{"test.kind=brazilian", "test.diameter=0.005"},
+         "test.diameter: expected a disc of 10 disk diameters at least (0.01 m for specimen.radius 0.0005 m): a smaller one is a handful of grains"},
+        {{"test.kind=brazilian", "test.loading=grips"}, "test.loading: a Brazilian disc is compressed between two flat platens"},
         {{"test.strain_rate=-1"}, "test.strain_rate: expected a number in [1e-12, 10000] 1/s, found -1"},
         {{"test.affine_start=1"}, "test.affine_start: expected true or false, found the number 1"},
         {{"specimen.seed=3"}, "specimen.seed: unknown field"},

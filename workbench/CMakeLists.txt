@@ -30,6 +30,7 @@ add_library(rockdem_workbench
   session.cpp
   study.cpp
   sweep.cpp
+  envelope.cpp
   sweep_command.cpp
   upscaling.cpp
   validate_command.cpp

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <iterator>
+#include <numbers>
 #include <stdexcept>
 
 namespace rockdem::workbench {
@@ -46,6 +47,13 @@ void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks
     }
 }
 
+// The crack statistics' bands of height, bottom up.
+constexpr int crack_bands = 20;
+
+std::size_t band_of(double y, double bottom, double top) {
+    return std::size_t(std::clamp(int((y - bottom) / (top - bottom) * crack_bands), 0, crack_bands - 1));
+}
+
 }  // namespace
 
 BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
@@ -68,6 +76,18 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     } else {
         specimen = sim::lattice_specimen(lattice);
     }
+    double disc = 0.0;
+    if (scenario.test.kind == TestKind::brazilian) {
+        const double room = std::min(specimen.width, specimen.box_height);
+        disc = scenario.test.diameter > 0.0 ? scenario.test.diameter : room;
+        if (disc > room * (1.0 + 1e-9))
+            throw PresetError(scenario.file, "test.diameter", "expected a disc the packing holds, at most " + format_number(room, "%.6g") +
+                                                                  " m (the smaller of its width and height), found " + format_number(disc, "%.6g") + " m");
+        if (disc < 20.0 * spec.radius)
+            throw PresetError(scenario.file, "test.diameter", "expected a disc of 10 disk diameters at least (" + format_number(20.0 * spec.radius, "%.6g") +
+                                                                  " m); the packing holds " + format_number(room, "%.6g") + " m: add columns and rows");
+        sim::cut_disc(specimen, disc);
+    }
     Pairs lattice_bonds;
     if (spec.kind == SpecimenKind::irregular) {
         lattice_bonds = sim::find_bond_pairs(specimen.disks, spec.bond_tolerance);
@@ -79,6 +99,7 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     BuiltSpecimen built;
     built.porosity = sim::porosity(specimen);
     built.frame = {specimen.width, specimen.height};
+    built.disc_diameter = disc;
     if (scenario.test.loading == Loading::platens) {
         // Every row is free; the platens touch the lowest and highest disk surfaces.
         sim::Disks& d = specimen.disks;
@@ -90,6 +111,13 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
         }
         built.assembly.walls = {{low, low, 1.0}, {high, high, -1.0}};
         built.frame.height = high - low;
+    }
+    if (disc > 0.0) {
+        double solid = 0.0;
+        for (double r : specimen.disks.radius) solid += std::numbers::pi * r * r;
+        built.porosity = 1.0 - solid / (0.25 * std::numbers::pi * disc * disc);
+        // σ = F/(L t) with L = π D/2 is the Brazilian tensile stress 2F/(π D t) at the disc's centre.
+        built.frame.width = 0.5 * std::numbers::pi * disc;
     }
     built.row = specimen.row;
     built.assembly.disks = std::move(specimen.disks);
@@ -133,6 +161,11 @@ void measure(AssemblyCurve& curve, const Scenario& scenario) {
         if (stress[k] >= 0.1 * peak) curve.max_kinetic_ratio_to_peak = std::max(curve.max_kinetic_ratio_to_peak, curve.result.rows[k].kinetic_ratio);
     }
     curve.poisson_ratio = sim::least_squares_slope(axial, lateral);
+    if (scenario.test.kind == TestKind::brazilian) {
+        // The curve is the centre's tensile stress against the platens' approach over D: its slope is no modulus.
+        curve.metrics.young_modulus.reset();
+        curve.poisson_ratio.reset();
+    }
 }
 
 // Checkpoints between the steps of a run's tests, and the stop when it is interrupted.
@@ -198,6 +231,13 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     curve.disks = built.assembly.disks.size();
     curve.coordination = sim::coordination_number(built.assembly);
     curve.bonds = built.bonds;
+    curve.disc_diameter = built.disc_diameter;
+    const sim::Disks& d = built.assembly.disks;
+    curve.extent = sim::initial_extent(d);
+    curve.band_bonds.assign(crack_bands, 0);
+    const sim::Contacts& bonds = built.assembly.contacts;
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+        curve.band_bonds[band_of(0.5 * (d.y0[bonds.i[k]] + d.y0[bonds.j[k]]), curve.extent.bottom, curve.extent.top)]++;
     const sim::RunState* resumed = checkpointing ? checkpointing->resumed(index, built.assembly) : nullptr;
     if (resumed && observer.restore) observer.restore(checkpointing->observer_state());
     sim::UniaxialTest test(built.assembly, scenario.material.contact, solver, scenario.test.uniaxial, built.frame, observer.record, resumed);
@@ -222,7 +262,75 @@ AssemblyCurve run_configuration(const Scenario& scenario, int index, const RunOb
     return curve;
 }
 
-json configuration_json(const AssemblyCurve& c, double sign) {
+std::optional<DiscCrack> disc_crack(const AssemblyCurve& c, bool tension_only) {
+    for (const sim::Crack& crack : c.result.cracks) {
+        if (tension_only && !crack.tension) continue;
+        const double dx = crack.x - 0.5 * (c.extent.left + c.extent.right), dy = crack.y - 0.5 * (c.extent.bottom + c.extent.top);
+        return DiscCrack{crack.step, std::hypot(dx, dy) / c.disc_diameter, std::atan2(std::abs(dx), std::abs(dy)) * 180.0 / std::numbers::pi,
+                         crack.tension};
+    }
+    return std::nullopt;
+}
+
+json disc_crack_json(const std::optional<DiscCrack>& c) {
+    if (!c) return nullptr;
+    return {{"step", c->step}, {"distance_from_centre_over_d", c->distance_over_diameter},
+            {"angle_from_loaded_diameter_deg", c->angle_from_loaded_diameter_deg}, {"mode", c->tension ? "tension" : "shear"}};
+}
+
+json crack_json(const CrackStatistics& s) {
+    json band = nullptr;
+    if (s.densest >= 0)
+        band = {{"from_m", s.bottom + s.densest * s.band_height}, {"to_m", s.bottom + (s.densest + 1) * s.band_height}, {"fraction", s.densest_fraction}};
+    return {{"tension", s.tension},
+            {"shear", s.shear},
+            {"along_height", {{"bottom_m", s.bottom}, {"band_height_m", s.band_height}, {"breaks", s.bands}, {"fraction_of_bonds_broken", s.density}}},
+            {"densest_band", band}};
+}
+
+BiaxialMeasures biaxial_measures(const AssemblyCurve& c, double confining) {
+    BiaxialMeasures b;
+    const sim::UniaxialResult& r = c.result;
+    b.confining = confining;
+    b.peak_axial_stress = c.metrics.peak_stress + confining;
+    b.volumetric_strain_at_peak = r.peak.strain + r.peak.lateral_strain;
+    const sim::Confinement& f = r.confinement;
+    b.confinement_steps = f.steps;
+    b.confinement_axial_strain = f.axial_strain;
+    b.confinement_lateral_strain = f.lateral_strain;
+    b.confinement_unbalanced_ratio = f.unbalanced_ratio;
+    b.confinement_settled = f.settled;
+    if (confining <= 0.0) return b;
+    double before = 0.0, after = 0.0;
+    std::size_t n_before = 0, n_after = 0;
+    for (const sim::MacroRow& row : r.rows) {
+        const double off = (row.confining - confining) / confining;
+        b.held_max_pct = std::max(b.held_max_pct, 100.0 * std::abs(off));
+        if (row.step <= r.peak.step) {
+            before += off * off;
+            ++n_before;
+        } else {
+            after += off * off;
+            ++n_after;
+        }
+    }
+    b.held_rms_to_peak_pct = n_before ? 100.0 * std::sqrt(before / double(n_before)) : 0.0;
+    b.held_rms_after_peak_pct = n_after ? 100.0 * std::sqrt(after / double(n_after)) : 0.0;
+    return b;
+}
+
+json biaxial_json(const BiaxialMeasures& b) {
+    return {{"confining_pa", b.confining},
+            {"peak_axial_stress_pa", b.peak_axial_stress},
+            {"peak_deviatoric_stress_pa", b.peak_axial_stress - b.confining},
+            {"volumetric_strain_at_peak", optional_number(b.volumetric_strain_at_peak)},
+            {"confining_held", {{"rms_to_peak_pct", b.held_rms_to_peak_pct}, {"rms_after_peak_pct", b.held_rms_after_peak_pct}, {"max_pct", b.held_max_pct}}},
+            {"confinement", {{"steps", b.confinement_steps}, {"axial_strain", b.confinement_axial_strain}, {"lateral_strain", b.confinement_lateral_strain},
+                             {"unbalanced_force_ratio", b.confinement_unbalanced_ratio}, {"settled", b.confinement_settled}}}};
+}
+
+json configuration_json(const AssemblyCurve& c, const Scenario& scenario) {
+    const double sign = loading_sign(scenario);
     const sim::CurveMetrics& m = c.metrics;
     const sim::FirstCrack& crack = c.result.first_crack;
     const sim::MacroRow& last = c.result.rows.back();
@@ -231,7 +339,7 @@ json configuration_json(const AssemblyCurve& c, double sign) {
         first_crack = {{"step", crack.step}, {"strain", sign * crack.strain}, {"x_m", crack.x}, {"y_m", crack.y},
                        {"between_rows", {c.first_crack_row, c.first_crack_row + 1}},
                        {"mode", crack.tension ? "tension" : "shear"}};
-    return {
+    json j = {
         {"young_modulus_pa", optional_number(m.young_modulus)},
         {"poisson_ratio", optional_number(c.poisson_ratio)},
         {"peak_stress_pa", m.peak_stress},
@@ -257,12 +365,45 @@ json configuration_json(const AssemblyCurve& c, double sign) {
         {"steps", c.result.steps},
         {"stopped_because", c.result.stopped_because},
     };
+    if (scenario.test.kind == TestKind::biaxial) j["biaxial"] = biaxial_json(biaxial_measures(c, scenario.test.uniaxial.confining));
+    j["cracks"] = crack_json(crack_statistics(c));
+    if (scenario.test.kind == TestKind::brazilian)
+        j["brazilian"] = {{"diameter_m", c.disc_diameter}, {"brazilian_strength_pa", c.metrics.peak_stress},
+                          {"first_crack", disc_crack_json(disc_crack(c, false))}, {"first_tension_crack", disc_crack_json(disc_crack(c, true))}};
+    return j;
 }
 
 }  // namespace
 
+CrackStatistics crack_statistics(const AssemblyCurve& curve) {
+    CrackStatistics s;
+    s.bottom = curve.extent.bottom;
+    s.band_height = (curve.extent.top - curve.extent.bottom) / crack_bands;
+    s.bands.assign(crack_bands, 0);
+    for (const sim::Crack& c : curve.result.cracks) {
+        (c.tension ? s.tension : s.shear)++;
+        s.bands[band_of(c.y, curve.extent.bottom, curve.extent.top)]++;
+    }
+    // Per band's bonds, so that bands holding more contacts (a lattice's rows against its bands) do not look more cracked.
+    for (std::size_t b = 0; b < s.bands.size(); ++b)
+        s.density.push_back(b < curve.band_bonds.size() && curve.band_bonds[b] > 0 ? double(s.bands[b]) / double(curve.band_bonds[b]) : 0.0);
+    if (curve.result.cracks.empty()) return s;
+    s.densest = std::int32_t(std::max_element(s.density.begin(), s.density.end()) - s.density.begin());
+    s.densest_fraction = double(s.bands[std::size_t(s.densest)]) / double(curve.result.cracks.size());
+    return s;
+}
+
+std::string cracks_csv(const AssemblyRun& run) {
+    std::string csv = "configuration,contact,step,strain,mode,x_m,y_m\n";
+    for (std::size_t k = 0; k < run.configurations.size(); ++k)
+        for (const sim::Crack& c : run.configurations[k].result.cracks)
+            csv += std::to_string(k) + ',' + std::to_string(c.contact) + ',' + std::to_string(c.step) + ',' + format_number(c.strain) + ',' +
+                   (c.tension ? "tension" : "shear") + ',' + format_number(c.x) + ',' + format_number(c.y) + '\n';
+    return csv;
+}
+
 void check_packings(const Scenario& scenario) {
-    if (scenario.specimen.kind != SpecimenKind::irregular) return;
+    if (scenario.specimen.kind != SpecimenKind::irregular && scenario.test.kind != TestKind::brazilian) return;
     for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
 }
 
@@ -436,7 +577,8 @@ std::optional<double> interpolate(const std::vector<double>& x, const std::vecto
 std::string assembly_curve_csv(const AssemblyRun& run) {
     std::string csv =
         "step,time_s,strain,stress_pa,lateral_strain,kinetic_energy_ratio,unbalanced_force_ratio,yielded,softened,"
-        "broken_tension,broken_shear,reclosed,configuration,control,newton_iterations,unstable_contacts\n";
+        "broken_tension,broken_shear,reclosed,configuration,control,newton_iterations,unstable_contacts,confining_stress_pa,"
+        "volumetric_strain\n";
     for (std::size_t c = 0; c < run.configurations.size(); ++c) {
         for (const sim::MacroRow& r : run.configurations[c].result.rows) {
             csv += std::to_string(r.step) + ',' + format_number(r.time) + ',' + format_number(r.strain) + ',' +
@@ -444,7 +586,7 @@ std::string assembly_curve_csv(const AssemblyRun& run) {
                    format_number(r.unbalanced_ratio) + ',' + std::to_string(r.yielded) + ',' + std::to_string(r.softened) + ',' +
                    std::to_string(r.broken_tension) + ',' + std::to_string(r.broken_shear) + ',' + std::to_string(r.reclosed) +
                    ',' + std::to_string(c) + ',' + sim::path_control_name(r.control) + ',' + std::to_string(r.iterations) + ',' +
-                   std::to_string(r.unstable) + '\n';
+                   std::to_string(r.unstable) + ',' + format_number(r.confining) + ',' + format_number(r.strain + r.lateral_strain) + '\n';
         }
     }
     return csv;
@@ -530,6 +672,10 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
         b.branches[other_post_peak_branch_name(scenario)] = branch_measures(run.other_branch.front(), run.micromodel, sign, "implicit");
         s.post_peak_branches = b;
     }
+    if (scenario.test.kind == TestKind::biaxial) s.biaxial = biaxial_measures(first, scenario.test.uniaxial.confining);
+    s.cracks = crack_statistics(first);
+    if (scenario.test.kind == TestKind::brazilian)
+        s.brazilian = BrazilianMeasures{first.disc_diameter, s.measures.curve.peak_stress, disc_crack(first, false), disc_crack(first, true)};
     s.interrupted = run.interrupted;
     if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
     check_targets_and_provenance(s, scenario, scenario.solver.threads());
@@ -537,10 +683,9 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
 }
 
 std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& run, const RunSummary& summary) {
-    const double sign = loading_sign(scenario);
     // One configuration: its measures at the top level. Several: their means, with the
     // statistics and each configuration listed.
-    json result = configuration_json(run.configurations.front(), sign);
+    json result = configuration_json(run.configurations.front(), scenario);
     if (run.configurations.size() > 1) {
         json list = json::array();
         json stats = json::object();
@@ -548,7 +693,7 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
             stats[key] = statistics_json(st);
             result[key] = optional_number(summary.measures.value(key));
         }
-        for (const AssemblyCurve& c : run.configurations) list.push_back(configuration_json(c, sign));
+        for (const AssemblyCurve& c : run.configurations) list.push_back(configuration_json(c, scenario));
         result["configurations"] = list;
         result["statistics"] = stats;
     }
@@ -559,8 +704,9 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
     result["specimen"] = kind_name(scenario.specimen.kind);
     result["solver"] = kind_name(scenario.solver.kind);
     result["wall_time_s"] = summary.wall_time_s;
+    if (summary.brazilian) result["brazilian_strength_pa"] = summary.brazilian->strength;
     if (const std::optional<SolverComparison>& s = summary.comparison) {
-        json c = configuration_json(run.comparison.front(), sign);
+        json c = configuration_json(run.comparison.front(), scenario);
         c["solver"] = s->solver;
         c["wall_time_s"] = s->wall_time_s;
         c["wall_time_ratio"] = s->wall_time_ratio;
@@ -586,8 +732,10 @@ std::string assembly_result_json(const Scenario& scenario, const AssemblyRun& ru
 
 RunSummary write_assembly_outputs(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder) {
     write_assembly_plot(scenario, run, folder);
+    write_cracks_plot(scenario, run.configurations.front(), folder / "cracks.png");
     write_file_atomically(folder / "preset.json", scenario.document_text() + "\n");
     write_file_atomically(folder / "curve.csv", assembly_curve_csv(run));
+    write_file_atomically(folder / "cracks.csv", cracks_csv(run));
     RunSummary summary = summarize(scenario, run);
     write_file_atomically(folder / "result.json", assembly_result_json(scenario, run, summary));
     for (const AssemblyCurve& c : run.configurations) {

@@ -30,6 +30,7 @@ struct BuiltSpecimen {
     std::vector<std::int32_t> row;  // lattice row of each disk
     double porosity = 0.0;
     BondChange bonds;
+    double disc_diameter = 0.0;  // brazilian: D, m
 };
 
 // The packing of `scenario` for configuration `index` (seed + index), bonded. An irregular
@@ -48,7 +49,11 @@ struct AssemblyCurve {
     double coordination = 0.0, porosity = 0.0;
     BondChange bonds;
     std::int32_t first_crack_row = -1;     // the lower row of the first broken contact
+    sim::Extent extent;                    // the specimen's at the start
+    std::vector<std::int64_t> band_bonds;  // bonds at the start in each band of the crack statistics
+    double disc_diameter = 0.0;            // brazilian: D, m
 };
+
 
 struct AssemblyRun {
     std::vector<AssemblyCurve> configurations;
@@ -65,6 +70,12 @@ struct AssemblyRun {
     bool interrupted = false;
     std::string folder;
 };
+
+// Where and how a configuration cracked: the breaks by mode, their density in bands of the
+// specimen's height (where it localized).
+CrackStatistics crack_statistics(const AssemblyCurve& curve);
+// cracks.csv: every break of every configuration.
+std::string cracks_csv(const AssemblyRun& run);
 
 // Sees configuration 0 as it runs: every recorded row with the assembly, then the final state;
 // its own state goes into checkpoints and comes back from them.

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* magic = "RDMCKPT";
-constexpr std::uint32_t format_version = 4;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step
+constexpr std::uint32_t format_version = 5;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks
 
 }  // namespace
 
@@ -26,6 +26,8 @@ void write_curve(sim::ByteWriter& out, const AssemblyCurve& c) {
     out.put(c.coordination);
     out.put(c.porosity);
     out.put(c.first_crack_row);
+    for (double extent : {c.extent.left, c.extent.right, c.extent.bottom, c.extent.top, c.disc_diameter}) out.put(extent);
+    out.put(c.band_bonds);
 }
 
 AssemblyCurve read_curve(sim::ByteReader& in) {
@@ -36,6 +38,8 @@ AssemblyCurve read_curve(sim::ByteReader& in) {
     in.get(c.coordination);
     in.get(c.porosity);
     in.get(c.first_crack_row);
+    for (double* extent : {&c.extent.left, &c.extent.right, &c.extent.bottom, &c.extent.top, &c.disc_diameter}) in.get(*extent);
+    in.get(c.band_bonds);
     return c;
 }
 

@@ -19,6 +19,21 @@ namespace rockdem::workbench {
 
 namespace fs = std::filesystem;
 
+std::string strain_axis_label(const Scenario& scenario) {
+    if (!scenario.specimen.is_assembly()) return compresses(scenario.test.kind) ? "strain, shortening (‰)" : "strain (‰)";
+    return scenario.test.kind == TestKind::biaxial     ? "axial strain from the confined state, shortening (‰)"
+           : scenario.test.kind == TestKind::brazilian ? "platens' approach / D (‰)"
+           : compresses(scenario.test.kind)           ? "axial strain, shortening (‰)"
+                                                      : "axial strain (‰)";
+}
+
+std::string stress_axis_label(const Scenario& scenario) {
+    return scenario.test.kind == TestKind::biaxial     ? "deviatoric stress σ1 − σ3 (MPa)"
+           : scenario.test.kind == TestKind::brazilian ? "tensile stress at the centre, 2F/(π D t) (MPa)"
+           : compresses(scenario.test.kind)           ? "compressive stress (MPa)"
+                                                      : "tensile stress (MPa)";
+}
+
 render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color) {
     render::Series s;
     s.label = label;
@@ -107,8 +122,8 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
     render::draw_packing(canvas, list, ImVec2(0, 0), ImVec2(0.56f * w, h), assembly, titled);
     render::PlotSpec plot;
     plot.title = "stress–strain";
-    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = strain_axis_label(scenario);
+    plot.y_label = stress_axis_label(scenario);
     const double sign = loading_sign(scenario);
     plot.series.push_back(curve_series(rows, sign, std::to_string(assembly.disks.size()) + " disks", render::series_color(0)));
     plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
@@ -262,8 +277,8 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     render::PlotSpec plot;
     // An interrupted run's last point is not its peak: the title says the curve is partial.
     plot.title = scenario.name + (run.interrupted ? " (interrupted: the run so far)" : "");
-    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = strain_axis_label(scenario);
+    plot.y_label = stress_axis_label(scenario);
     const double sign = loading_sign(scenario);
     for (std::size_t k = 0; k < run.configurations.size(); ++k) {
         const AssemblyCurve& c = run.configurations[k];
@@ -282,13 +297,79 @@ void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const
     if (!run.micromodel.empty()) write_post_peak_plot(scenario, run, folder);
 }
 
+void write_cracks_plot(const Scenario& scenario, const AssemblyCurve& curve, const fs::path& file) {
+    const double sign = loading_sign(scenario);
+    const std::vector<sim::Crack>& cracks = curve.result.cracks;
+    render::PlotSpec by_mode;
+    by_mode.title = "broken contacts";
+    by_mode.x_label = strain_axis_label(scenario);
+    by_mode.y_label = "contacts broken (cumulative)";
+    std::vector<double> strain, tension, shear;
+    for (const sim::MacroRow& r : curve.result.rows) {
+        strain.push_back(sign * r.strain * 1e3);
+        tension.push_back(double(r.broken_tension));
+        shear.push_back(double(r.broken_shear));
+    }
+    by_mode.series.push_back(series_of("in tension", strain, tension, 0));
+    by_mode.series.push_back(series_of("in shear", strain, shear, 1));
+
+    const CrackStatistics stats = crack_statistics(curve);
+    render::PlotSpec density;
+    density.title = "crack density along the height";
+    density.x_label = "bonds broken in each band of " + format_number(stats.band_height * 1e3, "%.3g") + " mm (%)";
+    density.y_label = "height (mm)";
+    std::vector<double> count, height;
+    for (std::size_t b = 0; b < stats.bands.size(); ++b)
+        for (double edge : {0.0, 1.0}) {  // a step line: each band's density over its height
+            count.push_back(100.0 * stats.density[b]);
+            height.push_back((stats.bottom + (double(b) + edge) * stats.band_height) * 1e3);
+        }
+    density.series.push_back(series_of("", count, height, 3));
+
+    render::PlotSpec map;
+    map.title = "crack map, by step of breaking";
+    map.x_label = "x (mm)";
+    map.y_label = "y (mm)";
+    map.x_from_zero = false;
+    // Up to five classes of about equal count, early to late in viridis order; the breaks of one
+    // step stay in one class.
+    constexpr std::size_t classes = 5;
+    std::vector<std::size_t> starts;
+    for (std::size_t k = 0; k < classes; ++k) {
+        std::size_t from = k * cracks.size() / classes;
+        while (from > 0 && from < cracks.size() && cracks[from].step == cracks[from - 1].step) ++from;
+        if (from < cracks.size() && (starts.empty() || from > starts.back())) starts.push_back(from);
+    }
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+        const std::size_t from = starts[k], to = k + 1 < starts.size() ? starts[k + 1] : cracks.size();
+        render::Series s;
+        const std::string first = std::to_string(cracks[from].step), last = std::to_string(cracks[to - 1].step);
+        s.label = (first == last ? "step " + first : "steps " + first + "–" + last) + " (" + std::to_string(to - from) + ")";
+        s.color = render::viridis(starts.size() == 1 ? 0.0 : double(k) / double(starts.size() - 1));
+        s.points = true;
+        s.point_radius = 0.3f;
+        for (std::size_t c = from; c < to; ++c) {
+            s.x.push_back(cracks[c].x * 1e3);
+            s.y.push_back(cracks[c].y * 1e3);
+        }
+        map.series.push_back(s);
+    }
+    // The specimen's corners, drawn in no colour, keep the map at its extent.
+    render::Series extent = series_of("", {curve.extent.left * 1e3, curve.extent.right * 1e3}, {curve.extent.bottom * 1e3, curve.extent.top * 1e3}, 0);
+    extent.color = IM_COL32(0, 0, 0, 0);
+    extent.points = true;
+    map.series.push_back(extent);
+    if (cracks.empty()) map.title += " (no contact broke)";
+    write_plots(file, {by_mode, density, map}, scenario.output.frame_width * 3 / 2, scenario.output.frame_height * 3 / 4);
+}
+
 void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, const fs::path& folder) {
     render::Canvas canvas(scenario.output.frame_width, scenario.output.frame_height);
     ImDrawList* list = canvas.begin();
     render::PlotSpec plot;
     plot.title = scenario.name + ": post-peak branches (the paper's fig. 15 is the homogeneous one)";
-    plot.x_label = scenario.test.kind == TestKind::compression ? "axial strain, shortening (‰)" : "axial strain (‰)";
-    plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = strain_axis_label(scenario);
+    plot.y_label = stress_axis_label(scenario);
     const double sign = loading_sign(scenario);
     render::Series micro;
     micro.label = "micromodel, the packing's law taken back";
@@ -376,8 +457,8 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
     const bool shear = scenario.test.kind == TestKind::shear;
     const double sign = loading_sign(scenario);
     plot.title = scenario.name + " (two-disk micromodel)";
-    plot.x_label = shear ? "shear strain (‰)" : scenario.test.kind == TestKind::compression ? "strain, shortening (‰)" : "strain (‰)";
-    plot.y_label = shear ? "shear stress (MPa)" : scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "tensile stress (MPa)";
+    plot.x_label = shear ? "shear strain (‰)" : strain_axis_label(scenario);
+    plot.y_label = shear ? "shear stress (MPa)" : stress_axis_label(scenario);
     for (std::size_t k = 0; k < run.curves.size(); ++k) {
         const MicroCurve& c = run.curves[k];
         render::Series s;
@@ -405,7 +486,7 @@ void write_family_plots(const Scenario& scenario, const Family& family, const st
         render::PlotSpec plot;
         plot.title = "sensitivity to " + family.name + " (" + kind_name(scenario.test.kind) + ", micromodel)";
         plot.x_label = "strain (‰)";
-        plot.y_label = scenario.test.kind == TestKind::compression ? "compressive stress (MPa)" : "stress (MPa)";
+        plot.y_label = stress_axis_label(scenario);
         for (std::size_t m = 0; m < runs.size(); ++m) {
             render::Series s;
             s.label = family.members[m].label;

@@ -51,6 +51,10 @@ private:
 };
 
 // Stress (MPa) against strain (‰) in the loading sense (× sign), for a plot.
+// The axes of a scenario's stress–strain plots, in its loading sense.
+std::string strain_axis_label(const Scenario& scenario);
+std::string stress_axis_label(const Scenario& scenario);
+
 render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color);
 
 // A frame: the packing (left) beside the stress–strain curve so far and the state (right).
@@ -62,6 +66,9 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
 void write_assembly_plot(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
 // post_peak.png: both post-peak branches and the micromodel (output.post_peak_branches).
 void write_post_peak_plot(const Scenario& scenario, const AssemblyRun& run, const std::filesystem::path& folder);
+// cracks.png: the breaks by mode against strain, their density along the height, and the crack
+// map coloured by when each contact broke (one configuration).
+void write_cracks_plot(const Scenario& scenario, const AssemblyCurve& curve, const std::filesystem::path& file);
 // curve.png of a micromodel run.
 void write_micro_plots(const Scenario& scenario, const MicroRun& run, const std::filesystem::path& folder);
 // family_<name>.png (the members' curves, paper figs. 5, 7, 8) and surface_<name>.png

@@ -124,7 +124,7 @@ std::vector<Parameter> make_parameters() {
     p.push_back(number("specimen.radius_spread", below(0.0, 1.0, "× R"), "random: radii uniform in R × [1 − spread, 1 + spread]",
                        [](const Scenario& s) { return for_kinds(s, {SpecimenKind::random}, s.specimen.radius_spread); }));
 
-    p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction or compression)"));
+    p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)"));
     p.push_back(number("test.strain_rate", Range::between(1e-12, 1e4, "1/s"), "the imposed strain rate (the micromodel's pseudo-time)",
                        [](const Scenario& s) -> Value { return s.test.strain_rate; }));
     p.push_back(number("test.max_strain", above(0.0, 1.0, ""), "the strain magnitude at which the test ends",
@@ -138,7 +138,19 @@ std::vector<Parameter> make_parameters() {
     p.push_back(boolean("test.affine_start", "packings: start from the imposed strain rate's affine velocity field"));
     p.push_back(integer("test.ramp_steps", 0, 1e9, "packings without affine_start: steps over which the grips' velocity ramps up",
                         [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.ramp_steps)); }));
-    p.push_back(choice("test.loading", kind_names<Loading>(), "packings: gripped end rows, or rigid frictional platens (compression)"));
+    p.push_back(choice("test.loading", kind_names<Loading>(), "packings: gripped end rows, or rigid frictional platens (compression, biaxial)"));
+    p.push_back(numbers("test.confining", stress_range, "biaxial: the confining stress σ3 on the sides; a list runs the family and fits its envelope"));
+    p.push_back(number("test.diameter", Range::between(0.0, 100.0, "m"), "brazilian: the disc's diameter D, ≥ 20 R (default: the largest the packing's footprint holds)",
+                       [](const Scenario& s) -> Value {
+                           if (s.test.kind != TestKind::brazilian || s.test.diameter <= 0.0) return std::nullopt;
+                           return s.test.diameter;
+                       }));
+    p.push_back(number("test.confinement_tolerance", Range::between(1e-9, 1.0, ""),
+                       "biaxial: axial loading starts once the unbalanced-force ratio under σ3 is below this",
+                       [](const Scenario& s) -> Value {
+                           if (s.test.kind != TestKind::biaxial) return std::nullopt;
+                           return s.test.uniaxial.confinement_tolerance;
+                       }));
     p.push_back(number("test.platen_friction", Range::between(0.0, 10.0, ""), "platens: Coulomb coefficient disk–platen (default material.friction)",
                        [](const Scenario& s) { return assembly_only(s, s.test.platen_friction); }));
     p.push_back(choice("test.lateral", kind_names<Lateral>(), "packings: grips free to move sideways (lubricated) or fixed"));
@@ -295,6 +307,7 @@ void check_assignment(const Assignment& a) {
         if (!v.is_string()) refuse(describe_json(v));
         return;
     case ParameterType::numbers:
+        if (v.is_number() && std::isfinite(v.get<double>()) && p.range.contains(v.get<double>())) return;  // a list of one
         if (!v.is_array()) refuse(describe_json(v));
         for (const nlohmann::json& x : v)
             if (!x.is_number() || !std::isfinite(x.get<double>()) || !p.range.contains(x.get<double>())) refuse(v.dump());

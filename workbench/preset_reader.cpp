@@ -163,6 +163,7 @@ std::vector<double> ObjectReader::numbers_or(const std::string& key, const Range
     std::vector<double> out;
     if (!has(key)) return out;
     const nlohmann::json& v = field(key);
+    if (v.is_number()) return {checked_number(v, path_of(key), range)};  // one value stands for a list of one
     if (!v.is_array()) fail(key, "expected an array of " + range.describe() + ", found " + describe_json(v));
     for (std::size_t i = 0; i < v.size(); ++i)
         out.push_back(checked_number(v[i], path_of(key) + "[" + std::to_string(i) + "]", range));

@@ -93,6 +93,12 @@ std::string report_html(const Scenario& s, const RunSummary& r, const std::vecto
         }
         html += row(cells);
     }
+    if (const std::optional<CrackStatistics>& c = r.cracks; c && c->densest >= 0)
+        html += row({"densest band of cracks", number(100.0 * c->densest_fraction, "%.3g") + " % of the " + std::to_string(c->tension + c->shear) +
+                                                   " breaks at height " + number((c->bottom + c->densest * c->band_height) * 1e3) + "–" +
+                                                   number((c->bottom + (c->densest + 1) * c->band_height) * 1e3) + " mm (1 of " +
+                                                   std::to_string(c->bands.size()) + " bands)",
+                     "", ""});
     if (const std::optional<FirstCrack>& c = r.first_crack)
         html += row({"first crack", std::string("in ") + (c->tension ? "tension" : "shear") + " between rows " + std::to_string(c->lower_row) +
                                         " and " + std::to_string(c->lower_row + 1) + " at strain " + number(c->strain * 1e3) + " ‰",
@@ -104,6 +110,43 @@ std::string report_html(const Scenario& s, const RunSummary& r, const std::vecto
         for (const auto& [key, st] : r.statistics)
             html += row({html_escape(key), format_measure(key, st.mean), format_measure(key, st.deviation), format_measure(key, st.min),
                          format_measure(key, st.max)});
+        html += "</table>\n";
+    }
+
+    if (const std::optional<BiaxialMeasures>& b = r.biaxial) {
+        // The measures above are of the deviatoric curve; here the confinement and how it held.
+        const auto pct = [](double v) { return number(v, "%.3g") + " %"; };
+        html += "<h2>Biaxial compression at σ3 = " + number(b->confining / 1e6) + " MPa</h2>\n<p>The sides carry σ3 as forces on "
+                "their disks (a flexible boundary, like a laboratory membrane); the stress above is the deviatoric σ1 − σ3 and the "
+                "strains count from the confined state.</p>\n<table>\n" + row({"measure", "value"}, true);
+        html += row({"peak axial stress σ1", number(b->peak_axial_stress / 1e6) + " MPa"});
+        if (b->volumetric_strain_at_peak) html += row({"volumetric strain at the peak (tension positive)", number(*b->volumetric_strain_at_peak * 1e3) + " ‰"});
+        if (b->confining > 0.0) {
+            html += row({"σ3 held: RMS departure up to the peak", pct(b->held_rms_to_peak_pct)});
+            html += row({"σ3 held: RMS departure after the peak", pct(b->held_rms_after_peak_pct)});
+            html += row({"σ3 held: largest departure", pct(b->held_max_pct)});
+            html += row({"confinement: steps", std::to_string(b->confinement_steps)});
+            html += row({"confinement: axial and lateral strain", number(b->confinement_axial_strain * 1e3) + " ‰, " +
+                                                                     number(b->confinement_lateral_strain * 1e3) + " ‰"});
+            html += row({"confinement: unbalanced-force ratio at its end",
+                         std::string("<span class=\"") + (b->confinement_settled ? "ok" : "bad") + "\">" + number(b->confinement_unbalanced_ratio, "%.3g") +
+                             (b->confinement_settled ? "" : " (not settled: axial loading started at the step limit)") + "</span>"});
+        }
+        html += "</table>\n";
+    }
+
+    if (const std::optional<BrazilianMeasures>& b = r.brazilian) {
+        // The peak above is already 2 F/(π D t); here where the disc began to crack.
+        const auto where = [](const std::optional<DiscCrack>& c) {
+            if (!c) return std::string("none");
+            return std::string(c->tension ? "in tension" : "in shear") + " at " + number(c->distance_over_diameter, "%.3g") + " D from the centre, " +
+                   number(c->angle_from_loaded_diameter_deg, "%.3g") + "° off the loaded diameter (step " + std::to_string(c->step) + ")";
+        };
+        html += "<h2>Brazilian disc, D = " + number(b->diameter * 1e3) + " mm</h2>\n<p>The stress above is the tensile stress at the "
+                "centre, 2F/(π D t), of the platens' mean force F.</p>\n<table>\n" + row({"measure", "value"}, true);
+        html += row({"Brazilian tensile strength 2F<sub>max</sub>/(π D t)", number(b->strength / 1e6) + " MPa"});
+        html += row({"first crack", where(b->first_crack)});
+        html += row({"first crack in tension", where(b->first_tension_crack)});
         html += "</table>\n";
     }
 
@@ -144,6 +187,7 @@ std::string report_html(const Scenario& s, const RunSummary& r, const std::vecto
     for (const std::string& image : images) {
         const std::string caption = image == "curve.png"         ? "Stress–strain curve with the peak, the modulus fit and the laboratory value"
                                     : image == "post_peak.png"   ? "Both post-peak branches and the micromodel"
+                                    : image == "cracks.png"      ? "Cracks: by mode, along the height, and when each contact broke"
                                     : image == "key_initial.png" ? "At the start"
                                     : image == "key_peak.png"    ? "At the peak"
                                     : image == "key_final.png"   ? "At the end: open and broken contacts"

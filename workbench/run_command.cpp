@@ -3,6 +3,7 @@
 
 #include "assembly_run.h"
 #include "checkpoint.h"
+#include "envelope.h"
 #include "interrupt.h"
 #include "output_files.h"
 #include "report_common.h"
@@ -61,10 +62,35 @@ int checkpointed_run(const Scenario& scenario, const fs::path& folder, bool quie
     return outcome.interrupted && interrupt_requested() ? 130 : 0;
 }
 
+// A biaxial family: every σ3 a run of its own, then the envelope over them.
+int envelope_command(const RunOptions& options, const Scenario& scenario, const std::vector<Assignment>& changes) {
+    if (options.checkpoint_every > 0 || options.stop_after_steps > 0)
+        throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps checkpoint one run; test.confining lists " +
+                                 std::to_string(scenario.test.confining_stresses.size()) + " (set one value to checkpoint it)");
+    const fs::path folder = output_folder(options.out, scenario.name, options.force);
+    if (!options.quiet)
+        std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", biaxial at " << scenario.test.confining_stresses.size()
+                  << " confining stresses)\n";
+    const Envelope e = run_envelope(scenario, options.preset, changes, folder, options.quiet);
+    if (!options.quiet) {
+        for (const EnvelopePoint& p : e.points)
+            std::cout << "  σ3 = " << mpa(p.confining) << ": peak σ1 " << mpa(p.peak_axial) << (p.peaked ? "" : " (no peak by max_strain)") << "\n";
+        std::printf("  Mohr–Coulomb: cohesion %.4g MPa, friction angle %.3g°, RMS %.3g MPa\n", e.mohr_coulomb.cohesion / 1e6,
+                    e.mohr_coulomb.friction_angle_deg, e.mohr_coulomb.rms / 1e6);
+        if (e.hoek_brown)
+            std::printf("  Hoek–Brown: σci %.4g MPa, m %.3g, s 1, RMS %.3g MPa\n", e.hoek_brown->sigma_ci / 1e6, e.hoek_brown->m, e.hoek_brown->rms / 1e6);
+    }
+    for (const std::string& warning : e.warnings) std::cerr << "rockdem: warning: " << scenario.name << ": " << warning << "\n";
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return e.failed > 0 ? some_runs_failed : 0;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
-    const Scenario scenario = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
+    const std::vector<Assignment> changes = parse_assignments(options.overrides, "--set");
+    const Scenario scenario = load_scenario(options.preset, changes);
+    if (scenario.test.confining_stresses.size() > 1) return envelope_command(options, scenario, changes);
     if (!scenario.specimen.is_assembly() && (options.checkpoint_every > 0 || options.stop_after_steps > 0))
         throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps are for packing runs; a micromodel "
                                  "(specimen.kind micromodel) runs in milliseconds");

@@ -118,12 +118,23 @@ template <class A, Is<BranchMeasures> T>
 void fields(A& a, T& b) { a(b.solver, b.peak_stress, b.final_fraction, b.max_difference_to_micromodel_pct, b.drop_fraction, b.broken_tension); }
 template <class A, Is<PostPeakBranches> T>
 void fields(A& a, T& p) { a(p.branches, p.micromodel_peak_stress, p.micromodel_drop_fraction); }
+template <class A, Is<BiaxialMeasures> T>
+void fields(A& a, T& b) {
+    a(b.confining, b.peak_axial_stress, b.held_rms_to_peak_pct, b.held_rms_after_peak_pct, b.held_max_pct, b.volumetric_strain_at_peak,
+      b.confinement_steps, b.confinement_axial_strain, b.confinement_lateral_strain, b.confinement_unbalanced_ratio, b.confinement_settled);
+}
+template <class A, Is<DiscCrack> T>
+void fields(A& a, T& c) { a(c.step, c.distance_over_diameter, c.angle_from_loaded_diameter_deg, c.tension); }
+template <class A, Is<BrazilianMeasures> T>
+void fields(A& a, T& b) { a(b.diameter, b.strength, b.first_crack, b.first_tension_crack); }
+template <class A, Is<CrackStatistics> T>
+void fields(A& a, T& c) { a(c.tension, c.shear, c.bottom, c.band_height, c.bands, c.density, c.densest, c.densest_fraction); }
 template <class A, Is<ShearCurve> T>
 void fields(A& a, T& c) { a(c.normal_stress, c.measures); }
 template <class A, Is<RunSummary> T>
 void fields(A& a, T& s) {
     a(s.measures, s.configurations, s.statistics, s.shear_curves, s.first_crack, s.disks, s.contacts, s.steps, s.wall_time_s, s.time_step_s,
-      s.targets, s.comparison, s.post_peak_branches, s.warnings, s.interrupted, s.resume_with, s.provenance);
+      s.targets, s.comparison, s.post_peak_branches, s.biaxial, s.cracks, s.brazilian, s.warnings, s.interrupted, s.resume_with, s.provenance);
 }
 
 namespace {

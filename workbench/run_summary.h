@@ -80,6 +80,44 @@ struct PostPeakBranches {
     std::optional<double> micromodel_drop_fraction;
 };
 
+// The breaks of a packing's test (configuration 0's): by mode, and counted in bands of the
+// specimen's height, bottom up.
+struct CrackStatistics {
+    std::int64_t tension = 0, shear = 0;
+    double bottom = 0.0, band_height = 0.0;  // m
+    std::vector<std::int64_t> bands;         // breaks whose contact point lies in each band
+    std::vector<double> density;             // of each band's bonds, the fraction broken
+    std::int32_t densest = -1;               // the band of the largest density (−1: no breaks)
+    double densest_fraction = 0.0;           // its share of all breaks
+};
+
+// Where a crack of a Brazilian disc began, from its centre.
+struct DiscCrack {
+    std::int64_t step = 0;
+    double distance_over_diameter = 0.0;  // r / D
+    double angle_from_loaded_diameter_deg = 0.0;  // 0: on the vertical diameter, 90: on the horizontal one
+    bool tension = true;
+};
+
+// A Brazilian test: σ_t = 2 F_max/(π D t), and where cracking began (configuration 0's).
+struct BrazilianMeasures {
+    double diameter = 0.0;  // D, m
+    double strength = 0.0;  // Pa (the configurations' mean)
+    std::optional<DiscCrack> first_crack, first_tension_crack;
+};
+
+// A biaxial test: the confinement, and how closely the sides held σ3 (configuration 0's).
+struct BiaxialMeasures {
+    double confining = 0.0;               // σ3, Pa
+    double peak_axial_stress = 0.0;       // σ1 at the peak, Pa (compression positive)
+    // |σ3 held − σ3| / σ3 over the recorded rows of the axial loading, %.
+    double held_rms_to_peak_pct = 0.0, held_rms_after_peak_pct = 0.0, held_max_pct = 0.0;
+    std::optional<double> volumetric_strain_at_peak;  // ε_axial + ε_lateral from the confined state (tension positive)
+    std::int64_t confinement_steps = 0;
+    double confinement_axial_strain = 0.0, confinement_lateral_strain = 0.0, confinement_unbalanced_ratio = 0.0;
+    bool confinement_settled = false;
+};
+
 struct ShearCurve {
     double normal_stress = 0.0;  // p, Pa
     Measures measures;
@@ -99,6 +137,9 @@ struct RunSummary {
     std::map<std::string, TargetCheck> targets;  // the preset's targets against the measures
     std::optional<SolverComparison> comparison;
     std::optional<PostPeakBranches> post_peak_branches;
+    std::optional<BiaxialMeasures> biaxial;
+    std::optional<CrackStatistics> cracks;    // packings
+    std::optional<BrazilianMeasures> brazilian;
     std::vector<std::string> warnings;        // the preset's (Scenario::warnings)
     bool interrupted = false;
     std::string resume_with;                  // interrupted: the command that continues the run

@@ -22,7 +22,7 @@ template <> const std::vector<std::string>& kind_names<SpecimenKind>() {
     return names;
 }
 template <> const std::vector<std::string>& kind_names<TestKind>() {
-    static const std::vector<std::string> names = {"traction", "compression", "cyclic_traction", "shear"};
+    static const std::vector<std::string> names = {"traction", "compression", "cyclic_traction", "shear", "biaxial", "brazilian"};
     return names;
 }
 template <> const std::vector<std::string>& kind_names<SolverKind>() {
@@ -46,7 +46,9 @@ template <> const std::vector<std::string>& kind_names<sim::Lattice>() {
     return names;
 }
 
-double loading_sign(const Scenario& s) { return s.test.kind == TestKind::compression ? -1.0 : 1.0; }
+bool compresses(TestKind kind) { return kind == TestKind::compression || kind == TestKind::biaxial || kind == TestKind::brazilian; }
+
+double loading_sign(const Scenario& s) { return compresses(s.test.kind) ? -1.0 : 1.0; }
 
 sim::SolverChoice solver_choice(const Scenario& s, bool other) {
     if ((s.solver.kind == SolverKind::implicit) != other) return s.solver.implicit_settings;
@@ -272,7 +274,7 @@ std::vector<Family> read_families(const ObjectReader& test) {
 Test read_test(const ObjectReader& r, const Material& material, const Specimen& specimen) {
     Test t;
     if (specimen.is_assembly()) {
-        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression"}));
+        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression", "biaxial", "brazilian"}));
         sim::UniaxialProtocol& u = t.uniaxial;
         u.tension = t.kind == TestKind::traction;
         u.strain_rate = number(r, "strain_rate");
@@ -282,9 +284,32 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
         u.max_steps = integer_or(r, "max_steps", u.max_steps);
         u.affine_start = r.boolean_or("affine_start", u.affine_start);
         u.ramp_steps = integer_or(r, "ramp_steps", u.ramp_steps);
-        t.loading = read_kind_or(r, "loading", Loading::grips);
-        if (t.loading == Loading::platens && t.kind != TestKind::compression)
+        const bool biaxial = t.kind == TestKind::biaxial, brazilian = t.kind == TestKind::brazilian;
+        t.loading = read_kind_or(r, "loading", biaxial || brazilian ? Loading::platens : Loading::grips);
+        if (t.loading == Loading::platens && !compresses(t.kind))
             r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
+        if (biaxial && t.loading != Loading::platens)
+            r.fail("loading", "a biaxial test loads between platens, its sides free to take the confining stress: expected \"platens\"");
+        if (brazilian && t.loading != Loading::platens)
+            r.fail("loading", "a Brazilian disc is compressed between two flat platens: expected \"platens\"");
+        if (brazilian) {
+            t.diameter = number_or(r, "diameter", 0.0);
+            if (r.has("diameter") && t.diameter < 20.0 * specimen.radius)
+                r.fail("diameter", "expected a disc of 10 disk diameters at least (" + format_number(20.0 * specimen.radius, "%.6g") +
+                                       " m for specimen.radius " + format_number(specimen.radius, "%.6g") + " m): a smaller one is a handful of "
+                                       "grains, not a specimen; found " + format_number(t.diameter, "%.6g") + " m");
+        }
+        if (biaxial) {
+            // The side contacts of a packing carry about 2 σ3 (force σ3 × 2R t on a contact of width R):
+            // at half the crushing strength they yield under the confinement alone.
+            const double crushing = 0.5 * sim::compression_yield(material.contact, 0.0);
+            t.confining_stresses = r.numbers_or("confining", {0.0, crushing, false, true,
+                                                              "Pa (σ3, below half the contacts' compression strength σ_C + H_C(0), which the "
+                                                              "side contacts reach under the confinement alone)"});
+            if (t.confining_stresses.empty()) r.fail("confining", "expected the confining stress σ3 (Pa), or a list of them for the envelope");
+            u.confining = t.confining_stresses.front();
+            u.confinement_tolerance = number_or(r, "confinement_tolerance", u.confinement_tolerance);
+        }
         t.platen_friction = number_or(r, "platen_friction", material.contact.friction);
         t.lateral = read_kind_or(r, "lateral", Lateral::free);
         t.post_peak = read_kind_or(r, "post_peak", t.post_peak);
@@ -293,6 +318,9 @@ Test read_test(const ObjectReader& r, const Material& material, const Specimen& 
         return t;
     }
     t.kind = read_kind<TestKind>(r, "kind");
+    if (t.kind == TestKind::biaxial || t.kind == TestKind::brazilian)
+        r.fail("kind", std::string(t.kind == TestKind::biaxial ? "a biaxial test confines the sides of a packing" : "a Brazilian disc is cut from a packing") +
+                           "; the micromodel is one contact element: use a packing (specimen.kind)");
     sim::MicroProtocol& p = t.protocol;
     p.kind = t.kind == TestKind::traction      ? sim::MicroTestKind::traction
              : t.kind == TestKind::compression ? sim::MicroTestKind::compression
@@ -392,6 +420,10 @@ Scenario read_scenario(const std::string& file, const json& document) {
         s.solver.implicit_settings.relaxation_strain_rate = s.test.strain_rate;
         s.solver.implicit_settings.wall_friction = s.test.platen_friction;
         s.solver.implicit_settings.homogeneous_post_peak = s.test.post_peak == PostPeak::homogeneous;
+        if (s.test.kind == TestKind::biaxial && (s.solver.kind == SolverKind::implicit || s.solver.compare))
+            throw PresetError(file, s.solver.compare ? "solver.compare" : "solver.kind",
+                              "a biaxial test needs the explicit solver alone: the implicit solver has no force-controlled boundary "
+                              "for the confining stress yet");
         if (s.test.post_peak == PostPeak::homogeneous && s.solver.kind != SolverKind::implicit)
             throw PresetError(file, "test.post_peak", "\"homogeneous\" needs solver.kind \"implicit\" (the explicit solver's dynamics "
                                                       "pick the row that localizes), found solver.kind \"" + kind_name(s.solver.kind) + "\"");

@@ -25,7 +25,7 @@ namespace rockdem::workbench {
 
 // The kinds a preset names, typed; kind_name() gives the preset's word (result.json, reports).
 enum class SpecimenKind : std::uint8_t { micromodel, square, hexagonal, irregular, random };
-enum class TestKind : std::uint8_t { traction, compression, cyclic_traction, shear };
+enum class TestKind : std::uint8_t { traction, compression, cyclic_traction, shear, biaxial, brazilian };
 enum class SolverKind : std::uint8_t { explicit_dem, implicit };
 enum class Loading : std::uint8_t { grips, platens };      // gripped end rows | rigid frictional walls
 enum class Lateral : std::uint8_t { free, fixed };         // grips free to move sideways (lubricated) or not
@@ -108,6 +108,8 @@ struct Test {
     Loading loading = Loading::grips;
     PostPeak post_peak = PostPeak::localized;
     double platen_friction = 0.7;            // Coulomb coefficient disk–platen (default: material.friction)
+    std::vector<double> confining_stresses;  // biaxial: σ3 of each run, Pa (several: the family and its envelope)
+    double diameter = 0.0;                   // brazilian: D, m (0: the largest disc the packing's footprint holds)
 };
 
 struct Output {
@@ -156,6 +158,9 @@ Scenario member_scenario(const Scenario& base, const Family& family, const Famil
 
 // The solver the scenario's test runs with (`other`: the one it is compared with).
 sim::SolverChoice solver_choice(const Scenario& scenario, bool other = false);
+
+// Compression, biaxial compression and the Brazilian test push; the other tests pull or shear.
+bool compresses(TestKind kind);
 
 // +1 when the test loads in tension (or positive shear), −1 in compression: the loading sense.
 double loading_sign(const Scenario& scenario);

@@ -238,14 +238,7 @@ bool Session::execute(const std::string& raw) {
 RunViewLayout draw_run_views(render::Canvas& canvas, ImDrawList* list, float left, const Scenario& scenario, const sim::Assembly& assembly,
                              std::vector<sim::MacroRow> rows, const sim::MacroRow& now, const RunView& view,
                              const std::vector<render::Level>& levels) {
-    const sim::Disks& d = assembly.disks;
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-        x0 = std::min(x0, d.x0[k] - d.radius[k]);
-        x1 = std::max(x1, d.x0[k] + d.radius[k]);
-        y0 = std::min(y0, d.y0[k] - d.radius[k]);
-        y1 = std::max(y1, d.y0[k] + d.radius[k]);
-    }
+    const auto [x0, x1, y0, y1] = sim::initial_extent(assembly.disks);
     const double cx = 0.5 * (x0 + x1) + view.pan_x, cy = 0.5 * (y0 + y1) + view.pan_y;
     const double hw = 0.5 * (x1 - x0) / view.zoom, hh = 0.5 * (y1 - y0) / view.zoom;
     render::PackingStyle style = view.style;

@@ -57,7 +57,7 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
     }
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;
-    for (const char* name : {"curve.png", "post_peak.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
+    for (const char* name : {"curve.png", "post_peak.png", "cracks.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})
         if (fs::exists(folder / name)) images.push_back(name);
     write_file_atomically(folder / "report.html", report_html(scenario, outcome.summary, images));
     return outcome;
@@ -146,7 +146,8 @@ std::string run_member_task(const std::string& input, const fs::path& folder) {
 }
 
 std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes, const std::vector<SweepMember>& members,
-                                    const fs::path& folder, bool quiet, const std::function<void(std::size_t member)>& starting) {
+                                    const fs::path& folder, bool quiet, const std::function<void(std::size_t member)>& starting,
+                                    const SweepAppendix& appendix) {
     const auto name_of = [](std::size_t m) { return "member_" + std::to_string(m); };
     std::vector<Task> tasks;
     std::vector<std::size_t> member_of;  // by task
@@ -187,7 +188,7 @@ std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<Swee
     render::PlotSpec plot;
     plot.title = base.name + ": sweep";
     plot.x_label = "strain (‰)";
-    plot.y_label = base.test.kind == TestKind::compression ? "compressive stress (MPa)" : "stress (MPa)";
+    plot.y_label = stress_axis_label(base);
     std::string rows;
     const double sign = loading_sign(base);
     for (std::size_t m = 0; m < members.size(); ++m) {
@@ -233,10 +234,11 @@ std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<Swee
         render::draw_plot(list, canvas.fonts(), ImVec2(0, 0), ImVec2(float(canvas.width()), float(canvas.height())), plot);
         write_file_atomically(folder / "family.png", render::encode_png(canvas.finish()));
     }
+    const std::string last_section = appendix ? appendix(results) : std::string();
     write_file_atomically(folder / "report.html",
                           html_page_start(base.name + " sweep", base.material.rock + ": sweep of " + base.name) +
                               "<img src=\"family.png\" alt=\"family\">\n<table><tr><th>member</th><th>values</th><th>E</th><th>peak</th><th>strain at peak</th><th>drop to</th></tr>\n" +
-                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p>" + html_page_end);
+                              rows + "</table>\n<p>Data: <a href=\"summary.csv\">summary.csv</a>, <a href=\"sweep.csv\">sweep.csv</a></p>" + last_section + html_page_end);
     return results;
 }
 

@@ -55,10 +55,12 @@ struct MemberResult {
 
 // Runs every member into folder/member_N/ (as tasks: over the ranks of an MPI job, if any) and
 // writes summary.csv, sweep.csv, family.png and report.html there, failed members with their
-// reason; returns what each member measured. `starting` hears of each member as it starts.
+// reason; returns what each member measured. `starting` hears of each member as it starts;
+// `appendix`, given what they measured, writes outputs of its own and returns the report's last section.
+using SweepAppendix = std::function<std::string(const std::vector<MemberResult>&)>;
 std::vector<MemberResult> run_sweep(const Scenario& base, const std::vector<SweepAxis>& axes,
                                     const std::vector<SweepMember>& members, const std::filesystem::path& folder, bool quiet,
-                                    const std::function<void(std::size_t member)>& starting = {});
+                                    const std::function<void(std::size_t member)>& starting = {}, const SweepAppendix& appendix = {});
 
 // The task "member": `scenario` run into `folder` as `rockdem run` does; its summary
 // (summary_bytes) and curve back.

@@ -48,6 +48,16 @@ add_test(NAME cli_run_implicit_compare
                  "-DSET=solver.kind=implicit;solver.compare=true;specimen.columns=10;specimen.rows=20;output.frames=0"
                  "-DREPORT_HAS=implicit against the explicit solver" -DOUT=${test_out}/implicit-compare
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
+# The laboratory's other tests: a biaxial family and its envelope, a Brazilian disc, cracks.
+add_test(NAME cli_run_biaxial_envelope
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-hexagonal-biaxial.json
+                 "-DSET=specimen.columns=10;specimen.rows=20;test.confining=[0,1e6,2e6]" -DRUNS=3 -DOUT=${test_out}/biaxial-envelope
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_envelope.cmake)
+add_test(NAME cli_run_brazilian
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-brazilian.json
+                 "-DSET=specimen.kind=hexagonal;specimen.columns=24;specimen.rows=28;test.diameter=0.024;test.max_strain=0.01"
+                 "-DFILES=cracks.csv;cracks.png" "-DKEYS=brazilian_strength_pa;brazilian.diameter_m;brazilian.first_crack;cracks.shear;cracks.along_height.fraction_of_bonds_broken"
+                 "-DREPORT_HAS=Brazilian tensile strength" -DOUT=${test_out}/brazilian -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
 # Calibration from a synthetic Kimachi curve (the micromodel's own, 0–2 ‰), started elsewhere.
 add_test(NAME cli_calibrate
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate

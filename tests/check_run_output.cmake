@@ -1,6 +1,8 @@
 # ctest helper: runs `rockdem run` into a fresh folder and checks the output contract
 # (architecture.md): curve.csv's leading columns, result.json's keys, no temporary files.
-# Usage: cmake -DROCKDEM=… -DPRESET=… -DOUT=… [-DSET=path=value;…] [-DREPORT_HAS=text] -P check_run_output.cmake
+# Usage: cmake -DROCKDEM=… -DPRESET=… -DOUT=… [-DSET=path=value;…] [-DREPORT_HAS=text]
+#        [-DFILES=name;…] [-DKEYS=a.b;…] -P check_run_output.cmake
+# FILES: more outputs that must be there; KEYS: more result.json paths (dot-separated) that must be.
 file(REMOVE_RECURSE "${OUT}")
 set(overrides "")
 foreach(override IN LISTS SET)
@@ -15,7 +17,7 @@ string(STRIP "${stdout}" printed)
 if(NOT printed STREQUAL "${OUT}")
   message(FATAL_ERROR "--quiet should print only the output folder, printed '${stdout}'")
 endif()
-foreach(name curve.csv result.json preset.json)
+foreach(name curve.csv result.json preset.json ${FILES})
   if(NOT EXISTS "${OUT}/${name}")
     message(FATAL_ERROR "missing ${OUT}/${name}")
   endif()
@@ -34,6 +36,14 @@ foreach(key young_modulus_pa peak_stress_pa strain_at_peak disks contacts steps 
   if(missing)
     message(FATAL_ERROR "result.json lacks '${key}'")
   endif()
+endforeach()
+foreach(key IN LISTS KEYS)
+  string(REPLACE "." ";" path "${key}")
+  string(JSON value ERROR_VARIABLE missing GET "${result}" ${path})
+  if(missing)
+    message(FATAL_ERROR "result.json lacks '${key}'")
+  endif()
+  message(STATUS "${key}: ${value}")
 endforeach()
 string(JSON target ERROR_VARIABLE no_target GET "${result}" targets peak_stress_pa target)
 if(NOT no_target)

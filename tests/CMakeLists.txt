@@ -63,6 +63,12 @@ add_test(NAME cli_calibrate
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv;--set;material.normal_modulus=5.9e9;--set;material.tension.strength=3e6;--packing;square;--quiet;--force"
                  -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# A rock 3.5 × stiffer and 4 × stronger than the base preset, with another b4, from the default
+# free parameters: the start from the data finds it, on no bound.
+add_test(NAME cli_calibrate_far_rock
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-far-rock -DTRUE_MODULUS=17000000000 -DNO_WARNINGS=1
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/far-rock-synthetic-curve.csv;--quiet;--force"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 # Compression: Akiyoshi's micromodel curve (table 1, linear softening), started elsewhere, and
 # its square packing.
 add_test(NAME cli_calibrate_compression
@@ -85,7 +91,7 @@ endforeach()
 add_test(NAME cli_calibrate_refuses_bad_bounds
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-laboratory-metrics.json;--free;material.tension.b4=-2000:-1000;--out;${test_out}/calibrate-refused-bounds"
-                 "-DEXPECT=--free material.tension.b4=-2000:-1000: material.tension.b4: the start -5000 (the preset's value, or --set) is outside -2000:-1000"
+                 "-DEXPECT=--free material.tension.b4=-2000:-1000: material.tension.b4: the start -5000 (the preset's value moved onto the data's modulus and peak) is outside -2000:-1000"
                  -DOUT=${test_out}/calibrate-refused-bounds -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_calibrate_refuses_bad_packing
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>

@@ -40,7 +40,7 @@ add_library(rockdem::workbench ALIAS rockdem_workbench)
 target_include_directories(rockdem_workbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(rockdem_workbench PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
 target_link_libraries(rockdem_workbench PUBLIC rockdem::sim rockdem::render nlohmann_json::nlohmann_json
-                      PRIVATE Eigen3::Eigen PkgConfig::HTTPLIB rockdem_options)
+                      PRIVATE Eigen3::Eigen PkgConfig::HTTPLIB PkgConfig::NLOPT rockdem_options)
 
 add_executable(rockdem main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem::workbench CLI11::CLI11 rockdem_options)

@@ -26,41 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The free parameters: the chosen paths (default E_n, σ_T and b2 of tension), each either
-// `path` (bounded a factor 2 either side of the base preset's value) or `path=low:high`.
-std::vector<FreeParameter> free_parameters(const CalibrateOptions& options, const Scenario& base) {
-    std::vector<FreeParameter> free;
-    const std::vector<std::string> entries = options.free.empty()
-        ? std::vector<std::string>{"material.normal_modulus", "material.tension.strength", "material.tension.b2"} : options.free;
-    for (const std::string& entry : entries) {
-        const std::size_t eq = entry.find('=');
-        const std::string path = entry.substr(0, eq);
-        const std::string where = "--free " + entry;
-        const Parameter& p = parameter(path, where);
-        const std::optional<double> start = p.type == ParameterType::number && p.value ? p.value(base) : std::nullopt;
-        if (!start) throw PresetError(where, path, "expected a numeric field of this preset, found " + p.expected());
-        const double v = *start;
-        if (eq == std::string::npos) {
-            if (v == 0.0)
-                throw PresetError(where, path, "is 0 in the preset: give bounds (" + path + "=LOW:HIGH) or start it off zero");
-            // A factor 2 either side, within what the parameter may be.
-            free.push_back({path, v, std::max(p.range.min, std::min(0.5 * v, 2.0 * v)), std::min(p.range.max, std::max(0.5 * v, 2.0 * v))});
-            continue;
-        }
-        double low = 0.0, high = 0.0;
-        char rest = 0;
-        if (std::sscanf(entry.c_str() + eq + 1, "%lf:%lf%c", &low, &high, &rest) != 2 || !std::isfinite(low) || !std::isfinite(high) || low >= high)
-            throw PresetError(where, path, "expected bounds LOW:HIGH with LOW < HIGH, e.g. " + path + "=-9000:-1000");
-        if (!p.range.contains(low) || !p.range.contains(high))
-            throw PresetError(where, path, "expected bounds within " + p.expected() + ", found " + format_number(low) + ":" + format_number(high));
-        if (v < low || v > high)
-            throw PresetError(where, path, "the start " + format_number(v) + " (the preset's value, or --set) is outside " +
-                                               format_number(low) + ":" + format_number(high));
-        free.push_back({path, v, low, high});
-    }
-    return free;
-}
-
 // --packing KIND: a packing's kind.
 SpecimenKind packing_named(const std::string& word) {
     const std::vector<std::string>& kinds = kind_names<SpecimenKind>();
@@ -100,6 +65,8 @@ struct CalibrationResult {
     // The packing's mean curve against the target curve, % of its peak: whole, and up to the peak.
     std::optional<double> packing_rms_pct, packing_pre_peak_rms_pct;
     std::vector<double> packing_stress;  // at the target's strains, loading sense
+    Optimizer optimizer = Optimizer::nelder_mead;
+    std::vector<std::string> warnings;   // parameters that ended on a bound
 };
 
 // The model's value of metric target k, none where the curve has none.
@@ -119,7 +86,8 @@ nlohmann::json calibration_json(const CalibrateOptions& options, const Calibrati
                              {"evaluations", r.fit.evaluations}, {"wall_time_s", r.fit.wall_time_s},
                              {"fitted", nlohmann::json::object()}, {"start", nlohmann::json::object()}, {"bounds", nlohmann::json::object()},
                              {"sensitivity", nlohmann::json::object()},
-                             {"target_curve", options.target_curve}, {"base_preset", options.preset}};
+                             {"target_curve", options.target_curve}, {"base_preset", options.preset},
+                             {"optimizer", optimizer_name(r.optimizer)}, {"warnings", r.warnings}};
     for (std::size_t k = 0; k < r.free.size(); ++k) {
         const std::string& path = r.free[k].path;
         result["fitted"][path] = r.fit.values[k];
@@ -218,6 +186,11 @@ std::string packing_html(const PackingCalibration& c) {
            brief(c.wall_time_s) + " s.</p>\n";
 }
 
+std::string warnings_html(const std::vector<std::string>& warnings) {
+    std::string html;
+    for (const std::string& w : warnings) html += "<p class=\"bad\"><b>Warning</b>: " + html_escape(w) + "</p>\n";
+    return html;
+}
 // report.html: the fit, the micromodel's parameters and measures, the packing's upscaling.
 std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const CalibrationResult& r) {
     const MicroFit& fit = r.fit;
@@ -237,7 +210,7 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
            (r.packing_rms_pct ? " The " + options.packing + " packing with the converted parameters: RMS " + brief(*r.packing_rms_pct) +
                                     " % of peak over the whole curve, " + brief(*r.packing_pre_peak_rms_pct) + " % up to the target's peak."
                               : "") +
-           "</p>\n<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
+           "</p>\n" + warnings_html(r.warnings) + "<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
            (r.packing ? packing_html(*r.packing) : std::string()) +
            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
@@ -336,15 +309,20 @@ int calibrate_command(const CalibrateOptions& options) {
                                                                   " for the base preset's " + kind_name(base.test.kind) + " test, found " + format_number(sign * p.strain));
     CalibrationResult r;
     r.metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
-    r.free = free_parameters(options, base);
+    // The fit starts from the preset moved onto the data's modulus and peak.
+    const Scenario start = scaled_to_data(base, start_from_data(target, r.metrics));
+    r.free = free_parameters(start, options.free);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
 
     // Step 1: the micromodel.
-    r.fit = fit_micromodel(base, target, r.free, r.metrics);
+    r.optimizer = optimizer_named(options.optimizer);
+    r.fit = fit_micromodel(start, target, r.free, r.metrics, 4000, r.optimizer);
     const MicroFit& fit = r.fit;
+    r.warnings = bound_warnings(r.free, fit.values);
+    for (const std::string& warning : r.warnings) std::cerr << "rockdem: warning: " << warning << "\n";
     std::vector<Assignment> fitted;
     for (std::size_t k = 0; k < r.free.size(); ++k) fitted.push_back({r.free[k].path, fit.values[k], "the fit"});
-    const Scenario calibrated = assigned(base, fitted);
+    const Scenario calibrated = assigned(start, fitted);
     r.objective_at_1pct = sensitivities(calibrated, r.free, fit, target, r.metrics);
     const MicroRun micro = run_micro(over_target(calibrated, target));
 

@@ -8,6 +8,8 @@
 #include "sim/curve_metrics.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +33,29 @@ struct FreeParameter {
     std::string path;
     double start = 0.0, lower = 0.0, upper = 0.0;
 };
+
+// What the data say: E from the curve's initial slope (least squares over its rising part up to
+// 40 % of the peak) and its peak; or the metrics' young_modulus_pa and peak_stress_pa.
+struct DataStart {
+    std::optional<double> modulus, peak;  // Pa, loading sense
+};
+DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics);
+
+// The base preset's micromodel curve moved onto the data's modulus and peak — the fit's start,
+// however far the rock is from the preset: with r = E_data/E_n and s = peak_data/(σ + H(0)) of
+// the loaded branch, the moduli × r, the branch's σ, b1, b3 × s, b2 × r, b4 × r/s (its decay in
+// the plastic strain, which scales as s/r), the cut-offs × s/r. What the data do not give stays.
+Scenario scaled_to_data(const Scenario& base, const DataStart& data);
+
+// The paths a fit moves by default: E_n and the loaded branch's strength; its b1 and b4 when it
+// has a hyperbolic part (b1 ≠ 0), its b2 when it has a linear one.
+std::vector<std::string> default_free_paths(const Scenario& base);
+
+// The free parameters of `entries` (PATH, or PATH=LOW:HIGH; empty: default_free_paths), started
+// at `start`'s values. Without bounds, E_n and the branch's strength may move a factor 3 either
+// side of the start, a b4 a factor 10, the others a factor 2 (within the registry's range).
+// Refused with the entry that is wrong.
+std::vector<FreeParameter> free_parameters(const Scenario& start, const std::vector<std::string>& entries);
 
 struct MicroFit {
     std::vector<double> values;          // per free parameter
@@ -79,10 +104,28 @@ double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& tar
                     const std::vector<MetricTarget>& metrics = {}, std::vector<double>* metric_values = nullptr,
                     double* curve_rms = nullptr);
 
-// Minimizes micro_misfit over the free parameters (Nelder–Mead on [0, 1]-scaled values, with
-// restarts from the best point), starting from each parameter's `start`.
-// `target` or `metrics` may be empty (not both); the objective is the misfit above.
+// The derivative-free local searches compared on the round trips (calibration_test.cpp): our
+// Nelder–Mead, NLopt's bounded BOBYQA (quadratic models) and Sbplx (Nelder–Mead on subspaces),
+// and `all`: the three from the same start, the best kept (each alone stalls on one of the round
+// trips' rocks, and none of the others escapes from where one stalled: the best of the three
+// stalls on none).
+enum class Optimizer : std::uint8_t { nelder_mead, bobyqa, sbplx, all };
+const char* optimizer_name(Optimizer optimizer);
+Optimizer optimizer_named(const std::string& name);  // one of the names optimizer_name gives
+
+// Minimizes `objective` over [0, 1]ⁿ from `start`, restarted from the best point with a search
+// half the size each time (0.2 of the box, down to 1e-4); returns the best point. `all` gives
+// each of its searches `max_evaluations`.
+std::vector<double> minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
+                                         Optimizer optimizer, int max_evaluations, int& evaluations);
+
+// Minimizes micro_misfit over the free parameters (on [0, 1]-scaled values), starting from each
+// parameter's `start`. `target` or `metrics` may be empty (not both); the objective is the misfit above.
 MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
-                        const std::vector<MetricTarget>& metrics = {}, int max_evaluations = 4000);
+                        const std::vector<MetricTarget>& metrics = {}, int max_evaluations = 4000, Optimizer optimizer = Optimizer::all);
+
+// Where a fitted value sits on its bound (within 1e-3 of the range): a warning naming the
+// parameter and the bound, else empty.
+std::vector<std::string> bound_warnings(const std::vector<FreeParameter>& free, const std::vector<double>& values);
 
 }  // namespace rockdem::workbench

@@ -66,7 +66,8 @@ struct ServeOptions {
 inline constexpr int some_runs_failed = 4;  // a sweep whose other members completed
 struct CalibrateOptions {
     std::string preset, target_curve, target_metrics, out, packing;
-    std::vector<std::string> free;       // PATH or PATH=LOW:HIGH; default E_n, σ_T and b2 of tension
+    std::vector<std::string> free;       // PATH or PATH=LOW:HIGH; default calibration.h's default_free_paths
+    std::string optimizer = "all";       // optimizer_name() of one of calibration.h's Optimizer
     std::vector<std::string> overrides;  // applied to the base preset
     std::vector<std::string> packing_overrides;  // applied to the packing's preset
     bool force = false, quiet = false;

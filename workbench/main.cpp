@@ -71,10 +71,17 @@ int main(int argc, char** argv) {
 
     CalibrateOptions calibrate;
     CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to laboratory targets, and upscale them to a packing");
-    calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction)")->required();
+    calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction or compression)")->required();
     calibrate_cmd->add_option("--target-curve", calibrate.target_curve, "CSV strain,stress_pa (tension positive)");
     calibrate_cmd->add_option("--target-metrics", calibrate.target_metrics, "JSON of result.json keys and values, with optional \"weights\"");
-    calibrate_cmd->add_option("--free", calibrate.free, "Preset paths to fit, comma-separated, each PATH (bounds x0.5..x2 of its value) or PATH=LOW:HIGH (default E_n, tension strength and b2)")->delimiter(',');
+    calibrate_cmd->add_option("--free", calibrate.free,
+                              "Preset paths to fit, comma-separated, each PATH or PATH=LOW:HIGH (default E_n and the loaded branch's "
+                              "strength, b1, b2 and b4 where non-zero, started from the preset moved onto the data's modulus and peak; bounds x1/3..x3 of "
+                              "the start for E_n and the strength, x1/10..x10 for b4, x0.5..x2 for the others)")->delimiter(',');
+    calibrate_cmd->add_option("--optimizer", calibrate.optimizer,
+                              "The local search: all (default: Nelder-Mead and NLopt's BOBYQA and Sbplx from the same start, the best kept), "
+                              "nelder_mead, bobyqa or sbplx")
+        ->check(CLI::IsMember({"all", "nelder_mead", "bobyqa", "sbplx"}));
     calibrate_cmd->add_option("--packing", calibrate.packing,
                               "square (exact conversion, model.md §7) | hexagonal | irregular | random (scaling study, "
                               "conversion, check and correction on Configuration O of that kind)");

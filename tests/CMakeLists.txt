@@ -69,6 +69,12 @@ add_test(NAME cli_calibrate_far_rock
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-far-rock -DTRUE_MODULUS=17000000000 -DNO_WARNINGS=1
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/far-rock-synthetic-curve.csv;--quiet;--force"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# Joint: Kimachi's laboratory facts in traction and compression, one parameter set, to the square packing.
+add_test(NAME cli_calibrate_joint
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-joint -DNO_WARNINGS=1 -DPACKING=square
+                 -DOTHER_SENSE=compression
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-metrics;${PROJECT_SOURCE_DIR}/tests/data/kimachi-joint-laboratory-metrics.json;--packing;square;--packing-set;specimen.columns=10;--packing-set;specimen.rows=20;--quiet;--force"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 # Compression: Akiyoshi's micromodel curve (table 1, linear softening), started elsewhere, and
 # its square packing.
 add_test(NAME cli_calibrate_compression

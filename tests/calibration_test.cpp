@@ -6,6 +6,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -98,6 +99,26 @@ TEST_CASE("calibration: a fitted value on its bound is a warning that names the 
     CHECK(w[1].find("material.tension.b4 ended on its lower bound -10000") == 0);
     CHECK(workbench::optimizer_named("sbplx") == workbench::Optimizer::sbplx);
     CHECK_THROWS_WITH(workbench::optimizer_named("newton"), doctest::Contains("expected all, nelder_mead, bobyqa or sbplx"));
+}
+
+TEST_CASE("joint calibration targets: a traction and a compression section of one metrics file – each refused with its place") {
+    const std::vector<workbench::MetricTarget> joint =
+        workbench::read_metric_targets(std::string(ROCKDEM_SOURCE_DIR) + "/tests/data/kimachi-joint-laboratory-metrics.json");
+    REQUIRE(joint.size() == 5);
+    CHECK(joint[3].label() == "compression.peak_stress_pa");
+    CHECK(joint[3].value == 32e6);
+    CHECK(joint[0].test == "traction");
+    const std::string file = (std::filesystem::temp_directory_path() / "rockdem-test-joint-metrics.json").string();
+    std::ofstream(file) << R"({"compression": {"peak_stres_pa": 3e7}})";
+    CHECK_THROWS_WITH(workbench::read_metric_targets(file), doctest::Contains("compression.peak_stres_pa: expected one of"));
+    std::ofstream(file) << R"({"compression": 3e7})";
+    CHECK_THROWS_WITH(workbench::read_metric_targets(file), doctest::Contains("compression: expected an object of result.json keys"));
+    std::remove(file.c_str());
+    // The other branch joins the default free parameters.
+    const workbench::Scenario kimachi = test::preset("kimachi-sandstone-micro-traction");
+    const std::vector<std::string> paths = workbench::default_free_paths(kimachi, joint);
+    CHECK(std::find(paths.begin(), paths.end(), "material.compression.strength") != paths.end());
+    CHECK(workbench::default_free_paths(kimachi).size() == 5);
 }
 
 TEST_SUITE_END();

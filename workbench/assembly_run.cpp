@@ -369,6 +369,7 @@ json configuration_json(const AssemblyCurve& c, const Scenario& scenario) {
     j["cracks"] = crack_json(crack_statistics(c));
     if (scenario.test.kind == TestKind::brazilian)
         j["brazilian"] = {{"diameter_m", c.disc_diameter}, {"brazilian_strength_pa", c.metrics.peak_stress},
+                          {"peaked", c.metrics.strain_at_peak < 0.999 * scenario.test.uniaxial.max_strain},
                           {"first_crack", disc_crack_json(disc_crack(c, false))}, {"first_tension_crack", disc_crack_json(disc_crack(c, true))}};
     return j;
 }
@@ -675,7 +676,8 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
     if (scenario.test.kind == TestKind::biaxial) s.biaxial = biaxial_measures(first, scenario.test.uniaxial.confining);
     s.cracks = crack_statistics(first);
     if (scenario.test.kind == TestKind::brazilian)
-        s.brazilian = BrazilianMeasures{first.disc_diameter, s.measures.curve.peak_stress, disc_crack(first, false), disc_crack(first, true)};
+        s.brazilian = BrazilianMeasures{first.disc_diameter, s.measures.curve.peak_stress, disc_crack(first, false), disc_crack(first, true),
+                                        s.measures.curve.strain_at_peak < 0.999 * scenario.test.uniaxial.max_strain};
     s.interrupted = run.interrupted;
     if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
     check_targets_and_provenance(s, scenario, scenario.solver.threads());

@@ -67,6 +67,14 @@ struct CalibrationResult {
     std::vector<double> packing_stress;  // at the target's strains, loading sense
     Optimizer optimizer = Optimizer::nelder_mead;
     std::vector<std::string> warnings;   // parameters that ended on a bound
+    // A joint calibration upscaled: the final packing in the other sense, its mean peak against
+    // the other sense's peak_stress_pa target.
+    struct OtherSense {
+        std::string test;
+        double peak = 0.0, target = 0.0;
+        std::vector<double> peaks;  // each configuration's
+    };
+    std::optional<OtherSense> packing_other_sense;
 };
 
 // The model's value of metric target k, none where the curve has none.
@@ -80,7 +88,7 @@ double metric_error_pct(const CalibrationResult& r, std::size_t k) {
 nlohmann::json calibration_json(const CalibrateOptions& options, const CalibrationResult& r) {
     nlohmann::json metric_rows = nlohmann::json::array();
     for (std::size_t k = 0; k < r.metrics.size(); ++k)
-        metric_rows.push_back({{"key", r.metrics[k].key}, {"target", r.metrics[k].value}, {"weight", r.metrics[k].weight},
+        metric_rows.push_back({{"key", r.metrics[k].label()}, {"target", r.metrics[k].value}, {"weight", r.metrics[k].weight},
                                {"model", optional_number(metric_value(r, k))}, {"error_pct", metric_error_pct(r, k)}});
     nlohmann::json result = {{"fit_rms_pct_of_peak", r.fit.rms_pct_of_peak}, {"objective", r.fit.objective}, {"metrics", metric_rows},
                              {"evaluations", r.fit.evaluations}, {"wall_time_s", r.fit.wall_time_s},
@@ -99,6 +107,9 @@ nlohmann::json calibration_json(const CalibrateOptions& options, const Calibrati
         result["packing"] = packing_json(*r.packing);
         if (r.packing_rms_pct) result["packing"]["rms_pct_of_peak"] = *r.packing_rms_pct;
         if (r.packing_pre_peak_rms_pct) result["packing"]["pre_peak_rms_pct_of_peak"] = *r.packing_pre_peak_rms_pct;
+        if (const auto& o = r.packing_other_sense)
+            result["packing"]["other_sense"] = {{"test", o->test}, {"peak_stress_pa", o->peak}, {"configurations_peak_stress_pa", o->peaks},
+                                                {"target_peak_stress_pa", o->target}, {"error_pct", 100.0 * (o->peak / o->target - 1.0)}};
     }
     return result;
 }
@@ -191,6 +202,13 @@ std::string warnings_html(const std::vector<std::string>& warnings) {
     for (const std::string& w : warnings) html += "<p class=\"bad\"><b>Warning</b>: " + html_escape(w) + "</p>\n";
     return html;
 }
+std::string other_sense_html(const CalibrationResult& r) {
+    const auto& o = r.packing_other_sense;
+    if (!o) return "";
+    return "<h2>The packing in " + o->test + "</h2>\n<p>The same calibrated packing in " + o->test + ": peak " + brief(o->peak / 1e6) +
+           " MPa (the mean of " + std::to_string(o->peaks.size()) + " configuration" + (o->peaks.size() > 1 ? "s" : "") + ") against the target's " +
+           brief(o->target / 1e6) + " MPa: " + brief(100.0 * (o->peak / o->target - 1.0)) + " %.</p>\n";
+}
 // report.html: the fit, the micromodel's parameters and measures, the packing's upscaling.
 std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const CalibrationResult& r) {
     const MicroFit& fit = r.fit;
@@ -199,7 +217,7 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
         rows += "<tr><td>" + r.free[k].path + "</td>" + cell(r.free[k].start) + cell(fit.values[k]) + cell(r.objective_at_1pct[k]) + "</tr>\n";
     for (std::size_t k = 0; k < r.metrics.size(); ++k) {
         const std::optional<double> model = metric_value(r, k);
-        rows += "<tr><td>target " + r.metrics[k].key + "</td>" + cell(r.metrics[k].value) + "<td>" + (model ? brief(*model) : std::string("none")) +
+        rows += "<tr><td>target " + r.metrics[k].label() + "</td>" + cell(r.metrics[k].value) + "<td>" + (model ? brief(*model) : std::string("none")) +
                 "</td><td>" + (model ? brief(metric_error_pct(r, k)) + " %" : std::string()) + "</td></tr>\n";
     }
     return html_page_start(base.name + " calibration", base.material.rock + ": calibration of " + base.name) + "<p>Target: " +
@@ -212,7 +230,7 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
                               : "") +
            "</p>\n" + warnings_html(r.warnings) + "<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
-           (r.packing ? packing_html(*r.packing) : std::string()) +
+           (r.packing ? packing_html(*r.packing) : std::string()) + other_sense_html(r) +
            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
            "(a preset for rockdem run), <a href=\"result.json\">result.json</a></p>" + html_page_end;
 }
@@ -309,9 +327,11 @@ int calibrate_command(const CalibrateOptions& options) {
                                                                   " for the base preset's " + kind_name(base.test.kind) + " test, found " + format_number(sign * p.strain));
     CalibrationResult r;
     r.metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
+    for (MetricTarget& m : r.metrics)
+        if (m.test == kind_name(base.test.kind)) m.test.clear();  // a section of the base's own test
     // The fit starts from the preset moved onto the data's modulus and peak.
     const Scenario start = scaled_to_data(base, start_from_data(target, r.metrics));
-    r.free = free_parameters(start, options.free);
+    r.free = free_parameters(start, options.free, r.metrics);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
 
     // Step 1: the micromodel.
@@ -359,6 +379,23 @@ int calibrate_command(const CalibrateOptions& options) {
         }
     }
 
+    if (packing) {
+        // A joint calibration: the calibrated packing in the other sense too, against its peak.
+        for (const MetricTarget& m : r.metrics) {
+            if (m.test.empty() || m.key != "peak_stress_pa") continue;
+            const Scenario& final_preset = packing->final_stage().preset;
+            const double max_strain = 3.0 * m.value / final_preset.material.contact.normal_modulus;
+            const Scenario other = assigned(final_preset, {{"test.kind", m.test, "the joint calibration"}, {"test.max_strain", max_strain, "the joint calibration"}});
+            const AssemblyRun run = run_assembly(other);
+            CalibrationResult::OtherSense o{m.test, 0.0, m.value, {}};
+            for (const AssemblyCurve& c : run.configurations) o.peaks.push_back(c.metrics.peak_stress);
+            o.peak = statistics(o.peaks).mean;
+            if (!options.quiet)
+                std::cout << "the " << options.packing << " packing in " << m.test << ": peak " << brief(o.peak / 1e6) << " MPa against "
+                          << brief(m.value / 1e6) << " MPa (" << brief(100.0 * (o.peak / m.value - 1.0)) << " %)\n";
+            r.packing_other_sense = o;
+        }
+    }
     write_fit_plot(folder / "fit.png", base, options, target, r, micro, sign);
     const int width = base.output.frame_width, height = base.output.frame_height;
     if (packing) {

@@ -44,21 +44,30 @@ std::vector<MetricTarget> read_metric_targets(const std::string& file) {
     const nlohmann::json d = nlohmann::json::parse(in, nullptr, false);
     if (d.is_discarded() || !d.is_object()) throw PresetError(file, "", "expected a JSON object of result.json keys and values");
     const std::vector<std::string>& keys = target_keys();
-    const nlohmann::json weights = d.value("weights", nlohmann::json::object());
     std::vector<MetricTarget> out;
-    for (const auto& [key, value] : d.items()) {
-        if (key == "weights" || key == "source") continue;
-        if (std::find(keys.begin(), keys.end(), key) == keys.end())
-            throw PresetError(file, key, "expected one of " + [&] {
-                std::string list;
-                for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
-                return list;
-            }());
-        if (!value.is_number() || value.get<double>() == 0.0 || !std::isfinite(value.get<double>()))
-            throw PresetError(file, key, "expected a finite non-zero number, found " + value.dump());
-        const nlohmann::json w = weights.value(key, nlohmann::json(1.0));
-        if (!w.is_number() || w.get<double>() <= 0.0) throw PresetError(file, "weights." + key, "expected a positive number, found " + w.dump());
-        out.push_back({key, value.get<double>(), w.get<double>()});
+    const auto read_section = [&](const nlohmann::json& section, const std::string& test) {
+        const std::string prefix = test.empty() ? "" : test + ".";
+        const nlohmann::json weights = section.value("weights", nlohmann::json::object());
+        for (const auto& [key, value] : section.items()) {
+            if (key == "weights" || key == "source" || (test.empty() && (key == "traction" || key == "compression"))) continue;
+            if (std::find(keys.begin(), keys.end(), key) == keys.end())
+                throw PresetError(file, prefix + key, "expected one of " + [&] {
+                    std::string list;
+                    for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+                    return list;
+                }() + (test.empty() ? ", or a \"traction\" or \"compression\" section" : ""));
+            if (!value.is_number() || value.get<double>() == 0.0 || !std::isfinite(value.get<double>()))
+                throw PresetError(file, prefix + key, "expected a finite non-zero number, found " + value.dump());
+            const nlohmann::json w = weights.value(key, nlohmann::json(1.0));
+            if (!w.is_number() || w.get<double>() <= 0.0) throw PresetError(file, prefix + "weights." + key, "expected a positive number, found " + w.dump());
+            out.push_back({key, value.get<double>(), w.get<double>(), test});
+        }
+    };
+    read_section(d, "");
+    for (const char* test : {"traction", "compression"}) {
+        if (!d.contains(test)) continue;
+        if (!d[test].is_object()) throw PresetError(file, test, "expected an object of result.json keys and values, found " + d[test].dump());
+        read_section(d[test], test);
     }
     if (out.empty()) throw PresetError(file, "", "expected at least one metric");
     return out;
@@ -68,6 +77,8 @@ std::vector<MetricTarget> read_metric_targets(const std::string& file) {
 DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics) {
     DataStart start;
     for (const MetricTarget& m : metrics) {
+        if (m.key == "peak_stress_pa" && m.value > 0.0 && !m.test.empty()) start.other_peak = m.value;
+        if (!m.test.empty()) continue;
         if (m.key == "young_modulus_pa" && m.value > 0.0) start.modulus = m.value;
         if (m.key == "peak_stress_pa" && m.value > 0.0) start.peak = m.value;
     }
@@ -94,34 +105,55 @@ Scenario scaled_to_data(const Scenario& base, const DataStart& data) {
     const double s = data.peak && own_peak > 0.0 ? *data.peak / own_peak : 1.0;
     const std::string branch = tension ? "material.tension." : "material.compression.";
     const std::string origin = "the calibration's start from the data";
-    return assigned(base, {{"material.normal_modulus", c.normal_modulus * r, origin},
-                           {"material.tangential_modulus", c.tangential_modulus * r, origin},
-                           {branch + "strength", strength * s, origin},
-                           {branch + "b1", h.b1 * s, origin},
-                           {branch + "b3", h.b3 * s, origin},
-                           {branch + "b2", h.b2 * r, origin},
-                           {branch + "b4", h.b4 * r / s, origin},
-                           {"material.normal_cutoff", c.normal_cutoff * s / r, origin},
-                           {"material.tangential_cutoff", c.tangential_cutoff * s / r, origin}});
+    std::vector<Assignment> changes = {{"material.normal_modulus", c.normal_modulus * r, origin},
+                                       {"material.tangential_modulus", c.tangential_modulus * r, origin},
+                                       {branch + "strength", strength * s, origin},
+                                       {branch + "b1", h.b1 * s, origin},
+                                       {branch + "b3", h.b3 * s, origin},
+                                       {branch + "b2", h.b2 * r, origin},
+                                       {branch + "b4", h.b4 * r / s, origin},
+                                       {"material.normal_cutoff", c.normal_cutoff * s / r, origin},
+                                       {"material.tangential_cutoff", c.tangential_cutoff * s / r, origin}};
+    const sim::PlasticFunction& other = tension ? c.compression : c.tension;
+    const double other_strength = tension ? c.compression_strength : c.tension_strength;
+    const double other_own_peak = other_strength + sim::plastic_function(other, 0.0);
+    if (data.other_peak && other_own_peak > 0.0) {
+        const double so = *data.other_peak / other_own_peak;
+        const std::string o = tension ? "material.compression." : "material.tension.";
+        changes.insert(changes.end(), {{o + "strength", other_strength * so, origin}, {o + "b1", other.b1 * so, origin}, {o + "b3", other.b3 * so, origin}});
+    }
+    return assigned(base, changes);
 }
 
-std::vector<std::string> default_free_paths(const Scenario& base) {
+Scenario in_test(const Scenario& base, const std::string& test, double max_strain) {
+    const std::string origin = "the calibration's " + test + " test";
+    // As many steps as the base's test takes to its own end.
+    const double increment = base.test.protocol.strain_increment * max_strain / base.test.protocol.max_strain;
+    return assigned(base, {{"test.kind", test, origin}, {"test.max_strain", max_strain, origin}, {"test.strain_increment", increment, origin},
+                           {"test.stop_fraction", 0, origin}});
+}
+
+std::vector<std::string> default_free_paths(const Scenario& base, const std::vector<MetricTarget>& metrics) {
     const bool tension = loading_sign(base) > 0.0;
-    const std::string branch = tension ? "material.tension." : "material.compression.";
-    const sim::PlasticFunction& h = tension ? base.material.contact.tension : base.material.contact.compression;
-    // σ sets the residual level and b1 the peak above it (σ + b3 is all the curve sees of b3);
-    // the hyperbolic part's b1 and b4 where the preset has one, its linear softening b2 where it has one.
-    std::vector<std::string> paths = {"material.normal_modulus", branch + "strength"};
-    if (h.b1 != 0.0) paths.push_back(branch + "b1");
-    if (h.b2 != 0.0) paths.push_back(branch + "b2");
-    if (h.b1 != 0.0) paths.push_back(branch + "b4");
+    const bool joint = std::any_of(metrics.begin(), metrics.end(), [](const MetricTarget& m) { return !m.test.empty(); });
+    std::vector<std::string> paths = {"material.normal_modulus"};
+    for (bool in_tension : {tension, !tension}) {
+        if (in_tension != tension && !joint) break;
+        const std::string branch = in_tension ? "material.tension." : "material.compression.";
+        const sim::PlasticFunction& h = in_tension ? base.material.contact.tension : base.material.contact.compression;
+        // σ sets the residual level and b1 the peak above it (σ + b3 is all the curve sees of b3);
+        // the hyperbolic part's b1 and b4 where the preset has one, its linear softening b2 where it has one.
+        paths.push_back(branch + "strength");
+        if (h.b1 != 0.0) paths.push_back(branch + "b1");
+        if (h.b2 != 0.0) paths.push_back(branch + "b2");
+        if (h.b1 != 0.0) paths.push_back(branch + "b4");
+    }
     return paths;
 }
 
-std::vector<FreeParameter> free_parameters(const Scenario& base, const std::vector<std::string>& given) {
+std::vector<FreeParameter> free_parameters(const Scenario& base, const std::vector<std::string>& given, const std::vector<MetricTarget>& metrics) {
     std::vector<FreeParameter> free;
-    const std::string strength_path = default_free_paths(base)[1];
-    for (const std::string& entry : given.empty() ? default_free_paths(base) : given) {
+    for (const std::string& entry : given.empty() ? default_free_paths(base, metrics) : given) {
         const std::size_t eq = entry.find('=');
         const std::string path = entry.substr(0, eq);
         const std::string where = "--free " + entry;
@@ -135,7 +167,8 @@ std::vector<FreeParameter> free_parameters(const Scenario& base, const std::vect
             // A decay exponent spans decades across rocks (the paper's b4 from 0 to −9000); the
             // moduli and strengths are already the data's.
             const bool exponent = path.size() > 3 && path.compare(path.size() - 3, 3, ".b4") == 0;
-            const double factor = exponent ? 10.0 : path == "material.normal_modulus" || path == strength_path ? 3.0 : 2.0;
+            const bool from_data = path == "material.normal_modulus" || path == "material.tension.strength" || path == "material.compression.strength";
+            const double factor = exponent ? 10.0 : from_data ? 3.0 : 2.0;
             free.push_back({path, v, std::max(p.range.min, std::min(v / factor, v * factor)), std::min(p.range.max, std::max(v / factor, v * factor))});
             continue;
         }
@@ -342,9 +375,32 @@ MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& tar
         for (std::size_t k = 0; k < n; ++k) v[k] = free[k].lower + std::clamp(u[k], 0.0, 1.0) * (free[k].upper - free[k].lower);
         return v;
     };
+    // A joint calibration's metrics of the other sense: the same material in that test, run to
+    // three times its target peak's strain (at the base's E_n).
+    std::vector<MetricTarget> own, other;
+    std::string other_test;
+    double other_max_strain = base.test.protocol.max_strain;
+    for (const MetricTarget& m : metrics) {
+        (m.test.empty() ? own : other).push_back(m);
+        if (m.test.empty()) continue;
+        other_test = m.test;
+        if (m.key == "peak_stress_pa") other_max_strain = 3.0 * std::abs(m.value) / base.material.contact.normal_modulus;
+    }
+    const auto evaluate = [&](const std::vector<double>& values, MicroFit* out) {
+        const Scenario s = with_values(base, free, values, 1.001 * max_strain);
+        std::vector<double> own_values, other_values;
+        const double a = micro_misfit(s, target, out ? &out->fitted_stress : nullptr, own, &own_values, out ? &out->rms_pct_of_peak : nullptr);
+        const double b = other.empty() ? 0.0 : micro_misfit(in_test(s, other_test, other_max_strain), {}, nullptr, other, &other_values);
+        if (out) {  // the metrics' values in their order in `metrics`
+            out->metric_values.clear();
+            std::size_t i = 0, j = 0;
+            for (const MetricTarget& m : metrics) out->metric_values.push_back(m.test.empty() ? own_values[i++] : other_values[j++]);
+        }
+        return std::sqrt(a * a + b * b);
+    };
     const auto misfit = [&](const std::vector<double>& u) {
         try {
-            return micro_misfit(with_values(base, free, to_values(u), 1.001 * max_strain), target, nullptr, metrics);
+            return evaluate(to_values(u), nullptr);
         } catch (const PresetError&) {
             return std::numeric_limits<double>::infinity();  // outside what the preset rules allow
         }
@@ -353,8 +409,7 @@ MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& tar
     for (std::size_t k = 0; k < n; ++k) start_point[k] = (free[k].start - free[k].lower) / (free[k].upper - free[k].lower);
     const std::vector<double> best = minimize_in_unit_box(misfit, start_point, optimizer, max_evaluations, fit.evaluations);
     fit.values = to_values(best);
-    fit.objective = micro_misfit(with_values(base, free, fit.values, 1.001 * max_strain), target, &fit.fitted_stress, metrics,
-                                 &fit.metric_values, &fit.rms_pct_of_peak);
+    fit.objective = evaluate(fit.values, &fit);
     fit.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return fit;
 }

@@ -21,11 +21,20 @@ namespace rockdem::workbench {
 struct MetricTarget {
     std::string key;
     double value = 0.0, weight = 1.0;
+    // "": of the base preset's test; "traction" or "compression": of the same material in that
+    // test (a joint calibration fits both senses with one set of parameters).
+    std::string test;
+    std::string label() const { return test.empty() ? key : test + "." + key; }
 };
 
-// {"young_modulus_pa": 4.9e9, …, "weights": {"young_modulus_pa": 2, …}}; refused with the file,
-// the key and what was expected.
+// {"young_modulus_pa": 4.9e9, …, "weights": {"young_modulus_pa": 2, …}}, or for a joint
+// calibration {"traction": {…}, "compression": {…}}, each section of that form; refused with the
+// file, the key and what was expected.
 std::vector<MetricTarget> read_metric_targets(const std::string& file);
+
+// The base preset run as the micromodel `test` ("traction" or "compression") up to `max_strain`,
+// in as many strain increments as the base's test has.
+Scenario in_test(const Scenario& base, const std::string& test, double max_strain);
 
 
 // A preset path the fit may move, within [lower, upper], from `start`.
@@ -38,24 +47,28 @@ struct FreeParameter {
 // 40 % of the peak) and its peak; or the metrics' young_modulus_pa and peak_stress_pa.
 struct DataStart {
     std::optional<double> modulus, peak;  // Pa, loading sense
+    std::optional<double> other_peak;     // a joint calibration: the other sense's peak_stress_pa
 };
 DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics);
 
 // The base preset's micromodel curve moved onto the data's modulus and peak — the fit's start,
 // however far the rock is from the preset: with r = E_data/E_n and s = peak_data/(σ + H(0)) of
 // the loaded branch, the moduli × r, the branch's σ, b1, b3 × s, b2 × r, b4 × r/s (its decay in
-// the plastic strain, which scales as s/r), the cut-offs × s/r. What the data do not give stays.
+// the plastic strain, which scales as s/r), the cut-offs × s/r; the other branch's σ, b1, b3 ×
+// its own s where the data give its peak (a joint calibration). What the data do not give stays.
 Scenario scaled_to_data(const Scenario& base, const DataStart& data);
 
 // The paths a fit moves by default: E_n and the loaded branch's strength; its b1 and b4 when it
-// has a hyperbolic part (b1 ≠ 0), its b2 when it has a linear one.
-std::vector<std::string> default_free_paths(const Scenario& base);
+// has a hyperbolic part (b1 ≠ 0), its b2 when it has a linear one; the same of the other branch
+// when `metrics` target the other sense too.
+std::vector<std::string> default_free_paths(const Scenario& base, const std::vector<MetricTarget>& metrics = {});
 
 // The free parameters of `entries` (PATH, or PATH=LOW:HIGH; empty: default_free_paths), started
 // at `start`'s values. Without bounds, E_n and the branch's strength may move a factor 3 either
 // side of the start, a b4 a factor 10, the others a factor 2 (within the registry's range).
 // Refused with the entry that is wrong.
-std::vector<FreeParameter> free_parameters(const Scenario& start, const std::vector<std::string>& entries);
+std::vector<FreeParameter> free_parameters(const Scenario& start, const std::vector<std::string>& entries,
+                                           const std::vector<MetricTarget>& metrics = {});
 
 struct MicroFit {
     std::vector<double> values;          // per free parameter

@@ -144,7 +144,9 @@ std::string report_html(const Scenario& s, const RunSummary& r, const std::vecto
         };
         html += "<h2>Brazilian disc, D = " + number(b->diameter * 1e3) + " mm</h2>\n<p>The stress above is the tensile stress at the "
                 "centre, 2F/(π D t), of the platens' mean force F.</p>\n<table>\n" + row({"measure", "value"}, true);
-        html += row({"Brazilian tensile strength 2F<sub>max</sub>/(π D t)", number(b->strength / 1e6) + " MPa"});
+        html += row({"Brazilian tensile strength 2F<sub>max</sub>/(π D t)",
+                     number(b->strength / 1e6) + " MPa" +
+                         (b->peaked ? "" : " <span class=\"bad\">(no peak by test.max_strain: a lower bound; raise max_strain)</span>")});
         html += row({"first crack", where(b->first_crack)});
         html += row({"first crack in tension", where(b->first_tension_crack)});
         html += "</table>\n";

@@ -126,7 +126,7 @@ void fields(A& a, T& b) {
 template <class A, Is<DiscCrack> T>
 void fields(A& a, T& c) { a(c.step, c.distance_over_diameter, c.angle_from_loaded_diameter_deg, c.tension); }
 template <class A, Is<BrazilianMeasures> T>
-void fields(A& a, T& b) { a(b.diameter, b.strength, b.first_crack, b.first_tension_crack); }
+void fields(A& a, T& b) { a(b.diameter, b.strength, b.first_crack, b.first_tension_crack, b.peaked); }
 template <class A, Is<CrackStatistics> T>
 void fields(A& a, T& c) { a(c.tension, c.shear, c.bottom, c.band_height, c.bands, c.density, c.densest, c.densest_fraction); }
 template <class A, Is<ShearCurve> T>

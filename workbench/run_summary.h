@@ -104,6 +104,7 @@ struct BrazilianMeasures {
     double diameter = 0.0;  // D, m
     double strength = 0.0;  // Pa (the configurations' mean)
     std::optional<DiscCrack> first_crack, first_tension_crack;
+    bool peaked = true;     // false: the largest force came at test.max_strain, so the strength is a lower bound
 };
 
 // A biaxial test: the confinement, and how closely the sides held σ3 (configuration 0's).

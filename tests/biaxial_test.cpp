@@ -17,7 +17,7 @@ using rockdem::test::with;
 
 TEST_SUITE_BEGIN("physics");
 
-TEST_CASE("biaxial, square packing, elastic contacts – the lattice's answers: sides move sigma3/E_n under sigma3 – not at all under axial load") {
+TEST_CASE("biaxial on the square packing with elastic contacts – the lattice's answers: sides move sigma3/E_n under sigma3 – not at all under axial load") {
     const double sigma3 = 2e6;
     const workbench::Scenario s =
         preset("kimachi-sandstone-regular-traction",
@@ -84,7 +84,7 @@ TEST_SUITE_END();
 
 TEST_SUITE_BEGIN("physics");
 
-TEST_CASE("Brazilian disc, elastic hexagonal packing – the centre's Love-Weber stress within 15 % of 2F/(pi D t) and -6F/(pi D t)") {
+TEST_CASE("Brazilian disc on an elastic hexagonal packing – the centre's Love-Weber stress within 15 % of 2F/(pi D t) and -6F/(pi D t)") {
     const workbench::Scenario s =
         preset("kimachi-sandstone-hexagonal-traction",
                with(test::elastic_contacts, {"test.kind=brazilian", "specimen.columns=50", "specimen.rows=58", "test.max_strain=2e-4", "test.stop_fraction=0"}));

@@ -89,7 +89,7 @@ std::vector<workbench::CurvePoint> synthetic_curve(const workbench::Scenario& ro
 
 TEST_SUITE_BEGIN("unit");
 
-TEST_CASE("calibration: a fitted value on its bound is a warning that names the parameter, the bound and the way out") {
+TEST_CASE("calibration: a fitted value on its bound is a warning that names the parameter – the bound – and the way out") {
     const std::vector<workbench::FreeParameter> free = {{"material.normal_modulus", 5e9, 2.5e9, 1e10}, {"material.tension.b4", -5000, -10000, -2500}};
     CHECK(workbench::bound_warnings(free, {6e9, -4000}).empty());
     const std::vector<std::string> w = workbench::bound_warnings(free, {1e10, -9999.99});
@@ -125,7 +125,7 @@ TEST_SUITE_END();
 
 TEST_SUITE_BEGIN("physics_slow");
 
-TEST_CASE("calibration finds any rock: three synthetic rocks far from the base preset (E 1-60 GPa, strengths 0.5-20 MPa, other b4) fit within 1 % of peak") {
+TEST_CASE("calibration finds any rock: three synthetic rocks far from the base preset (E 1-60 GPa – strengths 0.5-20 MPa – other b4) fit within 1 % of peak") {
     const workbench::Scenario kimachi = test::preset("kimachi-sandstone-micro-traction");
     struct Rock {
         double modulus, strength, b2_factor, b4;

@@ -41,7 +41,7 @@ public:
 
 TEST_SUITE_BEGIN("unit");
 
-TEST_CASE("tasks: results in task order, a failed one with its reason, the others complete") {
+TEST_CASE("tasks: results in task order – a failed one with its reason – the others complete") {
     const fs::path folder = scratch("order");
     const Scenario scenario = load_scenario(micro_preset);
     std::vector<Task> tasks = {member_task(scenario, folder / "a"), {"no-such-kind", "", {}}, member_task(scenario, folder / "b")};
@@ -66,7 +66,7 @@ TEST_CASE("tasks: results in task order, a failed one with its reason, the other
     fs::remove_all(folder);
 }
 
-TEST_CASE("tasks: a cluster is handed a list only from outside a task; a task's own list runs where it is") {
+TEST_CASE("tasks: a cluster is handed a list only from outside a task – a task's own list runs where it is") {
     RecordingCluster cluster;
     install_cluster(&cluster);
     CHECK(cluster_ranks() == 2);

@@ -43,7 +43,7 @@ TEST_CASE("reproduce: each kind of tolerance judges its bound – and a non-fini
     CHECK(workbench::tolerance_text({K::absolute, 3.0}, "% of peak") == "±3 % of peak");
 }
 
-TEST_CASE("reproduce: a difference is in % of the paper's value under a relative tolerance, in the unit otherwise") {
+TEST_CASE("reproduce: a difference is in % of the paper's value under a relative tolerance – in the unit otherwise") {
     const workbench::Judgement peak = workbench::judge(statement("s4.kimachi.peak"), 3.57);
     CHECK(peak.difference == doctest::Approx(2.0));
     CHECK(peak.verdict == Verdict::differs);
@@ -54,7 +54,7 @@ TEST_CASE("reproduce: a difference is in % of the paper's value under a relative
     CHECK(drop.as_expected());
 }
 
-TEST_CASE("reproduce: every statement has a unique id, a paper section and a measure – every known difference a reason and a page") {
+TEST_CASE("reproduce: every statement has a unique id – a paper section and a measure – every known difference a reason and a page") {
     std::set<std::string> ids;
     const std::vector<std::string>& sections = workbench::paper_sections();
     for (const workbench::Statement& s : workbench::paper_statements()) {
@@ -77,7 +77,7 @@ TEST_CASE("reproduce: every statement has a unique id, a paper section and a mea
     }
 }
 
-TEST_CASE("reproduce: every experiment's preset reads with its changes, full and quick") {
+TEST_CASE("reproduce: every experiment's preset reads with its changes – full and quick") {
     for (const workbench::Experiment& x : workbench::reproduction_experiments()) {
         CAPTURE(x.id);
         std::vector<workbench::Assignment> changes = x.changes;

@@ -169,15 +169,6 @@ private:
     void measure(MacroRow& row) const;
     void add_cracks(std::int64_t step);  // the contacts that broke in this step
     void record(MacroRow row);
-
-    Assembly& a_;
-    const ContactParams params_;
-    std::unique_ptr<ExplicitSolver> explicit_;
-    std::unique_ptr<ImplicitSolver> implicit_;
-    const UniaxialProtocol protocol_;
-    const SpecimenFrame frame_;
-    RecordCallback on_record_;
-    std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
     // Every disk's vy from the loading's affine field (from `bottom`, over `height`), as the loading starts.
     void start_affine_motion(const std::vector<double>& y, double bottom, double height);
     void confinement_step(std::int64_t step, StepReport& report);
@@ -189,6 +180,15 @@ private:
     double confining_stress_held() const;       // Pa, what the sides' contacts push back with
     std::int64_t confinement_ramp_steps() const;
     double confining_target(std::int64_t step) const;  // Pa, σ3 as the confinement ramps it up
+
+    Assembly& a_;
+    const ContactParams params_;
+    std::unique_ptr<ExplicitSolver> explicit_;
+    std::unique_ptr<ImplicitSolver> implicit_;
+    const UniaxialProtocol protocol_;
+    const SpecimenFrame frame_;
+    RecordCallback on_record_;
+    std::vector<std::int32_t> top_, bottom_, left_, right_;  // grips and the side disks
 
     double full_speed_ = 0.0;
     double speed_factor_ = 1.0;

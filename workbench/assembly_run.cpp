@@ -272,6 +272,11 @@ std::optional<DiscCrack> disc_crack(const AssemblyCurve& c, bool tension_only) {
     return std::nullopt;
 }
 
+// A Brazilian configuration's strength 2F_max/(π D t) and where it began to crack.
+BrazilianMeasures brazilian_measures(const AssemblyCurve& c, const Scenario& scenario) {
+    return {c.disc_diameter, c.metrics.peak_stress, disc_crack(c, false), disc_crack(c, true), peaked_before_max_strain(c.metrics, scenario)};
+}
+
 json disc_crack_json(const std::optional<DiscCrack>& c) {
     if (!c) return nullptr;
     return {{"step", c->step}, {"distance_from_centre_over_d", c->distance_over_diameter},
@@ -367,14 +372,19 @@ json configuration_json(const AssemblyCurve& c, const Scenario& scenario) {
     };
     if (scenario.test.kind == TestKind::biaxial) j["biaxial"] = biaxial_json(biaxial_measures(c, scenario.test.uniaxial.confining));
     j["cracks"] = crack_json(crack_statistics(c));
-    if (scenario.test.kind == TestKind::brazilian)
-        j["brazilian"] = {{"diameter_m", c.disc_diameter}, {"brazilian_strength_pa", c.metrics.peak_stress},
-                          {"peaked", c.metrics.strain_at_peak < 0.999 * scenario.test.uniaxial.max_strain},
-                          {"first_crack", disc_crack_json(disc_crack(c, false))}, {"first_tension_crack", disc_crack_json(disc_crack(c, true))}};
+    if (scenario.test.kind == TestKind::brazilian) {
+        const BrazilianMeasures b = brazilian_measures(c, scenario);
+        j["brazilian"] = {{"diameter_m", b.diameter}, {"brazilian_strength_pa", b.strength}, {"peaked", b.peaked},
+                          {"first_crack", disc_crack_json(b.first_crack)}, {"first_tension_crack", disc_crack_json(b.first_tension_crack)}};
+    }
     return j;
 }
 
 }  // namespace
+
+bool peaked_before_max_strain(const sim::CurveMetrics& metrics, const Scenario& scenario) {
+    return metrics.strain_at_peak < 0.999 * scenario.test.uniaxial.max_strain;
+}
 
 CrackStatistics crack_statistics(const AssemblyCurve& curve) {
     CrackStatistics s;
@@ -675,9 +685,12 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
     }
     if (scenario.test.kind == TestKind::biaxial) s.biaxial = biaxial_measures(first, scenario.test.uniaxial.confining);
     s.cracks = crack_statistics(first);
-    if (scenario.test.kind == TestKind::brazilian)
-        s.brazilian = BrazilianMeasures{first.disc_diameter, s.measures.curve.peak_stress, disc_crack(first, false), disc_crack(first, true),
-                                        s.measures.curve.strain_at_peak < 0.999 * scenario.test.uniaxial.max_strain};
+    if (scenario.test.kind == TestKind::brazilian) {
+        // Configuration 0's cracks, the configurations' mean strength.
+        s.brazilian = brazilian_measures(first, scenario);
+        s.brazilian->strength = s.measures.curve.peak_stress;
+        s.brazilian->peaked = peaked_before_max_strain(s.measures.curve, scenario);
+    }
     s.interrupted = run.interrupted;
     if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
     check_targets_and_provenance(s, scenario, scenario.solver.threads());

@@ -71,6 +71,10 @@ struct AssemblyRun {
     std::string folder;
 };
 
+// Whether a packing test's curve peaked before test.max_strain (else its largest stress, at the
+// end, is only a lower bound of the strength).
+bool peaked_before_max_strain(const sim::CurveMetrics& metrics, const Scenario& scenario);
+
 // Where and how a configuration cracked: the breaks by mode, their density in bands of the
 // specimen's height (where it localized).
 CrackStatistics crack_statistics(const AssemblyCurve& curve);

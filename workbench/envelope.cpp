@@ -216,7 +216,7 @@ Envelope run_envelope(const Scenario& base, const std::string& preset, const std
             if (results[m].error.empty()) {
                 const sim::CurveMetrics& curve = results[m].summary.measures.curve;
                 const double sigma3 = base.test.confining_stresses[m];
-                points.push_back({sigma3, curve.peak_stress + sigma3, curve.strain_at_peak < 0.999 * base.test.uniaxial.max_strain});
+                points.push_back({sigma3, curve.peak_stress + sigma3, peaked_before_max_strain(curve, base)});
             }
         envelope = fit_envelope(points);
         envelope.failed = results.size() - points.size();

@@ -22,4 +22,4 @@ add_library(rockdem_sim
 add_library(rockdem::sim ALIAS rockdem_sim)
 target_include_directories(rockdem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(OpenMP REQUIRED)
-target_link_libraries(rockdem_sim PUBLIC OpenMP::OpenMP_CXX PRIVATE box2d::box2d Eigen3::Eigen rockdem_options)
+target_link_libraries(rockdem_sim PUBLIC OpenMP::OpenMP_CXX PRIVATE box2d::box2d Eigen3::Eigen rockdem_umfpack rockdem_options)

@@ -4,6 +4,7 @@
 #include "random.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace rockdem::sim {
@@ -146,11 +147,13 @@ StepReport ExplicitSolver::step(double top_velocity, double bottom_velocity) {
     StepReport report;
     top_velocity_ = top_velocity;
     bottom_velocity_ = bottom_velocity;
+    threads_ = thread_choice_.threads();
     contact_forces(report);
     wall_forces();
-    gather_contact_forces(a_, adjacency_, settings_.threads);
+    gather_contact_forces(a_, adjacency_, threads_);
     integrate(top_velocity, bottom_velocity);
     if (moved_since_search_ > search_.margin()) detect_new_contacts(report);
+    thread_choice_.step_done(std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
     return report;
 }
 
@@ -160,7 +163,7 @@ void ExplicitSolver::contact_forces(StepReport& report) {
     const double dt = dt_, thickness = a_.thickness;
     const std::int64_t count = std::int64_t(c.size());
     StepReport events;
-#pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(merge : events)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(merge : events)
     for (std::int64_t k = 0; k < count; ++k) {
         const std::int32_t i = c.i[k], j = c.j[k];
         const PairFrame f = pair_frame(d, i, j);
@@ -196,7 +199,7 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     double moved = moved_since_search_;
     const std::vector<double>&x_searched = search_.x_searched(), &y_searched = search_.y_searched();
     const double* external_fx = external_fx_ ? external_fx_->data() : nullptr;
-#pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(max : moved)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : moved)
     for (std::int64_t k = 0; k < n; ++k) {
         // Cundall's local damping: each force component reduced by a |F| against the motion
         // relative to the grips' affine field.

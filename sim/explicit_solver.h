@@ -15,6 +15,7 @@
 #include "contact_events.h"
 #include "contact_law.h"
 #include "contact_search.h"
+#include "thread_choice.h"
 
 #include <cstdint>
 #include <vector>
@@ -31,7 +32,7 @@ struct ExplicitSettings {
     double viscous_damping = 0.0;   // contact dashpots, fraction of critical damping
     double safety = 0.8;            // Δt = safety × Δt_crit
     double density_scaling = 1.0;   // mass and inertia multiplied by this (Δt grows with its root)
-    int threads = 1;
+    int threads = 1;                // at most: fewer where the machine is busy (thread_choice.h)
     bool lateral_grips_fixed = false;  // grips free to move sideways (lubricated ends) by default
     double wall_friction = 0.5;        // Coulomb coefficient of disk–platen contacts
 };
@@ -78,6 +79,8 @@ private:
     Assembly& a_;
     const ContactParams params_;
     const ExplicitSettings settings_;
+    ThreadChoice thread_choice_{settings_.threads};
+    int threads_ = 1;  // of this step's parallel loops
     Adjacency adjacency_;
     double dt_ = 0.0;
     std::vector<double> inverse_mass_, inverse_inertia_;   // with density scaling

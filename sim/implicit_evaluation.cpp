@@ -130,55 +130,63 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     for (std::size_t k = 0; k < c.size(); ++k) scale += c.fx[k] * c.fx[k] + c.fy[k] * c.fy[k];
     for (std::size_t k = 0; k < w.size(); ++k) scale += w.fx[k] * w.fx[k] + w.fy[k] * w.fy[k];
     force_scale_ = std::sqrt(scale);
-
-    if (tangent) {
-        // Rows of the equilibrium of each unknown except λ (the grip's reaction is not an
-        // equation), then the control row; contact order, so the sums are always the same.
-        std::vector<Eigen::Triplet<double>>& t = linear_->triplets;
-        t.clear();
-        t.reserve(36 * c.size() + 16 * w.size() + std::size_t(unknowns_) + 8);
-        const auto scatter = [&](const std::int32_t* dofs, int m, const double* s) {
-            for (int r = 0; r < m; ++r) {
-                if (dofs[r] < 0 || dofs[r] == lambda) continue;
-                for (int q = 0; q < m; ++q)
-                    if (dofs[q] >= 0 && s[r * m + q] != 0.0) t.emplace_back(dofs[r], dofs[q], s[r * m + q]);
-            }
-        };
-        for (std::size_t k = 0; k < c.size(); ++k) {
-            std::int32_t dofs[6];
-            for (int q = 0; q < disk_dofs; ++q) {
-                dofs[q] = unknown_[disk_dofs * c.i[k] + q];
-                dofs[q + 3] = unknown_[disk_dofs * c.j[k] + q];
-            }
-            scatter(dofs, 6, &local_stiffness_[36 * k]);
-        }
-        for (std::size_t k = 0; k < w.size(); ++k) {
-            const std::int32_t i = w.disk[k];
-            const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * i + 2],
-                                          w.wall[k] == 1 ? lambda : -1};
-            scatter(dofs, 4, &wall_stiffness_[16 * k]);
-        }
-        for (std::size_t k = 0; k < n; ++k)
-            for (int q = 0; q < disk_dofs; ++q) {
-                const std::int32_t u = unknown_[disk_dofs * k + q];
-                if (u >= 0 && u != lambda) t.emplace_back(u, u, q == 2 ? rotational_regularization_ : regularization_);
-            }
-        if (control.opening) {
-            const std::int32_t k = control.contact, i = c.i[k], j = c.j[k];
-            const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
-            const double distance = std::hypot(dx, dy);
-            const double gn[4] = {-dx / distance, -dy / distance, dx / distance, dy / distance};
-            const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * j],
-                                          unknown_[disk_dofs * j + 1]};
-            for (int q = 0; q < 4; ++q)
-                if (dofs[q] >= 0) t.emplace_back(lambda, dofs[q], gn[q]);
-        } else {
-            t.emplace_back(lambda, lambda, 1.0);
-        }
-        linear_->jacobian.resize(unknowns_, unknowns_);
-        linear_->jacobian.setFromTriplets(t.begin(), t.end());
-    }
     return std::sqrt(norm);
+}
+
+// The Jacobian of (r, c) from the local stiffnesses of the last evaluation with `tangent`:
+// assembled only where Newton factors it (not for a predictor that is already converged,
+// nor for each line-search trial).
+void ImplicitSolver::assemble_jacobian(const Control& control) {
+    const Disks& d = a_.disks;
+    const Contacts& c = a_.contacts;
+    const WallContacts& w = a_.wall_contacts;
+    const std::size_t n = d.size();
+    const std::int32_t lambda = unknowns_ - 1;
+    // Rows of the equilibrium of each unknown except λ (the grip's reaction is not an
+    // equation), then the control row; contact order, so the sums are always the same.
+    std::vector<Eigen::Triplet<double>>& t = linear_->triplets;
+    t.clear();
+    t.reserve(36 * c.size() + 16 * w.size() + std::size_t(unknowns_) + 8);
+    const auto scatter = [&](const std::int32_t* dofs, int m, const double* s) {
+        for (int r = 0; r < m; ++r) {
+            if (dofs[r] < 0 || dofs[r] == lambda) continue;
+            for (int q = 0; q < m; ++q)
+                if (dofs[q] >= 0 && s[r * m + q] != 0.0) t.emplace_back(dofs[r], dofs[q], s[r * m + q]);
+        }
+    };
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        std::int32_t dofs[6];
+        for (int q = 0; q < disk_dofs; ++q) {
+            dofs[q] = unknown_[disk_dofs * c.i[k] + q];
+            dofs[q + 3] = unknown_[disk_dofs * c.j[k] + q];
+        }
+        scatter(dofs, 6, &local_stiffness_[36 * k]);
+    }
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const std::int32_t i = w.disk[k];
+        const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * i + 2],
+                                      w.wall[k] == 1 ? lambda : -1};
+        scatter(dofs, 4, &wall_stiffness_[16 * k]);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u >= 0 && u != lambda) t.emplace_back(u, u, q == 2 ? rotational_regularization_ : regularization_);
+        }
+    if (control.opening) {
+        const std::int32_t k = control.contact, i = c.i[k], j = c.j[k];
+        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
+        const double distance = std::hypot(dx, dy);
+        const double gn[4] = {-dx / distance, -dy / distance, dx / distance, dy / distance};
+        const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * j],
+                                      unknown_[disk_dofs * j + 1]};
+        for (int q = 0; q < 4; ++q)
+            if (dofs[q] >= 0) t.emplace_back(lambda, dofs[q], gn[q]);
+    } else {
+        t.emplace_back(lambda, lambda, 1.0);
+    }
+    linear_->jacobian.resize(unknowns_, unknowns_);
+    linear_->jacobian.setFromTriplets(t.begin(), t.end());
 }
 
 }  // namespace rockdem::sim

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rockdem::sim {
 
@@ -16,6 +17,12 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
     double norm = evaluate(true, control, &events);
     double first_work = -1.0, work = 0.0;
+    // Newton that has not improved on its best merit for this many iterations is cycling
+    // (a contact snapping back and forth between two states): the solve has failed.
+    constexpr int stagnation_limit = 3;
+    constexpr double stale_contraction = 0.1;
+    double best_merit = std::numeric_limits<double>::infinity();
+    int since_best = 0;
     for (;;) {
         const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
         const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
@@ -32,33 +39,58 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             out.unstable = events.unstable;
             return out;
         }
-        if (out.iterations >= settings_.max_iterations) return out;
+        if (out.iterations >= settings_.max_iterations || since_best >= stagnation_limit) return out;
         ++out.iterations;
-        linear_->lu.compute(linear_->jacobian);
-        ++factorizations_;
-        if (linear_->lu.info() != Eigen::Success) return out;
         const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
-        const Eigen::VectorXd solved = linear_->lu.solve(-r);
-        const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
-        const auto force_work = [&](const Eigen::VectorXd& forces) {
-            return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));
-        };
-        if (first_work <= 0.0) first_work = force_work(r);
+        const Eigen::VectorXd rhs = -r;
         const std::vector<double> base = iterate();
         // Backtracking line search on the merit √(‖r‖² + (k c)²), k = E_n t turning the
         // control's misfit into a force: halve the correction until the merit falls.
         const double stiffness = params_.normal_modulus * a_.thickness;
         const auto merit = [&](double force_norm) { return std::hypot(force_norm, stiffness * residual_[unknowns_ - 1]); };
         const double merit_before = merit(norm);
-        double scale = 1.0;
-        set_iterate(base, correction, scale);
-        double trial = evaluate(true, control, &events);
-        for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
-            scale *= 0.5;
+        Eigen::VectorXd solved;
+        double scale = 1.0, trial = 0.0;
+        // Modified Newton: the last factorization (an earlier iterate's or step's, with this
+        // control) serves while it cuts the merit tenfold per iteration; else this iterate's
+        // Jacobian is factored. In the elastic range and along smooth yielding one
+        // factorization then carries many steps.
+        bool fresh = !linear_->factored_for(unknowns_, control.opening, control.contact);
+        if (!fresh) {
+            solved = linear_->lu.solve(rhs);
+            set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), 1.0);
+            trial = evaluate(true, control, &events);
+            if (!(merit(trial) <= stale_contraction * merit_before)) {
+                set_iterate(base, std::vector<double>(unknowns_, 0.0), 0.0);
+                norm = evaluate(true, control, &events);
+                fresh = true;
+            }
+        }
+        if (fresh) {
+            assemble_jacobian(control);
+            ++factorizations_;
+            if (!linear_->factorize(unknowns_, control.opening, control.contact)) return out;
+            solved = linear_->lu.solve(rhs);
+            const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
             set_iterate(base, correction, scale);
             trial = evaluate(true, control, &events);
+            for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
+                scale *= 0.5;
+                set_iterate(base, correction, scale);
+                trial = evaluate(true, control, &events);
+            }
         }
+        const auto force_work = [&](const Eigen::VectorXd& forces) {
+            return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));
+        };
+        if (first_work <= 0.0) first_work = force_work(rhs);
         norm = trial;
+        if (merit(trial) < best_merit) {
+            best_merit = merit(trial);
+            since_best = 0;
+        } else {
+            ++since_best;
+        }
         work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(residual_.data(), unknowns_));
         if (first_work <= 0.0) first_work = work;  // opening control: the step's load comes with the first correction
     }

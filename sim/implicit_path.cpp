@@ -80,6 +80,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
         return false;
     }
     if (o.converged) {
+        if (path_.after_relaxation) path_.failed_tries = 0;
         path_.after_relaxation = false;
         out.control = PathControl::displacement;
         out.iterations = o.iterations;
@@ -91,6 +92,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     path_.step *= 0.25;
     // Just after a relaxation jump Newton gets one try: where it failed it fails again.
     if (path_.after_relaxation) {
+        ++path_.failed_tries;
         path_.mode = PathControl::relaxation;
         return false;
     }
@@ -134,8 +136,15 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     out.control = PathControl::relaxation;
     out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
     path_.after_relaxation = true;
-    path_.mode = PathControl::displacement;
     path_.step = settings_.initial_step;
+    const std::int32_t skips = path_.failed_tries > 0 ? (1 << std::min(path_.failed_tries, 10)) - 1 : 0;
+    if (path_.tries_skipped < skips) {
+        ++path_.tries_skipped;
+        path_.mode = PathControl::relaxation;
+    } else {
+        path_.tries_skipped = 0;
+        path_.mode = PathControl::displacement;
+    }
     // Polish the relaxed state into an equilibrium at the held grip displacement,
     // unless contacts still compete: Newton would not settle that either.
     evaluate(false, Control{}, nullptr);

@@ -95,6 +95,11 @@ struct PathState {
     PathControl mode = PathControl::displacement;
     double step = 0.0;             // strain of the next displacement step
     bool after_relaxation = false;
+    // After a relaxation jump Newton gets one try, unless such tries have been failing: after
+    // k failures in a row the next 2^k − 1 jumps follow without one (a crack running through
+    // the lattice fails them step after step, each costing several factorizations).
+    std::int32_t failed_tries = 0;
+    std::int32_t tries_skipped = 0;   // jumps since the last try
     double opening_step = 0.0;     // m, the next opening step
     std::int32_t controlled = -1;  // the contact of opening control
     std::vector<double> last_increment;  // unknowns' change in the last displacement step (empty: none)
@@ -162,8 +167,9 @@ private:
     void save_converged();
     void restore_converged();
     // Contact states and forces at the current positions (from the converged states); with
-    // `tangent`, also the Jacobian of (r, c). Returns ‖r‖₂ of the free degrees of freedom.
+    // `tangent`, also each contact's local stiffness. Returns ‖r‖₂ of the free degrees of freedom.
     double evaluate(bool tangent, const Control& control, StepReport* events);
+    void assemble_jacobian(const Control& control);
     double constraint(const Control& control) const;
     struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);

@@ -107,3 +107,50 @@ TEST_CASE("viscous contact damping dissipates a free oscillation that undamped c
 }
 
 TEST_SUITE_END();
+
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+// Feeds `choice` steps whose duration is `per_step(threads)` on a synthetic clock `now` (s),
+// for `seconds`; returns the fraction of steps taken on one thread.
+template <class Cost>
+double fraction_on_one_thread(ThreadChoice& choice, Cost per_step, double seconds, double& now) {
+    const double end = now + seconds;
+    std::int64_t steps = 0, on_one = 0;
+    while (now < end) {
+        const int threads = choice.threads();
+        now += per_step(threads);
+        on_one += threads == 1;
+        ++steps;
+        choice.step_done(now);
+    }
+    return double(on_one) / double(steps);
+}
+
+}  // namespace
+
+TEST_CASE("thread choice: two threads kept where faster – one taken where a busy core makes two slower") {
+    double clock = 0.0;
+    ThreadChoice faster(2);
+    const double on_one_when_faster = fraction_on_one_thread(faster, [](int t) { return t == 2 ? 0.6e-4 : 1e-4; }, 20.0, clock);
+    CHECK(on_one_when_faster < 0.03);  // only the probes
+    CHECK(faster.probe_interval() == 64);  // each lost probe doubled the interval
+
+    // Two threads 2.5 times slower than one (the bench's busy-core case): after the first
+    // window the run is on one thread but for its rarer and rarer probes.
+    ThreadChoice busy(2);
+    const double on_one_when_busy = fraction_on_one_thread(busy, [](int t) { return t == 2 ? 2.5e-4 : 1e-4; }, 20.0, clock);
+    CHECK(on_one_when_busy > 0.97);
+    CHECK(busy.threads() == 1);
+
+    // The load goes away: two threads are taken back at a probe.
+    const double after = fraction_on_one_thread(busy, [](int t) { return t == 2 ? 0.6e-4 : 1e-4; }, 20.0, clock);
+    CHECK(after < 0.05);
+    CHECK(busy.threads() == 2);
+
+    ThreadChoice single(1);
+    CHECK(fraction_on_one_thread(single, [](int) { return 1e-4; }, 1.0, clock) == 1.0);
+}
+
+TEST_SUITE_END();

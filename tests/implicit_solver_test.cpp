@@ -142,8 +142,10 @@ TEST_CASE("implicit: a chain with one weak contact snaps back – and opening co
     const double exact_peak_delta = double(contacts) * p.tension_strength * weak / e;
     MESSAGE("snap-back: peak " << peak_force << " N at δ " << peak_delta << " m; δ falls to " << smallest_after_peak
                                << " m; worst |δ − analytic| " << worst << " m");
-    CHECK(std::abs(peak_force / (p.tension_strength * weak * t) - 1.0) < 1e-9);
-    CHECK(std::abs(peak_delta / exact_peak_delta - 1.0) < 1e-9);
+    // The step that lands on the peak is predicted from the last converged increment, so it is
+    // as exact as that Newton solve: a few 1e-9 (UMFPACK gives 2.8e-9, Eigen's SparseLU 0.6e-9).
+    CHECK(std::abs(peak_force / (p.tension_strength * weak * t) - 1.0) < 1e-8);
+    CHECK(std::abs(peak_delta / exact_peak_delta - 1.0) < 1e-8);
     CHECK(opened);
     CHECK(snapped_back);
     // Towards zero stress the chain's δ falls to the weak contact's opening σ_T R̄_w/|b2|, 42 %

@@ -245,6 +245,60 @@ void bench_implicit(const BenchOptions& options) {
     }
 }
 
+// Issue 18, goal 1: every bundled assembly preset (its first configuration, frames off) to its
+// stop with the implicit solver against the explicit one at the preset's rate: the wall-time
+// ratio, and the implicit peak and modulus against the rate-converged explicit ones (the
+// rate quartered until two runs' peaks agree within 0.5 %). Long (minutes): only with --case
+// naming "to its stop".
+void bench_implicit_presets(const BenchOptions& options) {
+    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("to its stop") != std::string::npos; });
+    if (options.quick || (!named && !options.list)) return;
+    for (const fs::path& file : preset_files(options.dir)) {
+        const Scenario preset = load_scenario(file.string());
+        if (preset.specimen.kind == SpecimenKind::micromodel || preset.test.kind == TestKind::biaxial || !preset.test.families.empty()) continue;
+        const std::string name = preset.name + " implicit to its stop";
+        if (!wanted(options, name)) continue;
+        const std::string origin = "rockdem bench (" + name + ")";
+        const Scenario base = assigned(preset, {{"specimen.configurations", 1, origin}, {"output.frames", 0, origin},
+                                                {"output.post_peak_branches", false, origin}, {"solver.compare", false, origin}});
+        const auto at_rate = [&](double fraction) {
+            return run_assembly(assigned(base, {{"solver.kind", "explicit", origin}, {"test.strain_rate", base.test.strain_rate * fraction, origin}}));
+        };
+        const AssemblyRun explicit_run = at_rate(1.0);
+        // The rate-converged explicit curve: the last of a run pair whose peaks agree within 0.5 %.
+        AssemblyCurve converged = explicit_run.configurations.front();
+        double fraction = 1.0;
+        for (int k = 0; k < 3; ++k) {
+            fraction *= 0.25;
+            const AssemblyCurve slower = at_rate(fraction).configurations.front();
+            const bool agree = std::abs(slower.metrics.peak_stress / converged.metrics.peak_stress - 1.0) <= 0.005;
+            converged = slower;
+            if (agree) break;
+        }
+        const AssemblyRun implicit_run = run_assembly(assigned(base, {{"solver.kind", "implicit", origin}}));
+        const AssemblyCurve& i = implicit_run.configurations.front();
+        const AssemblyCurve& e = explicit_run.configurations.front();
+        const double t = implicit_run.wall_time_s;
+        const auto modulus_ratio = [&]() -> nlohmann::json {
+            if (!i.metrics.young_modulus || !converged.metrics.young_modulus) return nullptr;
+            return *i.metrics.young_modulus / *converged.metrics.young_modulus;
+        }();
+        print_bench(options, {{"case", name}, {"disks", i.disks}, {"contacts", i.contacts}, {"threads", base.solver.threads()},
+                              {"steps", i.result.steps}, {"median_wall_s", t}, {"steps_per_s", double(i.result.steps) / t},
+                              {"contact_updates_per_s", double(i.result.evaluations) * double(i.contacts) / t},
+                              {"factorizations", i.result.factorizations}, {"explicit_wall_s", explicit_run.wall_time_s},
+                              {"wall_time_ratio", t / explicit_run.wall_time_s}, {"converged_rate_fraction", fraction},
+                              {"peak_ratio", i.metrics.peak_stress / converged.metrics.peak_stress},
+                              {"explicit_peak_ratio", e.metrics.peak_stress / converged.metrics.peak_stress},
+                              {"modulus_ratio", modulus_ratio}, {"stopped_because", i.result.stopped_because}, {"peak_rss_mb", peak_rss_mb()}});
+        if (!options.json)
+            std::printf("    implicit %.3g s (%lld factorizations) vs explicit %.3g s: ratio %.3g; against the explicit run at %.4g x the rate: peak %.4f, E %s\n",
+                        t, (long long)i.result.factorizations, explicit_run.wall_time_s, t / explicit_run.wall_time_s, fraction,
+                        i.metrics.peak_stress / converged.metrics.peak_stress,
+                        modulus_ratio.is_null() ? "none" : format_number(modulus_ratio.get<double>(), "%.4f").c_str());
+    }
+}
+
 // The preset's packing after 20 steps of its traction test, so contacts have states.
 BuiltSpecimen stepped_lattice(const Scenario& s) {
     BuiltSpecimen built = build_specimen(s, 0);
@@ -457,6 +511,7 @@ int bench_command(const BenchOptions& options) {
     bench_micromodels(options);
     bench_assemblies(options);
     bench_implicit(options);
+    bench_implicit_presets(options);
     bench_rendering(options);
     bench_vtk(options);
     bench_reproduction(options);

@@ -6,7 +6,8 @@
 //
 // Steps are timed in windows of at least `window_s`; the count in use is kept while it is the
 // faster, and the other (one thread, or all allowed) is tried for one window now and then,
-// less often each time it loses, so that a lost probe costs a few per cent at most.
+// less often each time it loses and cut short once clearly behind, so that a lost probe
+// costs a few per cent at most.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,8 @@ namespace rockdem::sim {
 
 class ThreadChoice {
 public:
-    explicit ThreadChoice(int allowed) : allowed_(allowed < 1 ? 1 : allowed), current_(allowed_) {}
+    // The first window runs on one thread, the second tries all allowed.
+    explicit ThreadChoice(int allowed) : allowed_(allowed < 1 ? 1 : allowed) {}
 
     int threads() const { return probing_ ? other() : current_; }
     int probe_interval() const { return probe_interval_; }  // windows between tries of the other count
@@ -29,8 +31,11 @@ public:
             return;
         }
         const double elapsed = now - window_start_;
-        if (elapsed < window_s || window_steps_ < 8) return;
         const double per_step = elapsed / double(window_steps_ - 1);
+        // A probe already well behind the count in use ends early: on a busy machine its
+        // steps stall for whole time slices, and each costs.
+        const bool behind = probing_ && per_step > 1.5 * current_per_step_;
+        if (window_steps_ < 8 || (elapsed < window_s && !behind)) return;
         window_steps_ = 0;
         if (!probing_) {
             current_per_step_ = per_step;
@@ -54,12 +59,12 @@ private:
     int other() const { return current_ == 1 ? allowed_ : 1; }
 
     const int allowed_;
-    int current_;
+    int current_ = 1;
     bool probing_ = false;
     std::int64_t window_steps_ = 0;
     double window_start_ = 0.0;
     double current_per_step_ = 0.0;
-    int windows_since_probe_ = 0, probe_interval_ = first_probe_interval;
+    int windows_since_probe_ = 0, probe_interval_ = 1;
 };
 
 }  // namespace rockdem::sim

@@ -58,12 +58,14 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         bool fresh = !linear_->factored_for(unknowns_, control.opening, control.contact);
         if (!fresh) {
             solved = linear_->lu.solve(rhs);
-            set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), 1.0);
+            scale = correction_scale(solved.data());
+            set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), scale);
             trial = evaluate(true, control, &events);
             if (!(merit(trial) <= stale_contraction * merit_before)) {
                 set_iterate(base, std::vector<double>(unknowns_, 0.0), 0.0);
                 norm = evaluate(true, control, &events);
                 fresh = true;
+                scale = 1.0;
             }
         }
         if (fresh) {
@@ -72,6 +74,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             if (!linear_->factorize(unknowns_, control.opening, control.contact)) return out;
             solved = linear_->lu.solve(rhs);
             const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
+            scale = correction_scale(solved.data());
             set_iterate(base, correction, scale);
             trial = evaluate(true, control, &events);
             for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
@@ -94,6 +97,18 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(residual_.data(), unknowns_));
         if (first_work <= 0.0) first_work = work;  // opening control: the step's load comes with the first correction
     }
+}
+
+// A Newton correction that would move a disk by more than a tenth of the smallest radius is
+// scaled down to that: a full correction that large leaps to a distant root of the discrete
+// equations (disks driven through each other, forces 1e9 times the step's), where the
+// relative force criterion is met all the same. Legitimate corrections of a load step are
+// thousands of times smaller.
+double ImplicitSolver::correction_scale(const double* correction) const {
+    double largest = 0.0;
+    for (std::int32_t u = 0; u < unknowns_; ++u)
+        if (translation_[u]) largest = std::max(largest, std::abs(correction[u]));
+    return largest > largest_move_ ? largest_move_ / largest : 1.0;
 }
 
 // The first iterate of a displacement step: the last displacement step's increment scaled to

@@ -95,6 +95,13 @@ void ImplicitSolver::number_unknowns() {
     }
     for (std::size_t k : top) unknown_[disk_dofs * k + 1] = next;  // every top grip disk moves with λ
     unknowns_ = next + 1;
+    translation_.assign(unknowns_, 1);
+    double smallest_radius = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; ++k) {
+        translation_[unknown_[disk_dofs * k + 2]] = 0;
+        smallest_radius = std::min(smallest_radius, d.radius[k]);
+    }
+    largest_move_ = 0.1 * smallest_radius;
 }
 
 void ImplicitSolver::save_converged() {

@@ -175,6 +175,7 @@ private:
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
     std::vector<double> iterate() const;
     std::vector<double> predictor(double grip_step) const;
+    double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction
     NewtonOutcome newton(const Control& control, StepReport& events);
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen
@@ -193,6 +194,8 @@ private:
     // unknowns, −1 where fixed; λ is the last unknown.
     std::vector<std::int32_t> unknown_;
     std::int32_t unknowns_ = 0;
+    std::vector<std::uint8_t> translation_;  // per unknown: an x, a y or λ (not a rotation)
+    double largest_move_ = 0.0;              // m, of a disk in one Newton correction
     double lambda_ = 0.0;
 
     ConvergedState converged_;

@@ -246,42 +246,50 @@ void bench_implicit(const BenchOptions& options) {
     }
 }
 
-// Issue 18, goal 2: how the implicit solver's cost grows with the specimen, the Kimachi lattice
-// in its elastic range (to 0.5 permille, below its peak at 0.73) from 1,250 to 200,000 disks,
-// and the exponent of wall time against disks fitted by least squares in log–log. Long (the
-// largest alone factors 600,000 unknowns): only with --case naming "implicit growth".
+// Issue 18, goal 2: how the implicit solver's cost grows with the specimen, from 1,250 to
+// 200,000 disks, in two series: the Kimachi square lattice in its elastic range (to 0.5
+// permille, below its peak at 0.73), whose response is affine, so that the predictor is exact
+// and no step factors anything (the cost of evaluation alone); and the Tako irregular packing
+// to 0.25 permille, whose non-affine response needs Newton and the sparse LU. The exponent of
+// wall time against disks is fitted by least squares in log–log. Long (the largest factors
+// 600,000 unknowns): only with --case naming "implicit growth".
 void bench_implicit_growth(const BenchOptions& options) {
-    const std::string name = "implicit growth, kimachi-sandstone-regular-traction to 0.5 permille";
     const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("implicit growth") != std::string::npos; });
-    if (options.quick || (!named && !options.list) || !wanted(options, name)) return;
-    const std::string origin = "rockdem bench (" + name + ")";
-    std::vector<double> log_disks, log_times;
-    std::vector<nlohmann::json> measured;
-    for (const auto& [columns, rows] : std::vector<std::pair<int, int>>{{25, 50}, {50, 100}, {100, 200}, {200, 400}, {316, 633}}) {
-        const Scenario s = load_scenario((fs::path(options.dir) / "kimachi-sandstone-regular-traction.json").string(),
-                                         {{"specimen.columns", columns, origin}, {"specimen.rows", rows, origin}, {"test.max_strain", 5e-4, origin},
-                                          {"output.frames", 0, origin}, {"output.post_peak_branches", false, origin}, {"solver.kind", "implicit", origin}});
-        const AssemblyRun run = run_assembly(s);
-        const AssemblyCurve& c = run.configurations.front();
-        log_disks.push_back(std::log(double(c.disks)));
-        log_times.push_back(std::log(run.wall_time_s));
-        measured.push_back({{"case", name + ", " + std::to_string(columns) + "x" + std::to_string(rows)}, {"disks", c.disks},
-                              {"contacts", c.contacts}, {"threads", 1}, {"steps", c.result.steps}, {"median_wall_s", run.wall_time_s},
-                              {"steps_per_s", double(c.result.steps) / run.wall_time_s},
-                              {"contact_updates_per_s", double(c.result.evaluations) * double(c.contacts) / run.wall_time_s},
-                              {"factorizations", c.result.factorizations}, {"peak_rss_mb", peak_rss_mb()}});
+    if (options.quick || (!named && !options.list)) return;
+    struct Series { const char* preset; double max_strain; };
+    for (const Series& series : {Series{"kimachi-sandstone-regular-traction", 5e-4}, Series{"tako-sandstone-irregular-traction", 2.5e-4}}) {
+        const std::string name = std::string("implicit growth, ") + series.preset + " to " + format_number(series.max_strain * 1e3) + " permille";
+        if (!wanted(options, name)) continue;
+        const std::string origin = "rockdem bench (" + name + ")";
+        std::vector<double> log_disks, log_times;
+        std::vector<nlohmann::json> measured;
+        for (const auto& [columns, rows] : std::vector<std::pair<int, int>>{{25, 50}, {50, 100}, {100, 200}, {200, 400}, {316, 633}}) {
+            std::vector<Assignment> changes = {{"specimen.columns", columns, origin}, {"specimen.rows", rows, origin},
+                                               {"test.max_strain", series.max_strain, origin}, {"output.frames", 0, origin},
+                                               {"output.post_peak_branches", false, origin}, {"solver.kind", "implicit", origin}};
+            if (std::string(series.preset).find("irregular") != std::string::npos) changes.push_back({"specimen.configurations", 1, origin});
+            const AssemblyRun run = run_assembly(load_scenario((fs::path(options.dir) / (std::string(series.preset) + ".json")).string(), changes));
+            const AssemblyCurve& c = run.configurations.front();
+            log_disks.push_back(std::log(double(c.disks)));
+            log_times.push_back(std::log(run.wall_time_s));
+            measured.push_back({{"case", name + ", " + std::to_string(columns) + "x" + std::to_string(rows)}, {"disks", c.disks},
+                                {"contacts", c.contacts}, {"threads", 1}, {"steps", c.result.steps}, {"median_wall_s", run.wall_time_s},
+                                {"steps_per_s", double(c.result.steps) / run.wall_time_s},
+                                {"contact_updates_per_s", double(c.result.evaluations) * double(c.contacts) / run.wall_time_s},
+                                {"factorizations", c.result.factorizations}, {"peak_rss_mb", peak_rss_mb()}});
+        }
+        const double n = double(log_disks.size());
+        double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
+        for (std::size_t k = 0; k < log_disks.size(); ++k) { mx += log_disks[k] / n; my += log_times[k] / n; }
+        for (std::size_t k = 0; k < log_disks.size(); ++k) {
+            sxy += (log_disks[k] - mx) * (log_times[k] - my);
+            sxx += (log_disks[k] - mx) * (log_disks[k] - mx);
+        }
+        const double exponent = sxy / sxx;
+        measured.back()["growth_exponent"] = exponent;  // the fit over every size, on the largest's row
+        for (const nlohmann::json& row : measured) print_bench(options, row);
+        if (!options.json) std::printf("%44s wall time grows as disks^%.3f (least squares over %zu sizes)\n", "", exponent, log_disks.size());
     }
-    const double n = double(log_disks.size());
-    double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
-    for (std::size_t k = 0; k < log_disks.size(); ++k) { mx += log_disks[k] / n; my += log_times[k] / n; }
-    for (std::size_t k = 0; k < log_disks.size(); ++k) {
-        sxy += (log_disks[k] - mx) * (log_times[k] - my);
-        sxx += (log_disks[k] - mx) * (log_disks[k] - mx);
-    }
-    const double exponent = sxy / sxx;
-    measured.back()["growth_exponent"] = exponent;  // the fit over every size, on the largest's row
-    for (const nlohmann::json& row : measured) print_bench(options, row);
-    if (!options.json) std::printf("%44s wall time grows as disks^%.3f (least squares over %zu sizes)\n", "", exponent, log_disks.size());
 }
 
 // Issue 18, goal 1: every bundled assembly preset (its first configuration, frames off) to its

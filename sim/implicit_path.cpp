@@ -229,6 +229,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
         // from rest, the grip would first stretch the contacts next to it alone.
         for (std::size_t k = 0; k < d.size(); ++k)
             if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
+        std::vector<double> ratios;  // the unbalanced-force ratio every 1,000 steps, the last five
         while (steps < settings_.relaxation_max_steps) {
             const bool driving = steps < moving;
             if (steps == moving) {
@@ -240,7 +241,18 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
             if (driving) lambda_ += velocity * solver.time_step();
             ++steps;
             step.events.then(r);
-            if (steps % 50 == 0 && steps >= moving + 200 && unbalanced_force_ratio(a_) < settings_.relaxation_tolerance) break;
+            if (steps % 50 == 0 && steps >= moving + 200) {
+                const double ratio = unbalanced_force_ratio(a_);
+                if (ratio < settings_.relaxation_tolerance) break;
+                // A specimen that does not settle (fragments sliding on after a collapse) ends
+                // the jump once its ratio has not halved over the last 5,000 steps: running on to
+                // relaxation_max_steps cost up to ten times the whole explicit test.
+                if (steps % 1000 == 0) {
+                    if (ratios.size() == 5 && ratio > 0.5 * ratios.front()) break;
+                    if (ratios.size() == 5) ratios.erase(ratios.begin());
+                    ratios.push_back(ratio);
+                }
+            }
             if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
         }
     }

@@ -33,10 +33,6 @@ struct ImplicitSolver::Linear {
     std::int32_t factored_unknowns = -1, factored_contact = -1;
     bool factored_opening = false;
 
-    // No iterative refinement in UMFPACK's solves: Newton's own iterations refine, and the
-    // refinement's residuals took a sixth of the hexagonal lattice's run.
-    Linear() { lu.umfpackControl()(UMFPACK_IRSTEP) = 0; }
-
     bool factored_for(std::int32_t unknowns, bool opening, std::int32_t contact) const {
         return factored_unknowns == unknowns && factored_opening == opening && (!opening || factored_contact == contact);
     }

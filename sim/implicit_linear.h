@@ -7,6 +7,8 @@
 #include <Eigen/SparseCore>
 #include <Eigen/UmfPackSupport>
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace rockdem::sim {
@@ -16,8 +18,8 @@ inline constexpr int disk_dofs = 3;  // x, y, θ of a disk
 // UMFPACK (SuiteSparse) sparse LU: the Jacobian is not symmetric (the shear yield depends on
 // the normal stress, the control row replaces the grip's equation) and is indefinite past the
 // peak, which rules out Cholesky and LDLᵀ. Measured on this machine against Eigen's SparseLU
-// (COLAMD) and KLU, on Jacobians of the Kimachi lattice: 2–3× faster than SparseLU at 3,700
-// and 60,000 unknowns, and ahead of KLU from a few thousand unknowns on.
+// (COLAMD) and KLU: 2–3× faster than SparseLU on Jacobians of the Kimachi lattice (3,700 and
+// 60,000 unknowns), and KLU took 3.4× as long over the hexagonal lattice's whole test.
 //
 // The symbolic analysis (ordering, elimination tree) is redone only where the pattern changed:
 // a contact made or lost, the control switched, an entry that became zero (a broken bond).
@@ -28,7 +30,6 @@ struct ImplicitSolver::Linear {
     Eigen::SparseMatrix<double> jacobian;
     Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
     std::vector<int> analyzed_outer, analyzed_inner;  // the pattern of the last analysis
-    std::int64_t analyses = 0;
     // What the factorization in `lu` was of: the number of unknowns and the control row.
     std::int32_t factored_unknowns = -1, factored_contact = -1;
     bool factored_opening = false;
@@ -47,7 +48,6 @@ struct ImplicitSolver::Linear {
             lu.analyzePattern(jacobian);
             analyzed_outer.assign(outer, outer + columns);
             analyzed_inner.assign(inner, inner + entries);
-            ++analyses;
         }
         lu.factorize(jacobian);
         if (lu.info() != Eigen::Success) return false;

@@ -193,7 +193,10 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     }
     if (!initial_) initial_ = std::make_unique<sim::Assembly>(assembly);
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
-        peak_ = std::make_unique<sim::Assembly>(assembly);
+        // Before the peak every row is a new one: copying into the same vectors reuses their
+        // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
+        if (peak_) *peak_ = assembly;
+        else peak_ = std::make_unique<sim::Assembly>(assembly);
         peak_row_ = row;
     }
     const long long every = frame_every();

@@ -95,6 +95,12 @@ bool wanted(const BenchOptions& options, const std::string& name) {
     return named && !options.list;
 }
 
+// A long case runs only where a --case text names it (and is listed by --list).
+bool named_only(const BenchOptions& options, const std::string& text) {
+    const bool named = std::any_of(options.only.begin(), options.only.end(), [&](const std::string& o) { return o.find(text) != std::string::npos; });
+    return !options.quick && (named || options.list);
+}
+
 double median(std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
@@ -254,8 +260,7 @@ void bench_implicit(const BenchOptions& options) {
 // wall time against disks is fitted by least squares in log–log. Long (the largest factors
 // 600,000 unknowns): only with --case naming "implicit growth".
 void bench_implicit_growth(const BenchOptions& options) {
-    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("implicit growth") != std::string::npos; });
-    if (options.quick || (!named && !options.list)) return;
+    if (!named_only(options, "implicit growth")) return;
     struct Series { const char* preset; double max_strain; };
     for (const Series& series : {Series{"kimachi-sandstone-regular-traction", 5e-4}, Series{"tako-sandstone-irregular-traction", 2.5e-4}}) {
         const std::string name = std::string("implicit growth, ") + series.preset + " to " + format_number(series.max_strain * 1e3) + " permille";
@@ -278,14 +283,7 @@ void bench_implicit_growth(const BenchOptions& options) {
                                 {"contact_updates_per_s", double(c.result.evaluations) * double(c.contacts) / run.wall_time_s},
                                 {"factorizations", c.result.factorizations}, {"peak_rss_mb", peak_rss_mb()}});
         }
-        const double n = double(log_disks.size());
-        double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
-        for (std::size_t k = 0; k < log_disks.size(); ++k) { mx += log_disks[k] / n; my += log_times[k] / n; }
-        for (std::size_t k = 0; k < log_disks.size(); ++k) {
-            sxy += (log_disks[k] - mx) * (log_times[k] - my);
-            sxx += (log_disks[k] - mx) * (log_disks[k] - mx);
-        }
-        const double exponent = sxy / sxx;
+        const double exponent = *sim::least_squares_slope(log_disks, log_times);  // five distinct sizes
         measured.back()["growth_exponent"] = exponent;  // the fit over every size, on the largest's row
         for (const nlohmann::json& row : measured) print_bench(options, row);
         if (!options.json) std::printf("%44s wall time grows as disks^%.3f (least squares over %zu sizes)\n", "", exponent, log_disks.size());
@@ -298,8 +296,7 @@ void bench_implicit_growth(const BenchOptions& options) {
 // rate quartered until two runs' peaks agree within 0.5 %). Long (minutes): only with --case
 // naming "to its stop".
 void bench_implicit_presets(const BenchOptions& options) {
-    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("to its stop") != std::string::npos; });
-    if (options.quick || (!named && !options.list)) return;
+    if (!named_only(options, "to its stop")) return;
     for (const fs::path& file : preset_files(options.dir)) {
         const Scenario preset = load_scenario(file.string());
         if (preset.specimen.kind == SpecimenKind::micromodel || preset.test.kind == TestKind::biaxial || !preset.test.families.empty()) continue;
@@ -434,8 +431,7 @@ void bench_vtk(const BenchOptions& options) {
 // `rockdem reproduce` (quick on one thread, full on two) end to end, the median of three. Long
 // (half a minute to a minute each): only with --case naming them (and in --list).
 void bench_reproduction(const BenchOptions& options) {
-    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("reproduce") != std::string::npos; });
-    if (options.quick || (!named && !options.list)) return;
+    if (!named_only(options, "reproduce")) return;
     const fs::path folder = fs::temp_directory_path() / "rockdem-bench-reproduce";
     for (const bool quick : {true, false}) {
         const int threads = quick ? 1 : 2;
@@ -462,8 +458,7 @@ void bench_reproduction(const BenchOptions& options) {
 // user could make by hand: the grid's two halves as two one-process sweeps at once. Only with
 // --case naming them.
 void bench_mpi_sweep(const BenchOptions& options) {
-    const bool named = std::any_of(options.only.begin(), options.only.end(), [](const std::string& o) { return o.find("mpi") != std::string::npos; });
-    if (options.quick || (!named && !options.list)) return;
+    if (!named_only(options, "mpi")) return;
     const std::string preset = options.dir + "/kimachi-sandstone-regular-traction.json";
     const fs::path folder = fs::temp_directory_path() / "rockdem-bench-mpi";
     const std::string values = "-6000,-5500,-5000,-4500,-4000,-3500,-3000,-2500,-2000,-1500,-1000,-500";

@@ -41,25 +41,32 @@ void Disks::stop() {
 }
 
 void Contacts::add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode) {
-    const double ra = disks.radius[a], rb = disks.radius[b];
-    const double d = std::hypot(disks.x[b] - disks.x[a], disks.y[b] - disks.y[a]);
-    const double harmonic = 2.0 * ra * rb / (ra + rb);
     i.push_back(a);
     j.push_back(b);
-    length.push_back(harmonic);
-    rest_distance.push_back(d);
+    length.push_back(0.0);
+    rest_distance.push_back(0.0);
     ContactState s;
     s.mode = mode;
-    // A bond made across an overlap (a perturbed packing) is at rest there: once broken, the
-    // pair touches at that distance instead of springing apart with the locked-in overlap's
-    // force (measured: a 440 MPa spike in a 5 × 10 irregular packing when such a bond broke).
-    s.initial_gap_strain = (mode == ContactMode::bonded ? std::max(0.0, d - ra - rb) : d - ra - rb) / harmonic;
-    s.in_touch = mode == ContactMode::bonded || d < ra + rb;
     state.push_back(s);
     fx.push_back(0.0);
     fy.push_back(0.0);
     moment_i.push_back(0.0);
     moment_j.push_back(0.0);
+    set_rest(size() - 1, disks, disks.x, disks.y);
+}
+
+void Contacts::set_rest(std::size_t k, const Disks& disks, const std::vector<double>& x, const std::vector<double>& y) {
+    const std::int32_t a = i[k], b = j[k];
+    const double ra = disks.radius[a], rb = disks.radius[b];
+    const double d = std::hypot(x[b] - x[a], y[b] - y[a]);
+    length[k] = 2.0 * ra * rb / (ra + rb);
+    rest_distance[k] = d;
+    ContactState& s = state[k];
+    // A bond made across an overlap (a perturbed packing) is at rest there: once broken, the
+    // pair touches at that distance instead of springing apart with the locked-in overlap's
+    // force (measured: a 440 MPa spike in a 5 × 10 irregular packing when such a bond broke).
+    s.initial_gap_strain = (s.mode == ContactMode::bonded ? std::max(0.0, d - ra - rb) : d - ra - rb) / length[k];
+    s.in_touch = s.mode == ContactMode::bonded || d < ra + rb;
 }
 
 double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d) {
@@ -67,19 +74,25 @@ double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d) {
 }
 
 void WallContacts::add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w) {
-    const double gap = wall_gap(disks, walls[w], d);
     disk.push_back(d);
     wall.push_back(w);
     length.push_back(disks.radius[d]);
-    rest_gap.push_back(gap);
+    rest_gap.push_back(0.0);
     ContactState s;
     s.mode = ContactMode::frictional;
-    s.initial_gap_strain = gap / disks.radius[d];
-    s.in_touch = gap < 0.0;
     state.push_back(s);
     fx.push_back(0.0);
     fy.push_back(0.0);
     moment.push_back(0.0);
+    set_rest(size() - 1, disks, disks.y, walls[w].y, walls[w].facing);
+}
+
+void WallContacts::set_rest(std::size_t k, const Disks& disks, const std::vector<double>& y, double wall_y, double facing) {
+    const std::int32_t d = disk[k];
+    const double gap = (y[d] - wall_y) * facing - disks.radius[d];
+    rest_gap[k] = gap;
+    state[k].initial_gap_strain = gap / disks.radius[d];
+    state[k].in_touch = gap < 0.0;
 }
 
 void Adjacency::build(std::size_t disk_count, const Contacts& contacts) {

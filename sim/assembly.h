@@ -39,6 +39,9 @@ struct Contacts {
     std::size_t size() const { return i.size(); }
     // A contact between i and j at their current positions; bonded or (touching) frictional.
     void add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode);
+    // Contact k's rest geometry and creation state as if made with the disks at (x, y): the
+    // implicit solver dates a contact found mid-step back to the step's start.
+    void set_rest(std::size_t k, const Disks& disks, const std::vector<double>& x, const std::vector<double>& y);
 };
 
 // Each disk's contacts in ascending contact order (CSR): the fixed gather order that makes
@@ -68,6 +71,8 @@ struct WallContacts {
 
     std::size_t size() const { return disk.size(); }
     void add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w);
+    // Contact k's rest gap and creation state with its disk at height y[disk] and the wall at wall_y.
+    void set_rest(std::size_t k, const Disks& disks, const std::vector<double>& y, double wall_y, double facing);
 };
 
 double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d);  // m, negative when overlapping

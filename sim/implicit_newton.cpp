@@ -24,6 +24,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     double best_merit = std::numeric_limits<double>::infinity();
     int since_best = 0;
     for (;;) {
+        if (add_contacts_in_reach()) norm = evaluate(true, control, &events);
         const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
         const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
         const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;

@@ -197,16 +197,34 @@ void ImplicitSolver::accept(LoadStep& out) {
                 if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) path_.last_increment[u] = (*now[q])[k] - (*before[q])[k];
         path_.last_increment.back() = lambda_ - converged_.lambda;
     }
-    if (search_.largest_move(a_) > search_.margin()) {
-        out.events.new_contacts = search_.search(a_);
-        if (out.events.new_contacts > 0) adjacency_.build(a_.disks.size(), a_.contacts);
-        // The new contacts (and disk–wall contacts) start from their creation state: evaluate
-        // steps every contact from its converged state, which they need too.
-        converged_.contacts.insert(converged_.contacts.end(), a_.contacts.state.begin() + std::ptrdiff_t(converged_.contacts.size()), a_.contacts.state.end());
-        converged_.walls.insert(converged_.walls.end(), a_.wall_contacts.state.begin() + std::ptrdiff_t(converged_.walls.size()), a_.wall_contacts.state.end());
-        evaluate(false, Control{}, nullptr);
-    }
+    if (add_contacts_in_reach(&out.events.new_contacts)) evaluate(false, Control{}, nullptr);
     save_converged();
+}
+
+// A search once some disk has moved a margin since the last: Newton calls it on every
+// iterate, since one load step can carry a disk (a loose fragment most of all) across
+// several margins, past a neighbour or into a platen unseen; a search only at the step's end
+// found such contacts deep in overlap (a 4.3 MPa spike on a 1.1 MPa Brazilian curve).
+// A contact found mid-step is dated back to the step's start, where its law's step begins
+// (evaluate steps every contact from the converged state): made at the iterate instead, its
+// overlap there would carry no force and the whole step's slip would count as its own.
+bool ImplicitSolver::add_contacts_in_reach(std::int32_t* new_disk_contacts) {
+    if (search_.largest_move(a_) <= search_.margin()) return false;
+    Contacts& c = a_.contacts;
+    WallContacts& w = a_.wall_contacts;
+    const std::size_t contacts_before = c.size(), walls_before = w.size();
+    const std::int32_t added = search_.search(a_);
+    if (new_disk_contacts) *new_disk_contacts += added;
+    if (added > 0) adjacency_.build(a_.disks.size(), c);
+    for (std::size_t k = contacts_before; k < c.size(); ++k) {
+        c.set_rest(k, a_.disks, converged_.x, converged_.y);
+        converged_.contacts.push_back(c.state[k]);
+    }
+    for (std::size_t k = walls_before; k < w.size(); ++k) {
+        w.set_rest(k, a_.disks, converged_.y, converged_.wall_y[w.wall[k]], a_.walls[w.wall[k]].facing);
+        converged_.walls.push_back(w.state[k]);
+    }
+    return c.size() > contacts_before || w.size() > walls_before;
 }
 
 std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {

@@ -164,6 +164,9 @@ private:
     // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
     NewtonOutcome attempt_opening(std::int32_t contact, double opening);
     void accept(LoadStep& step);
+    // Searches for contacts once a disk has moved a margin; true if it added any (of either
+    // kind), counting the disk–disk ones into `new_disk_contacts`.
+    bool add_contacts_in_reach(std::int32_t* new_disk_contacts = nullptr);
     void save_converged();
     void restore_converged();
     // Contact states and forces at the current positions (from the converged states); with

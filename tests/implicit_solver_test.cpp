@@ -155,6 +155,42 @@ TEST_CASE("implicit: a chain with one weak contact snaps back – and opening co
     CHECK(worst < 1e-6 * exact_peak_delta);
 }
 
+TEST_CASE("implicit: a disk carried onto a neighbour within one load step meets it there – exactly") {
+    // A free disk hangs from the top grip by a bond, a bottom-grip disk 1.0 R below it. After a
+    // first small step the predictor carries the free disk down with the grip exactly; one
+    // step of 1.01 R then closes the gap and presses on by δ = 0.01 R. Found only once the
+    // step is accepted, the pair would stand 0.01 R deep in overlap, its forces out of
+    // balance; met within the step, the bond and the new contact (each of stiffness E_n t)
+    // share δ in series: F = E_n t δ / 2.
+    sim::ContactParams p;
+    p.normal_modulus = 5e9;
+    p.tangential_modulus = 2e9;
+    p.tension_strength = p.compression_strength = p.cohesion = 1e12;  // elastic throughout
+    p.friction = 0.5;
+    const double r = 0.5e-3, gap = r, pressed = 0.01 * r, height = 4.0 * r + gap;
+    sim::Assembly a;
+    a.disks.add(0.0, 0.0, r, sim::DiskRole::bottom_grip);
+    a.disks.add(0.0, 2.0 * r + gap, r, sim::DiskRole::free);
+    a.disks.add(0.0, height, r, sim::DiskRole::top_grip);
+    a.disks.set_mass(2500.0, 1.0);
+    a.contacts.add(a.disks, 1, 2, sim::ContactMode::bonded);
+    sim::ImplicitSettings settings;
+    settings.lateral_grips_fixed = true;
+    sim::ImplicitSolver solver(a, p, settings, height, -1.0);
+    const double first = 1e-7 * r;
+    REQUIRE(solver.solve_displacement(-first).converged);
+    REQUIRE(a.contacts.size() == 1);
+    REQUIRE(solver.solve_displacement(-(gap + pressed)).converged);
+    REQUIRE(a.contacts.size() == 2);  // the bond and the new frictional contact below
+    CHECK(a.contacts.i[1] + a.contacts.j[1] == 1);  // disks 0 and 1
+    const double exact = p.normal_modulus * a.thickness * pressed / 2.0;
+    MESSAGE("the landing contact carries " << -a.contacts.fy[1] << " N (exact " << exact << " N); unbalanced-force ratio "
+                                           << sim::unbalanced_force_ratio(a));
+    CHECK(std::abs(-a.contacts.fy[1] / exact - 1.0) < 1e-6);  // on disk i, pushed down
+    CHECK(std::abs(-a.contacts.fy[0] / exact - 1.0) < 1e-6);
+    CHECK(sim::unbalanced_force_ratio(a) < 1e-6);
+}
+
 TEST_CASE("implicit against explicit: E within 1 % and peak within 2 % and pre-peak curves within 1 % (10 x 20 specimens)" * doctest::test_suite("physics_slow")) {
     for (const std::string name : {"kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression", "tako-sandstone-irregular-traction"}) {
         CAPTURE(name);

@@ -88,6 +88,17 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJEC
 if(NOT ROCKDEM_GIT_COMMIT)
   set(ROCKDEM_GIT_COMMIT unknown)
 endif()
+# A commit moves HEAD's branch: configure again then, so that the bench's rows and the reports
+# name the commit built, not the one first configured.
+execute_process(COMMAND git rev-parse --absolute-git-dir WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE rockdem_git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git symbolic-ref -q HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE rockdem_git_branch OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(head_file HEAD ${rockdem_git_branch} packed-refs)
+  if(rockdem_git_dir AND EXISTS ${rockdem_git_dir}/${head_file})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${rockdem_git_dir}/${head_file})
+  endif()
+endforeach()
 
 if(ROCKDEM_TESTS)
   enable_testing()

@@ -8,7 +8,7 @@ std::int32_t lowest(std::int32_t a, std::int32_t b) { return a < 0 ? b : b < 0 ?
 
 }  // namespace
 
-std::uint32_t StepReport::count(const ContactUpdate& u, std::int32_t contact) {
+std::uint32_t StepReport::count(const ContactOutcome& u, std::int32_t contact) {
     const std::uint32_t e = u.events;
     yielded += (e & (event_yield_tension | event_yield_compression | event_yield_shear)) != 0;
     softened += (e & (event_softened_tension | event_softened_compression | event_softened_shear)) != 0;

@@ -15,7 +15,7 @@ struct StepReport {
     std::int32_t new_contacts = 0;
 
     // Adds the events of contact `contact`'s update; returns its event flags.
-    std::uint32_t count(const ContactUpdate& update, std::int32_t contact);
+    std::uint32_t count(const ContactOutcome& update, std::int32_t contact);
     // Another part of the same step (another thread's contacts): the lowest broken index wins.
     StepReport& operator+=(const StepReport& other);
     // A later step of the same load step: its counts added, the earlier step's break kept.

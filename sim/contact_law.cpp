@@ -156,8 +156,7 @@ double cached(double& h_value, const PlasticFunction& h, double alpha) {
     return h_value;
 }
 
-void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
-    ContactState& s = u.state;
+void update_bonded(const ContactParams& p, double length, ContactState& s, ContactOutcome& u) {
     const double en = p.normal_modulus;
     const double trial_n = en * (s.normal_strain - s.normal_plastic_strain);
     const bool tensile = trial_n > 0.0;
@@ -228,8 +227,7 @@ void update_bonded(const ContactParams& p, double length, ContactUpdate& u) {
 }
 
 // Unilateral penalty contact on the geometric overlap with Coulomb friction, no cohesion.
-void update_frictional(const ContactParams& p, double tangential_increment, ContactUpdate& u) {
-    ContactState& s = u.state;
+void update_frictional(const ContactParams& p, double tangential_increment, ContactState& s, ContactOutcome& u) {
     const double overlap = -(s.normal_strain + s.initial_gap_strain);
     const bool was_touching = s.in_touch;
     s.in_touch = overlap > 0.0;
@@ -260,27 +258,34 @@ void update_frictional(const ContactParams& p, double tangential_increment, Cont
 
 }  // namespace
 
-ContactUpdate update_contact(const ContactParams& params, double length, const ContactState& previous,
-                             double normal_strain_increment, double tangential_strain_increment) {
-    ContactUpdate u;
-    u.state = previous;
-    u.state.normal_strain += normal_strain_increment;
-    u.state.tangential_strain += tangential_strain_increment;
+ContactOutcome update_contact_in_place(const ContactParams& params, double length, ContactState& s,
+                                       double normal_strain_increment, double tangential_strain_increment) {
+    ContactOutcome u;
+    s.normal_strain += normal_strain_increment;
+    s.tangential_strain += tangential_strain_increment;
     double frictional_increment = tangential_strain_increment;
-    if (is_bonded(u.state.mode)) {
-        update_bonded(params, length, u);
-        if (is_bonded(u.state.mode)) return u;
+    if (is_bonded(s.mode)) {
+        update_bonded(params, length, s, u);
+        if (is_bonded(s.mode)) return u;
         // Broken in this step: friction takes over from the bonded shear stress of this step
         // (which already holds the increment), capped by Coulomb on the geometric overlap.
         // Crushing is permanent: the overlap counts from the compressive plastic strain, so
         // the normal stress carries on from the bonded one instead of springing back to the
         // elastic value (measured: a 333 MPa spike in an irregular compression test).
-        u.state.initial_gap_strain -= std::min(0.0, u.state.normal_plastic_strain);
-        u.state.in_touch = true;
+        s.initial_gap_strain -= std::min(0.0, s.normal_plastic_strain);
+        s.in_touch = true;
         u.unstable = false;
         frictional_increment = 0.0;
     }
-    update_frictional(params, frictional_increment, u);
+    update_frictional(params, frictional_increment, s, u);
+    return u;
+}
+
+ContactUpdate update_contact(const ContactParams& params, double length, const ContactState& previous,
+                             double normal_strain_increment, double tangential_strain_increment) {
+    ContactUpdate u;
+    u.state = previous;
+    static_cast<ContactOutcome&>(u) = update_contact_in_place(params, length, u.state, normal_strain_increment, tangential_strain_increment);
     return u;
 }
 

@@ -110,8 +110,8 @@ struct ContactTangent {
     double nn = 0.0, nt = 0.0, tn = 0.0, tt = 0.0;  // Pa
 };
 
-struct ContactUpdate {
-    ContactState state;
+// What one step of the law yields besides the new state.
+struct ContactOutcome {
     ContactTangent tangent;
     // A plastic step that started where E + H' < 0: no continuous equilibrium path exists under
     // the prescribed strain, and the step snapped to the far root (the sudden drop). The
@@ -120,10 +120,18 @@ struct ContactUpdate {
     std::uint32_t events = event_none;
 };
 
+struct ContactUpdate : ContactOutcome {
+    ContactState state;
+};
+
 // One step of the law. `length` is the normalization length ℓ (m): strains are g/ℓ and
 // the cut-offs are compared with g = ε ℓ.
 ContactUpdate update_contact(const ContactParams& params, double length, const ContactState& previous,
                              double normal_strain_increment, double tangential_strain_increment);
+// The same step with `state` updated where it lies: the explicit solver's loop over every
+// contact, which would otherwise copy each 120-byte state twice.
+ContactOutcome update_contact_in_place(const ContactParams& params, double length, ContactState& state,
+                                       double normal_strain_increment, double tangential_strain_increment);
 
 // Backward-Euler return mapping of one 1-D branch (Simo & Hughes ch. 1):
 // the smallest Δγ > 0 with |σ_tr| − E Δγ − Y(α + Δγ) = 0, where Y = max(0, limit + H).

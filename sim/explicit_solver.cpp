@@ -172,9 +172,7 @@ void ExplicitSolver::contact_forces(StepReport& report) {
         // model.md §2: g_n from the creation distance, Δg_t from the contact points' velocities.
         const double strain = normal_strain(f.distance - c.rest_distance[k], length);
         const PairRates rate = pair_rates(d, i, j, f);
-        const ContactUpdate u = update_contact(params_, length, state, strain - state.normal_strain, rate.slip * dt / length);
-        state = u.state;
-        events.count(u, std::int32_t(k));
+        events.count(update_contact_in_place(params_, length, state, strain - state.normal_strain, rate.slip * dt / length), std::int32_t(k));
 
         const double area = length * thickness;  // w t
         double fn = state.normal_stress * area;  // positive pulls the disks together
@@ -238,6 +236,22 @@ void ExplicitSolver::detect_new_contacts(StepReport& report) {
         set_dashpots(before);
     }
     moved_since_search_ = 0.0;
+}
+
+double ExplicitSolver::streamed_bytes_per_step() const {
+    const double contacts = double(a_.contacts.size()), disks = double(a_.disks.size());
+    constexpr double d = sizeof(double);
+    // Per contact. The loop: i, j, ℓ, d0 and both dashpots read, the state read and written,
+    // fx, fy and both moments written. The gather: each contact twice in the CSR lists
+    // (index and side), its four force components read.
+    const double per_contact = 2.0 * sizeof(std::int32_t) + 4.0 * d + 2.0 * sizeof(ContactState) + 4.0 * d +
+                               2.0 * (sizeof(std::int32_t) + sizeof(std::int8_t)) + 4.0 * d;
+    // Per disk. The loop reads x, y, θ, vx, vy, ω and R (each disk's neighbours are near in
+    // memory, so once per step); the gather reads the CSR offset and writes fx, fy, M; the
+    // integration reads those three, 1/m, 1/I, the reference height, the role and the searched
+    // x, y, and reads and writes x, y, θ, vx, vy, ω.
+    const double per_disk = 7.0 * d + sizeof(std::int32_t) + 3.0 * d + 3.0 * d + 3.0 * d + sizeof(DiskRole) + 2.0 * d + 12.0 * d;
+    return contacts * per_contact + disks * per_disk;
 }
 
 double ExplicitSolver::kinetic_energy() const {

@@ -68,6 +68,12 @@ public:
     // in the contacts (J). Their ratio shows whether a run is quasi-static.
     double kinetic_energy() const;
 
+    // The bytes a step reads and writes if each array it touches streams through memory once
+    // (the working set of a large lattice is many times the cache): the contact loop, the
+    // gather and the integration, walls and searches left out. Against the machine's measured
+    // bandwidth it says how far a step's rate is from the memory limit.
+    double streamed_bytes_per_step() const;
+
 private:
     void contact_forces(StepReport& report);
     void integrate(double top_velocity, double bottom_velocity);

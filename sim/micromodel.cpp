@@ -122,7 +122,7 @@ public:
         // The rows a monotonic path takes, at once: growing by doubling would map, copy and fault
         // in fresh pages at every doubling (glibc maps large blocks), the slowest part of a curve.
         rows_.reserve(std::size_t(std::min(1e6, protocol_.max_strain / protocol_.strain_increment)) + 64);
-        record(ContactUpdate{state_, {params_.normal_modulus, 0.0, 0.0, params_.tangential_modulus}, false, 0});
+        record(ContactUpdate{{{params_.normal_modulus, 0.0, 0.0, params_.tangential_modulus}, false, 0}, state_});
         switch (protocol_.kind) {
         case MicroTestKind::traction: load_to(protocol_.max_strain, 1.0, false); break;
         case MicroTestKind::compression: load_to(protocol_.max_strain, -1.0, false); break;

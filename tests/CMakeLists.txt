@@ -128,7 +128,8 @@ set_tests_properties(cli_validate PROPERTIES PASS_REGULAR_EXPRESSION "valid \\(i
 add_test(NAME cli_presets COMMAND rockdem presets)
 set_tests_properties(cli_presets PROPERTIES PASS_REGULAR_EXPRESSION "kimachi-sandstone-micro-traction +Kimachi sandstone")
 add_test(NAME cli_bench COMMAND rockdem bench --json --quick --repeat 1)
-set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\"")
+# A lattice row carries its rate and the bytes its steps stream against the measured bandwidth.
+set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\":[0-9.e+]+,.*\"of_triad_bandwidth\":[0-9.e+-]+")
 
 # A run with frames, key frames, the animation and a laboratory curve overlay, as a user runs it.
 add_test(NAME cli_run_with_frames
@@ -310,7 +311,7 @@ add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FI
 add_test(NAME cli_bench_list COMMAND rockdem bench --list)
 set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "vtk-frame-200000-disks\nreproduce --quick \\(end to end\\)")
 add_test(NAME cli_bench_compare COMMAND sh -c "'$<TARGET_FILE:rockdem>' bench --quick --json --case micro-traction --repeat 3 > '${test_out}/bench.json' && '$<TARGET_FILE:rockdem>' bench --quick --case micro-traction --repeat 3 --compare '${test_out}/bench.json'")
-set_tests_properties(cli_bench_compare PROPERTIES PASS_REGULAR_EXPRESSION "\nkimachi-sandstone-micro-traction +[0-9.]+  \\(then [0-9a-f]+, [0-9]+ cores")
+set_tests_properties(cli_bench_compare PROPERTIES PASS_REGULAR_EXPRESSION "\nkimachi-sandstone-micro-traction, 1 thr +[0-9.]+  \\(then [0-9a-f]+, [0-9]+ cores")
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)

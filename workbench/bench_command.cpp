@@ -27,6 +27,8 @@
 #include <stdexcept>
 #include <thread>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace rockdem::workbench {
 
@@ -150,6 +152,59 @@ void bench_end_to_end(const BenchOptions& options, const Scenario& scenario, int
                           {"peak_rss_mb", peak_rss_mb()}});
 }
 
+// The machine's memory bandwidth, GB/s: a STREAM triad a = b + 3 c over arrays of 64 MiB
+// each (the rate is the same from 32 MiB up to 512 MiB here: memory, not cache) on `threads`
+// threads, the median of 11 passes. Bytes counted as STREAM counts them, two read and one
+// written per element (the written line's read for ownership not counted): the same
+// convention as ExplicitSolver::streamed_bytes_per_step. Measured in a child process, whose
+// 192 MB would otherwise be the peak memory of every later row.
+double triad_bandwidth_gb_s(int threads) {
+    static std::map<int, double> measured;
+    if (const auto it = measured.find(threads); it != measured.end()) return it->second;
+    int channel[2];
+    if (pipe(channel) != 0) throw std::runtime_error("bench: no pipe for the bandwidth measurement");
+    const pid_t child = fork();
+    if (child < 0) throw std::runtime_error("bench: no child process for the bandwidth measurement");
+    if (child == 0) {
+        const std::size_t n = std::size_t(8) << 20;
+        std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+        const auto triad = [&](std::size_t from, std::size_t to) {
+            for (std::size_t i = from; i < to; ++i) a[i] = b[i] + 3.0 * c[i];
+        };
+        std::vector<double> times;
+        for (int pass = 0; pass < 11; ++pass) {
+            const auto start = std::chrono::steady_clock::now();
+            std::vector<std::thread> workers;
+            for (int t = 1; t < threads; ++t) workers.emplace_back(triad, n * std::size_t(t) / std::size_t(threads), n * std::size_t(t + 1) / std::size_t(threads));
+            triad(0, n / std::size_t(threads));
+            for (std::thread& w : workers) w.join();
+            times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        }
+        // A wrong sum would mean the loop was not what was timed.
+        const double gb_s = a[n / 2] == 7.0 ? 3.0 * sizeof(double) * double(n) / median(times) / 1e9 : 0.0;
+        const bool sent = write(channel[1], &gb_s, sizeof gb_s) == sizeof gb_s;
+        _exit(sent ? 0 : 1);
+    }
+    close(channel[1]);
+    double gb_s = 0.0;
+    const bool received = read(channel[0], &gb_s, sizeof gb_s) == sizeof gb_s;
+    close(channel[0]);
+    int status = 0;
+    waitpid(child, &status, 0);
+    if (!received || gb_s <= 0.0) throw std::runtime_error("bench: the bandwidth measurement failed");
+    return measured[threads] = gb_s;
+}
+
+void bench_bandwidth(const BenchOptions& options) {
+    const std::string name = "memory bandwidth (STREAM triad, 3 x 64 MiB)";
+    if (!wanted(options, name)) return;
+    for (int threads : {1, 2}) {
+        const double gb_s = triad_bandwidth_gb_s(threads);
+        emit(options, {{"case", name}, {"threads", threads}, {"gb_per_s", gb_s}});
+        if (!options.json) std::printf("%-44s %2d thr  %.3g GB/s\n", name.c_str(), threads, gb_s);
+    }
+}
+
 // `steps` explicit steps of the columns × rows lattice of `base` on `threads`, the solver's
 // steps alone (set-up, adjacency and critical time step, not timed): the bench row.
 nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, const std::string& name, int columns, int rows,
@@ -161,19 +216,34 @@ nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, 
     const BuiltSpecimen built = build_specimen(s, 0);
     const double speed = s.test.uniaxial.strain_rate * built.frame.height;
     std::vector<double> times;
+    double bytes_per_step = 0.0;
     for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
         sim::Assembly assembly = built.assembly;
         sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
         const auto start = std::chrono::steady_clock::now();
         for (std::int64_t step = 0; step < steps; ++step) solver.step(speed, 0.0);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        bytes_per_step = solver.streamed_bytes_per_step();
     }
     const double t = median(times);
     const double rate = double(steps) / t;
+    const double contacts = double(built.assembly.contacts.size());
     return {{"case", name}, {"disks", built.assembly.disks.size()}, {"contacts", built.assembly.contacts.size()},
             {"threads", threads}, {"steps", steps}, {"median_wall_s", t}, {"steps_per_s", rate},
             {"disk_steps_per_s", rate * double(built.assembly.disks.size())},
-            {"contact_updates_per_s", rate * double(built.assembly.contacts.size())}, {"peak_rss_mb", peak_rss_mb()}};
+            {"contact_updates_per_s", rate * contacts}, {"peak_rss_mb", peak_rss_mb()},
+            {"bytes_per_contact_update", bytes_per_step / contacts}, {"streamed_gb_per_s", bytes_per_step * rate / 1e9}};
+}
+
+// A lattice row with what its step streams against the triad's bandwidth on as many threads.
+void print_lattice_row(const BenchOptions& options, nlohmann::json row) {
+    const int threads = row["threads"].get<int>();
+    row["of_triad_bandwidth"] = row["streamed_gb_per_s"].get<double>() / triad_bandwidth_gb_s(threads);
+    print_bench(options, row);
+    if (!options.json)
+        std::printf("%44s %.0f B per contact update streamed: %.3g GB/s, %.2f of the triad's %.3g GB/s on %d thread%s\n", "",
+                    row["bytes_per_contact_update"].get<double>(), row["streamed_gb_per_s"].get<double>(), row["of_triad_bandwidth"].get<double>(),
+                    triad_bandwidth_gb_s(threads), threads, threads > 1 ? "s" : "");
 }
 
 // Bonded square packings with the full elasto-plastic law (Kimachi, table 5), loaded in
@@ -186,7 +256,7 @@ void bench_assemblies(const BenchOptions& options) {
     for (const Case& c : cases) {
         const std::string name = "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction";
         if (!wanted(options, name)) continue;
-        for (int threads : {1, 2}) print_bench(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, threads));
+        for (int threads : {1, 2}) print_lattice_row(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, threads));
     }
     // The same 25 × 50 steps while a busy loop holds one core (a shared machine): 2 threads
     // against 1 (issue 18: two threads should never be slower than 0.9 × one).
@@ -506,7 +576,14 @@ void bench_mpi_sweep(const BenchOptions& options) {
     fs::remove_all(folder);
 }
 
-// An earlier `rockdem bench --json` file's rows by case (read before any case runs).
+// A row's name for --compare: its case and, where it has them, its threads (a case is
+// measured on 1 and on 2).
+std::string row_key(const nlohmann::json& row) {
+    const std::string name = row.at("case").get<std::string>();
+    return row.contains("threads") ? name + ", " + std::to_string(row["threads"].get<int>()) + " thr" : name;
+}
+
+// An earlier `rockdem bench --json` file's rows by case and threads (read before any case runs).
 std::map<std::string, nlohmann::json> read_bench_file(const std::string& file) {
     std::ifstream in(file);
     if (!in) throw std::runtime_error(file + ": cannot open the earlier bench file (--compare)");
@@ -517,7 +594,7 @@ std::map<std::string, nlohmann::json> read_bench_file(const std::string& file) {
         if (line.empty()) continue;
         try {
             const nlohmann::json row = nlohmann::json::parse(line);
-            earlier[row.at("case").get<std::string>()] = row;
+            earlier[row_key(row)] = row;
         } catch (const nlohmann::json::exception& e) {
             throw std::runtime_error(file + ": line " + std::to_string(line_number) + ": expected a `rockdem bench --json` row (" + e.what() + ")");
         }
@@ -526,21 +603,22 @@ std::map<std::string, nlohmann::json> read_bench_file(const std::string& file) {
 }
 
 // --compare: each case of this run against the same case of the earlier file, as the ratio of
-// its rate (steps/s, or 1/wall time where a case has no steps).
+// its rate (steps/s, GB/s for the bandwidth, or 1/wall time where a case has no steps).
 void compare_with(const std::string& file, const std::map<std::string, nlohmann::json>& earlier) {
     const auto rate = [](const nlohmann::json& row) {
+        if (row.contains("gb_per_s")) return row["gb_per_s"].get<double>();
         const double steps = row.value("steps_per_s", 0.0);
         return steps > 0.0 ? steps : 1.0 / row.value("median_wall_s", std::numeric_limits<double>::infinity());
     };
     std::printf("\nagainst %s (ratio of rates, > 1: faster now)\n", file.c_str());
     for (const nlohmann::json& row : rows_measured()) {
-        const std::string name = row["case"].get<std::string>();
+        const std::string name = row_key(row);
         const auto old = earlier.find(name);
         if (old == earlier.end()) {
-            std::printf("%-60s  (not in the earlier file)\n", name.c_str());
+            std::printf("%-68s  (not in the earlier file)\n", name.c_str());
             continue;
         }
-        std::printf("%-60s  %6.3f  (then %s, %s)\n", name.c_str(), rate(row) / rate(old->second),
+        std::printf("%-68s  %6.3f  (then %s, %s)\n", name.c_str(), rate(row) / rate(old->second),
                     old->second.value("commit", std::string("?")).c_str(), old->second.value("machine", std::string("?")).c_str());
     }
 }
@@ -553,6 +631,7 @@ int bench_command(const BenchOptions& options) {
         std::printf("rockdem bench on %s, commit %s\n", bench_context()["machine"].get<std::string>().c_str(),
                     bench_context()["commit"].get<std::string>().c_str());
     bench_micromodels(options);
+    bench_bandwidth(options);
     bench_assemblies(options);
     bench_implicit(options);
     bench_implicit_presets(options);

@@ -6,22 +6,6 @@ namespace {
 
 std::int32_t lowest(std::int32_t a, std::int32_t b) { return a < 0 ? b : b < 0 ? a : (a < b ? a : b); }
 
-}  // namespace
-
-std::uint32_t StepReport::count(const ContactOutcome& u, std::int32_t contact) {
-    const std::uint32_t e = u.events;
-    yielded += (e & (event_yield_tension | event_yield_compression | event_yield_shear)) != 0;
-    softened += (e & (event_softened_tension | event_softened_compression | event_softened_shear)) != 0;
-    broken_tension += (e & event_broken_tension) != 0;
-    broken_shear += (e & event_broken_shear) != 0;
-    reclosed += (e & event_reclosed) != 0;
-    unstable += u.unstable;
-    if (e & (event_broken_tension | event_broken_shear)) first_broken_contact = lowest(first_broken_contact, contact);
-    return e;
-}
-
-namespace {
-
 void add_counts(StepReport& to, const StepReport& o) {
     to.yielded += o.yielded;
     to.softened += o.softened;

@@ -23,16 +23,6 @@ double compression_yield(const ContactParams& p, double alpha_c) {
     return std::max(0.0, p.compression_strength + plastic_function(p.compression, alpha_c));
 }
 
-double shear_pressure(const ContactParams& p, double normal_stress) {
-    switch (p.shear_pressure) {
-        case ShearPressure::signed_stress: return -normal_stress;
-        case ShearPressure::compression_only: return std::max(0.0, -normal_stress);
-        case ShearPressure::paper_sign: return normal_stress;
-        case ShearPressure::magnitude: return std::abs(normal_stress);
-    }
-    return -normal_stress;
-}
-
 // One-sided at the kinks of σ_n = 0: a contact at exactly zero normal stress is taken as tensile.
 double shear_pressure_slope(const ContactParams& p, double normal_stress) {
     switch (p.shear_pressure) {
@@ -44,15 +34,9 @@ double shear_pressure_slope(const ContactParams& p, double normal_stress) {
     return -1.0;
 }
 
-double shear_limit(const ContactParams& p, double normal_stress) {
-    return p.friction * (p.cohesion + shear_pressure(p, normal_stress));
-}
-
 double shear_yield(const ContactParams& p, double alpha_s, double normal_stress) {
     return std::max(0.0, shear_limit(p, normal_stress) + plastic_function(p.shear, alpha_s));
 }
-
-bool is_bonded(ContactMode mode) { return mode == ContactMode::bonded; }
 
 namespace {
 

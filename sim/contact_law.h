@@ -8,6 +8,8 @@
 // the stresses, the algorithmic tangent and the state events of the step.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -52,11 +54,22 @@ struct ContactParams {
 // Yield strengths (model.md §3), floored at zero.
 double tension_yield(const ContactParams& p, double alpha_t);
 double compression_yield(const ContactParams& p, double alpha_c);
-// The shear limit's pressure p(σ_n) and its slope dp/dσ_n, for the reading in `p`.
-double shear_pressure(const ContactParams& p, double normal_stress);
+// The shear limit's pressure p(σ_n) and its slope dp/dσ_n, for the reading in `p`. Inline,
+// as shear_limit and is_bonded are: every contact update calls them.
+inline double shear_pressure(const ContactParams& p, double normal_stress) {
+    switch (p.shear_pressure) {
+        case ShearPressure::signed_stress: return -normal_stress;
+        case ShearPressure::compression_only: return std::max(0.0, -normal_stress);
+        case ShearPressure::paper_sign: return normal_stress;
+        case ShearPressure::magnitude: return std::abs(normal_stress);
+    }
+    return -normal_stress;
+}
 double shear_pressure_slope(const ContactParams& p, double normal_stress);
 // ñ(p(σ_n)), not floored, and Y_S; both take the normal stress σ_n (Pa, tension positive).
-double shear_limit(const ContactParams& p, double normal_stress);
+inline double shear_limit(const ContactParams& p, double normal_stress) {
+    return p.friction * (p.cohesion + shear_pressure(p, normal_stress));
+}
 double shear_yield(const ContactParams& p, double alpha_s, double normal_stress);
 
 enum class ContactMode : std::uint8_t {
@@ -66,7 +79,7 @@ enum class ContactMode : std::uint8_t {
     frictional,       // created touching, never bonded; unilateral frictional
 };
 
-bool is_bonded(ContactMode mode);
+inline bool is_bonded(ContactMode mode) { return mode == ContactMode::bonded; }
 
 // Events of one update, as bit flags.
 enum ContactEvent : std::uint32_t {

@@ -2,6 +2,7 @@
 
 #include "gl.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -99,6 +100,21 @@ unsigned link(const char* vertex, const char* fragment) {
     return program;
 }
 
+// Instanced quads in draws of at most `batch` instances, each flushed, in order (the same
+// pixels as one draw): llvmpipe bins every primitive of a frame until it is flushed, 820 bytes
+// per disk (66 MB in one frame of 80,000 disks, heaptrack). Flushed per batch this is capped
+// near 54 MB whatever the number of disks, at a cost per flush: batches of 16,384 cut the
+// 80,000-disk run's peak by 39 MB but slowed a 100,000-disk frame from 104-109 to 129-140 ms.
+template <typename PointAt>
+void draw_in_batches(std::size_t instances, PointAt point_at) {
+    constexpr std::size_t batch = 65536;
+    for (std::size_t first = 0; first < instances; first += batch) {
+        point_at(first);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(std::min(batch, instances - first)));
+        glFlush();
+    }
+}
+
 }  // namespace
 
 PrimitiveRenderer::PrimitiveRenderer() {
@@ -142,13 +158,15 @@ void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::
         glBindBuffer(GL_ARRAY_BUFFER, disk_buffer_);
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(disks.size() * sizeof(DiskInstance)), disks.data(), GL_STREAM_DRAW);
         glEnableVertexAttribArray(1);
-        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(DiskInstance), nullptr);
         glVertexAttribDivisor(1, 1);
         glEnableVertexAttribArray(2);
-        glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(DiskInstance),
-                              reinterpret_cast<void*>(offsetof(DiskInstance, color)));
         glVertexAttribDivisor(2, 1);
-        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(disks.size()));
+        draw_in_batches(disks.size(), [](std::size_t first) {
+            const std::size_t at = first * sizeof(DiskInstance);
+            glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(DiskInstance), reinterpret_cast<void*>(at));
+            glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(DiskInstance),
+                                  reinterpret_cast<void*>(at + offsetof(DiskInstance, color)));
+        });
         glDisableVertexAttribArray(1);
         glDisableVertexAttribArray(2);
     }
@@ -157,18 +175,18 @@ void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::
         glUniform2f(glGetUniformLocation(segment_program_, "viewport"), float(width), float(height));
         glBindBuffer(GL_ARRAY_BUFFER, segment_buffer_);
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(segments.size() * sizeof(SegmentInstance)), segments.data(), GL_STREAM_DRAW);
-        glEnableVertexAttribArray(1);
-        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance), nullptr);
-        glVertexAttribDivisor(1, 1);
-        glEnableVertexAttribArray(2);
-        glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance),
-                              reinterpret_cast<void*>(offsetof(SegmentInstance, width)));
-        glVertexAttribDivisor(2, 1);
-        glEnableVertexAttribArray(3);
-        glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(SegmentInstance),
-                              reinterpret_cast<void*>(offsetof(SegmentInstance, color)));
-        glVertexAttribDivisor(3, 1);
-        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(segments.size()));
+        for (GLuint attribute = 1; attribute <= 3; ++attribute) {
+            glEnableVertexAttribArray(attribute);
+            glVertexAttribDivisor(attribute, 1);
+        }
+        draw_in_batches(segments.size(), [](std::size_t first) {
+            const std::size_t at = first * sizeof(SegmentInstance);
+            glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance), reinterpret_cast<void*>(at));
+            glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance),
+                                  reinterpret_cast<void*>(at + offsetof(SegmentInstance, width)));
+            glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(SegmentInstance),
+                                  reinterpret_cast<void*>(at + offsetof(SegmentInstance, color)));
+        });
         glDisableVertexAttribArray(1);
         glDisableVertexAttribArray(2);
         glDisableVertexAttribArray(3);

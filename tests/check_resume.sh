@@ -39,8 +39,8 @@ cp "$out/saved.rdck" "$out/bad/checkpoint.rdck"
 printf 'X' | dd of="$out/bad/checkpoint.rdck" bs=1 seek=3000 conv=notrunc status=none
 refuse "corrupted"
 cp "$out/saved.rdck" "$out/bad/checkpoint.rdck"
-printf '\x07' | dd of="$out/bad/checkpoint.rdck" bs=1 seek=8 conv=notrunc status=none
-refuse "format version 7, this rockdem reads version [0-9]"
+printf '\x63' | dd of="$out/bad/checkpoint.rdck" bs=1 seek=8 conv=notrunc status=none
+refuse "format version 99, this rockdem reads version [0-9]"
 cp "$out/saved.rdck" "$out/bad/checkpoint.rdck"
 sed 's/"rows": [0-9]*/"rows": 4/' "$out/part/preset.json" > "$out/bad/preset.json"
 refuse "written by a run of another preset"

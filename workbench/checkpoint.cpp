@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* magic = "RDMCKPT";
-constexpr std::uint32_t format_version = 6;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks; 6: the implicit path's failed tries
+constexpr std::uint32_t format_version = 7;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks; 6: the implicit path's failed tries; 7: no initial key state (written at the start)
 
 }  // namespace
 

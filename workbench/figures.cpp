@@ -182,6 +182,13 @@ void FrameRecorder::write_vtk(const std::string& name, const sim::Assembly& asse
     write_file_atomically(folder_ / "vtk" / name, vtk_polydata(assembly, row, broken));
 }
 
+render::Image FrameRecorder::write_key(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) {
+    render::Image image = frame(assembly, row);
+    write_png(folder_ / (name + ".png"), image);
+    if (scenario_.output.vtk) write_vtk(name + ".vtp", assembly, row);
+    return image;
+}
+
 void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assembly) {
     rows_.push_back(row);
     if (scenario_.output.vtk) {
@@ -191,7 +198,9 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
                                            assembly.contacts.state[k].mode == sim::ContactMode::broken_shear))
                 broken_by_step_[k] = row.step;
     }
-    if (!initial_) initial_ = std::make_unique<sim::Assembly>(assembly);
+    // The start's key frame shows no curve yet: written now, it needs no copy of the
+    // assembly held to the end (460 bytes per disk).
+    if (rows_.size() == 1) write_key("key_initial", assembly, row);
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
         // Before the peak every row is a new one: copying into the same vectors reuses their
         // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
@@ -215,11 +224,8 @@ std::string FrameRecorder::save() const {
     rows.rows = rows_;
     rows.peak = peak_row_;
     sim::write(out, rows);
-    out.put(std::uint8_t(initial_ != nullptr));
-    if (initial_) {
-        sim::write(out, *initial_);
-        sim::write(out, *peak_);
-    }
+    out.put(std::uint8_t(peak_ != nullptr));
+    if (peak_) sim::write(out, *peak_);
     out.put(std::int32_t(written_));
     out.put(std::string_view(gif_->animation.bytes_so_far()));
     out.put(std::uint64_t(broken_by_step_.size()));
@@ -234,9 +240,7 @@ void FrameRecorder::restore(const std::string& saved) {
     rows_ = rows.rows;
     peak_row_ = rows.peak;
     if (in.get<std::uint8_t>()) {
-        initial_ = std::make_unique<sim::Assembly>();
         peak_ = std::make_unique<sim::Assembly>();
-        sim::read(in, *initial_);
         sim::read(in, *peak_);
     }
     written_ = in.get<std::int32_t>();
@@ -249,18 +253,13 @@ void FrameRecorder::restore(const std::string& saved) {
 
 void FrameRecorder::finish(const sim::Assembly& final_state) {
     const sim::MacroRow last = rows_.empty() ? sim::MacroRow{} : rows_.back();
-    write_png(folder_ / "key_initial.png", frame(*initial_, rows_.front()));
-    write_png(folder_ / "key_peak.png", frame(*peak_, peak_row_));
-    const render::Image final_image = frame(final_state, last);
-    write_png(folder_ / "key_final.png", final_image);
+    write_key("key_peak", *peak_, peak_row_);
+    const render::Image final_image = write_key("key_final", final_state, last);
     if (written_ > 0) {
         gif_->animation.add(final_image);
         write_file_atomically(folder_ / "animation.gif", gif_->animation.finish());
     }
     if (!scenario_.output.vtk) return;
-    write_vtk("key_initial.vtp", *initial_, rows_.front());
-    write_vtk("key_peak.vtp", *peak_, peak_row_);
-    write_vtk("key_final.vtp", final_state, last);
     // The time series: the frames as record() wrote them, then the final state.
     std::vector<VtkCollectionEntry> series;
     const long long every = frame_every();

@@ -26,8 +26,9 @@ public:
 
     // Called with every recorded row: renders when the row's step is a multiple of `every`.
     void record(const sim::MacroRow& row, const sim::Assembly& assembly);
-    // Writes key_initial.png, key_peak.png, key_final.png and animation.gif (with output.vtk
-    // also vtk/key_*.vtp and vtk/run.pvd: every frame and the final state).
+    // Writes key_peak.png, key_final.png and animation.gif (with output.vtk also
+    // vtk/key_*.vtp and vtk/run.pvd: every frame and the final state); key_initial.png (and
+    // .vtp) were written with the first row.
     void finish(const sim::Assembly& final_state);
     // What it holds so far (rows, key states, frame count, the animation), for a checkpoint.
     std::string save() const;
@@ -37,12 +38,14 @@ private:
     render::Image frame(const sim::Assembly& assembly, const sim::MacroRow& row);
     long long frame_every() const;  // steps between frames (≤ 0: none)
     void write_vtk(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) const;
+    // NAME.png and, with output.vtk, vtk/NAME.vtp of a key state; returns the picture.
+    render::Image write_key(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row);
 
     const Scenario& scenario_;
     std::filesystem::path folder_;
     std::unique_ptr<render::Canvas> canvas_;
     std::vector<sim::MacroRow> rows_;
-    std::unique_ptr<sim::Assembly> initial_, peak_;
+    std::unique_ptr<sim::Assembly> peak_;
     sim::MacroRow peak_row_;
     int written_ = 0;
     std::vector<std::int64_t> broken_by_step_;  // per contact: the first recorded step that saw it broken (−1: not yet)

@@ -522,6 +522,32 @@ void bench_reproduction(const BenchOptions& options) {
     }
 }
 
+// `rockdem run` of the Kimachi lattice at 707 x 1414 (999,698 disks) for three steps, as a user
+// runs it (frames, key frames, report; the post-peak branches left out: an implicit solve of
+// that size is the growth case's business), in a child process: its peak memory per disk
+// (issue 18: at most 1 kB) and its wall time. Only with --case naming it.
+void bench_million_disk_run(const BenchOptions& options) {
+    if (!named_only(options, "707x1414")) return;
+    const std::string name = "rockdem run of the 707x1414 lattice (999,698 disks), 3 steps";
+    if (!wanted(options, name)) return;
+    const fs::path folder = fs::temp_directory_path() / "rockdem-bench-million";
+    const std::string command = fs::read_symlink("/proc/self/exe").string() + " run " + options.dir +
+                                "/kimachi-sandstone-regular-traction.json --set specimen.columns=707 --set specimen.rows=1414"
+                                " --set test.max_steps=3 --set output.post_peak_branches=false --force --quiet --out " +
+                                folder.string() + " >/dev/null";
+    const auto start = std::chrono::steady_clock::now();
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("bench: " + command + " failed");
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rusage children{};
+    getrusage(RUSAGE_CHILDREN, &children);  // the largest child so far: this run (it precedes the MPI cases)
+    const double disks = 707.0 * 1414.0, peak_mb = double(children.ru_maxrss) / 1024.0;
+    print_bench(options, {{"case", name}, {"disks", std::int64_t(disks)}, {"contacts", 0}, {"threads", 1}, {"steps", 3},
+                          {"median_wall_s", t}, {"end_to_end_s", t}, {"steps_per_s", 0.0}, {"contact_updates_per_s", 0.0},
+                          {"peak_rss_mb", peak_mb}, {"bytes_per_disk", peak_mb * 1024.0 * 1024.0 / disks}});
+    if (!options.json) std::printf("%44s %.0f bytes per disk at its peak\n", "", peak_mb * 1024.0 * 1024.0 / disks);
+    fs::remove_all(folder);
+}
+
 // A 12-member sweep of the 1,250-disk Kimachi preset under mpirun on 1 and 2 ranks, end to
 // end (launch, runs, rank 0 writing every member's files), one thread per run; the 2-rank row
 // gives the speed-up and rank 0's account of the job (mpi_cluster.h). Beside them the split a
@@ -639,6 +665,7 @@ int bench_command(const BenchOptions& options) {
     bench_rendering(options);
     bench_vtk(options);
     bench_reproduction(options);
+    bench_million_disk_run(options);
     bench_mpi_sweep(options);
     if (!options.compare.empty() && !options.list) compare_with(options.compare, earlier);
     return 0;

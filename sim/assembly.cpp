@@ -231,6 +231,69 @@ AssemblyState state_of(const Assembly& a) {
     return s;
 }
 
+void ViewState::capture(const Assembly& a) {
+    const Disks& d = a.disks;
+    x = d.x;
+    y = d.y;
+    theta = d.theta;
+    vx = d.vx;
+    vy = d.vy;
+    omega = d.omega;
+    contacts = a.contacts.state;
+    contact_fx = a.contacts.fx;
+    contact_fy = a.contacts.fy;
+    wall_y.clear();
+    for (const Wall& w : a.walls) wall_y.push_back(w.y);
+    wall_contacts = a.wall_contacts;
+}
+
+namespace {
+
+// `f(live, set_aside)` on each per-contact list a view state does not hold.
+template <class F>
+void for_each_list_not_viewed(Contacts& live, Contacts& set_aside, F f) {
+    f(live.i, set_aside.i);
+    f(live.j, set_aside.j);
+    f(live.length, set_aside.length);
+    f(live.rest_distance, set_aside.rest_distance);
+    f(live.moment_i, set_aside.moment_i);
+    f(live.moment_j, set_aside.moment_j);
+}
+
+}  // namespace
+
+ViewShown::ViewShown(Assembly& a, ViewState& view) : a_(a), view_(view) {
+    if (view.x.size() != a.disks.size() || view.wall_y.size() != a.walls.size() || view.contacts.size() > a.contacts.size())
+        throw std::invalid_argument("a view state of another specimen");
+    const auto made = std::ptrdiff_t(view.contacts.size());
+    for_each_list_not_viewed(a.contacts, later_, [made](auto& live, auto& later) {
+        later.assign(live.begin() + made, live.end());
+        live.resize(std::size_t(made));
+    });
+    swap_in();
+}
+
+ViewShown::~ViewShown() {
+    swap_in();
+    for_each_list_not_viewed(a_.contacts, later_, [](auto& live, const auto& later) { live.insert(live.end(), later.begin(), later.end()); });
+}
+
+// Its own inverse: the view's vectors and the assembly's trade places.
+void ViewShown::swap_in() {
+    Disks& d = a_.disks;
+    d.x.swap(view_.x);
+    d.y.swap(view_.y);
+    d.theta.swap(view_.theta);
+    d.vx.swap(view_.vx);
+    d.vy.swap(view_.vy);
+    d.omega.swap(view_.omega);
+    a_.contacts.state.swap(view_.contacts);
+    a_.contacts.fx.swap(view_.contact_fx);
+    a_.contacts.fy.swap(view_.contact_fy);
+    for (std::size_t k = 0; k < a_.walls.size(); ++k) std::swap(a_.walls[k].y, view_.wall_y[k]);
+    std::swap(a_.wall_contacts, view_.wall_contacts);
+}
+
 void restore(Assembly& a, const AssemblyState& s) {
     Disks& d = a.disks;
     for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.moment})

@@ -98,6 +98,37 @@ struct AssemblyState {
 };
 
 AssemblyState state_of(const Assembly& a);
+
+// A past state as pictures and VTK files show it, kept beside a running assembly: the disks'
+// motion, each contact's law state and force. The model and the contacts' topology are the
+// running assembly's (contacts are only ever added, so a past state's are a prefix of the
+// list), which makes it a third of a copy of the assembly (a key frame's state at 1,000,000
+// disks: 310 MB against 455).
+struct ViewState {
+    std::vector<double> x, y, theta, vx, vy, omega;
+    std::vector<ContactState> contacts;
+    std::vector<double> contact_fx, contact_fy;
+    std::vector<double> wall_y;
+    WallContacts wall_contacts;
+
+    void capture(const Assembly& a);  // into the vectors already there (no fresh pages)
+};
+
+// Shows `view` in `a` while it lives: the disks' motion and the contacts' states and forces
+// swapped in, the contacts made after it set aside; the destructor puts `a` back bit for bit.
+class ViewShown {
+public:
+    ViewShown(Assembly& a, ViewState& view);
+    ~ViewShown();
+    ViewShown(const ViewShown&) = delete;
+    ViewShown& operator=(const ViewShown&) = delete;
+
+private:
+    void swap_in();
+    Assembly& a_;
+    ViewState& view_;
+    Contacts later_;  // the contacts made after the view, set aside
+};
 // Puts `state` into `a`; refuses (std::invalid_argument) a state of another number of disks or platens.
 void restore(Assembly& a, const AssemblyState& state);
 // FNV-1a of the model's fields: equal for the specimen a state was taken from and the same

@@ -130,7 +130,10 @@ double ExplicitSolver::critical_time_step() const {
     return 2.0 / std::sqrt(1.1 * lambda);
 }
 
+// Without viscous damping there are no dashpots to store: 16 bytes per contact, 32 MB at a
+// million disks.
 void ExplicitSolver::set_dashpots(std::size_t from) {
+    if (settings_.viscous_damping == 0.0) return;
     const Contacts& c = a_.contacts;
     normal_dashpot_.resize(c.size());
     tangential_dashpot_.resize(c.size());
@@ -162,6 +165,7 @@ void ExplicitSolver::contact_forces(StepReport& report) {
     Contacts& c = a_.contacts;
     const double dt = dt_, thickness = a_.thickness;
     const std::int64_t count = std::int64_t(c.size());
+    const bool dashpots = !normal_dashpot_.empty();
     StepReport events;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(merge : events)
     for (std::int64_t k = 0; k < count; ++k) {
@@ -177,7 +181,7 @@ void ExplicitSolver::contact_forces(StepReport& report) {
         const double area = length * thickness;  // w t
         double fn = state.normal_stress * area;  // positive pulls the disks together
         double ft = state.tangential_stress * area;
-        if (is_bonded(state.mode) || state.in_touch) {
+        if (dashpots && (is_bonded(state.mode) || state.in_touch)) {
             fn += normal_dashpot_[k] * rate.normal;
             ft += tangential_dashpot_[k] * rate.slip;
         }
@@ -241,10 +245,11 @@ void ExplicitSolver::detect_new_contacts(StepReport& report) {
 double ExplicitSolver::streamed_bytes_per_step() const {
     const double contacts = double(a_.contacts.size()), disks = double(a_.disks.size());
     constexpr double d = sizeof(double);
-    // Per contact. The loop: i, j, ℓ, d0 and both dashpots read, the state read and written,
-    // fx, fy and both moments written. The gather: each contact twice in the CSR lists
-    // (index and side), its four force components read.
-    const double per_contact = 2.0 * sizeof(std::int32_t) + 4.0 * d + 2.0 * sizeof(ContactState) + 4.0 * d +
+    // Per contact. The loop: i, j, ℓ, d0 (and both dashpots, where there is viscous damping)
+    // read, the state read and written, fx, fy and both moments written. The gather: each
+    // contact twice in the CSR lists (index and side), its four force components read.
+    const double dashpots = normal_dashpot_.empty() ? 0.0 : 2.0 * d;
+    const double per_contact = 2.0 * sizeof(std::int32_t) + 2.0 * d + dashpots + 2.0 * sizeof(ContactState) + 4.0 * d +
                                2.0 * (sizeof(std::int32_t) + sizeof(std::int8_t)) + 4.0 * d;
     // Per disk. The loop reads x, y, θ, vx, vy, ω and R (each disk's neighbours are near in
     // memory, so once per step); the gather reads the CSR offset and writes fx, fy, M; the

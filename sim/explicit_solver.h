@@ -92,7 +92,7 @@ private:
     std::vector<double> inverse_mass_, inverse_inertia_;   // with density scaling
     std::vector<double> reference_height_;                  // (y0 − y0_bottom grip)/H, or 0 without grips
     double top_velocity_ = 0.0, bottom_velocity_ = 0.0;     // the grips' velocities of the last step
-    std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m
+    std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m (none without viscous damping)
     ContactSearch search_;
     double moved_since_search_ = 0.0;  // m, the largest displacement since the last search
     ContactParams wall_params_;        // the law with the platens' friction

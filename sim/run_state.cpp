@@ -71,6 +71,13 @@ void assembly_fields(Stream& s, A& a) {
     s(a.thickness);
 }
 
+template <class Stream, class V>
+void view_fields(Stream& s, V& v) {
+    auto& w = v.wall_contacts;
+    s(v.x, v.y, v.theta, v.vx, v.vy, v.omega, v.contacts, v.contact_fx, v.contact_fy, v.wall_y);
+    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment);
+}
+
 template <class Stream, class W>
 void walls_fields(Stream& s, W& walls) {
     std::uint64_t n = walls.size();
@@ -131,6 +138,16 @@ void read(ByteReader& in, Assembly& a) {
     In s{in};
     assembly_fields(s, a);
     walls_fields(s, a.walls);
+}
+
+void write(ByteWriter& out, const ViewState& v) {
+    Out s{out};
+    view_fields(s, v);
+}
+
+void read(ByteReader& in, ViewState& v) {
+    In s{in};
+    view_fields(s, v);
 }
 
 void write(ByteWriter& out, const UniaxialResult& r) {

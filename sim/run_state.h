@@ -9,6 +9,8 @@ namespace rockdem::sim {
 
 void write(ByteWriter& out, const Assembly& a);
 void read(ByteReader& in, Assembly& a);
+void write(ByteWriter& out, const ViewState& v);
+void read(ByteReader& in, ViewState& v);
 void write(ByteWriter& out, const UniaxialResult& r);
 void read(ByteReader& in, UniaxialResult& r);
 void write(ByteWriter& out, const RunState& s);

@@ -126,6 +126,53 @@ TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on wit
     CHECK(state_bytes(test.checkpoint()) != bytes);
 }
 
+TEST_CASE("a view state shown in the running assembly: its disks and contacts there – and the assembly back to the bit after") {
+    Bonded b = small_packing(4, 8);
+    UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
+    for (int k = 0; k < 40; ++k) test.step();
+    ViewState view;
+    view.capture(b.assembly);
+    const std::string at_view = [&] { ByteWriter out; write(out, b.assembly); return out.bytes(); }();
+    const std::size_t contacts_then = b.assembly.contacts.size();
+    for (int k = 0; k < 40; ++k) test.step();
+    // A contact made after the view (the list only grows): the view shows the list as it was.
+    b.assembly.contacts.add(b.assembly.disks, 0, std::int32_t(b.assembly.disks.size()) - 1, ContactMode::frictional);
+    const auto bytes_of = [&] { ByteWriter out; write(out, b.assembly); return out.bytes(); };
+    const std::string now = bytes_of();
+    REQUIRE(now != at_view);
+    {
+        const ViewShown shown(b.assembly, view);
+        CHECK(b.assembly.contacts.size() == contacts_then);
+        CHECK(bytes_of().size() < now.size());
+        // As captured, but for the disk resultants and moments (the view keeps neither: no
+        // picture or VTK file reads them) and the model, which it shares.
+        const Assembly& a = b.assembly;
+        ByteReader in(at_view);
+        Assembly then;
+        read(in, then);
+        CHECK(a.disks.x == then.disks.x);
+        CHECK(a.disks.omega == then.disks.omega);
+        CHECK(a.contacts.fy == then.contacts.fy);
+        CHECK(a.contacts.i == then.contacts.i);
+        bool states_equal = a.contacts.state.size() == then.contacts.state.size();
+        for (std::size_t k = 0; states_equal && k < a.contacts.size(); ++k)
+            states_equal = a.contacts.state[k].normal_strain == then.contacts.state[k].normal_strain &&
+                           a.contacts.state[k].tangential_stress == then.contacts.state[k].tangential_stress;
+        CHECK(states_equal);
+    }
+    CHECK(bytes_of() == now);
+    // Its bytes (a checkpoint holds the peak's view) read back to the same view.
+    ByteWriter out;
+    write(out, view);
+    ViewState again;
+    ByteReader in(out.bytes());
+    read(in, again);
+    CHECK(in.done());
+    ByteWriter out_again;
+    write(out_again, again);
+    CHECK(out_again.bytes() == out.bytes());
+}
+
 TEST_CASE("a state carries no model: it is refused by another specimen – and its bytes hold no radius") {
     Bonded b = small_packing(4, 8);
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);

@@ -204,8 +204,8 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
         // Before the peak every row is a new one: copying into the same vectors reuses their
         // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
-        if (peak_) *peak_ = assembly;
-        else peak_ = std::make_unique<sim::Assembly>(assembly);
+        if (!peak_) peak_ = std::make_unique<sim::ViewState>();
+        peak_->capture(assembly);
         peak_row_ = row;
     }
     const long long every = frame_every();
@@ -240,7 +240,7 @@ void FrameRecorder::restore(const std::string& saved) {
     rows_ = rows.rows;
     peak_row_ = rows.peak;
     if (in.get<std::uint8_t>()) {
-        peak_ = std::make_unique<sim::Assembly>();
+        peak_ = std::make_unique<sim::ViewState>();
         sim::read(in, *peak_);
     }
     written_ = in.get<std::int32_t>();
@@ -251,9 +251,12 @@ void FrameRecorder::restore(const std::string& saved) {
     for (std::int64_t& step : broken_by_step_) step = in.get<std::int64_t>();
 }
 
-void FrameRecorder::finish(const sim::Assembly& final_state) {
+void FrameRecorder::finish(sim::Assembly& final_state) {
     const sim::MacroRow last = rows_.empty() ? sim::MacroRow{} : rows_.back();
-    write_key("key_peak", *peak_, peak_row_);
+    {
+        const sim::ViewShown peak(final_state, *peak_);
+        write_key("key_peak", final_state, peak_row_);
+    }
     const render::Image final_image = write_key("key_final", final_state, last);
     if (written_ > 0) {
         gif_->animation.add(final_image);

@@ -28,8 +28,9 @@ public:
     void record(const sim::MacroRow& row, const sim::Assembly& assembly);
     // Writes key_peak.png, key_final.png and animation.gif (with output.vtk also
     // vtk/key_*.vtp and vtk/run.pvd: every frame and the final state); key_initial.png (and
-    // .vtp) were written with the first row.
-    void finish(const sim::Assembly& final_state);
+    // .vtp) were written with the first row. The peak's key frame is drawn from `final_state`
+    // with the peak's state shown in it, and `final_state` is as it was on return.
+    void finish(sim::Assembly& final_state);
     // What it holds so far (rows, key states, frame count, the animation), for a checkpoint.
     std::string save() const;
     void restore(const std::string& saved);
@@ -45,7 +46,7 @@ private:
     std::filesystem::path folder_;
     std::unique_ptr<render::Canvas> canvas_;
     std::vector<sim::MacroRow> rows_;
-    std::unique_ptr<sim::Assembly> peak_;
+    std::unique_ptr<sim::ViewState> peak_;  // the peak row's state (the model is the run's)
     sim::MacroRow peak_row_;
     int written_ = 0;
     std::vector<std::int64_t> broken_by_step_;  // per contact: the first recorded step that saw it broken (−1: not yet)

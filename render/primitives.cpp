@@ -100,17 +100,22 @@ unsigned link(const char* vertex, const char* fragment) {
     return program;
 }
 
-// Instanced quads in draws of at most `batch` instances, each flushed, in order (the same
-// pixels as one draw): llvmpipe bins every primitive of a frame until it is flushed, 820 bytes
-// per disk (66 MB in one frame of 80,000 disks, heaptrack). Flushed per batch this is capped
-// near 54 MB whatever the number of disks, at a cost per flush: batches of 16,384 cut the
-// 80,000-disk run's peak by 39 MB but slowed a 100,000-disk frame from 104-109 to 129-140 ms.
-template <typename PointAt>
-void draw_in_batches(std::size_t instances, PointAt point_at) {
+// Instanced quads in draws of at most `batch` instances, each uploaded alone and flushed, in
+// order (the same pixels as one draw): llvmpipe bins every primitive of a frame until it is
+// flushed, 820 bytes per disk (66 MB in one frame of 80,000 disks, heaptrack), and holds a copy
+// of each buffer's data. Flushed per batch this is capped near 54 MB whatever the number of
+// disks, at a cost per flush: batches of 16,384 cut the 80,000-disk run's peak by 39 MB but
+// slowed a 100,000-disk frame from 104-109 to 129-140 ms. `point` sets the instance attributes
+// to the bound buffer's start.
+template <typename Instance, typename Point>
+void draw_in_batches(unsigned buffer, const std::vector<Instance>& instances, Point point) {
     constexpr std::size_t batch = 65536;
-    for (std::size_t first = 0; first < instances; first += batch) {
-        point_at(first);
-        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(std::min(batch, instances - first)));
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    point();
+    for (std::size_t first = 0; first < instances.size(); first += batch) {
+        const std::size_t count = std::min(batch, instances.size() - first);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(count * sizeof(Instance)), instances.data() + first, GL_STREAM_DRAW);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(count));
         glFlush();
     }
 }
@@ -155,17 +160,14 @@ void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::
     if (!disks.empty()) {
         glUseProgram(disk_program_);
         glUniform2f(glGetUniformLocation(disk_program_, "viewport"), float(width), float(height));
-        glBindBuffer(GL_ARRAY_BUFFER, disk_buffer_);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(disks.size() * sizeof(DiskInstance)), disks.data(), GL_STREAM_DRAW);
         glEnableVertexAttribArray(1);
         glVertexAttribDivisor(1, 1);
         glEnableVertexAttribArray(2);
         glVertexAttribDivisor(2, 1);
-        draw_in_batches(disks.size(), [](std::size_t first) {
-            const std::size_t at = first * sizeof(DiskInstance);
-            glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(DiskInstance), reinterpret_cast<void*>(at));
+        draw_in_batches(disk_buffer_, disks, [] {
+            glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(DiskInstance), nullptr);
             glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(DiskInstance),
-                                  reinterpret_cast<void*>(at + offsetof(DiskInstance, color)));
+                                  reinterpret_cast<void*>(offsetof(DiskInstance, color)));
         });
         glDisableVertexAttribArray(1);
         glDisableVertexAttribArray(2);
@@ -173,19 +175,16 @@ void PrimitiveRenderer::draw(const std::vector<DiskInstance>& disks, const std::
     if (!segments.empty()) {
         glUseProgram(segment_program_);
         glUniform2f(glGetUniformLocation(segment_program_, "viewport"), float(width), float(height));
-        glBindBuffer(GL_ARRAY_BUFFER, segment_buffer_);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(segments.size() * sizeof(SegmentInstance)), segments.data(), GL_STREAM_DRAW);
         for (GLuint attribute = 1; attribute <= 3; ++attribute) {
             glEnableVertexAttribArray(attribute);
             glVertexAttribDivisor(attribute, 1);
         }
-        draw_in_batches(segments.size(), [](std::size_t first) {
-            const std::size_t at = first * sizeof(SegmentInstance);
-            glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance), reinterpret_cast<void*>(at));
+        draw_in_batches(segment_buffer_, segments, [] {
+            glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance), nullptr);
             glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(SegmentInstance),
-                                  reinterpret_cast<void*>(at + offsetof(SegmentInstance, width)));
+                                  reinterpret_cast<void*>(offsetof(SegmentInstance, width)));
             glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(SegmentInstance),
-                                  reinterpret_cast<void*>(at + offsetof(SegmentInstance, color)));
+                                  reinterpret_cast<void*>(offsetof(SegmentInstance, color)));
         });
         glDisableVertexAttribArray(1);
         glDisableVertexAttribArray(2);

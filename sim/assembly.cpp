@@ -231,14 +231,16 @@ AssemblyState state_of(const Assembly& a) {
     return s;
 }
 
-void ViewState::capture(const Assembly& a) {
+void ViewState::capture(const Assembly& a, bool velocities) {
     const Disks& d = a.disks;
     x = d.x;
     y = d.y;
     theta = d.theta;
-    vx = d.vx;
-    vy = d.vy;
-    omega = d.omega;
+    if (velocities) {
+        vx = d.vx;
+        vy = d.vy;
+        omega = d.omega;
+    }
     contacts = a.contacts.state;
     contact_fx = a.contacts.fx;
     contact_fy = a.contacts.fy;
@@ -284,9 +286,11 @@ void ViewShown::swap_in() {
     d.x.swap(view_.x);
     d.y.swap(view_.y);
     d.theta.swap(view_.theta);
-    d.vx.swap(view_.vx);
-    d.vy.swap(view_.vy);
-    d.omega.swap(view_.omega);
+    if (!view_.vx.empty()) {
+        d.vx.swap(view_.vx);
+        d.vy.swap(view_.vy);
+        d.omega.swap(view_.omega);
+    }
     a_.contacts.state.swap(view_.contacts);
     a_.contacts.fx.swap(view_.contact_fx);
     a_.contacts.fy.swap(view_.contact_fy);

@@ -105,13 +105,15 @@ AssemblyState state_of(const Assembly& a);
 // list), which makes it a third of a copy of the assembly (a key frame's state at 1,000,000
 // disks: 310 MB against 455).
 struct ViewState {
-    std::vector<double> x, y, theta, vx, vy, omega;
+    std::vector<double> x, y, theta, vx, vy, omega;  // the velocities only where they are wanted
     std::vector<ContactState> contacts;
     std::vector<double> contact_fx, contact_fy;
     std::vector<double> wall_y;
     WallContacts wall_contacts;
 
-    void capture(const Assembly& a);  // into the vectors already there (no fresh pages)
+    // Into the vectors already there (no fresh pages). Without `velocities` (no VTK file
+    // shows them), vx, vy and ω stay empty, and the running assembly's show in their place.
+    void capture(const Assembly& a, bool velocities);
 };
 
 // Shows `view` in `a` while it lives: the disks' motion and the contacts' states and forces

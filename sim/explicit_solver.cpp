@@ -34,7 +34,6 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
         if (d.role[k] == DiskRole::top_grip) { top += d.y0[k]; ++tops; }
         if (d.role[k] == DiskRole::bottom_grip) { bottom += d.y0[k]; ++bottoms; }
     }
-    reference_height_.assign(n, 0.0);
     if (a_.walls.size() == 2) {
         bottom = a_.walls[0].y0;
         top = a_.walls[1].y0;
@@ -42,8 +41,10 @@ ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, 
         top /= double(tops);
         bottom /= double(bottoms);
     }
-    if (top > bottom)
-        for (std::size_t k = 0; k < n; ++k) reference_height_[k] = (d.y0[k] - bottom) / (top - bottom);
+    if (top > bottom) {
+        reference_bottom_ = bottom;
+        reference_span_ = top - bottom;
+    }
 
     if (resumed) {
         dt_ = resumed->time_step;
@@ -205,7 +206,7 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     for (std::int64_t k = 0; k < n; ++k) {
         // Cundall's local damping: each force component reduced by a |F| against the motion
         // relative to the grips' affine field.
-        const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height_[k];
+        const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height(k);
         const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
         const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
         const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
@@ -253,7 +254,7 @@ double ExplicitSolver::streamed_bytes_per_step() const {
                                2.0 * (sizeof(std::int32_t) + sizeof(std::int8_t)) + 4.0 * d;
     // Per disk. The loop reads x, y, θ, vx, vy, ω and R (each disk's neighbours are near in
     // memory, so once per step); the gather reads the CSR offset and writes fx, fy, M; the
-    // integration reads those three, 1/m, 1/I, the reference height, the role and the searched
+    // integration reads those three, 1/m, 1/I, y0 (the reference height), the role and the searched
     // x, y, and reads and writes x, y, θ, vx, vy, ω.
     const double per_disk = 7.0 * d + sizeof(std::int32_t) + 3.0 * d + 3.0 * d + 3.0 * d + sizeof(DiskRole) + 2.0 * d + 12.0 * d;
     return contacts * per_contact + disks * per_disk;
@@ -263,7 +264,7 @@ double ExplicitSolver::kinetic_energy() const {
     const Disks& d = a_.disks;
     double e = 0.0;
     for (std::size_t k = 0; k < d.size(); ++k) {
-        const double vy = d.vy[k] - (bottom_velocity_ + (top_velocity_ - bottom_velocity_) * reference_height_[k]);
+        const double vy = d.vy[k] - (bottom_velocity_ + (top_velocity_ - bottom_velocity_) * reference_height(k));
         e += 0.5 * (d.vx[k] * d.vx[k] + vy * vy) / inverse_mass_[k] + 0.5 * d.omega[k] * d.omega[k] / inverse_inertia_[k];
     }
     return e;

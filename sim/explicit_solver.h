@@ -90,7 +90,12 @@ private:
     Adjacency adjacency_;
     double dt_ = 0.0;
     std::vector<double> inverse_mass_, inverse_inertia_;   // with density scaling
-    std::vector<double> reference_height_;                  // (y0 − y0_bottom grip)/H, or 0 without grips
+    // (y0 − y0 of the bottom grip)/H, or 0 without grips: computed where it is used, not
+    // stored (8 MB at a million disks).
+    double reference_height(std::size_t k) const {
+        return reference_span_ > 0.0 ? (a_.disks.y0[k] - reference_bottom_) / reference_span_ : 0.0;
+    }
+    double reference_bottom_ = 0.0, reference_span_ = 0.0;  // m
     double top_velocity_ = 0.0, bottom_velocity_ = 0.0;     // the grips' velocities of the last step
     std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m (none without viscous damping)
     ContactSearch search_;

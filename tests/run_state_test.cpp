@@ -131,7 +131,7 @@ TEST_CASE("a view state shown in the running assembly: its disks and contacts th
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 40; ++k) test.step();
     ViewState view;
-    view.capture(b.assembly);
+    view.capture(b.assembly, true);
     const std::string at_view = [&] { ByteWriter out; write(out, b.assembly); return out.bytes(); }();
     const std::size_t contacts_then = b.assembly.contacts.size();
     for (int k = 0; k < 40; ++k) test.step();

@@ -205,7 +205,7 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
         // Before the peak every row is a new one: copying into the same vectors reuses their
         // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
         if (!peak_) peak_ = std::make_unique<sim::ViewState>();
-        peak_->capture(assembly);
+        peak_->capture(assembly, scenario_.output.vtk);
         peak_row_ = row;
     }
     const long long every = frame_every();

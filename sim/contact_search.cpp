@@ -9,8 +9,12 @@ namespace rockdem::sim {
 
 namespace {
 
-std::uint64_t pair_key(std::int32_t i, std::int32_t j, std::size_t disks) {
-    return std::uint64_t(i) * std::uint64_t(disks) + std::uint64_t(j);
+bool in_contact(const Contacts& c, const Adjacency& adjacency, std::int32_t i, std::int32_t j) {
+    for (std::int32_t k = adjacency.offset[i]; k < adjacency.offset[i + 1]; ++k) {
+        const std::int32_t contact = adjacency.contact[k];
+        if ((adjacency.side[k] > 0 ? c.j[contact] : c.i[contact]) == j) return true;
+    }
+    return false;
 }
 
 }  // namespace
@@ -23,8 +27,6 @@ ContactSearch::ContactSearch(Assembly& a) {
     s_.margin = 0.1 * radius_sum / double(std::max<std::size_t>(n, 1));
     s_.x_searched = d.x;
     s_.y_searched = d.y;
-    for (std::size_t c = 0; c < a.contacts.size(); ++c) s_.pair_keys.push_back(pair_key(a.contacts.i[c], a.contacts.j[c], n));
-    std::sort(s_.pair_keys.begin(), s_.pair_keys.end());
     s_.wall_contact_of.assign(a.walls.size() * n, -1);
     for (std::size_t c = 0; c < a.wall_contacts.size(); ++c)
         s_.wall_contact_of[a.wall_contacts.wall[c] * n + a.wall_contacts.disk[c]] = std::int32_t(c);
@@ -55,7 +57,7 @@ double ContactSearch::largest_move(const Assembly& a) const {
     return moved;
 }
 
-std::int32_t ContactSearch::search(Assembly& a) {
+std::int32_t ContactSearch::search(Assembly& a, const Adjacency& adjacency) {
     Disks& d = a.disks;
     Contacts& c = a.contacts;
     const std::size_t n = d.size();
@@ -66,11 +68,9 @@ std::int32_t ContactSearch::search(Assembly& a) {
     // Each disk moves at most one margin between searches, so pairs closer than two margins
     // can touch before the next one (twice that again covers R̄ below the mean radius).
     for (const auto& [i, j] : find_bond_pairs(d, 4.0 * s_.margin / mean_radius)) {
-        if (std::binary_search(s_.pair_keys.begin(), s_.pair_keys.end(), pair_key(i, j, n))) continue;
+        if (in_contact(c, adjacency, i, j)) continue;
         c.add(d, i, j, ContactMode::frictional);
     }
-    for (std::size_t k = before; k < c.size(); ++k) s_.pair_keys.push_back(pair_key(c.i[k], c.j[k], n));
-    std::sort(s_.pair_keys.begin(), s_.pair_keys.end());
     add_wall_contacts(a);
     if (a.walls.size() == 2) s_.top_wall_searched = a.walls[1].y;
     s_.x_searched = d.x;

@@ -15,7 +15,6 @@ namespace rockdem::sim {
 struct SearchState {
     double margin = 0.0;
     std::vector<double> x_searched, y_searched;  // positions at the last search
-    std::vector<std::uint64_t> pair_keys;        // sorted i × disks + j of every contact
     std::vector<std::int32_t> wall_contact_of;   // [wall × disks + disk]: its wall contact, or −1
     double top_wall_searched = 0.0;
 };
@@ -38,7 +37,9 @@ public:
 
     // Adds the frictional contacts and disk–wall contacts that may touch before the next
     // search; returns the number of new disk–disk contacts (their indices follow the old ones).
-    std::int32_t search(Assembly& a);
+    // `adjacency` is of a's contacts as they are: a pair already in contact is found there
+    // (a sorted list of every pair took 16 MB at a million disks).
+    std::int32_t search(Assembly& a, const Adjacency& adjacency);
 
 private:
     void add_wall_contacts(Assembly& a);

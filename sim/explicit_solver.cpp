@@ -235,7 +235,7 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
 
 void ExplicitSolver::detect_new_contacts(StepReport& report) {
     const std::size_t before = a_.contacts.size();
-    report.new_contacts = search_.search(a_);
+    report.new_contacts = search_.search(a_, adjacency_);
     if (report.new_contacts > 0) {
         adjacency_.build(a_.disks.size(), a_.contacts);
         set_dashpots(before);

@@ -213,7 +213,7 @@ bool ImplicitSolver::add_contacts_in_reach(std::int32_t* new_disk_contacts) {
     Contacts& c = a_.contacts;
     WallContacts& w = a_.wall_contacts;
     const std::size_t contacts_before = c.size(), walls_before = w.size();
-    const std::int32_t added = search_.search(a_);
+    const std::int32_t added = search_.search(a_, adjacency_);
     if (new_disk_contacts) *new_disk_contacts += added;
     if (added > 0) adjacency_.build(a_.disks.size(), c);
     for (std::size_t k = contacts_before; k < c.size(); ++k) {

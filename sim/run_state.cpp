@@ -97,7 +97,7 @@ void result_fields(Stream& s, R& r) {
 
 template <class Stream, class S>
 void search_fields(Stream& s, S& search) {
-    s(search.margin, search.x_searched, search.y_searched, search.pair_keys, search.wall_contact_of, search.top_wall_searched);
+    s(search.margin, search.x_searched, search.y_searched, search.wall_contact_of, search.top_wall_searched);
 }
 
 template <class Stream, class A>

@@ -102,8 +102,8 @@ AssemblyState state_of(const Assembly& a);
 // A past state as pictures and VTK files show it, kept beside a running assembly: the disks'
 // motion, each contact's law state and force. The model and the contacts' topology are the
 // running assembly's (contacts are only ever added, so a past state's are a prefix of the
-// list), which makes it a third of a copy of the assembly (a key frame's state at 1,000,000
-// disks: 310 MB against 455).
+// list), which makes it two thirds of a copy of the assembly (a key frame's state at 999,698
+// disks: 320 MB against 455, heaptrack; 24 MB less without velocities).
 struct ViewState {
     std::vector<double> x, y, theta, vx, vy, omega;  // the velocities only where they are wanted
     std::vector<ContactState> contacts;

@@ -57,10 +57,15 @@ struct In {
     }
 };
 
+template <class Stream, class W>
+void wall_contact_lists(Stream& s, W& w) {
+    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment);
+}
+
 template <class Stream, class C, class W>
 void contact_lists(Stream& s, C& c, W& w) {
     s(c.i, c.j, c.length, c.rest_distance, c.state, c.fx, c.fy, c.moment_i, c.moment_j);
-    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment);
+    wall_contact_lists(s, w);
 }
 
 template <class Stream, class A>
@@ -73,9 +78,8 @@ void assembly_fields(Stream& s, A& a) {
 
 template <class Stream, class V>
 void view_fields(Stream& s, V& v) {
-    auto& w = v.wall_contacts;
     s(v.x, v.y, v.theta, v.vx, v.vy, v.omega, v.contacts, v.contact_fx, v.contact_fy, v.wall_y);
-    s(w.disk, w.wall, w.length, w.rest_gap, w.state, w.fx, w.fy, w.moment);
+    wall_contact_lists(s, v.wall_contacts);
 }
 
 template <class Stream, class W>

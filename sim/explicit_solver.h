@@ -55,6 +55,9 @@ public:
     ExplicitState state() const;
 
     double time_step() const { return dt_; }
+    // The step anew from the contacts there are now: contacts made since the solver was built
+    // stiffen the packing beyond what the step's margin covers where many are made at once.
+    void update_time_step() { dt_ = settings_.safety * critical_time_step(); }
 
     // One step with the grips' prescribed vertical velocities (m/s).
     StepReport step(double top_velocity, double bottom_velocity);

@@ -185,8 +185,8 @@ void ImplicitSolver::assemble_jacobian(const Control& control) {
     } else {
         t.emplace_back(lambda, lambda, 1.0);
     }
-    linear_->jacobian.resize(unknowns_, unknowns_);
-    linear_->jacobian.setFromTriplets(t.begin(), t.end());
+    linear_->current.resize(unknowns_, unknowns_);
+    linear_->current.setFromTriplets(t.begin(), t.end());
 }
 
 }  // namespace rockdem::sim

@@ -21,6 +21,11 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     // (a contact snapping back and forth between two states): the solve has failed.
     constexpr int stagnation_limit = 3;
     constexpr double stale_contraction = 0.1;
+    // GMRES on a stale factorization gets as many iterations as cost about one factorization
+    // on the hexagonal lattice (0.39 ms each against 11.6 ms), and must solve as well as the LU
+    // does for Newton: to 1e-10 of the residual.
+    constexpr int krylov_iterations = 30;
+    constexpr double krylov_tolerance = 1e-10;
     double best_merit = std::numeric_limits<double>::infinity();
     int since_best = 0;
     for (;;) {
@@ -58,7 +63,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         // factorization then carries many steps.
         bool fresh = !linear_->factored_for(unknowns_, control.opening, control.contact);
         if (!fresh) {
-            solved = linear_->lu.solve(rhs);
+            solved = linear_->solve(rhs, false);
             scale = correction_scale(solved.data());
             set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), scale);
             trial = evaluate(true, control, &events);
@@ -70,10 +75,16 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             }
         }
         if (fresh) {
+            // This iterate's Jacobian, solved by GMRES on the last factorization where that
+            // converges within krylov_iterations, else factored.
             assemble_jacobian(control);
-            ++factorizations_;
-            if (!linear_->factorize(unknowns_, control.opening, control.contact)) return out;
-            solved = linear_->lu.solve(rhs);
+            const bool krylov = linear_->factored_unknowns == unknowns_ &&
+                                linear_->krylov_solve(rhs, solved, krylov_iterations, krylov_tolerance);
+            if (!krylov) {
+                ++factorizations_;
+                if (!linear_->factorize(unknowns_, control.opening, control.contact)) return out;
+                solved = linear_->solve(rhs, true);
+            }
             const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
             scale = correction_scale(solved.data());
             set_iterate(base, correction, scale);

@@ -241,13 +241,21 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
         ExplicitSolver solver(a_, params_, dynamic);
         // The grip moves on by `grip_step` at the test's strain rate, then is held.
         const double speed = sign_ * settings_.relaxation_strain_rate * height_;
-        const std::int64_t moving = std::int64_t(std::ceil(std::abs(grip_step) / (std::abs(speed) * solver.time_step())));
-        const double velocity = moving > 0 ? grip_step / (double(moving) * solver.time_step()) : 0.0;
+        std::int64_t moving = 0;  // the step at which the grip stops
+        double velocity = 0.0, travelled = 0.0;
+        const auto plan_grip = [&] {  // the rest of the grip's travel in whole steps of the solver's
+            const double rest = grip_step - travelled;
+            const std::int64_t left = std::int64_t(std::ceil(std::abs(rest) / (std::abs(speed) * solver.time_step())));
+            moving = steps + left;
+            velocity = left > 0 ? rest / (double(left) * solver.time_step()) : 0.0;
+        };
+        plan_grip();
         // From the affine velocity field of the grip's motion, as the explicit test starts:
         // from rest, the grip would first stretch the contacts next to it alone.
         for (std::size_t k = 0; k < d.size(); ++k)
             if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
         std::vector<double> ratios;  // the unbalanced-force ratio every 1,000 steps, the last five
+        std::size_t timed_contacts = a_.contacts.size();
         while (steps < settings_.relaxation_max_steps) {
             const bool driving = steps < moving;
             if (steps == moving) {
@@ -256,10 +264,24 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
                 d.stop();
             }
             const StepReport r = solver.step(driving ? velocity : 0.0, 0.0);
-            if (driving) lambda_ += velocity * solver.time_step();
+            if (driving) {
+                lambda_ += velocity * solver.time_step();
+                travelled += velocity * solver.time_step();
+            }
             ++steps;
             step.events.then(r);
-            if (steps % 50 == 0 && steps >= moving + 200) {
+            // Contacts made during the jump (a specimen collapsing) stiffen it: 97 new ones
+            // among the Akiyoshi packing's 2,428 cut its critical step by 21 %, past the step's
+            // 10 % margin, and the jump went non-finite.
+            if (steps % 50 == 0 && a_.contacts.size() != timed_contacts) {
+                timed_contacts = a_.contacts.size();
+                solver.update_time_step();
+                if (steps < moving) plan_grip();
+            }
+            // The held specimen's balance is checked from 50 steps on: the jump ends at
+            // equilibrium, whenever that comes (a wait of 200 was a quarter of the Kimachi
+            // lattice's relaxation steps; its post-peak curve the same to 7 digits without).
+            if (steps % 50 == 0 && steps >= moving + 50) {
                 const double ratio = unbalanced_force_ratio(a_);
                 if (ratio < settings_.relaxation_tolerance) break;
                 // A specimen that does not settle (fragments sliding on after a collapse) ends

@@ -172,7 +172,7 @@ private:
     // Contact states and forces at the current positions (from the converged states); with
     // `tangent`, also each contact's local stiffness. Returns ‖r‖₂ of the free degrees of freedom.
     double evaluate(bool tangent, const Control& control, StepReport* events);
-    void assemble_jacobian(const Control& control);
+    void assemble_jacobian(const Control& control);  // into Linear::current
     double constraint(const Control& control) const;
     struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);

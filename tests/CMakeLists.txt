@@ -27,7 +27,8 @@ add_executable(rockdem_tests
   live_test.cpp
   biaxial_test.cpp
 )
-target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
+# Eigen and UMFPACK: the implicit solver's linear algebra tested on its own (sim/implicit_linear.h).
+target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options Eigen3::Eigen rockdem_umfpack)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels are the doctest suites: unit (pure checks, fast), physics (solver results against exact
 # ones and the paper; physics_slow: seconds each), snapshot (golden pictures), and cli for the
@@ -281,11 +282,16 @@ set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESS
 
 # VTK frames as VTK's own reader reads them (Debian python3-vtk9, for Debian's /usr/bin/python3).
 execute_process(COMMAND /usr/bin/python3 -c "import vtk" RESULT_VARIABLE vtk_missing OUTPUT_QUIET ERROR_QUIET)
+# Without it the program still builds (the default job needs no test package) and this test
+# fails, saying what to install.
 if(vtk_missing)
-  message(FATAL_ERROR "rockdem's tests need the Debian package 'python3-vtk9': apt-get install -y python3-vtk9")
+  set(vtk_needed "rockdem's test cli_vtk_frames needs the Debian package 'python3-vtk9': apt-get install -y python3-vtk9")
+  message(WARNING "${vtk_needed}")
+  add_test(NAME cli_vtk_frames COMMAND sh -c "echo \"${vtk_needed}\" >&2; exit 1")
+else()
+  add_test(NAME cli_vtk_frames COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:rockdem>
+           ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/vtk)
 endif()
-add_test(NAME cli_vtk_frames COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py $<TARGET_FILE:rockdem>
-         ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/vtk)
 
 # The Python module against the command line (pytest from Debian's python3-pytest).
 if(TARGET rockdem_python)

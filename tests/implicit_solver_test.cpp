@@ -3,6 +3,7 @@
 #include "workbench/assembly_run.h"
 
 #include "paper_sets.h"
+#include "sim/implicit_linear.h"
 #include "sim/implicit_solver.h"
 #include "sim/micromodel.h"
 #include "sim/uniaxial_test.h"
@@ -234,3 +235,37 @@ TEST_CASE("implicit post-peak: where several contacts soften at once the explici
 }
 
 TEST_SUITE_END();
+
+// GMRES on a stale factorization (the implicit solver's Newton where a few contacts changed
+// their tangent): on a 300-unknown banded system whose factored copy differs in 3 columns,
+// the preconditioned operator is the identity plus a rank-3 term, so GMRES must converge in
+// at most 4 iterations to the direct solution; with 2 it cannot.
+TEST_CASE("implicit linear algebra: GMRES on a stale LU converges in rank + 1 iterations to the direct solve") {
+    const int n = 300;
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int k = 0; k < n; ++k) {
+        entries.emplace_back(k, k, 4.0 + 0.01 * k);
+        if (k + 1 < n) entries.emplace_back(k, k + 1, -1.0 - 0.002 * k);
+        if (k >= 1) entries.emplace_back(k, k - 1, -0.7);
+        if (k + 17 < n) entries.emplace_back(k, k + 17, 0.3);  // not symmetric
+    }
+    Eigen::SparseMatrix<double> stale(n, n);
+    stale.setFromTriplets(entries.begin(), entries.end());
+    for (const int column : {5, 120, 277}) entries.emplace_back((column * 7) % n, column, 2.5);  // three columns changed
+    Eigen::SparseMatrix<double> current(n, n);
+    current.setFromTriplets(entries.begin(), entries.end());
+    Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu(stale);
+    REQUIRE(lu.info() == Eigen::Success);
+    Eigen::VectorXd b(n);
+    for (int k = 0; k < n; ++k) b(k) = std::sin(0.1 * k) + 0.5;
+    const auto stale_solve = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return lu.solve(v); };
+
+    Eigen::VectorXd x;
+    const sim::KrylovOutcome outcome = sim::preconditioned_gmres(current, stale_solve, b, x, 30, 1e-12);
+    CHECK(outcome.converged);
+    CHECK(outcome.iterations <= 4);
+    const Eigen::VectorXd direct = Eigen::UmfPackLU<Eigen::SparseMatrix<double>>(current).solve(b);
+    CHECK((x - direct).norm() <= 1e-10 * direct.norm());
+
+    CHECK_FALSE(sim::preconditioned_gmres(current, stale_solve, b, x, 2, 1e-12).converged);
+}

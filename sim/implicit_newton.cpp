@@ -21,9 +21,11 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     // (a contact snapping back and forth between two states): the solve has failed.
     constexpr int stagnation_limit = 3;
     constexpr double stale_contraction = 0.1;
-    // GMRES on a stale factorization gets as many iterations as cost about one factorization
-    // on the hexagonal lattice (0.39 ms each against 11.6 ms), and must solve as well as the LU
-    // does for Newton: to 1e-10 of the residual.
+    // GMRES on a stale factorization gets 30 iterations, about the cost of one factorization
+    // on the 25 × 50 lattices (0.27–0.39 ms an iteration against 5.8–11.6 ms), and must solve
+    // as well as the LU does for Newton's energy test (1e-9 of the first correction's work): to
+    // 1e-10 of the residual. At 1e-8 the irregular packings' Newton took more iterations and
+    // fell back to factorizations (186 instead of 27 on the Kimachi random packing).
     constexpr int krylov_iterations = 30;
     constexpr double krylov_tolerance = 1e-10;
     double best_merit = std::numeric_limits<double>::infinity();

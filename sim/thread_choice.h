@@ -35,7 +35,10 @@ public:
         // A probe already well behind the count in use ends early: on a busy machine its
         // steps stall for whole time slices, and each costs.
         const bool behind = probing_ && per_step > 1.5 * current_per_step_;
-        if (window_steps_ < 8 || (elapsed < window_s && !behind)) return;
+        // A window is 20 ms, and at least 3 steps (2 timed): on large packings, whose steps
+        // take milliseconds, a longer minimum made the first window and each probe the
+        // share of a short run that the other count loses (8 steps of 10 ms each at 200,000 disks).
+        if (window_steps_ < min_window_steps || (elapsed < window_s && !behind)) return;
         window_steps_ = 0;
         if (!probing_) {
             current_per_step_ = per_step;
@@ -54,6 +57,7 @@ public:
 
 private:
     static constexpr double window_s = 0.02;
+    static constexpr std::int64_t min_window_steps = 3;
     static constexpr int first_probe_interval = 4, last_probe_interval = 64;
 
     int other() const { return current_ == 1 ? allowed_ : 1; }

@@ -15,11 +15,12 @@ add_library(rockdem_sim
   micromodel.cpp
   model_check.cpp
   packing.cpp
+  parallel.cpp
   run_state.cpp
   serialize.cpp
   uniaxial_test.cpp
 )
 add_library(rockdem::sim ALIAS rockdem_sim)
 target_include_directories(rockdem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-find_package(OpenMP REQUIRED)
-target_link_libraries(rockdem_sim PUBLIC OpenMP::OpenMP_CXX PRIVATE box2d::box2d Eigen3::Eigen rockdem_umfpack rockdem_options)
+find_package(Threads REQUIRED)
+target_link_libraries(rockdem_sim PUBLIC Threads::Threads PRIVATE box2d::box2d Eigen3::Eigen rockdem_umfpack rockdem_options)

@@ -1,5 +1,6 @@
 #include "assembly.h"
 
+#include "parallel.h"
 #include "serialize.h"
 
 #include <algorithm>
@@ -125,20 +126,21 @@ void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads)
     Disks& d = a.disks;
     const Contacts& c = a.contacts;
     const std::int64_t n = std::int64_t(d.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int64_t k = 0; k < n; ++k) {
-        double fx = 0.0, fy = 0.0, m = 0.0;
-        for (std::int32_t e = adjacency.offset[k]; e < adjacency.offset[k + 1]; ++e) {
-            const std::int32_t contact = adjacency.contact[e];
-            const double side = adjacency.side[e];
-            fx += side * c.fx[contact];
-            fy += side * c.fy[contact];
-            m += side > 0 ? c.moment_i[contact] : c.moment_j[contact];
+    parallel_for(n, threads, [&](std::int64_t first, std::int64_t last) {
+        for (std::int64_t k = first; k < last; ++k) {
+            double fx = 0.0, fy = 0.0, m = 0.0;
+            for (std::int32_t e = adjacency.offset[k]; e < adjacency.offset[k + 1]; ++e) {
+                const std::int32_t contact = adjacency.contact[e];
+                const double side = adjacency.side[e];
+                fx += side * c.fx[contact];
+                fy += side * c.fy[contact];
+                m += side > 0 ? c.moment_i[contact] : c.moment_j[contact];
+            }
+            d.fx[k] = fx;
+            d.fy[k] = fy;
+            d.moment[k] = m;
         }
-        d.fx[k] = fx;
-        d.fy[k] = fy;
-        d.moment[k] = m;
-    }
+    });
     const WallContacts& w = a.wall_contacts;
     for (std::size_t k = 0; k < w.size(); ++k) {
         d.fx[w.disk[k]] += w.fx[k];

@@ -35,8 +35,4 @@ struct StepReport {
     StepReport& then(const StepReport& later);
 };
 
-// Per-thread reports merged with +=: counts add and the lowest broken index wins, so the sum
-// is the same on any number of threads.
-#pragma omp declare reduction(merge : StepReport : omp_out += omp_in)
-
 }  // namespace rockdem::sim

@@ -1,6 +1,7 @@
 #include "explicit_solver.h"
 
 #include "contact_geometry.h"
+#include "parallel.h"
 #include "random.h"
 
 #include <algorithm>
@@ -167,31 +168,33 @@ void ExplicitSolver::contact_forces(StepReport& report) {
     const double dt = dt_, thickness = a_.thickness;
     const std::int64_t count = std::int64_t(c.size());
     const bool dashpots = !normal_dashpot_.empty();
-    StepReport events;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(merge : events)
-    for (std::int64_t k = 0; k < count; ++k) {
-        const std::int32_t i = c.i[k], j = c.j[k];
-        const PairFrame f = pair_frame(d, i, j);
-        const double length = c.length[k];
-        ContactState& state = c.state[k];
-        // model.md §2: g_n from the creation distance, Δg_t from the contact points' velocities.
-        const double strain = normal_strain(f.distance - c.rest_distance[k], length);
-        const PairRates rate = pair_rates(d, i, j, f);
-        events.count(update_contact_in_place(params_, length, state, strain - state.normal_strain, rate.slip * dt / length), std::int32_t(k));
+    const auto update = [&](std::int64_t first, std::int64_t last) {
+        StepReport events;
+        for (std::int64_t k = first; k < last; ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const PairFrame f = pair_frame(d, i, j);
+            const double length = c.length[k];
+            ContactState& state = c.state[k];
+            // model.md §2: g_n from the creation distance, Δg_t from the contact points' velocities.
+            const double strain = normal_strain(f.distance - c.rest_distance[k], length);
+            const PairRates rate = pair_rates(d, i, j, f);
+            events.count(update_contact_in_place(params_, length, state, strain - state.normal_strain, rate.slip * dt / length), std::int32_t(k));
 
-        const double area = length * thickness;  // w t
-        double fn = state.normal_stress * area;  // positive pulls the disks together
-        double ft = state.tangential_stress * area;
-        if (dashpots && (is_bonded(state.mode) || state.in_touch)) {
-            fn += normal_dashpot_[k] * rate.normal;
-            ft += tangential_dashpot_[k] * rate.slip;
+            const double area = length * thickness;  // w t
+            double fn = state.normal_stress * area;  // positive pulls the disks together
+            double ft = state.tangential_stress * area;
+            if (dashpots && (is_bonded(state.mode) || state.in_touch)) {
+                fn += normal_dashpot_[k] * rate.normal;
+                ft += tangential_dashpot_[k] * rate.slip;
+            }
+            c.fx[k] = fn * f.nx + ft * f.sx;
+            c.fy[k] = fn * f.ny + ft * f.sy;
+            c.moment_i[k] = d.radius[i] * ft;
+            c.moment_j[k] = d.radius[j] * ft;
         }
-        c.fx[k] = fn * f.nx + ft * f.sx;
-        c.fy[k] = fn * f.ny + ft * f.sy;
-        c.moment_i[k] = d.radius[i] * ft;
-        c.moment_j[k] = d.radius[j] * ft;
-    }
-    report += events;
+        return events;
+    };
+    report += parallel_reduce(count, threads_, update, [](StepReport a, const StepReport& b) { return a += b; });
 }
 
 void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
@@ -199,33 +202,36 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     const std::int64_t n = std::int64_t(d.size());
     const double dt = dt_, damping = settings_.local_damping;
     const bool lateral_fixed = settings_.lateral_grips_fixed;
-    double moved = moved_since_search_;
     const std::vector<double>&x_searched = search_.x_searched(), &y_searched = search_.y_searched();
     const double* external_fx = external_fx_ ? external_fx_->data() : nullptr;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : moved)
-    for (std::int64_t k = 0; k < n; ++k) {
-        // Cundall's local damping: each force component reduced by a |F| against the motion
-        // relative to the grips' affine field.
-        const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height(k);
-        const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
-        const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
-        const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
-        const double m = d.moment[k] - damping * std::abs(d.moment[k]) * sign(d.omega[k]);
-        const DiskRole role = d.role[k];
-        if (role == DiskRole::free) {
-            d.vy[k] += fy * inverse_mass_[k] * dt;
-        } else {
-            d.vy[k] = role == DiskRole::top_grip ? top_velocity : bottom_velocity;
+    const auto advance = [&](std::int64_t first, std::int64_t last) {
+        double moved = 0.0;
+        for (std::int64_t k = first; k < last; ++k) {
+            // Cundall's local damping: each force component reduced by a |F| against the motion
+            // relative to the grips' affine field.
+            const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height(k);
+            const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
+            const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
+            const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
+            const double m = d.moment[k] - damping * std::abs(d.moment[k]) * sign(d.omega[k]);
+            const DiskRole role = d.role[k];
+            if (role == DiskRole::free) {
+                d.vy[k] += fy * inverse_mass_[k] * dt;
+            } else {
+                d.vy[k] = role == DiskRole::top_grip ? top_velocity : bottom_velocity;
+            }
+            if (role == DiskRole::free || !lateral_fixed) d.vx[k] += fx * inverse_mass_[k] * dt;
+            else d.vx[k] = 0.0;
+            d.omega[k] += m * inverse_inertia_[k] * dt;
+            d.x[k] += d.vx[k] * dt;
+            d.y[k] += d.vy[k] * dt;
+            d.theta[k] += d.omega[k] * dt;
+            moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched[k]), std::abs(d.y[k] - y_searched[k])));
         }
-        if (role == DiskRole::free || !lateral_fixed) d.vx[k] += fx * inverse_mass_[k] * dt;
-        else d.vx[k] = 0.0;
-        d.omega[k] += m * inverse_inertia_[k] * dt;
-        d.x[k] += d.vx[k] * dt;
-        d.y[k] += d.vy[k] * dt;
-        d.theta[k] += d.omega[k] * dt;
-        moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched[k]), std::abs(d.y[k] - y_searched[k])));
-    }
-    moved_since_search_ = moved;
+        return moved;
+    };
+    const double moved = parallel_reduce(n, threads_, advance, [](double a, double b) { return std::max(a, b); });
+    moved_since_search_ = std::max(moved_since_search_, moved);
     if (a_.walls.size() == 2) {
         a_.walls[0].y += bottom_velocity * dt;
         a_.walls[1].y += top_velocity * dt;

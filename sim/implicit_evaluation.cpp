@@ -3,6 +3,7 @@
 // Jacobian (implicit_solver.h).
 #include "contact_geometry.h"
 #include "implicit_linear.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,49 +41,60 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     const double thickness = a_.thickness;
     local_stiffness_.resize(36 * c.size());
     ++evaluations_;
-    StepReport report;
-    std::int64_t softening = 0;
-#pragma omp parallel for schedule(static) num_threads(settings_.threads) reduction(merge : report) reduction(+ : softening)
-    for (std::int64_t k = 0; k < count; ++k) {
-        const std::int32_t i = c.i[k], j = c.j[k];
-        const PairFrame now = pair_frame(d, i, j), before_step = pair_frame(converged_.x, converged_.y, i, j);
-        const double ri = d.radius[i], rj = d.radius[j], length = c.length[k];
-        const double strain = normal_strain(now.distance - c.rest_distance[k], length);
-        const double slip = pair_step_slip(now, before_step, ri, rj, d.theta[i] - converged_.theta[i], d.theta[j] - converged_.theta[j]);
-        const ContactState& before = converged_.contacts[k];
-        const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
-        c.state[k] = u.state;
-        softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
-        report.count(u, std::int32_t(k));
+    struct Tally {
+        StepReport events;
+        std::int64_t softening = 0;
+    };
+    const auto evaluate_contacts = [&](std::int64_t first, std::int64_t last) {
+        Tally tally;
+        for (std::int64_t k = first; k < last; ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const PairFrame now = pair_frame(d, i, j), before_step = pair_frame(converged_.x, converged_.y, i, j);
+            const double ri = d.radius[i], rj = d.radius[j], length = c.length[k];
+            const double strain = normal_strain(now.distance - c.rest_distance[k], length);
+            const double slip = pair_step_slip(now, before_step, ri, rj, d.theta[i] - converged_.theta[i], d.theta[j] - converged_.theta[j]);
+            const ContactState& before = converged_.contacts[k];
+            const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
+            c.state[k] = u.state;
+            tally.softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
+            tally.events.count(u, std::int32_t(k));
 
-        const double area = length * thickness;
-        const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
-        double gn[6], gt[6];
-        pair_gradients(now, before_step.distance, ri, rj, gn, gt);
-        double f[6];
-        for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
-        c.fx[k] = -f[0];
-        c.fy[k] = -f[1];
-        c.moment_i[k] = -f[2];
-        c.moment_j[k] = -f[5];
-        if (!tangent) continue;
-        double* s = &local_stiffness_[36 * k];
-        std::fill(s, s + 36, 0.0);
-        add_material_stiffness(s, 6, gn, gt, newton_tangent(params_, u), area / length);
-        // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
-        // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
-        const auto [dx, dy, distance, nx, ny, sx, sy] = now;
-        const double g = fn / distance, h = -ft * before_step.distance / (distance * distance);
-        const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
-                                    {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
-        constexpr int translation[4] = {0, 1, 3, 4};
-        for (int r = 0; r < 4; ++r)
-            for (int q = 0; q < 4; ++q) {
-                const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
-                s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
-            }
-    }
-    softening_contacts_ = softening;
+            const double area = length * thickness;
+            const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+            double gn[6], gt[6];
+            pair_gradients(now, before_step.distance, ri, rj, gn, gt);
+            double f[6];
+            for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
+            c.fx[k] = -f[0];
+            c.fy[k] = -f[1];
+            c.moment_i[k] = -f[2];
+            c.moment_j[k] = -f[5];
+            if (!tangent) continue;
+            double* s = &local_stiffness_[36 * k];
+            std::fill(s, s + 36, 0.0);
+            add_material_stiffness(s, 6, gn, gt, newton_tangent(params_, u), area / length);
+            // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
+            // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
+            const auto [dx, dy, distance, nx, ny, sx, sy] = now;
+            const double g = fn / distance, h = -ft * before_step.distance / (distance * distance);
+            const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
+                                        {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
+            constexpr int translation[4] = {0, 1, 3, 4};
+            for (int r = 0; r < 4; ++r)
+                for (int q = 0; q < 4; ++q) {
+                    const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
+                    s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
+                }
+        }
+        return tally;
+    };
+    Tally tally = parallel_reduce(count, settings_.threads, evaluate_contacts, [](Tally a, const Tally& b) {
+        a.events += b.events;
+        a.softening += b.softening;
+        return a;
+    });
+    StepReport& report = tally.events;
+    softening_contacts_ = tally.softening;
 
     // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
     // the disk and the wall's y; the wall's material point does not slide or spin.

@@ -7,6 +7,7 @@ target_link_libraries(rockdem_test_main PUBLIC doctest::doctest rockdem_options)
 add_executable(rockdem_sim_tests
   contact_law_test.cpp
   explicit_solver_test.cpp
+  parallel_test.cpp
   run_state_test.cpp
 )
 target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim rockdem_test_main rockdem_options)

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--out", run.out, "Output folder (default out/<preset name>)");
     run_cmd->add_option("--set", run.overrides, "Override a preset field: path.to.field=value (repeatable)");
     int threads = 0;
-    run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set solver.threads=N)")->check(CLI::Range(1, 256));
+    run_cmd->add_option("--threads", threads, "threads (same as --set solver.threads=N)")->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Write into an existing non-empty folder");
     run_cmd->add_flag("--quiet", run.quiet, "Print only the output folder");
     run_cmd->add_option("--checkpoint-every", run.checkpoint_every,

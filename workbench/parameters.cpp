@@ -163,7 +163,7 @@ std::vector<Parameter> make_parameters() {
     p.push_back({"test.families", ParameterType::families, {}, {}, "sensitivity families (micromodel, paper §3): members that set material or specimen numbers", nullptr});
 
     p.push_back(choice("solver.kind", kind_names<SolverKind>(), "packings: explicit DEM or the implicit quasi-static solver"));
-    p.push_back(integer("solver.threads", 1, 256, "OpenMP threads (results do not depend on them)",
+    p.push_back(integer("solver.threads", 1, 256, "threads of a run's parallel loops, at most (results do not depend on them)",
                         [](const Scenario& s) { return assembly_only(s, s.solver.threads()); }));
     p.push_back(number("solver.local_damping", below(0.0, 1.0, ""), "explicit: Cundall's local damping coefficient",
                        [](const Scenario& s) { return assembly_only(s, s.solver.explicit_settings.local_damping); }));

@@ -16,7 +16,9 @@ namespace rockdem::sim {
 
 class ThreadChoice {
 public:
-    // The first window runs on one thread, the second tries all allowed.
+    // The first window runs on one thread, the second tries all allowed. (Starting on all
+    // allowed saved a large packing's first window, but on a busy core its 20 ms took the
+    // 25 × 50 bench case under 0.9 of one thread in 2 of 16 runs.)
     explicit ThreadChoice(int allowed) : allowed_(allowed < 1 ? 1 : allowed) {}
 
     int threads() const { return probing_ ? other() : current_; }
@@ -26,20 +28,25 @@ public:
     // decides at its end.
     void step_done(double now) {
         if (allowed_ == 1) return;
-        if (window_steps_++ == 0) {
+        if (!started_) {  // the first step's start is unknown: the first window starts after it
+            started_ = true;
             window_start_ = now;
             return;
         }
         const double elapsed = now - window_start_;
-        const double per_step = elapsed / double(window_steps_ - 1);
-        // A probe already well behind the count in use ends early: on a busy machine its
-        // steps stall for whole time slices, and each costs.
+        const double per_step = elapsed / double(++window_steps_);
+        // A probe already well behind the count in use ends at once, after one step: on a
+        // busy machine its steps stall for whole time slices, and on a large packing each of
+        // one thread's steps costs milliseconds.
         const bool behind = probing_ && per_step > 1.5 * current_per_step_;
-        // A window is 20 ms, and at least 3 steps (2 timed): on large packings, whose steps
-        // take milliseconds, a longer minimum made the first window and each probe the
-        // share of a short run that the other count loses (8 steps of 10 ms each at 200,000 disks).
-        if (window_steps_ < min_window_steps || (elapsed < window_s && !behind)) return;
+        // A window is 20 ms, and at least 2 steps: on large packings, whose steps take
+        // milliseconds, a longer minimum made each probe the share of a short run that the
+        // other count loses (8 steps of 10 ms each at 200,000 disks). Each window starts where
+        // the last ended, so a switch's first step, and whatever the caller does between
+        // steps, are timed too.
+        if (!behind && (window_steps_ < min_window_steps || elapsed < window_s)) return;
         window_steps_ = 0;
+        window_start_ = now;
         if (!probing_) {
             current_per_step_ = per_step;
             if (++windows_since_probe_ >= probe_interval_) probing_ = true;
@@ -51,20 +58,20 @@ public:
             current_ = other();
             probe_interval_ = first_probe_interval;
         } else if (probe_interval_ < last_probe_interval) {
-            probe_interval_ *= 2;
+            probe_interval_ *= 4;
         }
     }
 
 private:
     static constexpr double window_s = 0.02;
-    static constexpr std::int64_t min_window_steps = 3;
+    static constexpr std::int64_t min_window_steps = 2;
     static constexpr int first_probe_interval = 4, last_probe_interval = 64;
 
     int other() const { return current_ == 1 ? allowed_ : 1; }
 
     const int allowed_;
     int current_ = 1;
-    bool probing_ = false;
+    bool started_ = false, probing_ = false;
     std::int64_t window_steps_ = 0;
     double window_start_ = 0.0;
     double current_per_step_ = 0.0;

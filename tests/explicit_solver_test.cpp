@@ -149,6 +149,11 @@ TEST_CASE("thread choice: two threads kept where faster – one taken where a bu
     CHECK(after < 0.05);
     CHECK(busy.threads() == 2);
 
+    // A large packing's short run (the bench's 200,000 disks: 100 steps of 10 ms on one
+    // thread, 5.4 ms on two): one thread only for the first window and a step per lost probe.
+    ThreadChoice large(2);
+    CHECK(fraction_on_one_thread(large, [](int t) { return t == 2 ? 5.4e-3 : 10e-3; }, 0.56, clock) <= 0.07);
+
     ThreadChoice single(1);
     CHECK(fraction_on_one_thread(single, [](int) { return 1e-4; }, 1.0, clock) == 1.0);
 }

@@ -35,10 +35,12 @@ public:
         }
         const double elapsed = now - window_start_;
         const double per_step = elapsed / double(++window_steps_);
-        // A probe already well behind the count in use ends at once, after one step: on a
-        // busy machine its steps stall for whole time slices, and on a large packing each of
-        // one thread's steps costs milliseconds.
-        const bool behind = probing_ && per_step > 1.5 * current_per_step_;
+        // A probe already well behind the count in use ends early, after a step if that took
+        // a millisecond: on a busy machine its steps stall for whole time slices, and on a
+        // large packing each of one thread's steps costs milliseconds. Not sooner: a probe's
+        // first step wakes the other threads (tens of µs), which on a small packing's 60 µs
+        // step looked behind and kept two threads from ever being taken.
+        const bool behind = probing_ && elapsed >= min_probe_s && per_step > 1.5 * current_per_step_;
         // A window is 20 ms, and at least 2 steps: on large packings, whose steps take
         // milliseconds, a longer minimum made each probe the share of a short run that the
         // other count loses (8 steps of 10 ms each at 200,000 disks). Each window starts where
@@ -63,7 +65,7 @@ public:
     }
 
 private:
-    static constexpr double window_s = 0.02;
+    static constexpr double window_s = 0.02, min_probe_s = 1e-3;
     static constexpr std::int64_t min_window_steps = 2;
     static constexpr int first_probe_interval = 4, last_probe_interval = 64;
 

@@ -154,6 +154,16 @@ TEST_CASE("thread choice: two threads kept where faster – one taken where a bu
     ThreadChoice large(2);
     CHECK(fraction_on_one_thread(large, [](int t) { return t == 2 ? 5.4e-3 : 10e-3; }, 0.56, clock) <= 0.07);
 
+    // A small packing whose probe's first step is slowed by waking the other thread and moving
+    // half the data to its core (100 µs more on a 60 µs step): two threads are still taken.
+    ThreadChoice small(2);
+    fraction_on_one_thread(small, [last = 1](int t) mutable {
+        const bool switched = t != last;
+        last = t;
+        return (t == 2 ? 0.6e-4 : 1e-4) + (switched ? 1e-4 : 0.0);
+    }, 1.0, clock);
+    CHECK(small.threads() == 2);
+
     ThreadChoice single(1);
     CHECK(fraction_on_one_thread(single, [](int) { return 1e-4; }, 1.0, clock) == 1.0);
 }

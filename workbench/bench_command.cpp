@@ -206,7 +206,9 @@ void bench_bandwidth(const BenchOptions& options) {
 }
 
 // `steps` explicit steps of the columns × rows lattice of `base` on `threads`, the solver's
-// steps alone (set-up, adjacency and critical time step, not timed): the bench row.
+// steps alone: the bench row. Not timed: the set-up (adjacency, critical time step) and a
+// tenth as many steps before, in which the workers start and the thread choice takes its
+// first window (on one thread: at 200,000 disks 3 steps of 100, 3 % of the run).
 nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, const std::string& name, int columns, int rows,
                              std::int64_t steps, int threads) {
     Scenario s = base;
@@ -220,6 +222,7 @@ nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, 
     for (int k = 0; k < std::max(1, options.repeat / 4); ++k) {
         sim::Assembly assembly = built.assembly;
         sim::ExplicitSolver solver(assembly, s.material.contact, s.solver.explicit_settings);
+        for (std::int64_t step = 0; step < steps / 10; ++step) solver.step(speed, 0.0);
         const auto start = std::chrono::steady_clock::now();
         for (std::int64_t step = 0; step < steps; ++step) solver.step(speed, 0.0);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -236,7 +239,8 @@ nlohmann::json lattice_steps(const BenchOptions& options, const Scenario& base, 
 }
 
 // A lattice row with what its step streams against the triad's bandwidth on as many threads.
-void print_lattice_row(const BenchOptions& options, nlohmann::json row) {
+void print_lattice_row(const BenchOptions& options, const nlohmann::json& measured) {
+    nlohmann::json row = measured;
     const int threads = row["threads"].get<int>();
     row["of_triad_bandwidth"] = row["streamed_gb_per_s"].get<double>() / triad_bandwidth_gb_s(threads);
     print_bench(options, row);
@@ -244,6 +248,15 @@ void print_lattice_row(const BenchOptions& options, nlohmann::json row) {
         std::printf("%44s %.0f B per contact update streamed: %.3g GB/s, %.2f of the triad's %.3g GB/s on %d thread%s\n", "",
                     row["bytes_per_contact_update"].get<double>(), row["streamed_gb_per_s"].get<double>(), row["of_triad_bandwidth"].get<double>(),
                     triad_bandwidth_gb_s(threads), threads, threads > 1 ? "s" : "");
+}
+
+// The same case on one thread and on two: the 2-thread row carries its rate over one thread's.
+void print_thread_pair(const BenchOptions& options, const nlohmann::json& one, nlohmann::json two,
+                       void (*print)(const BenchOptions&, const nlohmann::json&)) {
+    two["against_one_thread"] = two["steps_per_s"].get<double>() / one["steps_per_s"].get<double>();
+    print(options, one);
+    print(options, two);
+    if (!options.json) std::printf("%44s 2 threads at %.3g x one thread's rate\n", "", two["against_one_thread"].get<double>());
 }
 
 // Bonded square packings with the full elasto-plastic law (Kimachi, table 5), loaded in
@@ -256,7 +269,8 @@ void bench_assemblies(const BenchOptions& options) {
     for (const Case& c : cases) {
         const std::string name = "square-" + std::to_string(c.columns) + "x" + std::to_string(c.rows) + "-traction";
         if (!wanted(options, name)) continue;
-        for (int threads : {1, 2}) print_lattice_row(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, threads));
+        print_thread_pair(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, 1),
+                          lattice_steps(options, base, name, c.columns, c.rows, c.steps, 2), print_lattice_row);
     }
     // The same 25 × 50 steps while a busy loop holds one core (a shared machine): 2 threads
     // against 1 (issue 18: two threads should never be slower than 0.9 × one).
@@ -266,13 +280,8 @@ void bench_assemblies(const BenchOptions& options) {
         std::thread busy([&] {
             for (volatile std::uint64_t x = 1; !done.load(std::memory_order_relaxed);) x = x * 2862933555777941757ull + 3037000493ull;
         });
-        const nlohmann::json one = lattice_steps(options, base, busy_name, 25, 50, 4000, 1);
-        nlohmann::json two = lattice_steps(options, base, busy_name, 25, 50, 4000, 2);
-        const double ratio = two["steps_per_s"].get<double>() / one["steps_per_s"].get<double>();
-        two["against_one_thread"] = ratio;
-        print_bench(options, one);
-        print_bench(options, two);
-        if (!options.json) std::printf("%44s 2 threads at %.3g x one thread's rate\n", "", ratio);
+        print_thread_pair(options, lattice_steps(options, base, busy_name, 25, 50, 4000, 1), lattice_steps(options, base, busy_name, 25, 50, 4000, 2),
+                          print_bench);
         done = true;
         busy.join();
     }

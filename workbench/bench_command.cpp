@@ -272,15 +272,16 @@ void bench_assemblies(const BenchOptions& options) {
         print_thread_pair(options, lattice_steps(options, base, name, c.columns, c.rows, c.steps, 1),
                           lattice_steps(options, base, name, c.columns, c.rows, c.steps, 2), print_lattice_row);
     }
-    // The same 25 × 50 steps while a busy loop holds one core (a shared machine): 2 threads
-    // against 1 (issue 18: two threads should never be slower than 0.9 × one).
+    // The 25 × 50 lattice while a busy loop holds one core (a shared machine): 2 threads
+    // against 1 (issue 18: two threads should never be slower than 0.9 × one). 16,000 steps,
+    // about a second: in 4,000 the chooser's first probes were much of the run.
     const std::string busy_name = "square-25x50-traction, one core busy";
     if (!options.quick && wanted(options, busy_name)) {
         std::atomic<bool> done{false};
         std::thread busy([&] {
             for (volatile std::uint64_t x = 1; !done.load(std::memory_order_relaxed);) x = x * 2862933555777941757ull + 3037000493ull;
         });
-        print_thread_pair(options, lattice_steps(options, base, busy_name, 25, 50, 4000, 1), lattice_steps(options, base, busy_name, 25, 50, 4000, 2),
+        print_thread_pair(options, lattice_steps(options, base, busy_name, 25, 50, 16000, 1), lattice_steps(options, base, busy_name, 25, 50, 16000, 2),
                           print_bench);
         done = true;
         busy.join();

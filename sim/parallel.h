@@ -26,6 +26,12 @@ void run_parts(int parts, void (*call)(const void* context, int part), const voi
 
 inline int part_count(std::int64_t n, int threads) { return int(std::max<std::int64_t>(1, std::min<std::int64_t>(threads, n))); }
 inline std::int64_t part_begin(std::int64_t n, int parts, int part) { return n * part / parts; }
+
+// part(k) for k = 0 .. parts − 1, on as many threads.
+template <class Part>
+void for_each_part(int parts, const Part& part) {
+    run_parts(parts, [](const void* context, int k) { (*static_cast<const Part*>(context))(k); }, &part);
+}
 }  // namespace detail
 
 // body(begin, end) over `threads` contiguous ranges of [0, n).
@@ -36,18 +42,7 @@ void parallel_for(std::int64_t n, int threads, const Body& body) {
         body(std::int64_t(0), n);
         return;
     }
-    struct Job {
-        const Body& body;
-        std::int64_t n;
-        int parts;
-    } const job{body, n, parts};
-    detail::run_parts(
-        parts,
-        [](const void* context, int part) {
-            const Job& j = *static_cast<const Job*>(context);
-            j.body(detail::part_begin(j.n, j.parts, part), detail::part_begin(j.n, j.parts, part + 1));
-        },
-        &job);
+    detail::for_each_part(parts, [&](int part) { body(detail::part_begin(n, parts, part), detail::part_begin(n, parts, part + 1)); });
 }
 
 // merge(merge(body(range 0), body(range 1)), …): body(begin, end) returns its range's value.
@@ -56,13 +51,14 @@ auto parallel_reduce(std::int64_t n, int threads, const Body& body, const Merge&
     using Value = decltype(body(std::int64_t(0), std::int64_t(0)));
     const int parts = detail::part_count(n, threads);
     if (parts == 1) return body(std::int64_t(0), n);
-    std::vector<Value> values(static_cast<std::size_t>(parts));
-    parallel_for(parts, parts, [&](std::int64_t first, std::int64_t last) {
-        for (std::int64_t part = first; part < last; ++part)
-            values[std::size_t(part)] = body(detail::part_begin(n, parts, int(part)), detail::part_begin(n, parts, int(part) + 1));
-    });
-    Value total = values.front();
-    for (int part = 1; part < parts; ++part) total = merge(total, values[std::size_t(part)]);
+    // The ranges' values on the stack up to 8 threads: the solvers reduce twice a step.
+    constexpr int on_stack = 8;
+    Value stack_values[on_stack];
+    std::vector<Value> heap_values(parts > on_stack ? std::size_t(parts) : 0);
+    Value* values = parts > on_stack ? heap_values.data() : stack_values;
+    detail::for_each_part(parts, [&](int part) { values[part] = body(detail::part_begin(n, parts, part), detail::part_begin(n, parts, part + 1)); });
+    Value total = values[0];
+    for (int part = 1; part < parts; ++part) total = merge(total, values[part]);
     return total;
 }
 

@@ -42,7 +42,7 @@ TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("parallel loops: contiguous ranges, one per thread, merged in order – every index covered once") {
     for (const std::int64_t n : {0, 1, 2, 5, 1000, 100003})
-        for (const int threads : {1, 2, 3, 7}) {
+        for (const int threads : {1, 2, 3, 7, 12}) {  // 12: more ranges than parallel_reduce holds on the stack
             CAPTURE(n);
             CAPTURE(threads);
             const Ranges r = ranges_of(n, threads);

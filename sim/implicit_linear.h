@@ -68,6 +68,13 @@ KrylovOutcome preconditioned_gmres(const Eigen::SparseMatrix<double>& matrix, co
     return {(b - matrix * x).norm() <= tolerance * norm, m};
 }
 
+// Eigen's UMFPACK wrapper keeps UMFPACK's statistics (Info) to itself; the flop counts of a
+// factorization are read through this.
+class UmfPackLU : public Eigen::UmfPackLU<Eigen::SparseMatrix<double>> {
+public:
+    double statistic(int index) const { return m_umfpackInfo(index); }
+};
+
 // UMFPACK (SuiteSparse) sparse LU: the Jacobian is not symmetric (the shear yield depends on
 // the normal stress, the control row replaces the grip's equation) and is indefinite past the
 // peak, which rules out Cholesky and LDLᵀ. Measured on this machine against Eigen's SparseLU
@@ -83,11 +90,14 @@ struct ImplicitSolver::Linear {
     std::vector<Eigen::Triplet<double>> triplets;
     Eigen::SparseMatrix<double> current;   // the Jacobian of the iterate last assembled
     Eigen::SparseMatrix<double> factored;  // the one factored in `lu` (which refers to it)
-    Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+    UmfPackLU lu;
     std::vector<int> analyzed_outer, analyzed_inner;  // the pattern of the last analysis
     // What the factorization in `lu` was of: the number of unknowns and the control row.
     std::int32_t factored_unknowns = -1, factored_contact = -1;
     bool factored_opening = false;
+    // What a factorization costs in GMRES iterations (each a solve with L and U and a product
+    // with the Jacobian), from UMFPACK's flop counts, and what GMRES has spent on the one in `lu`.
+    double factorization_cost = 0.0, krylov_spent = 0.0;
 
     // A solve with the factorization. UMFPACK's iterative refinement (residuals against the
     // factored matrix) is for the Jacobian it was factored from: for a stale factorization
@@ -99,10 +109,34 @@ struct ImplicitSolver::Linear {
     }
 
     // GMRES on `current` (this iterate's Jacobian), right-preconditioned by the factorization in
-    // `lu` of an earlier one; false where it does not converge (the caller factors `current`).
+    // `lu` of an earlier one, while what GMRES has spent on that factorization stays below the
+    // cost of a new one (ski rental: once the rent would have bought it, buy), and at most
+    // `max_iterations`; false where it does not converge then (the caller factors `current`).
+    // A factorization that has grown stale fails or costs iterations, and so gets replaced.
+    // Measured without the bound on the Akiyoshi irregular compression: 926 of 1,383 solves
+    // failed after 28 iterations on average, each followed by the factorization all the same.
     bool krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int max_iterations, double tolerance) {
-        return preconditioned_gmres(current, [&](const Eigen::VectorXd& v) { return solve(v, false); }, b, x, max_iterations, tolerance)
-            .converged;
+        const int budget = std::min(max_iterations, int(factorization_cost - krylov_spent));
+        if (budget <= 0) return false;
+        const KrylovOutcome o = preconditioned_gmres(current, [&](const Eigen::VectorXd& v) { return solve(v, false); }, b, x, budget, tolerance);
+        krylov_spent += o.iterations;
+        return o.converged;
+    }
+
+    // A solve with the factorization just made, refined by GMRES on the factored matrix itself
+    // to the true residual's `tolerance` (at most refinement_iterations). These Jacobians are
+    // ill-conditioned (a condition number of 5e16 measured on the Akiyoshi irregular packing:
+    // counter-rotating "gear" modes of disks held by the regularization alone), and UMFPACK's
+    // own refinement left residuals of 1e-5 relative: Newton then crept. On the Kimachi random
+    // packing it took 960 factorizations with that solve, 75 with this one. Where GMRES does
+    // not get there, UMFPACK's refined solve is taken: GMRES's unconverged answer served Newton
+    // worse (the Akiyoshi irregular compression took 1,345 factorizations instead of 222).
+    Eigen::VectorXd refined_solve(const Eigen::VectorXd& b, double tolerance) {
+        constexpr int refinement_iterations = 10;
+        Eigen::VectorXd x;
+        if (preconditioned_gmres(factored, [&](const Eigen::VectorXd& v) { return solve(v, false); }, b, x, refinement_iterations, tolerance).converged)
+            return x;
+        return solve(b, true);
     }
 
     bool factored_for(std::int32_t unknowns, bool opening, std::int32_t contact) const {
@@ -129,6 +163,9 @@ struct ImplicitSolver::Linear {
         }
         lu.factorize(factored);
         if (lu.info() != Eigen::Success) return false;
+        const double iteration_flops = 2.0 * (lu.statistic(UMFPACK_LNZ) + lu.statistic(UMFPACK_UNZ) + double(factored.nonZeros()));
+        factorization_cost = lu.statistic(UMFPACK_FLOPS) / iteration_flops;
+        krylov_spent = 0.0;
         factored_unknowns = unknowns;
         factored_opening = opening;
         factored_contact = contact;

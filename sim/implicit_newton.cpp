@@ -21,15 +21,23 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     // (a contact snapping back and forth between two states): the solve has failed.
     constexpr int stagnation_limit = 3;
     constexpr double stale_contraction = 0.1;
-    // GMRES on a stale factorization gets 30 iterations, about the cost of one factorization
-    // on the 25 × 50 lattices (0.27–0.39 ms an iteration against 5.8–11.6 ms), and must solve
-    // as well as the LU does for Newton's energy test (1e-9 of the first correction's work): to
-    // 1e-10 of the residual. At 1e-8 the irregular packings' Newton took more iterations and
-    // fell back to factorizations (186 instead of 27 on the Kimachi random packing).
+    // GMRES on a stale factorization gets at most 30 iterations a solve (and the rest of what a
+    // factorization costs, Linear::krylov_solve), and must solve accurately enough for
+    // Newton's energy test (1e-9 of the first correction's work): to 1e-10 of the residual. At
+    // 1e-8 the irregular packings' Newton took more iterations and fell back to factorizations
+    // (186 instead of 27 on the Kimachi random packing). A fresh factorization's solve is
+    // refined to the same tolerance.
     constexpr int krylov_iterations = 30;
     constexpr double krylov_tolerance = 1e-10;
     double best_merit = std::numeric_limits<double>::infinity();
     int since_best = 0;
+    // Full corrections (no line-search cut) that each fail to halve the merit are linear
+    // convergence: the Jacobian no longer describes the residual (a contact cycling between
+    // branches of its law). At such rates (0.88 per iteration measured on the Kimachi
+    // Brazilian test) the budget of iterations runs out before the tolerance, so the solve is
+    // given up after this many in a row instead of at max_iterations.
+    constexpr int slow_limit = 3;
+    int slow = 0;
     for (;;) {
         if (add_contacts_in_reach()) norm = evaluate(true, control, &events);
         const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
@@ -47,7 +55,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             out.unstable = events.unstable;
             return out;
         }
-        if (out.iterations >= settings_.max_iterations || since_best >= stagnation_limit) return out;
+        if (out.iterations >= settings_.max_iterations || since_best >= stagnation_limit || slow >= slow_limit) return out;
         ++out.iterations;
         const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
         const Eigen::VectorXd rhs = -r;
@@ -85,17 +93,21 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             if (!krylov) {
                 ++factorizations_;
                 if (!linear_->factorize(unknowns_, control.opening, control.contact)) return out;
-                solved = linear_->solve(rhs, true);
+                solved = linear_->refined_solve(rhs, krylov_tolerance);
             }
             const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
             scale = correction_scale(solved.data());
             set_iterate(base, correction, scale);
             trial = evaluate(true, control, &events);
-            for (int cut = 0; settings_.line_search && cut < 4 && !(merit(trial) < merit_before); ++cut) {
+            int cuts = 0;
+            for (; settings_.line_search && cuts < 4 && !(merit(trial) < merit_before); ++cuts) {
                 scale *= 0.5;
                 set_iterate(base, correction, scale);
                 trial = evaluate(true, control, &events);
             }
+            slow = cuts == 0 && merit(trial) > 0.5 * merit_before ? slow + 1 : 0;
+        } else {
+            slow = 0;
         }
         const auto force_work = [&](const Eigen::VectorXd& forces) {
             return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));

@@ -1,5 +1,6 @@
 // The implicit solver's Newton iteration with backtracking line search, its predictor, and
 // the solves under displacement and opening control (implicit_solver.h).
+#include "contact_geometry.h"
 #include "implicit_linear.h"
 
 #include <algorithm>
@@ -176,7 +177,29 @@ NewtonOutcome ImplicitSolver::attempt_displacement(double displacement) {
     return out;
 }
 
+// The first iterate of an opening step: the last opening step's increment, scaled by this
+// step's change of the controlled contact's opening over that step's (linearized), as the
+// displacement predictor scales by the grip's; no move where there is none. Without it the
+// Akiyoshi irregular compression's 172 opening steps took 711 iterations.
+std::vector<double> ImplicitSolver::opening_predictor(std::int32_t contact, double opening) const {
+    std::vector<double> move(unknowns_, 0.0);
+    if (path_.last_increment.empty()) return move;
+    const Contacts& c = a_.contacts;
+    const std::int32_t i = c.i[contact], j = c.j[contact];
+    const PairFrame frame = pair_frame(a_.disks, i, j);
+    const auto change = [&](std::int32_t disk, int q) {
+        const std::int32_t u = unknown_[disk_dofs * disk + q];
+        return u >= 0 ? path_.last_increment[u] : 0.0;
+    };
+    const double last = frame.nx * (change(j, 0) - change(i, 0)) + frame.ny * (change(j, 1) - change(i, 1));
+    if (last == 0.0) return move;
+    const double factor = (opening - opening_of(contact)) / last;
+    for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * factor;
+    return move;
+}
+
 NewtonOutcome ImplicitSolver::attempt_opening(std::int32_t contact, double opening) {
+    set_iterate(iterate(), opening_predictor(contact, opening), 1.0);
     Control control;
     control.opening = true;
     control.contact = contact;

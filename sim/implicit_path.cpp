@@ -77,6 +77,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
         restore_converged();
         path_.mode = PathControl::opening;
         path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+        path_.last_increment.clear();  // a displacement step's: it predicts no opening step
         return false;
     }
     if (o.converged) {
@@ -105,6 +106,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     }
     path_.mode = PathControl::opening;
     path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
+    path_.last_increment.clear();
     return false;
 }
 
@@ -121,7 +123,10 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
         // Back to driving the grip once the controlled contact carries nothing more.
         const ContactState& s = a_.contacts.state[path_.controlled];
         const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
-        if (!is_bonded(s.mode) || strength == 0.0) path_.mode = PathControl::displacement;
+        if (!is_bonded(s.mode) || strength == 0.0) {
+            path_.mode = PathControl::displacement;
+            path_.last_increment.clear();  // an opening step's: the grip's next step starts from the affine field
+        }
         return true;
     }
     path_.opening_step *= 0.25;
@@ -133,6 +138,8 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
 void ImplicitSolver::relaxation_step(LoadStep& out) {
     // Newton found no path here: the explicit solver carries the grip on by a step
     // and lets the specimen settle, the dynamics choosing the branch (the crack).
+    const std::vector<double> x = a_.disks.x, y = a_.disks.y, theta = a_.disks.theta;
+    const double lambda = lambda_;
     out.control = PathControl::relaxation;
     out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
     path_.after_relaxation = true;
@@ -153,6 +160,11 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
         out.iterations = o.iterations;
     }
     out.residual_ratio = unbalanced_force_ratio(a_);
+    // The jump's own motion predicts the next displacement step (accept keeps it): after a
+    // crack the affine field would stretch the fragments that the grip now carries rigidly.
+    // On the Akiyoshi lattice past its peak that predictor left a first residual of a tenth of
+    // the contact forces, and Newton failed after each jump; the jump's motion leaves 0.007.
+    path_.last_increment = increment_from(x, y, theta, lambda);
 }
 
 LoadStep ImplicitSolver::advance() {
@@ -187,18 +199,28 @@ void ImplicitSolver::accept(LoadStep& out) {
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
     const double last = std::abs(lambda_ - converged_.lambda) / height_;
     path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
-    path_.last_increment.assign(driven ? unknowns_ : 0, 0.0);
-    if (driven) {
-        const Disks& d = a_.disks;
-        const std::vector<double>* now[disk_dofs] = {&d.x, &d.y, &d.theta};
-        const std::vector<double>* before[disk_dofs] = {&converged_.x, &converged_.y, &converged_.theta};
-        for (std::size_t k = 0; k < d.size(); ++k)
-            for (int q = 0; q < disk_dofs; ++q)
-                if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) path_.last_increment[u] = (*now[q])[k] - (*before[q])[k];
-        path_.last_increment.back() = lambda_ - converged_.lambda;
-    }
+    // The step's increment predicts the next step of its kind (a relaxation jump's is set by
+    // relaxation_step; a change of control clears it).
+    if (driven || out.control == PathControl::opening)
+        path_.last_increment = increment_from(converged_.x, converged_.y, converged_.theta, converged_.lambda);
+    else if (out.control != PathControl::relaxation)
+        path_.last_increment.clear();
     if (add_contacts_in_reach(&out.events.new_contacts)) evaluate(false, Control{}, nullptr);
     save_converged();
+}
+
+// The unknowns' change from the given positions and grip displacement to the current ones.
+std::vector<double> ImplicitSolver::increment_from(const std::vector<double>& x, const std::vector<double>& y,
+                                                   const std::vector<double>& theta, double lambda) const {
+    std::vector<double> increment(unknowns_, 0.0);
+    const Disks& d = a_.disks;
+    const std::vector<double>* now[disk_dofs] = {&d.x, &d.y, &d.theta};
+    const std::vector<double>* before[disk_dofs] = {&x, &y, &theta};
+    for (std::size_t k = 0; k < d.size(); ++k)
+        for (int q = 0; q < disk_dofs; ++q)
+            if (const std::int32_t u = unknown_[disk_dofs * k + q]; u >= 0) increment[u] = (*now[q])[k] - (*before[q])[k];
+    increment.back() = lambda_ - lambda;
+    return increment;
 }
 
 // A search once some disk has moved a margin since the last: Newton calls it on every
@@ -256,6 +278,13 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
             if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
         std::vector<double> ratios;  // the unbalanced-force ratio every 1,000 steps, the last five
         std::size_t timed_contacts = a_.contacts.size();
+        // A jump whose grip force falls below this fraction of its start is a collapse: nothing
+        // carries the grip any more, and the fragments' motion on is no quasi-static state. Run
+        // on, the Akiyoshi irregular compression's crushed bonds (compressive strength softened
+        // to zero) let disks pass through each other until two centres met (0.08 % of the force
+        // was left 90 steps before) and the run went non-finite.
+        constexpr double collapse_fraction = 0.01;
+        const double start_force = std::abs(grip_force());
         while (steps < settings_.relaxation_max_steps) {
             const bool driving = steps < moving;
             if (steps == moving) {
@@ -278,6 +307,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
                 solver.update_time_step();
                 if (steps < moving) plan_grip();
             }
+            if (steps % 50 == 0 && std::abs(grip_force()) < collapse_fraction * start_force) break;
             // The held specimen's balance is checked from 50 steps on: the jump ends at
             // equilibrium, whenever that comes (a wait of 200 was a quarter of the Kimachi
             // lattice's relaxation steps; its post-peak curve the same to 7 digits without).

@@ -102,7 +102,7 @@ struct PathState {
     std::int32_t tries_skipped = 0;   // jumps since the last try
     double opening_step = 0.0;     // m, the next opening step
     std::int32_t controlled = -1;  // the contact of opening control
-    std::vector<double> last_increment;  // unknowns' change in the last displacement step (empty: none)
+    std::vector<double> last_increment;  // unknowns' change in the last step under this control, or jump (empty: none)
     double last_force = 0.0;       // grip force of the last accepted step
     double limit_fraction = 0.0;   // steps like the last until the next elastic limit (0: none known)
 };
@@ -178,6 +178,9 @@ private:
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
     std::vector<double> iterate() const;
     std::vector<double> predictor(double grip_step) const;
+    std::vector<double> opening_predictor(std::int32_t contact, double opening) const;
+    std::vector<double> increment_from(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& theta,
+                                       double lambda) const;
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction
     NewtonOutcome newton(const Control& control, StepReport& events);
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;

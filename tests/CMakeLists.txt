@@ -251,10 +251,12 @@ resume_test(implicit_2_threads kimachi-sandstone-regular-traction 5 solver.kind=
 # Ctrl-C and SIGTERM from a test, and a second Ctrl-C.
 add_test(NAME cli_interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/interrupt --set output.frames=0)
-# Ctrl-C in the run after the configurations (solver.compare's other solver, here the slower implicit one).
+# Ctrl-C in the run after the configurations (solver.compare's other solver, here the slower implicit one),
+# on the whole 25 × 50 lattice: the implicit run must outlast the script's 0.2 s wait (at 12 × 24 it no
+# longer did once the implicit solver got faster).
 add_test(NAME cli_interrupt_after_configurations COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt_after_configurations.sh $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/interrupt-after --set solver.kind=explicit
-         --set solver.compare=true --set output.post_peak_branches=false --set specimen.columns=12 --set specimen.rows=24)
+         --set solver.compare=true --set output.post_peak_branches=false)
 # Six runs at once into the same --out.
 add_test(NAME cli_concurrent_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_concurrent_runs.sh $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json ${test_out}/concurrent/out 6)

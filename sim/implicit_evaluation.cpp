@@ -44,6 +44,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     struct Tally {
         StepReport events;
         std::int64_t softening = 0;
+        std::uint64_t signature = 0;  // a sum (wrapping), so the same on any thread count
     };
     const auto evaluate_contacts = [&](std::int64_t first, std::int64_t last) {
         Tally tally;
@@ -56,7 +57,10 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
             const ContactState& before = converged_.contacts[k];
             const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
             c.state[k] = u.state;
-            tally.softening += is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0);
+            if (is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0)) {
+                ++tally.softening;
+                tally.signature += (std::uint64_t(k) + 1) * 0x9E3779B97F4A7C15ull;  // Fibonacci hashing
+            }
             tally.events.count(u, std::int32_t(k));
 
             const double area = length * thickness;
@@ -91,10 +95,12 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     Tally tally = parallel_reduce(count, settings_.threads, evaluate_contacts, [](Tally a, const Tally& b) {
         a.events += b.events;
         a.softening += b.softening;
+        a.signature += b.signature;
         return a;
     });
     StepReport& report = tally.events;
     softening_contacts_ = tally.softening;
+    softening_signature_ = tally.signature;
 
     // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
     // the disk and the wall's y; the wall's material point does not slide or spin.

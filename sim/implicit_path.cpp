@@ -140,6 +140,8 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     // and lets the specimen settle, the dynamics choosing the branch (the crack).
     const std::vector<double> x = a_.disks.x, y = a_.disks.y, theta = a_.disks.theta;
     const double lambda = lambda_;
+    const std::int64_t softening = softening_contacts_;
+    const std::uint64_t signature = softening_signature_;
     out.control = PathControl::relaxation;
     out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
     path_.after_relaxation = true;
@@ -155,10 +157,14 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     // Polish the relaxed state into an equilibrium at the held grip displacement,
     // unless contacts still compete: Newton would not settle that either.
     evaluate(false, Control{}, nullptr);
+    bool settled = false;
     if (softening_contacts_ <= 1) {
         const NewtonOutcome o = attempt_displacement(lambda_);
         out.iterations = o.iterations;
+        settled = o.converged;
     }
+    const bool whole = out.events.broken_tension + out.events.broken_shear == 0;
+    path_.homogeneous_softening = settled && whole && softening > 1 ? signature : 0;
     out.residual_ratio = unbalanced_force_ratio(a_);
     // The jump's own motion predicts the next displacement step (accept keeps it): after a
     // crack the affine field would stretch the fragments that the grip now carries rigidly.
@@ -183,8 +189,14 @@ LoadStep ImplicitSolver::advance() {
     accept(out);
     // Several contacts softening at once: the path branches (a homogeneous state that would
     // localize, contacts that compete). The static solution alone cannot tell which branch is
-    // stable; the explicit solver carries the next step and its dynamics choose.
-    if (softening_contacts_ > 1 && path_.mode != PathControl::opening && !settings_.homogeneous_post_peak) path_.mode = PathControl::relaxation;
+    // stable; the explicit solver carries the next step and its dynamics choose. Where the
+    // last jump started from the same softening contacts and kept them whole, the dynamics
+    // chose the homogeneous branch (a lattice row softening as one), and Newton follows it
+    // until a contact breaks or another starts or stops softening: the Kimachi lattice's row
+    // otherwise took 30 jumps, one after each displacement step, that broke nothing.
+    const bool kept = out.control == PathControl::displacement && softening_signature_ == path_.homogeneous_softening &&
+                      out.events.broken_tension + out.events.broken_shear == 0;
+    if (softening_contacts_ > 1 && path_.mode != PathControl::opening && !settings_.homogeneous_post_peak && !kept) path_.mode = PathControl::relaxation;
     return out;
 }
 

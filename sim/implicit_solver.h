@@ -100,6 +100,10 @@ struct PathState {
     // the lattice fails them step after step, each costing several factorizations).
     std::int32_t failed_tries = 0;
     std::int32_t tries_skipped = 0;   // jumps since the last try
+    // Which contacts were softening where the last relaxation jump started, if it left them
+    // whole (nothing broke, the held state settled into an equilibrium): the dynamics kept the
+    // homogeneous branch there, and Newton follows it while the same ones soften (0: none).
+    std::uint64_t homogeneous_softening = 0;
     double opening_step = 0.0;     // m, the next opening step
     std::int32_t controlled = -1;  // the contact of opening control
     std::vector<double> last_increment;  // unknowns' change in the last step under this control, or jump (empty: none)
@@ -213,6 +217,7 @@ private:
     std::vector<double> residual_;  // (r of the free degrees of freedom, c)
     std::unique_ptr<Linear> linear_;
     std::int64_t softening_contacts_ = 0;  // bonded contacts with a negative tangent, last evaluation
+    std::uint64_t softening_signature_ = 0;  // which ones: a sum of their indices hashed, 0 for none
     double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
     std::int64_t factorizations_ = 0, evaluations_ = 0;

@@ -228,9 +228,16 @@ TEST_CASE("implicit post-peak: where several contacts soften at once the explici
     const auto run = only(workbench::run_assembly(s));
     CHECK(run.result.rows.back().broken_tension >= 10);  // one full row of vertical bonds
     CHECK(run.result.stopped_because == "post-peak stress below stop_fraction");
-    bool relaxed = false;
-    for (const sim::MacroRow& r : run.result.rows) relaxed |= r.control == sim::PathControl::relaxation;
-    CHECK(relaxed);
+    // Jumps carry the branch points; once one has kept the softening row whole, Newton carries
+    // the row's plateau to its break (without that, each of its displacement steps was followed
+    // by a jump that broke nothing: 32 jumps before the break, now 4; the break strain within 1 %).
+    int jumps_before_break = 0;
+    for (const sim::MacroRow& r : run.result.rows) {
+        if (r.broken_tension > 0) break;
+        jumps_before_break += r.control == sim::PathControl::relaxation;
+    }
+    CHECK(jumps_before_break >= 1);
+    CHECK(jumps_before_break <= 8);
     CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
 }
 

@@ -138,14 +138,16 @@ double ImplicitSolver::correction_scale(const double* correction) const {
     return largest > largest_move_ ? largest_move_ / largest : 1.0;
 }
 
-// The first iterate of a displacement step: the last displacement step's increment scaled to
-// this one (exact in the elastic range), or else the affine field of the grip's motion. A
+// The first iterate of a displacement step: the last step's increment (a displacement step's,
+// a relaxation jump's or an opening step's that moved the grip on) scaled to this one (exact in
+// the elastic range), or else the affine field of the grip's motion. A
 // predictor that moved the grip alone would put the whole step into the contacts next to it,
 // and the law could snap them before Newton has spread the strain.
 std::vector<double> ImplicitSolver::predictor(double grip_step) const {
     std::vector<double> move(unknowns_, 0.0);
     const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
-    if (last != 0.0) {
+    // An opening step that carried the grip back (across a snap-back) is no response to it.
+    if (sign_ * last > 0.0) {
         for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * (grip_step / last);
         return move;
     }

@@ -123,10 +123,7 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
         // Back to driving the grip once the controlled contact carries nothing more.
         const ContactState& s = a_.contacts.state[path_.controlled];
         const double strength = sign_ > 0 ? tension_yield(params_, s.alpha_tension) : compression_yield(params_, s.alpha_compression);
-        if (!is_bonded(s.mode) || strength == 0.0) {
-            path_.mode = PathControl::displacement;
-            path_.last_increment.clear();  // an opening step's: the grip's next step starts from the affine field
-        }
+        if (!is_bonded(s.mode) || strength == 0.0) path_.mode = PathControl::displacement;
         return true;
     }
     path_.opening_step *= 0.25;
@@ -211,8 +208,8 @@ void ImplicitSolver::accept(LoadStep& out) {
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
     const double last = std::abs(lambda_ - converged_.lambda) / height_;
     path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
-    // The step's increment predicts the next step of its kind (a relaxation jump's is set by
-    // relaxation_step; a change of control clears it).
+    // The step's increment predicts the next step (a relaxation jump's is set by
+    // relaxation_step; the switch from driving the grip to opening control clears it).
     if (driven || out.control == PathControl::opening)
         path_.last_increment = increment_from(converged_.x, converged_.y, converged_.theta, converged_.lambda);
     else if (out.control != PathControl::relaxation)

@@ -126,11 +126,12 @@ struct ImplicitSolver::Linear {
     // A solve with the factorization just made, refined by GMRES on the factored matrix itself
     // to the true residual's `tolerance` (at most refinement_iterations). These Jacobians are
     // ill-conditioned (a condition number of 5e16 measured on the Akiyoshi irregular packing:
-    // counter-rotating "gear" modes of disks held by the regularization alone), and UMFPACK's
-    // own refinement left residuals of 1e-5 relative: Newton then crept. On the Kimachi random
-    // packing it took 960 factorizations with that solve, 75 with this one. Where GMRES does
-    // not get there, UMFPACK's refined solve is taken: GMRES's unconverged answer served Newton
-    // worse (the Akiyoshi irregular compression took 1,345 factorizations instead of 222).
+    // counter-rotating "gear" modes of disks held by the regularization alone), and a plain
+    // UMFPACK solve left relative residuals of 1e-4 to 1e-5: Newton then crept. On the Kimachi
+    // random packing it took 960 factorizations with UMFPACK's refined solve, 75 with this one.
+    // Where GMRES does not get there, UMFPACK's refined solve is taken: GMRES's unconverged
+    // answer served Newton worse (once measured: the Akiyoshi irregular compression took 1,345
+    // factorizations instead of 222).
     Eigen::VectorXd refined_solve(const Eigen::VectorXd& b, double tolerance) {
         constexpr int refinement_iterations = 10;
         Eigen::VectorXd x;

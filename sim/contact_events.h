@@ -14,6 +14,8 @@ struct StepReport {
     std::int32_t first_broken_contact = -1;  // the lowest index that broke this step
     std::int32_t new_contacts = 0;
 
+    bool broke() const { return broken_tension + broken_shear > 0; }
+
     // Adds the events of contact `contact`'s update; returns its event flags.
     // Inline: the explicit solver counts every contact's update.
     std::uint32_t count(const ContactOutcome& update, std::int32_t contact) {

@@ -147,10 +147,7 @@ std::vector<double> ImplicitSolver::predictor(double grip_step) const {
     std::vector<double> move(unknowns_, 0.0);
     const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
     // An opening step that carried the grip back (across a snap-back) is no response to it.
-    if (sign_ * last > 0.0) {
-        for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * (grip_step / last);
-        return move;
-    }
+    if (sign_ * last > 0.0) return scaled_last_increment(grip_step / last);
     const Disks& d = a_.disks;
     for (std::size_t k = 0; k < d.size(); ++k) {
         const std::int32_t u = unknown_[disk_dofs * k + 1];
@@ -184,8 +181,7 @@ NewtonOutcome ImplicitSolver::attempt_displacement(double displacement) {
 // displacement predictor scales by the grip's; no move where there is none. Without it the
 // Akiyoshi irregular compression's 172 opening steps took 711 iterations.
 std::vector<double> ImplicitSolver::opening_predictor(std::int32_t contact, double opening) const {
-    std::vector<double> move(unknowns_, 0.0);
-    if (path_.last_increment.empty()) return move;
+    if (path_.last_increment.empty()) return std::vector<double>(unknowns_, 0.0);
     const Contacts& c = a_.contacts;
     const std::int32_t i = c.i[contact], j = c.j[contact];
     const PairFrame frame = pair_frame(a_.disks, i, j);
@@ -194,8 +190,12 @@ std::vector<double> ImplicitSolver::opening_predictor(std::int32_t contact, doub
         return u >= 0 ? path_.last_increment[u] : 0.0;
     };
     const double last = frame.nx * (change(j, 0) - change(i, 0)) + frame.ny * (change(j, 1) - change(i, 1));
-    if (last == 0.0) return move;
-    const double factor = (opening - opening_of(contact)) / last;
+    if (last == 0.0) return std::vector<double>(unknowns_, 0.0);
+    return scaled_last_increment((opening - opening_of(contact)) / last);
+}
+
+std::vector<double> ImplicitSolver::scaled_last_increment(double factor) const {
+    std::vector<double> move(unknowns_);
     for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * factor;
     return move;
 }

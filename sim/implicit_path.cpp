@@ -160,8 +160,7 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
         out.iterations = o.iterations;
         settled = o.converged;
     }
-    const bool whole = out.events.broken_tension + out.events.broken_shear == 0;
-    path_.homogeneous_softening = settled && whole && softening > 1 ? signature : 0;
+    path_.homogeneous_softening = settled && !out.events.broke() && softening > 1 ? signature : 0;
     out.residual_ratio = unbalanced_force_ratio(a_);
     // The jump's own motion predicts the next displacement step (accept keeps it): after a
     // crack the affine field would stretch the fragments that the grip now carries rigidly.
@@ -191,8 +190,7 @@ LoadStep ImplicitSolver::advance() {
     // chose the homogeneous branch (a lattice row softening as one), and Newton follows it
     // until a contact breaks or another starts or stops softening: the Kimachi lattice's row
     // otherwise took 30 jumps, one after each displacement step, that broke nothing.
-    const bool kept = out.control == PathControl::displacement && softening_signature_ == path_.homogeneous_softening &&
-                      out.events.broken_tension + out.events.broken_shear == 0;
+    const bool kept = out.control == PathControl::displacement && softening_signature_ == path_.homogeneous_softening && !out.events.broke();
     if (softening_contacts_ > 1 && path_.mode != PathControl::opening && !settings_.homogeneous_post_peak && !kept) path_.mode = PathControl::relaxation;
     return out;
 }

@@ -183,6 +183,7 @@ private:
     std::vector<double> iterate() const;
     std::vector<double> predictor(double grip_step) const;
     std::vector<double> opening_predictor(std::int32_t contact, double opening) const;
+    std::vector<double> scaled_last_increment(double factor) const;  // path_.last_increment × factor
     std::vector<double> increment_from(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& theta,
                                        double lambda) const;
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction

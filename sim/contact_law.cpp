@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace rockdem::sim {
 
@@ -43,12 +45,14 @@ namespace {
 struct YieldPoint {
     double strength;  // Y(α)
     double slope;     // dY/dα (0 where the floor is active)
+    double plastic;   // H(α)
 };
 
 YieldPoint yield_point(const PlasticFunction& h, double limit, double alpha) {
-    const double unfloored = limit + plastic_function(h, alpha);
-    if (unfloored <= 0.0) return {0.0, 0.0};
-    return {unfloored, plastic_function_slope(h, alpha)};
+    const double plastic = plastic_function(h, alpha);
+    const double unfloored = limit + plastic;
+    if (unfloored <= 0.0) return {0.0, 0.0, plastic};
+    return {unfloored, plastic_function_slope(h, alpha), plastic};
 }
 
 // H is convex when b1 b4 (b4 − 1) ≥ 0; then the residual is concave and has one root in
@@ -85,8 +89,15 @@ ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit,
     double x = lo;
     double step_before_last = hi - lo;
     double last_step = step_before_last;
+    // The power function dominates the law's cost (16 % of an implicit hexagonal run in pow), so
+    // the yield point at Δγ = 0 and at the root are taken from the iteration where it met them.
+    double evaluated_at = std::numeric_limits<double>::quiet_NaN();
+    YieldPoint y{};
+    std::optional<double> start_slope;
     for (int iteration = 0; iteration < max_iterations; ++iteration) {
-        const YieldPoint y = yield_point(h, limit, alpha + x);
+        y = yield_point(h, limit, alpha + x);
+        evaluated_at = x;
+        if (x == 0.0) start_slope = y.slope;
         const double r = trial - modulus * x - y.strength;
         if (std::abs(r) <= tolerance) break;
         if (r > 0.0) lo = x; else hi = x;
@@ -105,13 +116,14 @@ ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit,
         if (hi - lo <= 1e-16 * hi) break;
     }
 
-    YieldPoint converged = yield_point(h, limit, alpha + x);
-    if (converged.strength == 0.0) x = trial / modulus;  // the exact root on the zero floor
+    const YieldPoint converged = x == evaluated_at ? y : yield_point(h, limit, alpha + x);
     ReturnMapping out;
-    out.plastic_multiplier = x;
+    out.floored = converged.strength == 0.0;
+    out.plastic_multiplier = out.floored ? trial / modulus : x;  // the exact root on the zero floor
     out.yield_strength = converged.strength;
     out.hardening_slope = converged.slope;
-    out.floored = converged.strength == 0.0;
+    out.plastic_value = out.floored ? plastic_function(h, alpha + out.plastic_multiplier) : converged.plastic;
+    out.start_slope = start_slope ? *start_slope : yield_point(h, limit, alpha).slope;
     out.unstable = modulus + converged.slope < 0.0;
     return out;
 }
@@ -153,15 +165,14 @@ void update_bonded(const ContactParams& p, double length, ContactState& s, Conta
     s.normal_stress = trial_n;
     u.tangent.nn = en;
     if (std::abs(trial_n) > std::max(0.0, branch.strength + cached(branch.h_value, branch.h, branch.alpha))) {
-        const YieldPoint start_n = yield_point(branch.h, branch.strength, branch.alpha);
         const ReturnMapping rm = return_map(en, branch.h, branch.strength, std::abs(trial_n), branch.alpha);
         s.normal_plastic_strain += sign_n * rm.plastic_multiplier;
         branch.alpha += rm.plastic_multiplier;
-        branch.h_value = plastic_function(branch.h, branch.alpha);
+        branch.h_value = rm.plastic_value;
         // On the zero floor the root is Δγ = |σ_tr|/E exactly: keep σ exactly zero.
         s.normal_stress = rm.floored ? 0.0 : sign_n * (std::abs(trial_n) - en * rm.plastic_multiplier);
         u.events |= first_time(s.history, branch.yield_event);
-        const bool snapped = en + start_n.slope < 0.0;
+        const bool snapped = en + rm.start_slope < 0.0;
         if (snapped) u.events |= event_sudden_drop;
         if (rm.floored) u.events |= first_time(s.history, branch.softened_event);
         u.unstable |= rm.unstable || snapped;
@@ -182,14 +193,13 @@ void update_bonded(const ContactParams& p, double length, ContactState& s, Conta
     u.tangent.tt = et;
     u.tangent.tn = 0.0;
     if (std::abs(trial_t) > std::max(0.0, limit + cached(s.h_shear, p.shear, s.alpha_shear))) {
-        const YieldPoint start_t = yield_point(p.shear, limit, s.alpha_shear);
         const ReturnMapping rm = return_map(et, p.shear, limit, std::abs(trial_t), s.alpha_shear);
         s.tangential_plastic_strain += sign_t * rm.plastic_multiplier;
         s.alpha_shear += rm.plastic_multiplier;
-        s.h_shear = plastic_function(p.shear, s.alpha_shear);
+        s.h_shear = rm.plastic_value;
         s.tangential_stress = rm.floored ? 0.0 : sign_t * (std::abs(trial_t) - et * rm.plastic_multiplier);
         u.events |= first_time(s.history, event_yield_shear);
-        const bool snapped = et + start_t.slope < 0.0;
+        const bool snapped = et + rm.start_slope < 0.0;
         if (snapped) u.events |= event_sudden_drop;
         if (rm.floored) u.events |= first_time(s.history, event_softened_shear);
         u.unstable |= rm.unstable || snapped;

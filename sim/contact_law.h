@@ -152,6 +152,8 @@ struct ReturnMapping {
     double plastic_multiplier = 0.0;  // Δγ
     double yield_strength = 0.0;      // Y(α + Δγ)
     double hardening_slope = 0.0;     // dY/dα at the converged state (0 where floored)
+    double start_slope = 0.0;         // dY/dα at the start (Δγ = 0): E + this < 0 is the sudden drop
+    double plastic_value = 0.0;       // H(α + Δγ), for the caller's cache
     bool floored = false;             // Y hit its zero floor
     bool unstable = false;            // E + dY/dα < 0 at the converged state (only at a non-simple root)
 };

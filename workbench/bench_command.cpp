@@ -26,6 +26,7 @@
 #include <map>
 #include <stdexcept>
 #include <thread>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,9 +37,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The peak resident memory since the last row's reading (MB). Each reading returns the freed
+// heap to the system and resets the kernel's high-water mark (clear_refs 5), so that a row
+// measured after a larger case reports its own runs' peak, not that case's: before this,
+// every growth row after the 200,000-disk run read its 2,065 MB.
 double peak_rss_mb() {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
+    malloc_trim(0);
+    std::ofstream("/proc/self/clear_refs") << "5";
     return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
@@ -333,16 +340,20 @@ void bench_implicit(const BenchOptions& options) {
 }
 
 // Issue 18, goal 2: how the implicit solver's cost grows with the specimen, from 1,250 to
-// 200,000 disks, in two series: the Kimachi square lattice in its elastic range (to 0.5
-// permille, below its peak at 0.73), whose response is affine, so that the predictor is exact
-// and no step factors anything (the cost of evaluation alone); and the Tako irregular packing
-// to 0.25 permille, whose non-affine response needs Newton and the sparse LU. The exponent of
-// wall time against disks is fitted by least squares in log–log. Long (the largest factors
-// 600,000 unknowns): only with --case naming "implicit growth".
+// 200,000 disks: the Kimachi square lattice, whose response is affine, so that the predictor
+// is exact and no step factors anything (the cost of evaluation alone); and the Tako irregular
+// packing, whose non-affine response needs Newton and the sparse LU. Each in its elastic range
+// and to just below its peak (Kimachi's is at 0.73 permille, Tako's at 0.90; both are brittle,
+// so the range before the peak is elastic and a larger specimen's weakest bond could only
+// bring its peak earlier: the stop leaves that margin). A load step is a hundredth of the
+// stop's strain at most, so a series to the peak takes as many steps as one to a quarter of
+// it. The exponent of wall time against disks is fitted by least squares in log–log. Long
+// (the largest factors 600,000 unknowns): only with --case naming "implicit growth".
 void bench_implicit_growth(const BenchOptions& options) {
     if (!named_only(options, "implicit growth")) return;
     struct Series { const char* preset; double max_strain; };
-    for (const Series& series : {Series{"kimachi-sandstone-regular-traction", 5e-4}, Series{"tako-sandstone-irregular-traction", 2.5e-4}}) {
+    for (const Series& series : {Series{"kimachi-sandstone-regular-traction", 5e-4}, Series{"kimachi-sandstone-regular-traction", 7e-4},
+                                 Series{"tako-sandstone-irregular-traction", 2.5e-4}, Series{"tako-sandstone-irregular-traction", 8.5e-4}}) {
         const std::string name = std::string("implicit growth, ") + series.preset + " to " + format_number(series.max_strain * 1e3) + " permille";
         if (!wanted(options, name)) continue;
         const std::string origin = "rockdem bench (" + name + ")";
@@ -353,14 +364,21 @@ void bench_implicit_growth(const BenchOptions& options) {
                                                {"test.max_strain", series.max_strain, origin}, {"output.frames", 0, origin},
                                                {"output.post_peak_branches", false, origin}, {"solver.kind", "implicit", origin}};
             if (std::string(series.preset).find("irregular") != std::string::npos) changes.push_back({"specimen.configurations", 1, origin});
-            const AssemblyRun run = run_assembly(load_scenario((fs::path(options.dir) / (std::string(series.preset) + ".json")).string(), changes));
+            const Scenario scenario = load_scenario((fs::path(options.dir) / (std::string(series.preset) + ".json")).string(), changes);
+            const AssemblyRun run = run_assembly(scenario);
+            // A run shorter than 2 s is repeated and its median taken: on this shared host the
+            // small sizes' tenths of a second moved by 1.5× between benches, and with them the
+            // fitted exponent (1.15 and 1.24 an hour apart, the same binary).
+            std::vector<double> times = {run.wall_time_s};
+            while (times.front() < 2.0 && times.size() < 5) times.push_back(run_assembly(scenario).wall_time_s);
+            const double t = median(times);
             const AssemblyCurve& c = run.configurations.front();
             log_disks.push_back(std::log(double(c.disks)));
-            log_times.push_back(std::log(run.wall_time_s));
+            log_times.push_back(std::log(t));
             measured.push_back({{"case", name + ", " + std::to_string(columns) + "x" + std::to_string(rows)}, {"disks", c.disks},
-                                {"contacts", c.contacts}, {"threads", 1}, {"steps", c.result.steps}, {"median_wall_s", run.wall_time_s},
-                                {"steps_per_s", double(c.result.steps) / run.wall_time_s},
-                                {"contact_updates_per_s", double(c.result.evaluations) * double(c.contacts) / run.wall_time_s},
+                                {"contacts", c.contacts}, {"threads", 1}, {"steps", c.result.steps}, {"repeat", times.size()},
+                                {"median_wall_s", t}, {"steps_per_s", double(c.result.steps) / t},
+                                {"contact_updates_per_s", double(c.result.evaluations) * double(c.contacts) / t},
                                 {"factorizations", c.result.factorizations}, {"peak_rss_mb", peak_rss_mb()}});
         }
         const double exponent = *sim::least_squares_slope(log_disks, log_times);  // five distinct sizes

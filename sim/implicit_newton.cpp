@@ -54,6 +54,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         if (forces && path && energy) {
             out.converged = true;
             out.unstable = events.unstable;
+            out.events = events;
             return out;
         }
         if (out.iterations >= settings_.max_iterations || since_best >= stagnation_limit || slow >= slow_limit) return out;
@@ -145,9 +146,10 @@ double ImplicitSolver::correction_scale(const double* correction) const {
 // and the law could snap them before Newton has spread the strain.
 std::vector<double> ImplicitSolver::predictor(double grip_step) const {
     std::vector<double> move(unknowns_, 0.0);
+    if (!path_.secant.empty() && sign_ * path_.secant.back() > 0.0) return scaled(path_.secant, grip_step / path_.secant.back());
     const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
     // An opening step that carried the grip back (across a snap-back) is no response to it.
-    if (sign_ * last > 0.0) return scaled_last_increment(grip_step / last);
+    if (sign_ * last > 0.0) return scaled(path_.last_increment, grip_step / last);
     const Disks& d = a_.disks;
     for (std::size_t k = 0; k < d.size(); ++k) {
         const std::int32_t u = unknown_[disk_dofs * k + 1];
@@ -161,6 +163,8 @@ NewtonOutcome ImplicitSolver::solve_displacement(double displacement) {
     const NewtonOutcome out = attempt_displacement(displacement);
     if (out.converged) {
         LoadStep step;
+        step.residual_ratio = out.residual_ratio;
+        step.events = out.events;
         accept(step);
     }
     return out;
@@ -191,12 +195,12 @@ std::vector<double> ImplicitSolver::opening_predictor(std::int32_t contact, doub
     };
     const double last = frame.nx * (change(j, 0) - change(i, 0)) + frame.ny * (change(j, 1) - change(i, 1));
     if (last == 0.0) return std::vector<double>(unknowns_, 0.0);
-    return scaled_last_increment((opening - opening_of(contact)) / last);
+    return scaled(path_.last_increment, (opening - opening_of(contact)) / last);
 }
 
-std::vector<double> ImplicitSolver::scaled_last_increment(double factor) const {
+std::vector<double> ImplicitSolver::scaled(const std::vector<double>& increment, double factor) const {
     std::vector<double> move(unknowns_);
-    for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = path_.last_increment[u] * factor;
+    for (std::int32_t u = 0; u < unknowns_; ++u) move[u] = increment[u] * factor;
     return move;
 }
 

@@ -86,6 +86,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
         out.control = PathControl::displacement;
         out.iterations = o.iterations;
         out.residual_ratio = o.residual_ratio;
+        out.events = o.events;
         if (o.iterations <= 3) path_.step = std::min(settings_.max_step, 1.5 * path_.step);
         else if (o.iterations > 8) path_.step = std::max(settings_.min_step, 0.5 * path_.step);
         return true;
@@ -118,6 +119,7 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
         out.controlled_contact = path_.controlled;
         out.iterations = o.iterations;
         out.residual_ratio = o.residual_ratio;
+        out.events = o.events;
         const double full = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
         if (o.iterations <= 3) path_.opening_step = std::min(20.0 * full, 1.5 * path_.opening_step);
         // Back to driving the grip once the controlled contact carries nothing more.
@@ -196,11 +198,16 @@ LoadStep ImplicitSolver::advance() {
 }
 
 // The bookkeeping of an accepted step: its events, what the next step predicts from it, the
-// new contacts it brings into reach; then it is the converged state.
+// new contacts it brings into reach; then it is the converged state. A displacement step that
+// converged below this fraction of the force tolerance (a corrected one: 1e-10 to 1e-9 of the
+// forces, where an uncorrected one keeps up to the tolerance's 1e-7) anchors the predictor's
+// secant.
 void ImplicitSolver::accept(LoadStep& out) {
-    StepReport events;
-    evaluate(false, Control{}, &events);
-    if (out.control != PathControl::relaxation) out.events = events;
+    constexpr double anchor_residual = 0.01;
+    // A Newton step's state is its solve's last iterate, already evaluated (its events in
+    // out.events): evaluating it again was 45 % of the evaluations of an elastic run. A
+    // relaxation jump's state is the explicit solver's.
+    if (out.control == PathControl::relaxation) evaluate(false, Control{}, nullptr);
     path_.last_force = grip_force();
     const bool driven = out.control == PathControl::displacement;
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
@@ -212,6 +219,14 @@ void ImplicitSolver::accept(LoadStep& out) {
         path_.last_increment = increment_from(converged_.x, converged_.y, converged_.theta, converged_.lambda);
     else if (out.control != PathControl::relaxation)
         path_.last_increment.clear();
+    if (driven) {
+        if (!path_.secant_open || path_.secant.size() != path_.last_increment.size()) path_.secant.assign(path_.last_increment.size(), 0.0);
+        for (std::size_t u = 0; u < path_.secant.size(); ++u) path_.secant[u] += path_.last_increment[u];
+        path_.secant_open = !(out.residual_ratio <= anchor_residual * settings_.force_tolerance);
+    } else {
+        path_.secant.clear();
+        path_.secant_open = false;
+    }
     if (add_contacts_in_reach(&out.events.new_contacts)) evaluate(false, Control{}, nullptr);
     save_converged();
 }

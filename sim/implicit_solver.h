@@ -107,6 +107,14 @@ struct PathState {
     double opening_step = 0.0;     // m, the next opening step
     std::int32_t controlled = -1;  // the contact of opening control
     std::vector<double> last_increment;  // unknowns' change in the last step under this control, or jump (empty: none)
+    // What the displacement predictor scales: the unknowns' change since the last displacement
+    // step that converged far below the tolerance (an anchor), to now (empty: none, take
+    // last_increment). A step that converged without a correction keeps the residual it
+    // inherited; its increment holds that step's error, and a corrected step's holds the
+    // removal of the error before it, so the last increment alone carried each error on into
+    // the next prediction (measured on the elastic Tako packing: every other step corrected).
+    std::vector<double> secant;
+    bool secant_open = false;  // the state now is no anchor: the next accepted step extends the secant
     double last_force = 0.0;       // grip force of the last accepted step
     double limit_fraction = 0.0;   // steps like the last until the next elastic limit (0: none known)
 };
@@ -126,6 +134,7 @@ struct NewtonOutcome {
     std::int64_t unstable = 0;      // contacts whose law snapped at the converged state
     std::int32_t iterations = 0;
     double residual_ratio = 0.0;
+    StepReport events;              // of the converged state (Newton's last evaluation was of it)
 };
 
 class ImplicitSolver {
@@ -183,7 +192,7 @@ private:
     std::vector<double> iterate() const;
     std::vector<double> predictor(double grip_step) const;
     std::vector<double> opening_predictor(std::int32_t contact, double opening) const;
-    std::vector<double> scaled_last_increment(double factor) const;  // path_.last_increment × factor
+    std::vector<double> scaled(const std::vector<double>& increment, double factor) const;  // increment × factor
     std::vector<double> increment_from(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& theta,
                                        double lambda) const;
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction

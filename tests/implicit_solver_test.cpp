@@ -212,6 +212,25 @@ TEST_CASE("implicit against explicit: E within 1 % and peak within 2 % and pre-p
     }
 }
 
+TEST_CASE("implicit predictor: in the irregular packing's elastic range most load steps need no correction, and none a second evaluation") {
+    const auto run = only(workbench::run_assembly(preset("tako-sandstone-irregular-traction", {"specimen.configurations=1", "test.max_strain=2.5e-4",
+                                                                                              "solver.kind=implicit", "output.frames=0"})));
+    std::int64_t steps = 0, corrected = 0;
+    for (const sim::MacroRow& r : run.result.rows) {
+        if (r.control != sim::PathControl::displacement) continue;
+        ++steps;
+        corrected += r.iterations > 0;
+    }
+    MESSAGE("Tako 25 x 50 to 0.25 permille: " << corrected << " of " << steps << " steps corrected, " << run.result.evaluations << " evaluations");
+    REQUIRE(steps > 50);
+    // The last increment alone carried each corrected step's removal of the error before it
+    // into the next prediction: 45 of 102 steps were corrected; the secant from the last
+    // corrected state: 20. Each step's state was evaluated once more on acceptance: 225
+    // evaluations, 1 + corrections per step without.
+    CHECK(corrected * 3 < steps);
+    CHECK(run.result.evaluations <= steps + 2 * corrected + 4);
+}
+
 TEST_CASE("implicit determinism: 1 and 2 threads give identical curve.csv") {
     const std::vector<std::string> one = {"specimen.configurations=1", "specimen.columns=10", "specimen.rows=20",
                                           "test.max_strain=3e-4", "solver.kind=implicit"};

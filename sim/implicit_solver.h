@@ -107,9 +107,9 @@ struct PathState {
     double opening_step = 0.0;     // m, the next opening step
     std::int32_t controlled = -1;  // the contact of opening control
     std::vector<double> last_increment;  // unknowns' change in the last step under this control, or jump (empty: none)
-    // What the displacement predictor scales: the unknowns' change since the last displacement
-    // step that converged far below the tolerance (an anchor), to now (empty: none, take
-    // last_increment). A step that converged without a correction keeps the residual it
+    // What the displacement predictor scales: the unknowns' change to now from the last anchor
+    // before now, an anchor being a displacement step that converged far below the tolerance
+    // (empty: none, take last_increment). A step that converged without a correction keeps the residual it
     // inherited; its increment holds that step's error, and a corrected step's holds the
     // removal of the error before it, so the last increment alone carried each error on into
     // the next prediction (measured on the elastic Tako packing: every other step corrected).

@@ -202,19 +202,37 @@ void draw_plot(ImDrawList* list, const Fonts& fonts, ImVec2 min, ImVec2 max, con
             add_long_polyline(list, points.size() > std::size_t(4.0f * (b.x - a.x)) ? decimate_to_columns(points) : points, s.color, s.thickness);
         }
     }
+    // Legend, top right inside the axes (or right of them), drawn last; markers' labels keep out of it.
+    const float legend_x = plot.legend_outside ? b.x + 1.2f * body : b.x - legend_width - 3.2f * body;
+    const ImVec2 legend_min(legend_x - 0.4f * body, a.y + 0.2f * body);
+    const ImVec2 legend_max(legend_x + legend_width + 2.8f * body, a.y + (0.5f + float(entries.size()) * 1.3f) * body);
     for (const Marker& m : plot.markers) {
         const ImVec2 c(px(m.x), py(m.y));
         list->AddCircleFilled(c, 0.35f * body, m.color);
-        list->AddText(fonts.body, body, ImVec2(c.x + 0.5f * body, c.y - 1.3f * body), m.color, m.label.c_str());
+        // Up and to the right of the point, unless the axes' frame would clip it or the legend
+        // cover it there (a peak at the curve's end, at the top of the range): then the first
+        // clear one of up-left, down-left, down-right and left below the legend; failing all,
+        // the first the frame does not clip.
+        const ImVec2 size = fonts.body->CalcTextSizeA(body, 1e9f, 0.0f, m.label.c_str());
+        const float right = c.x + 0.5f * body, left = c.x - 0.5f * body - size.x, up = c.y - 1.3f * body, down = c.y + 0.3f * body;
+        const ImVec2 places[] = {ImVec2(right, up), ImVec2(left, up), ImVec2(left, down), ImVec2(right, down),
+                                 ImVec2(left, std::max(down, legend_max.y + 0.2f * body))};
+        const auto inside = [&](ImVec2 p) { return p.x >= a.x && p.x + size.x <= b.x && p.y >= a.y && p.y + size.y <= b.y; };
+        const auto under_legend = [&](ImVec2 p) {
+            return !entries.empty() && !plot.legend_outside && p.x < legend_max.x && p.x + size.x > legend_min.x && p.y < legend_max.y &&
+                   p.y + size.y > legend_min.y;
+        };
+        const ImVec2* at = std::find_if(std::begin(places), std::end(places), [&](ImVec2 p) { return inside(p) && !under_legend(p); });
+        if (at == std::end(places)) at = std::find_if(std::begin(places), std::end(places), inside);
+        if (at == std::end(places)) at = places;
+        list->AddText(fonts.body, body, *at, m.color, m.label.c_str());
     }
     list->PopClipRect();
 
-    // Legend, top right inside the axes (or right of them).
     float y = a.y + 0.5f * body;
     if (!entries.empty()) {
-        const float x = plot.legend_outside ? b.x + 1.2f * body : b.x - legend_width - 3.2f * body;
-        list->AddRectFilled(ImVec2(x - 0.4f * body, y - 0.3f * body), ImVec2(x + legend_width + 2.8f * body, y + (float(entries.size()) * 1.3f) * body),
-                            IM_COL32(255, 255, 255, 230));
+        const float x = legend_x;
+        list->AddRectFilled(legend_min, legend_max, IM_COL32(255, 255, 255, 230));
         for (const auto& [label, color] : entries) {
             list->AddLine(ImVec2(x, y + 0.55f * body), ImVec2(x + 1.8f * body, y + 0.55f * body), color, 3.0f);
             list->AddText(fonts.body, body, ImVec2(x + 2.3f * body, y), ink, label.c_str());

@@ -162,6 +162,28 @@ TEST_CASE("snapshot: a curve plot and a shaded map – 640 x 480") {
     check_image("map.png", render::encode_png(canvas.finish()));
 }
 
+// A peak at the curve's end sits at the axes' right edge: its label, drawn up and to the right,
+// was cut off by the frame (seen in an implicit Akiyoshi compression's curve.png).
+TEST_CASE("plots: a marker's label at the axes' top-right corner is drawn whole, clear of the frame") {
+    const auto red_pixels = [](double x, double y, const std::string& label) {
+        render::PlotSpec plot = sample_plot();
+        plot.markers = {{x, y, label}};
+        render::Canvas canvas(640, 480);
+        render::draw_plot(canvas.begin(), canvas.fonts(), ImVec2(0, 0), ImVec2(640, 480), plot);
+        const render::Image image = canvas.finish();
+        long red = 0;  // the marker's colour (214, 39, 40), its anti-aliased edges on white included
+        for (std::size_t p = 0; p + 3 < image.rgba.size(); p += 4)
+            red += image.rgba[p] > 120 && image.rgba[p] > image.rgba[p + 1] + 60 && image.rgba[p] > image.rgba[p + 2] + 60;
+        return red;
+    };
+    const std::string label = "peak 66.4 MPa";
+    // The label's own pixels: with it, less without it (the dot), mid-plot and at the corner.
+    const long inside = red_pixels(1.0, 1.0, label) - red_pixels(1.0, 1.0, ""), corner = red_pixels(2.0, 2.0, label) - red_pixels(2.0, 2.0, "");
+    MESSAGE("label pixels: mid-plot " << inside << ", at the corner " << corner);
+    REQUIRE(inside > 20);
+    CHECK(corner > 0.8 * double(inside));
+}
+
 TEST_CASE("snapshot: curves as CSV – the micromodel exactly and a lattice run within 1e-6") {
     workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", {"output.record_every=50"});
     check_csv("curve_kimachi_micro.csv", workbench::micro_curve_csv(micro, workbench::run_micro(micro)), 1e-9);

@@ -145,11 +145,11 @@ double ImplicitSolver::correction_scale(const double* correction) const {
 // predictor that moved the grip alone would put the whole step into the contacts next to it,
 // and the law could snap them before Newton has spread the strain.
 std::vector<double> ImplicitSolver::predictor(double grip_step) const {
-    std::vector<double> move(unknowns_, 0.0);
     if (!path_.secant.empty() && sign_ * path_.secant.back() > 0.0) return scaled(path_.secant, grip_step / path_.secant.back());
     const double last = path_.last_increment.empty() ? 0.0 : path_.last_increment.back();
     // An opening step that carried the grip back (across a snap-back) is no response to it.
     if (sign_ * last > 0.0) return scaled(path_.last_increment, grip_step / last);
+    std::vector<double> move(unknowns_, 0.0);
     const Disks& d = a_.disks;
     for (std::size_t k = 0; k < d.size(); ++k) {
         const std::int32_t u = unknown_[disk_dofs * k + 1];

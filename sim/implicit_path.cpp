@@ -220,8 +220,10 @@ void ImplicitSolver::accept(LoadStep& out) {
     else if (out.control != PathControl::relaxation)
         path_.last_increment.clear();
     if (driven) {
-        if (!path_.secant_open || path_.secant.size() != path_.last_increment.size()) path_.secant.assign(path_.last_increment.size(), 0.0);
-        for (std::size_t u = 0; u < path_.secant.size(); ++u) path_.secant[u] += path_.last_increment[u];
+        if (path_.secant_open && path_.secant.size() == path_.last_increment.size())
+            for (std::size_t u = 0; u < path_.secant.size(); ++u) path_.secant[u] += path_.last_increment[u];
+        else
+            path_.secant = path_.last_increment;
         path_.secant_open = !(out.residual_ratio <= anchor_residual * settings_.force_tolerance);
     } else {
         path_.secant.clear();

@@ -109,10 +109,11 @@ struct PathState {
     std::vector<double> last_increment;  // unknowns' change in the last step under this control, or jump (empty: none)
     // What the displacement predictor scales: the unknowns' change to now from the last anchor
     // before now, an anchor being a displacement step that converged far below the tolerance
-    // (empty: none, take last_increment). A step that converged without a correction keeps the residual it
-    // inherited; its increment holds that step's error, and a corrected step's holds the
-    // removal of the error before it, so the last increment alone carried each error on into
-    // the next prediction (measured on the elastic Tako packing: every other step corrected).
+    // (empty: none, take last_increment). A step that converged without a correction keeps
+    // the residual it inherited; its increment holds that step's error, and a corrected
+    // step's holds the removal of the error before it, so the last increment alone carried
+    // each error on into the next prediction (measured on the elastic Tako packing: every
+    // other step corrected).
     std::vector<double> secant;
     bool secant_open = false;  // the state now is no anchor: the next accepted step extends the secant
     double last_force = 0.0;       // grip force of the last accepted step

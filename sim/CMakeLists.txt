@@ -13,6 +13,7 @@ add_library(rockdem_sim
   implicit_path.cpp
   implicit_solver.cpp
   micromodel.cpp
+  multigrid.cpp
   model_check.cpp
   packing.cpp
   parallel.cpp

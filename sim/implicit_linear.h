@@ -3,6 +3,7 @@
 #pragma once
 
 #include "implicit_solver.h"
+#include "multigrid.h"
 
 #include <Eigen/SparseCore>
 #include <Eigen/UmfPackSupport>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace rockdem::sim {
@@ -75,6 +77,19 @@ public:
     double statistic(int index) const { return m_umfpackInfo(index); }
 };
 
+// What the multigrid hierarchy needs of the unknowns but λ (the grip's displacement): the
+// disk each belongs to (numbered from 0 in order of first appearance) and the motions that
+// the Jacobian barely resists, a column each: the x and y translations, the rigid rotation
+// about the specimen's centre, and the "gear" mode, neighbours counter-rotating by ±1/R (a
+// 2-colouring of the contact graph), which costs no energy wherever the graph is bipartite
+// (the square lattices) and is held there by the regularization alone (an eigenvalue of 4.6e-10
+// of the Jacobi-scaled Tako lattice's Jacobian, the next 8.7e-6). Without the gear mode GMRES
+// took 67–136 iterations on the Tako lattices, growing with the size; with it, 12 at any size.
+struct MultigridLayout {
+    std::vector<std::int32_t> node;
+    Eigen::MatrixXd modes;
+};
+
 // UMFPACK (SuiteSparse) sparse LU: the Jacobian is not symmetric (the shear yield depends on
 // the normal stress, the control row replaces the grip's equation) and is indefinite past the
 // peak, which rules out Cholesky and LDLᵀ. Measured on this machine against Eigen's SparseLU
@@ -98,6 +113,37 @@ struct ImplicitSolver::Linear {
     // What a factorization costs in GMRES iterations (each a solve with L and U and a product
     // with the Jacobian), from UMFPACK's flop counts, and what GMRES has spent on the one in `lu`.
     double factorization_cost = 0.0, krylov_spent = 0.0;
+    // Where `factored` is a large displacement-controlled Jacobian without softening contacts,
+    // its approximate inverse is a multigrid hierarchy of its equilibrium rows instead of `lu`.
+    // An LU of a planar contact network costs n^1.5 and its fill grows as n log n: on the Tako
+    // lattice of 80,000 disks (240,000 unknowns) UMFPACK factored in 7.5 s, the hierarchy was
+    // built in 1.7 s, and each solve took 12 GMRES iterations to 1e-10 at any size.
+    bool multigrid = false;
+    AggregationMultigrid hierarchy;
+    Eigen::VectorXd grip_column;  // `factored`'s column of λ in the equilibrium rows
+    std::unique_ptr<MultigridLayout> layout;  // made on the first hierarchy (ImplicitSolver)
+
+    // M⁻¹ v for M = `factored`: an LU solve, or one multigrid cycle. Under displacement control
+    // the control row is λ's unit row, so M = [K g; 0 1] and M⁻¹ v = [K⁻¹(v − g v_λ); v_λ].
+    Eigen::VectorXd precondition(const Eigen::VectorXd& v) {
+        if (!multigrid) return solve(v, false);
+        const Eigen::Index lambda = v.size() - 1;
+        Eigen::VectorXd out(v.size());
+        out.head(lambda) = hierarchy.cycle(v.head(lambda) - v(lambda) * grip_column);
+        out(lambda) = v(lambda);
+        return out;
+    }
+
+    // Modified Newton's solve with the factored Jacobian: exact with the LU; with the
+    // hierarchy, GMRES on `factored` to `tolerance` of the residual (a Newton correction needs
+    // no more than the residual it leaves to be below the convergence test's).
+    Eigen::VectorXd stale_solve(const Eigen::VectorXd& rhs, double tolerance) {
+        if (!multigrid) return solve(rhs, false);
+        Eigen::VectorXd x;
+        preconditioned_gmres(factored, [&](const Eigen::VectorXd& v) { return precondition(v); }, rhs, x, multigrid_iterations, tolerance);
+        return x;
+    }
+    static constexpr int multigrid_iterations = 40;
 
     // A solve with the factorization. UMFPACK's iterative refinement (residuals against the
     // factored matrix) is for the Jacobian it was factored from: for a stale factorization
@@ -118,7 +164,7 @@ struct ImplicitSolver::Linear {
     bool krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int max_iterations, double tolerance) {
         const int budget = std::min(max_iterations, int(factorization_cost - krylov_spent));
         if (budget <= 0) return false;
-        const KrylovOutcome o = preconditioned_gmres(current, [&](const Eigen::VectorXd& v) { return solve(v, false); }, b, x, budget, tolerance);
+        const KrylovOutcome o = preconditioned_gmres(current, [&](const Eigen::VectorXd& v) { return precondition(v); }, b, x, budget, tolerance);
         krylov_spent += o.iterations;
         return o.converged;
     }
@@ -132,11 +178,19 @@ struct ImplicitSolver::Linear {
     // Where GMRES does not get there, UMFPACK's refined solve is taken: GMRES's unconverged
     // answer served Newton worse (once measured: the Akiyoshi irregular compression took 1,345
     // factorizations instead of 222).
+    // With the hierarchy, GMRES gets multigrid_iterations, and where it does not converge in
+    // them (the hierarchy is made for a positive definite matrix) `factored` is factored by LU.
     Eigen::VectorXd refined_solve(const Eigen::VectorXd& b, double tolerance) {
         constexpr int refinement_iterations = 10;
         Eigen::VectorXd x;
-        if (preconditioned_gmres(factored, [&](const Eigen::VectorXd& v) { return solve(v, false); }, b, x, refinement_iterations, tolerance).converged)
+        if (preconditioned_gmres(factored, [&](const Eigen::VectorXd& v) { return precondition(v); }, b, x,
+                                 multigrid ? multigrid_iterations : refinement_iterations, tolerance)
+                .converged)
             return x;
+        if (multigrid) {
+            if (!factor_lu()) return x;
+            return refined_solve(b, tolerance);
+        }
         return solve(b, true);
     }
 
@@ -144,10 +198,35 @@ struct ImplicitSolver::Linear {
         return factored_unknowns == unknowns && factored_opening == opening && (!opening || factored_contact == contact);
     }
 
-    // Factors `current`, which becomes `factored`.
-    bool factorize(std::int32_t unknowns, bool opening, std::int32_t contact) {
+    // Factors `current`, which becomes `factored`: by a multigrid hierarchy where `with_multigrid`
+    // (and `layout` is made), else by LU.
+    std::int64_t lu_factorizations = 0, hierarchies = 0;  // made so far
+
+    bool factorize(std::int32_t unknowns, bool opening, std::int32_t contact, bool with_multigrid) {
         factored_unknowns = -1;
         factored.swap(current);
+        krylov_spent = 0.0;
+        if (!(with_multigrid && build_hierarchy()) && !factor_lu()) return false;
+        factored_unknowns = unknowns;
+        factored_opening = opening;
+        factored_contact = contact;
+        return true;
+    }
+
+    bool build_hierarchy() {
+        const Eigen::Index lambda = factored.rows() - 1;
+        const Eigen::SparseMatrix<double> equilibrium = factored.topLeftCorner(lambda, lambda);
+        multigrid = hierarchy.build(equilibrium, layout->node, layout->modes);
+        if (!multigrid) return false;
+        ++hierarchies;
+        grip_column = factored.col(lambda).head(lambda);
+        // A GMRES iteration is a cycle and a product with the Jacobian.
+        factorization_cost = hierarchy.build_work() / (hierarchy.cycle_work() + double(factored.nonZeros()));
+        return true;
+    }
+
+    bool factor_lu() {
+        multigrid = false;
         const auto* outer = factored.outerIndexPtr();
         const auto* inner = factored.innerIndexPtr();
         const std::size_t columns = std::size_t(factored.outerSize()) + 1, entries = std::size_t(factored.nonZeros());
@@ -163,13 +242,10 @@ struct ImplicitSolver::Linear {
             analyzed_inner.assign(inner, inner + entries);
         }
         lu.factorize(factored);
+        ++lu_factorizations;
         if (lu.info() != Eigen::Success) return false;
         const double iteration_flops = 2.0 * (lu.statistic(UMFPACK_LNZ) + lu.statistic(UMFPACK_UNZ) + double(factored.nonZeros()));
         factorization_cost = lu.statistic(UMFPACK_FLOPS) / iteration_flops;
-        krylov_spent = 0.0;
-        factored_unknowns = unknowns;
-        factored_opening = opening;
-        factored_contact = contact;
         return true;
     }
 };

@@ -34,9 +34,12 @@ std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState
 // How many more steps like the last one (as a fraction) until the first elastic bonded
 // contact reaches its strength, from each contact's stress change in the last step: the
 // response is linear there, so a step of that size lands on the limit.
-double ImplicitSolver::steps_to_next_limit(double at_least) const {
+ImplicitSolver::NextLimit ImplicitSolver::steps_to_next_limit(double at_least) const {
     const Contacts& c = a_.contacts;
-    double fraction = std::numeric_limits<double>::infinity();
+    NextLimit next;
+    const auto reach = [&](double steps, const PlasticFunction& h, double alpha) {
+        if (steps >= at_least && steps < next.steps) next = {steps, plastic_function_slope(h, alpha) < 0.0};
+    };
     for (std::size_t k = 0; k < c.size(); ++k) {
         const ContactState &now = c.state[k], &before = converged_.contacts[k];
         if (!is_bonded(now.mode) || now.alpha_tension != before.alpha_tension ||
@@ -44,18 +47,19 @@ double ImplicitSolver::steps_to_next_limit(double at_least) const {
             continue;
         const double dn = now.normal_stress - before.normal_stress;
         if (dn * now.normal_stress > 0.0) {
-            const double strength = now.normal_stress > 0.0 ? tension_yield(params_, now.alpha_tension)
-                                                            : compression_yield(params_, now.alpha_compression);
+            const bool tension = now.normal_stress > 0.0;
+            const double strength = tension ? tension_yield(params_, now.alpha_tension) : compression_yield(params_, now.alpha_compression);
             const double room = strength - std::abs(now.normal_stress);
-            if (room > 0.0 && room / std::abs(dn) >= at_least) fraction = std::min(fraction, room / std::abs(dn));
+            if (room > 0.0)
+                reach(room / std::abs(dn), tension ? params_.tension : params_.compression, tension ? now.alpha_tension : now.alpha_compression);
         }
         const double dt = now.tangential_stress - before.tangential_stress;
         if (dt * now.tangential_stress > 0.0) {
             const double room = shear_yield(params_, now.alpha_shear, now.normal_stress) - std::abs(now.tangential_stress);
-            if (room > 0.0 && room / std::abs(dt) >= at_least) fraction = std::min(fraction, room / std::abs(dt));
+            if (room > 0.0) reach(room / std::abs(dt), params_.shear, now.alpha_shear);
         }
     }
-    return fraction;
+    return next;
 }
 
 // The elastic-limit strain σ_T/E_n: opening steps are fractions of a contact's opening there.
@@ -65,8 +69,13 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     double h = path_.step;
     // A hair short of the limit, so that round-off cannot carry it over.
     const double limit = path_.limit_fraction * std::abs(path_.last_increment.empty() ? 0.0 : path_.last_increment.back()) / height_ * (1.0 - 1e-9);
-    if (limit >= settings_.min_step && limit < h) h = limit;
-    const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_);
+    const bool landing = limit >= settings_.min_step && limit < h;
+    if (landing) h = limit;
+    // Landing on a limit from which the law softens, the quadratic predictor is not used: its
+    // error (about 1e-8 of the step) exceeds the hair, and Newton started past the limit of
+    // the Tako lattice's rows converged onto the softened branch (1.0 MPa at the 3.0 MPa peak's
+    // strain, the peak 3.6 % low). The secant's error had kept on the elastic side.
+    const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_, !(landing && path_.limit_softens));
     ++out.attempts;
     // A load drop of over a tenth in one step that no contact's law snapped for is a
     // structural snap-back: the grip cannot follow it, the opening of a contact can.
@@ -158,7 +167,7 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     evaluate(false, Control{}, nullptr);
     bool settled = false;
     if (softening_contacts_ <= 1) {
-        const NewtonOutcome o = attempt_displacement(lambda_);
+        const NewtonOutcome o = attempt_displacement(lambda_, false);
         out.iterations = o.iterations;
         settled = o.converged;
     }
@@ -212,7 +221,9 @@ void ImplicitSolver::accept(LoadStep& out) {
     const bool driven = out.control == PathControl::displacement;
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
     const double last = std::abs(lambda_ - converged_.lambda) / height_;
-    path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
+    const NextLimit next = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : NextLimit{0.0, false};
+    path_.limit_fraction = next.steps;
+    path_.limit_softens = next.softens;
     // The step's increment predicts the next step (a relaxation jump's is set by
     // relaxation_step; the switch from driving the grip to opening control clears it).
     if (driven || out.control == PathControl::opening)
@@ -225,11 +236,24 @@ void ImplicitSolver::accept(LoadStep& out) {
         else
             path_.secant = path_.last_increment;
         path_.secant_open = !(out.residual_ratio <= anchor_residual * settings_.force_tolerance);
+        if (!path_.secant_open) {
+            path_.earlier_chord.swap(path_.chord);
+            path_.chord = path_.secant;
+        }
     } else {
         path_.secant.clear();
         path_.secant_open = false;
+        path_.chord.clear();
+        path_.earlier_chord.clear();
     }
     if (add_contacts_in_reach(&out.events.new_contacts)) evaluate(false, Control{}, nullptr);
+    // A chord across a break, a contact softened to zero, re-closed or made is no sample of
+    // one smooth path: the quadratic waits for three anchors after it.
+    const StepReport& e = out.events;
+    if (e.broke() || e.softened > 0 || e.reclosed > 0 || e.new_contacts > 0) {
+        path_.chord.clear();
+        path_.earlier_chord.clear();
+    }
     save_converged();
 }
 

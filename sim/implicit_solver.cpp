@@ -50,6 +50,7 @@ ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, 
         converged_ = resumed->converged;
         path_ = resumed->path;
         factorizations_ = resumed->factorizations;
+        multigrid_builds_ = resumed->multigrid_builds;
         evaluations_ = resumed->evaluations;
         softening_contacts_ = resumed->softening_contacts;
         return;  // the assembly holds the forces of the converged state
@@ -61,7 +62,7 @@ ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, 
 }
 
 ImplicitState ImplicitSolver::state() const {
-    return {lambda_, converged_, path_, factorizations_, evaluations_, softening_contacts_, search_.state()};
+    return {lambda_, converged_, path_, factorizations_, multigrid_builds_, evaluations_, softening_contacts_, search_.state()};
 }
 
 ImplicitSolver::~ImplicitSolver() = default;
@@ -164,6 +165,59 @@ double ImplicitSolver::opening_of(std::int32_t c) const {
     const Disks& d = a_.disks;
     const std::int32_t i = a_.contacts.i[c], j = a_.contacts.j[c];
     return std::hypot(d.x[j] - d.x[i], d.y[j] - d.y[i]) - a_.contacts.rest_distance[c];
+}
+
+bool ImplicitSolver::multigrid_applies(const Control& control) {
+    if (control.opening || unknowns_ < settings_.multigrid_unknowns || softening_contacts_ > 0) return false;
+    if (linear_->layout) return true;
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    const std::int32_t lambda = unknowns_ - 1;
+    // The gear mode's sign: a breadth-first 2-colouring of the disks by their contacts.
+    std::vector<std::int8_t> colour(n, 0);
+    std::vector<std::int32_t> queue;
+    queue.reserve(n);
+    for (std::size_t start = 0; start < n; ++start) {
+        if (colour[start] != 0) continue;
+        colour[start] = 1;
+        queue.assign(1, std::int32_t(start));
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const std::int32_t i = queue[head];
+            for (std::int32_t e = adjacency_.offset[i]; e < adjacency_.offset[i + 1]; ++e) {
+                const std::int32_t k = adjacency_.contact[e];
+                const std::int32_t j = a_.contacts.i[k] == i ? a_.contacts.j[k] : a_.contacts.i[k];
+                if (colour[j] != 0) continue;
+                colour[j] = std::int8_t(-colour[i]);
+                queue.push_back(j);
+            }
+        }
+    }
+    double centre_x = 0.0, centre_y = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        centre_x += d.x[k];
+        centre_y += d.y[k];
+    }
+    centre_x /= double(std::max<std::size_t>(n, 1));
+    centre_y /= double(std::max<std::size_t>(n, 1));
+    auto layout = std::make_unique<MultigridLayout>();
+    layout->node.assign(std::size_t(lambda), -1);
+    layout->modes = Eigen::MatrixXd::Zero(lambda, 4);
+    std::int32_t nodes = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        bool counted = false;
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u < 0 || u == lambda) continue;
+            if (!counted) ++nodes;
+            counted = true;
+            layout->node[std::size_t(u)] = nodes - 1;
+            if (q == 0) layout->modes.row(u) << 1.0, 0.0, -(d.y[k] - centre_y), 0.0;
+            if (q == 1) layout->modes.row(u) << 0.0, 1.0, d.x[k] - centre_x, 0.0;
+            if (q == 2) layout->modes.row(u) << 0.0, 0.0, 1.0, double(colour[k]) / d.radius[k];
+        }
+    }
+    linear_->layout = std::move(layout);
+    return true;
 }
 
 double ImplicitSolver::constraint(const Control& control) const {

@@ -26,6 +26,7 @@
 #include "explicit_solver.h"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -60,6 +61,9 @@ struct ImplicitSettings {
     double relaxation_strain_rate = 1.0;  // 1/s, of the grip while the explicit solver carries it
     double relaxation_tolerance = 1e-4;
     std::int64_t relaxation_max_steps = 50'000;
+    // From this many unknowns on, a displacement step's Jacobian without softening contacts
+    // is solved by GMRES with an algebraic multigrid preconditioner instead of a sparse LU.
+    std::int64_t multigrid_unknowns = 100'000;
 };
 
 // How a load step was solved (recorded in every curve row).
@@ -116,8 +120,12 @@ struct PathState {
     // other step corrected).
     std::vector<double> secant;
     bool secant_open = false;  // the state now is no anchor: the next accepted step extends the secant
+    // The unknowns' change between the last two anchors, and between the two before (empty:
+    // none): with them the predictor extrapolates the quadratic through three anchors.
+    std::vector<double> chord, earlier_chord;
     double last_force = 0.0;       // grip force of the last accepted step
     double limit_fraction = 0.0;   // steps like the last until the next elastic limit (0: none known)
+    bool limit_softens = false;    // the contact of that limit softens once it yields
 };
 
 // Everything an implicit run carries from one load step to the next besides the assembly:
@@ -126,7 +134,7 @@ struct ImplicitState {
     double lambda = 0.0;  // m, the grip's displacement
     ConvergedState converged;
     PathState path;
-    std::int64_t factorizations = 0, evaluations = 0, softening_contacts = 0;
+    std::int64_t factorizations = 0, multigrid_builds = 0, evaluations = 0, softening_contacts = 0;
     SearchState search;
 };
 
@@ -158,7 +166,8 @@ public:
     NewtonOutcome solve_displacement(double displacement);
 
     double grip_displacement() const { return lambda_; }
-    std::int64_t factorizations() const { return factorizations_; }
+    std::int64_t factorizations() const { return factorizations_; }  // sparse LU
+    std::int64_t multigrid_builds() const { return multigrid_builds_; }
     std::int64_t evaluations() const { return evaluations_; }  // of every contact's law
 
 private:
@@ -174,7 +183,7 @@ private:
     bool try_opening_step(LoadStep& out);
     void relaxation_step(LoadStep& out);  // always accepted
     double elastic_limit_strain() const;
-    NewtonOutcome attempt_displacement(double displacement);
+    NewtonOutcome attempt_displacement(double displacement, bool curved);
     // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
     NewtonOutcome attempt_opening(std::int32_t contact, double opening);
     void accept(LoadStep& step);
@@ -191,16 +200,25 @@ private:
     struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
     std::vector<double> iterate() const;
-    std::vector<double> predictor(double grip_step) const;
+    std::vector<double> predictor(double grip_step, bool curved) const;
     std::vector<double> opening_predictor(std::int32_t contact, double opening) const;
     std::vector<double> scaled(const std::vector<double>& increment, double factor) const;  // increment × factor
     std::vector<double> increment_from(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& theta,
                                        double lambda) const;
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction
     NewtonOutcome newton(const Control& control, StepReport& events);
+    // Whether the Jacobian about to be factored gets a multigrid hierarchy (making its layout
+    // on first use): a large system under displacement control whose contacts all harden.
+    bool multigrid_applies(const Control& control);
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen
-    double steps_to_next_limit(double at_least) const;
+    // The next elastic limit along the last step's direction: in steps like it (at least
+    // `at_least`; infinity where none), and whether the contact's law softens from there.
+    struct NextLimit {
+        double steps = std::numeric_limits<double>::infinity();
+        bool softens = false;
+    };
+    NextLimit steps_to_next_limit(double at_least) const;
     std::int64_t relax(LoadStep& step, double grip_step);
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
 
@@ -231,7 +249,7 @@ private:
     std::uint64_t softening_signature_ = 0;  // which ones: a sum of their indices hashed, 0 for none
     double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
-    std::int64_t factorizations_ = 0, evaluations_ = 0;
+    std::int64_t factorizations_ = 0, multigrid_builds_ = 0, evaluations_ = 0;
 
     PathState path_;
     std::vector<double> affine_;  // per disk: (y0 − y0 of the bottom grip) / H

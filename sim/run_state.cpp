@@ -94,7 +94,7 @@ template <class Stream, class R>
 void result_fields(Stream& s, R& r) {
     auto& c = r.first_crack;
     s(r.rows, r.peak, c.step, c.contact, c.x, c.y, c.strain, c.tension, r.steps, r.time_step, r.newton_iterations,
-      r.factorizations, r.evaluations, r.relaxation_steps, r.stopped_because, r.non_finite_disk);
+      r.factorizations, r.multigrid_builds, r.evaluations, r.relaxation_steps, r.stopped_because, r.non_finite_disk);
     auto& f = r.confinement;
     s(f.steps, f.axial_strain, f.lateral_strain, f.axial_stress, f.unbalanced_ratio, f.settled, r.cracks);
 }
@@ -123,7 +123,7 @@ void run_fields(Stream& s, S& state) {
     auto& c = i.converged;
     auto& p = i.path;
     s(i.lambda, c.x, c.y, c.theta, c.wall_y, c.contacts, c.walls, c.lambda, p.mode, p.step, p.after_relaxation, p.failed_tries, p.tries_skipped, p.homogeneous_softening, p.opening_step,
-      p.controlled, p.last_increment, p.secant, p.secant_open, p.last_force, p.limit_fraction, i.factorizations, i.evaluations, i.softening_contacts);
+      p.controlled, p.last_increment, p.secant, p.secant_open, p.chord, p.earlier_chord, p.last_force, p.limit_fraction, p.limit_softens, i.factorizations, i.multigrid_builds, i.evaluations, i.softening_contacts);
     search_fields(s, i.search);
     auto& t = state.test;
     s(t.running, t.top_start, t.bottom_start, t.width_start, t.confining, t.below_since, t.path_length, t.still_since);

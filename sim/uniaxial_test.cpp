@@ -310,6 +310,7 @@ bool UniaxialTest::step() {
         s_.result.newton_iterations += load.iterations;
         s_.result.relaxation_steps += load.relaxation_steps;
         s_.result.factorizations = implicit_->factorizations();
+        s_.result.multigrid_builds = implicit_->multigrid_builds();
         s_.result.evaluations = implicit_->evaluations();
     } else {
         report = explicit_->step(full_speed_ * ramp * speed_factor_, 0.0);

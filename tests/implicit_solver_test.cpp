@@ -225,9 +225,9 @@ TEST_CASE("implicit predictor: in the irregular packing's elastic range most loa
     REQUIRE(steps > 50);
     // The last increment alone carried each corrected step's removal of the error before it
     // into the next prediction: 45 of 102 steps were corrected; the secant from the last
-    // corrected state: 20. Each step's state was evaluated once more on acceptance: 225
-    // evaluations, 1 + corrections per step without.
-    CHECK(corrected * 3 < steps);
+    // corrected state: 20; the quadratic through the last three: 4. Each step's state was
+    // evaluated once more on acceptance: 225 evaluations, 1 + corrections per step without.
+    CHECK(corrected * 10 < steps);
     CHECK(run.result.evaluations <= steps + 2 * corrected + 4);
 }
 
@@ -294,4 +294,87 @@ TEST_CASE("implicit linear algebra: GMRES on a stale LU converges in rank + 1 it
     CHECK((x - direct).norm() <= 1e-10 * direct.norm());
 
     CHECK_FALSE(sim::preconditioned_gmres(current, stale_solve, b, x, 2, 1e-12).converged);
+}
+
+TEST_CASE("implicit linear algebra: the multigrid cycle preconditions a lattice Laplacian in iterations that do not grow with it") {
+    // The five-point Laplacian on a square grid (with a Dirichlet border), whose near-nullspace
+    // is the constant: GMRES with one V-cycle per iteration, against GMRES with the diagonal
+    // alone (Jacobi), whose iterations grow with the grid's side.
+    struct Counts {
+        int multigrid = 0;
+        bool jacobi_converged = false;
+    };
+    const auto iterations = [](int side) {
+        const int n = side * side;
+        std::vector<Eigen::Triplet<double>> entries;
+        for (int i = 0; i < side; ++i)
+            for (int j = 0; j < side; ++j) {
+                const int k = i * side + j;
+                entries.emplace_back(k, k, 4.0);
+                if (i > 0) entries.emplace_back(k, k - side, -1.0);
+                if (i + 1 < side) entries.emplace_back(k, k + side, -1.0);
+                if (j > 0) entries.emplace_back(k, k - 1, -1.0);
+                if (j + 1 < side) entries.emplace_back(k, k + 1, -1.0);
+            }
+        Eigen::SparseMatrix<double> a(n, n);
+        a.setFromTriplets(entries.begin(), entries.end());
+        std::vector<std::int32_t> node(static_cast<std::size_t>(n));
+        for (int k = 0; k < n; ++k) node[std::size_t(k)] = k;
+        sim::AggregationMultigrid hierarchy;
+        REQUIRE(hierarchy.build(a, node, Eigen::MatrixXd::Ones(n, 1)));
+        CHECK(hierarchy.levels() >= 2);
+        Eigen::VectorXd b(n), x;
+        for (int k = 0; k < n; ++k) b(k) = std::sin(0.37 * k) + 0.2;
+        const sim::KrylovOutcome o = sim::preconditioned_gmres(a, [&](const Eigen::VectorXd& v) { return hierarchy.cycle(v); }, b, x, 60, 1e-10);
+        CHECK(o.converged);
+        CHECK((b - a * x).norm() <= 1e-10 * b.norm());
+        Eigen::VectorXd y;
+        const bool jacobi = sim::preconditioned_gmres(a, [](const Eigen::VectorXd& v) -> Eigen::VectorXd { return 0.25 * v; }, b, y, 60, 1e-10).converged;
+        return Counts{o.iterations, jacobi};
+    };
+    const Counts small = iterations(60), large = iterations(240);
+    MESSAGE("GMRES iterations to 1e-10 with the cycle: " << small.multigrid << " on 60 x 60, " << large.multigrid << " on 240 x 240");
+    CHECK(large.multigrid <= 20);
+    CHECK(large.multigrid <= small.multigrid + 6);  // 16 times the unknowns
+    CHECK_FALSE(large.jacobi_converged);            // not in 60 iterations
+
+    // A zero on the diagonal (no Jacobi smoothing possible) is refused, not divided by.
+    Eigen::SparseMatrix<double> singular(3, 3);
+    singular.insert(0, 0) = 1.0;
+    singular.insert(2, 2) = 1.0;
+    sim::AggregationMultigrid refused;
+    CHECK_FALSE(refused.build(singular, {0, 1, 2}, Eigen::MatrixXd::Ones(3, 1)));
+}
+
+TEST_CASE("implicit multigrid: the Tako packing's elastic range by multigrid and GMRES follows the LU's curve to 1e-7 of the peak") {
+    const std::vector<std::string> elastic_range = {"specimen.configurations=1", "test.max_strain=2.5e-4", "solver.kind=implicit", "output.frames=0"};
+    const auto lu = only(workbench::run_assembly(preset("tako-sandstone-irregular-traction", elastic_range)));
+    const auto multigrid = only(workbench::run_assembly(preset("tako-sandstone-irregular-traction", with(elastic_range, {"solver.multigrid_unknowns=1"}))));
+    CHECK(lu.result.multigrid_builds == 0);
+    CHECK(lu.result.factorizations >= 1);
+    CHECK(multigrid.result.multigrid_builds >= 1);
+    CHECK(multigrid.result.factorizations == 0);
+    REQUIRE(multigrid.result.rows.size() == lu.result.rows.size());
+    double largest = 0.0;
+    for (std::size_t k = 0; k < lu.result.rows.size(); ++k) {
+        CHECK(multigrid.result.rows[k].strain == doctest::Approx(lu.result.rows[k].strain).epsilon(1e-12));
+        largest = std::max(largest, std::abs(multigrid.result.rows[k].stress - lu.result.rows[k].stress));
+    }
+    MESSAGE("largest stress difference " << largest / std::abs(lu.metrics.peak_stress) << " of the peak over " << lu.result.rows.size() << " rows; "
+                                         << multigrid.result.multigrid_builds << " hierarchies, " << multigrid.result.newton_iterations << " Newton iterations (LU "
+                                         << lu.result.newton_iterations << ")");
+    CHECK(largest <= 1e-7 * std::abs(lu.metrics.peak_stress));
+}
+
+TEST_CASE("implicit multigrid: past the peak, where contacts soften, the solver turns to the LU and finds the LU's peak") {
+    const std::vector<std::string> through_peak = {"specimen.configurations=1", "specimen.columns=10", "specimen.rows=20",
+                                                   "solver.kind=implicit", "output.frames=0", "output.post_peak_branches=false"};
+    const auto lu = only(workbench::run_assembly(preset("tako-sandstone-irregular-traction", through_peak)));
+    const auto multigrid = only(workbench::run_assembly(preset("tako-sandstone-irregular-traction", with(through_peak, {"solver.multigrid_unknowns=1"}))));
+    MESSAGE("peak " << multigrid.metrics.peak_stress / lu.metrics.peak_stress << " of the LU run's; " << multigrid.result.multigrid_builds
+                    << " hierarchies and " << multigrid.result.factorizations << " LU factorizations (LU run: " << lu.result.factorizations << ")");
+    CHECK(multigrid.result.multigrid_builds >= 1);
+    CHECK(multigrid.result.factorizations >= 1);
+    CHECK(multigrid.metrics.peak_stress == doctest::Approx(lu.metrics.peak_stress).epsilon(1e-6));
+    CHECK(multigrid.result.stopped_because == lu.result.stopped_because);
 }

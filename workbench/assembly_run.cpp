@@ -366,6 +366,7 @@ json configuration_json(const AssemblyCurve& c, const Scenario& scenario) {
         {"time_step_s", c.result.time_step},
         {"newton_iterations", c.result.newton_iterations},
         {"factorizations", c.result.factorizations},
+        {"multigrid_builds", c.result.multigrid_builds},
         {"relaxation_steps", c.result.relaxation_steps},
         {"steps", c.result.steps},
         {"stopped_because", c.result.stopped_because},

@@ -188,6 +188,9 @@ std::vector<Parameter> make_parameters() {
     p.push_back(integer("solver.max_iterations", 1, 1000, "implicit: Newton iterations of a step at most",
                         [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.max_iterations); }));
     p.push_back(boolean("solver.line_search", "implicit: Newton with a line search"));
+    p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
+                        "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
+                        [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }));
     p.push_back(boolean("solver.compare", "also run the other solver on configuration 0 and compare"));
 
     p.push_back(integer("output.record_every", 1, 1e9, "keep every n-th step in curve.csv (always the peak and the last)",

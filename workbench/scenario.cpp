@@ -233,6 +233,7 @@ Solver read_solver(const ObjectReader& r, double max_strain) {
     i.energy_tolerance = number_or(r, "energy_tolerance", i.energy_tolerance);
     i.max_iterations = int(integer_or(r, "max_iterations", i.max_iterations));
     i.line_search = r.boolean_or("line_search", i.line_search);
+    i.multigrid_unknowns = integer_or(r, "multigrid_unknowns", i.multigrid_unknowns);
     i.relaxation = e;
     s.compare = r.boolean_or("compare", false);
     r.finish();

@@ -215,8 +215,7 @@ struct ImplicitSolver::Linear {
 
     bool build_hierarchy() {
         const Eigen::Index lambda = factored.rows() - 1;
-        const Eigen::SparseMatrix<double> equilibrium = factored.topLeftCorner(lambda, lambda);
-        multigrid = hierarchy.build(equilibrium, layout->node, layout->modes);
+        multigrid = hierarchy.build(factored, layout->node, layout->modes);
         if (!multigrid) return false;
         ++hierarchies;
         grip_column = factored.col(lambda).head(lambda);

@@ -41,7 +41,8 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     int slow = 0;
     for (;;) {
         if (add_contacts_in_reach()) norm = evaluate(true, control, &events);
-        const double floor = 1e-14 * params_.normal_modulus * a_.thickness * 1e-6;  // N: an unloaded specimen
+        // N: the coordinates' round-off; a hair for a specimen without contacts.
+        const double floor = std::max(1e-14 * params_.normal_modulus * a_.thickness * 1e-6, roundoff_force_);
         const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
         const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;
         // The work is measured against the larger of the first correction's and the contact

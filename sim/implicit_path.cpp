@@ -208,11 +208,10 @@ LoadStep ImplicitSolver::advance() {
 
 // The bookkeeping of an accepted step: its events, what the next step predicts from it, the
 // new contacts it brings into reach; then it is the converged state. A displacement step that
-// converged below this fraction of the force tolerance (a corrected one: 1e-10 to 1e-9 of the
-// forces, where an uncorrected one keeps up to the tolerance's 1e-7) anchors the predictor's
-// secant.
+// converged below anchor_residual_fraction of the force tolerance, or to the coordinates'
+// round-off (what a correction reaches where the forces are small: the first steps of a large
+// specimen, on 200,000 disks for its first 16 corrections), anchors the predictor.
 void ImplicitSolver::accept(LoadStep& out) {
-    constexpr double anchor_residual = 0.01;
     // A Newton step's state is its solve's last iterate, already evaluated (its events in
     // out.events): evaluating it again was 45 % of the evaluations of an elastic run. A
     // relaxation jump's state is the explicit solver's.
@@ -235,7 +234,7 @@ void ImplicitSolver::accept(LoadStep& out) {
             for (std::size_t u = 0; u < path_.secant.size(); ++u) path_.secant[u] += path_.last_increment[u];
         else
             path_.secant = path_.last_increment;
-        path_.secant_open = !(out.residual_ratio <= anchor_residual * settings_.force_tolerance);
+        path_.secant_open = !(out.residual_ratio <= std::max(anchor_residual_fraction * settings_.force_tolerance, roundoff_force_ / force_scale_));
         if (!path_.secant_open) {
             path_.earlier_chord.swap(path_.chord);
             path_.chord = path_.secant;

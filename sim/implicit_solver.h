@@ -63,8 +63,13 @@ struct ImplicitSettings {
     std::int64_t relaxation_max_steps = 50'000;
     // From this many unknowns on, a displacement step's Jacobian without softening contacts
     // is solved by GMRES with an algebraic multigrid preconditioner instead of a sparse LU.
-    std::int64_t multigrid_unknowns = 100'000;
+    std::int64_t multigrid_unknowns = 20'000;
 };
+
+// A displacement step that converged to this fraction of the force tolerance anchors the
+// predictor (PathState::secant): a corrected step's residual, where an uncorrected one keeps
+// up to the tolerance.
+inline constexpr double anchor_residual_fraction = 0.01;
 
 // How a load step was solved (recorded in every curve row).
 enum class PathControl : std::uint8_t {
@@ -248,6 +253,11 @@ private:
     std::int64_t softening_contacts_ = 0;  // bonded contacts with a negative tangent, last evaluation
     std::uint64_t softening_signature_ = 0;  // which ones: a sum of their indices hashed, 0 for none
     double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
+    // N: the residual's floor from the disks' coordinates, each a double good to ε of its
+    // magnitude: a contact's force is known to E_n t ε |x| at best, whatever Newton does.
+    // Measured on the Tako lattice of 80,000 disks (0.4 m tall): corrections stopped at
+    // 3.9e-5 N, 5e-8 of the forces of its first step (strain 8e-7), 7e-8 on 200,000 disks.
+    double roundoff_force_ = 0.0;
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
     std::int64_t factorizations_ = 0, multigrid_builds_ = 0, evaluations_ = 0;
 

@@ -88,22 +88,23 @@ double spectral_radius(const RowMatrix& a, const Eigen::VectorXd& inverse_diagon
 
 bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, const std::vector<std::int32_t>& node, const Eigen::MatrixXd& modes) {
     levels_.clear();
+    levels_.reserve(most_levels);  // a reallocation would copy every level
     cycle_work_ = build_work_ = 0.0;
-    const Eigen::Index n = matrix.rows();
+    const auto n = Eigen::Index(node.size());
     scaling_.resize(n);
     for (Eigen::Index u = 0; u < n; ++u) {
         const double diagonal = std::abs(matrix.coeff(u, u));
         if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return false;
         scaling_(u) = 1.0 / std::sqrt(diagonal);
     }
-    RowMatrix a = matrix;
+    RowMatrix a = matrix.topLeftCorner(n, n);
     for (Eigen::Index u = 0; u < n; ++u)
         for (RowMatrix::InnerIterator e(a, u); e; ++e) e.valueRef() *= scaling_(u) * scaling_(e.index());
     Eigen::MatrixXd b = scaling_.cwiseInverse().asDiagonal() * modes;
     std::vector<std::int32_t> level_node = node;
     std::int32_t nodes = n > 0 ? *std::max_element(node.begin(), node.end()) + 1 : 0;
     while (a.rows() > coarsest_unknowns_at_most && levels_.size() < most_levels) {
-        Level level;
+        Level& level = levels_.emplace_back();  // in place: Eigen's sparse matrices have no move
         level.inverse_diagonal = a.diagonal().cwiseInverse();
         if (!level.inverse_diagonal.allFinite()) return false;
         level.spectral_radius = spectral_radius(a, level.inverse_diagonal);
@@ -144,7 +145,10 @@ bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, cons
             }
         }
         const auto coarse = Eigen::Index(coarse_rows.size());
-        if (coarse >= a.rows()) break;  // nothing to gain: solve this level directly
+        if (coarse >= a.rows()) {  // nothing to gain: solve this level directly
+            levels_.pop_back();
+            break;
+        }
         RowMatrix p0(a.rows(), coarse);
         p0.setFromTriplets(tentative.begin(), tentative.end());
         // Smoothing the prolongation by one damped Jacobi step, (I − ω D⁻¹A) P₀ with ω = 4/(3ρ),
@@ -152,18 +156,17 @@ bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, cons
         RowMatrix jacobi_ap0 = a * p0;
         scale_rows(jacobi_ap0, (-4.0 / (3.0 * level.spectral_radius)) * level.inverse_diagonal);
         level.prolongation = p0 + jacobi_ap0;
-        level.restriction = level.prolongation.transpose();
+        const RowMatrix restriction = level.prolongation.transpose();
         const RowMatrix ap = a * level.prolongation;
-        build_work_ += product_work(a, p0) + 2.0 * product_work(a, level.prolongation) + product_work(level.restriction, ap);
-        RowMatrix next = level.restriction * ap;
+        build_work_ += product_work(a, p0) + 2.0 * product_work(a, level.prolongation) + product_work(restriction, ap);
+        RowMatrix next = restriction * ap;
         b.resize(coarse, modes.cols());
         for (Eigen::Index r = 0; r < coarse; ++r) b.row(r) = coarse_rows[std::size_t(r)].transpose();
         // A cycle's products on this level: 2 × degree with A (the smoothers' residuals and the
         // restricted one), one with P and one with R.
-        cycle_work_ += double(2 * chebyshev_degree) * double(a.nonZeros()) + double(level.prolongation.nonZeros() + level.restriction.nonZeros());
-        level.matrix = std::move(a);
-        levels_.push_back(std::move(level));
-        a = std::move(next);
+        cycle_work_ += double(2 * chebyshev_degree) * double(a.nonZeros()) + 2.0 * double(level.prolongation.nonZeros());
+        level.matrix.swap(a);
+        a.swap(next);
         level_node = std::move(coarse_node);
         nodes = aggregates;
     }
@@ -196,7 +199,7 @@ Eigen::VectorXd AggregationMultigrid::cycle_from(std::size_t index, const Eigen:
     const Level& level = levels_[index];
     Eigen::VectorXd x;
     smooth(level, b, x, true);
-    x += level.prolongation * cycle_from(index + 1, level.restriction * (b - level.matrix * x));
+    x += level.prolongation * cycle_from(index + 1, level.prolongation.transpose() * (b - level.matrix * x));
     smooth(level, b, x, false);
     return x;
 }

@@ -16,7 +16,8 @@ namespace rockdem::sim {
 
 class AggregationMultigrid {
 public:
-    // Builds the hierarchy for `matrix`. Its unknowns are grouped into nodes (node[u], numbered
+    // Builds the hierarchy for `matrix`'s leading block of node.size() unknowns (the rest are
+    // not its business: the implicit solver's control row). They are grouped into nodes (node[u], numbered
     // from 0: a disk's x, y, θ), and `modes` are its near-nullspace, a column each: the
     // motions that the matrix (almost) does not resist, which smoothing cannot reduce and the
     // coarse levels must therefore represent. False where the matrix has a zero diagonal.
@@ -37,7 +38,7 @@ private:
         RowMatrix matrix;
         Eigen::VectorXd inverse_diagonal;
         double spectral_radius = 0.0;  // of D⁻¹A, the range the Chebyshev smoother damps
-        RowMatrix prolongation, restriction;
+        RowMatrix prolongation;  // its transpose restricts
     };
     void smooth(const Level& level, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool from_zero) const;
     Eigen::VectorXd cycle_from(std::size_t level, const Eigen::VectorXd& b) const;

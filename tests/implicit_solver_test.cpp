@@ -378,3 +378,33 @@ TEST_CASE("implicit multigrid: past the peak, where contacts soften, the solver 
     CHECK(multigrid.metrics.peak_stress == doctest::Approx(lu.metrics.peak_stress).epsilon(1e-6));
     CHECK(multigrid.result.stopped_because == lu.result.stopped_because);
 }
+
+TEST_CASE("implicit: a specimen far from the origin converges to its coordinates' round-off, not past it") {
+    // Twelve bonded contacts in a column, elastic, once at the origin and once 500 m up: there
+    // each coordinate is good to 1e-13 m, and a contact's force to E_n t × that = 6e-4 N, far
+    // above 1e-7 of the forces of a 1e-6 strain step (2e-6 N). Newton cannot get below that,
+    // and a step is converged at it instead of failing.
+    sim::ContactParams p;
+    p.normal_modulus = 5e9;
+    p.tangential_modulus = 2e9;
+    p.tension_strength = p.compression_strength = p.cohesion = 1e12;
+    p.friction = 0.5;
+    p.normal_cutoff = p.tangential_cutoff = 1.0;
+    const auto grip_force = [&](double offset) {
+        const double r = 0.5e-3;
+        sim::Assembly a;
+        for (int k = 0; k < 13; ++k)
+            a.disks.add(offset, offset + 2.0 * r * k, r, k == 0 ? sim::DiskRole::bottom_grip : k == 12 ? sim::DiskRole::top_grip : sim::DiskRole::free);
+        a.disks.set_mass(2500.0, 1.0);
+        for (std::int32_t k = 0; k < 12; ++k) a.contacts.add(a.disks, k, k + 1, sim::ContactMode::bonded);
+        sim::ImplicitSettings settings;
+        settings.lateral_grips_fixed = true;
+        sim::ImplicitSolver solver(a, p, settings, 24.0 * r, 1.0);
+        REQUIRE(solver.solve_displacement(1e-6 * 24.0 * r).converged);
+        return -a.disks.fy.back();
+    };
+    const double here = grip_force(0.0), far = grip_force(500.0);
+    MESSAGE("grip force " << here << " N at the origin, " << far << " N 500 m away");
+    CHECK(here == doctest::Approx(p.normal_modulus * 1.0 * 1e-6 * 1e-3).epsilon(1e-6));
+    CHECK(far == doctest::Approx(here).epsilon(1e-3));
+}

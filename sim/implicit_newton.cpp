@@ -153,7 +153,7 @@ double ImplicitSolver::correction_scale(const double* correction) const {
 // hundredth of its linear part), the quadratic through them, extrapolated to this step's grip
 // displacement: on the elastic Tako packing the secant's error grew by 2.5e-8 of the forces a
 // step (the geometric non-linearity) and 20 of 102 steps were corrected; with the quadratic,
-// 4; along the Akiyoshi irregular compression's yielding the factorizations fell from 691
+// 8; along the Akiyoshi irregular compression's yielding the factorizations fell from 691
 // to 53. Else the secant from the last anchor (or the last step's increment) scaled to this
 // step (exact in the elastic range, geometry aside), or else the affine field of the grip's
 // motion. A predictor that moved the grip alone would put the whole step into the contacts
@@ -176,7 +176,12 @@ std::vector<double> ImplicitSolver::predictor(double grip_step, bool curved) con
                 move[u] = slope * t + bend * t * (t + h1) - (path_.secant_open ? path_.secant[u] : 0.0);
             }
             move[lambda] = grip_step;
-            if (bend_part <= 0.01 * linear_part) return move;
+            // At most four of the anchors' spans ahead: each chord is a difference of
+            // coordinates good to ε |x|, and that error in the bend grows with the square of
+            // the reach (the Kimachi lattice, extrapolated 80 spans from its first small steps,
+            // left 1e-7 of the forces where the secant is exact).
+            constexpr double reach = 4.0;
+            if (bend_part <= 0.01 * linear_part && std::abs(t) <= reach * std::abs(h1 + h0)) return move;
         }
         return scaled(path_.secant, grip_step / path_.secant.back());
     }

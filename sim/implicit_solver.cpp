@@ -41,7 +41,7 @@ ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, 
     for (std::size_t k = 0; k < a_.contacts.size(); ++k)
         for (const std::int32_t disk : {a_.contacts.i[k], a_.contacts.j[k]})
             squares += a_.disks.x0[disk] * a_.disks.x0[disk] + a_.disks.y0[disk] * a_.disks.y0[disk];
-    roundoff_force_ = std::numeric_limits<double>::epsilon() * params_.normal_modulus * a_.thickness * std::sqrt(squares);
+    roundoff_force_ = 0.5 * std::numeric_limits<double>::epsilon() * params_.normal_modulus * a_.thickness * std::sqrt(squares);
     double mean_radius = 0.0;
     for (double r : a_.disks.radius) mean_radius += r;
     mean_radius /= double(std::max<std::size_t>(a_.disks.size(), 1));

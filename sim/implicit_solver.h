@@ -253,10 +253,11 @@ private:
     std::int64_t softening_contacts_ = 0;  // bonded contacts with a negative tangent, last evaluation
     std::uint64_t softening_signature_ = 0;  // which ones: a sum of their indices hashed, 0 for none
     double force_scale_ = 0.0;  // ‖contact forces‖₂ of the last evaluation
-    // N: the residual's floor from the disks' coordinates, each a double good to ε of its
-    // magnitude: a contact's force is known to E_n t ε |x| at best, whatever Newton does.
-    // Measured on the Tako lattice of 80,000 disks (0.4 m tall): corrections stopped at
-    // 3.9e-5 N, 5e-8 of the forces of its first step (strain 8e-7), 7e-8 on 200,000 disks.
+    // N: the residual's floor from the disks' coordinates, each a double rounded to ε/2 of its
+    // magnitude: a contact's force is known to E_n t ε |x| / 2 at best, whatever Newton does
+    // (summed in quadrature over the contacts). Measured on the Tako lattice of 80,000 disks
+    // (0.4 m tall): corrections stopped at 3.9e-5 N (this estimate: 5.3e-5 N), 5e-8 of the
+    // forces of its first step (strain 8e-7); on 200,000 disks at 1.0e-4 N (1.3e-4 N).
     double roundoff_force_ = 0.0;
     double regularization_ = 0.0, rotational_regularization_ = 0.0;
     std::int64_t factorizations_ = 0, multigrid_builds_ = 0, evaluations_ = 0;

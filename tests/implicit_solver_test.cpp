@@ -225,8 +225,9 @@ TEST_CASE("implicit predictor: in the irregular packing's elastic range most loa
     REQUIRE(steps > 50);
     // The last increment alone carried each corrected step's removal of the error before it
     // into the next prediction: 45 of 102 steps were corrected; the secant from the last
-    // corrected state: 20; the quadratic through the last three: 4. Each step's state was
-    // evaluated once more on acceptance: 225 evaluations, 1 + corrections per step without.
+    // corrected state: 20; the quadratic through the last three, at most four of their spans
+    // ahead: 8. Each step's state was evaluated once more on acceptance: 225 evaluations,
+    // 1 + corrections per step without.
     CHECK(corrected * 10 < steps);
     CHECK(run.result.evaluations <= steps + 2 * corrected + 4);
 }

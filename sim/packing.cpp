@@ -2,8 +2,6 @@
 
 #include "random.h"
 
-#include <box2d/b2_dynamic_tree.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -68,49 +66,61 @@ double porosity(const Specimen& s) {
     return 1.0 - solid / (s.width * s.box_height);
 }
 
-namespace {
-
-struct PairCollector {
-    const Disks& disks;
-    const b2DynamicTree& tree;
-    double scale;
-    double tolerance;
-    std::int32_t query;
-    std::vector<std::pair<std::int32_t, std::int32_t>>& out;
-
-    bool QueryCallback(std::int32_t proxy) {
-        const auto other = std::int32_t(reinterpret_cast<std::intptr_t>(tree.GetUserData(proxy)));
-        if (other <= query) return true;
-        const double ra = disks.radius[query], rb = disks.radius[other];
-        const double gap = std::hypot(disks.x[other] - disks.x[query], disks.y[other] - disks.y[query]) - ra - rb;
-        if (gap < tolerance * 2.0 * ra * rb / (ra + rb)) out.emplace_back(query, other);
-        return true;
-    }
-};
-
-}  // namespace
-
 std::vector<std::pair<std::int32_t, std::int32_t>> find_bond_pairs(const Disks& disks, double tolerance) {
     std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-    if (disks.size() == 0) return pairs;
-    double mean_radius = 0.0;
-    for (double r : disks.radius) mean_radius += r;
-    mean_radius /= double(disks.size());
-    // Box2D works in float with a 0.1-unit margin: one unit is the mean radius here.
-    const double scale = 1.0 / mean_radius;
-    const auto box = [&](std::size_t k, double extra) {
-        const double reach = (disks.radius[k] + extra) * scale;
-        b2AABB aabb;
-        aabb.lowerBound.Set(float(disks.x[k] * scale - reach), float(disks.y[k] * scale - reach));
-        aabb.upperBound.Set(float(disks.x[k] * scale + reach), float(disks.y[k] * scale + reach));
-        return aabb;
+    const std::size_t n = disks.size();
+    if (n == 0) return pairs;
+    // Disks binned into square cells no smaller than the farthest reach of a pair (a gap of
+    // tolerance × R̄ ≤ 2 tolerance R_i between the largest disks): every pair lies in
+    // neighbouring cells. Box2D's tree did this at n log n with a cache miss a level, and on
+    // the 200,000-disk lattice (three searches a run) took 3 s of an implicit run's 21.
+    // A disk whose position or radius is not finite pairs with nothing (the run's own checks
+    // diagnose it).
+    const auto placed = [&](std::size_t k) { return std::isfinite(disks.x[k]) && std::isfinite(disks.y[k]) && std::isfinite(disks.radius[k]); };
+    double low_x = INFINITY, high_x = -INFINITY, low_y = INFINITY, high_y = -INFINITY, largest = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!placed(k)) continue;
+        low_x = std::min(low_x, disks.x[k]);
+        high_x = std::max(high_x, disks.x[k]);
+        low_y = std::min(low_y, disks.y[k]);
+        high_y = std::max(high_y, disks.y[k]);
+        largest = std::max(largest, disks.radius[k]);
+    }
+    if (!(high_x >= low_x)) return pairs;
+    const double width = high_x - low_x, height = high_y - low_y;
+    double cell = std::max(2.0 * largest * (1.0 + std::max(tolerance, 0.0)), 1e-300);
+    // No more cells than about four per disk, whatever the spread (a disk far from the others).
+    cell = std::max(cell, std::sqrt(width * height / (4.0 * double(n))));
+    const auto columns = std::int64_t(width / cell) + 1, rows = std::int64_t(height / cell) + 1;
+    const auto cell_of = [&](std::size_t k) -> std::int64_t {
+        if (!placed(k)) return -1;
+        const auto c = std::min(std::int64_t((disks.x[k] - low_x) / cell), columns - 1);
+        const auto r = std::min(std::int64_t((disks.y[k] - low_y) / cell), rows - 1);
+        return r * columns + c;
     };
-    b2DynamicTree tree;
-    for (std::size_t k = 0; k < disks.size(); ++k)
-        tree.CreateProxy(box(k, 0.0), reinterpret_cast<void*>(static_cast<std::intptr_t>(k)));
-    for (std::size_t k = 0; k < disks.size(); ++k) {
-        PairCollector collector{disks, tree, scale, tolerance, std::int32_t(k), pairs};
-        tree.Query(&collector, box(k, 2.0 * tolerance * disks.radius[k]));  // R̄ ≤ 2 R_k
+    // Counting sort of the disks by cell, in index order within each.
+    std::vector<std::int64_t> start(std::size_t(columns * rows) + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+        if (cell_of(k) >= 0) ++start[std::size_t(cell_of(k)) + 1];
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::int32_t> member(std::size_t(start.back()));
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+        if (cell_of(k) >= 0) member[std::size_t(fill[std::size_t(cell_of(k))]++)] = std::int32_t(k);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::int64_t home = cell_of(k), c = home % columns, r = home / columns;
+        if (home < 0) continue;
+        for (std::int64_t nr = std::max<std::int64_t>(r - 1, 0); nr <= std::min(r + 1, rows - 1); ++nr)
+            for (std::int64_t nc = std::max<std::int64_t>(c - 1, 0); nc <= std::min(c + 1, columns - 1); ++nc) {
+                const auto neighbour = std::size_t(nr * columns + nc);
+                for (std::int64_t m = start[neighbour]; m < start[neighbour + 1]; ++m) {
+                    const std::int32_t other = member[std::size_t(m)];
+                    if (other <= std::int32_t(k)) continue;
+                    const double ra = disks.radius[k], rb = disks.radius[std::size_t(other)];
+                    const double gap = std::hypot(disks.x[std::size_t(other)] - disks.x[k], disks.y[std::size_t(other)] - disks.y[k]) - ra - rb;
+                    if (gap < tolerance * 2.0 * ra * rb / (ra + rb)) pairs.emplace_back(std::int32_t(k), other);
+                }
+            }
     }
     std::sort(pairs.begin(), pairs.end());
     return pairs;

@@ -48,8 +48,8 @@ void cut_disc(Specimen& specimen, double diameter);
 // Porosity of the specimen's bounding box width × box height: 1 − Σ π R² / (L H_box).
 double porosity(const Specimen& specimen);
 
-// Pairs (i < j, ascending) whose gap d − R_i − R_j is below tolerance × R̄, found with
-// Box2D's dynamic tree (coordinates scaled by 1/R̄ so its 0.1-unit AABB margin is 0.1 R̄).
+// Pairs (i < j, ascending) whose gap d − R_i − R_j is below tolerance × R̄ (R̄ = 2 R_i R_j /
+// (R_i + R_j)), found in a grid of cells.
 std::vector<std::pair<std::int32_t, std::int32_t>> find_bond_pairs(const Disks& disks, double tolerance);
 
 }  // namespace rockdem::sim

@@ -213,7 +213,8 @@ private:
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction
     NewtonOutcome newton(const Control& control, StepReport& events);
     // Whether the Jacobian about to be factored gets a multigrid hierarchy (making its layout
-    // on first use): a large system under displacement control whose contacts all harden.
+    // on first use): a large system under displacement control whose contacts all harden and
+    // none of whose bonds has broken.
     bool multigrid_applies(const Control& control);
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen

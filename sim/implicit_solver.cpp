@@ -176,7 +176,7 @@ bool ImplicitSolver::multigrid_applies(const Control& control) {
     if (control.opening || unknowns_ < settings_.multigrid_unknowns || softening_contacts_ > 0) return false;
     // Once a bond has broken the Jacobians turn indefinite and near-singular (loose fragments)
     // and are factored often: on the Tako lattice of 20,000 disks through its post-peak,
-    // hierarchies there (437, GMRES failing on many) took the run from 93 s to 522 s.
+    // hierarchies there (437, GMRES failing on many) made it take 522 s, 376 s without them.
     const auto& states = a_.contacts.state;
     if (std::any_of(states.begin(), states.end(), [](const ContactState& s) { return s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear; }))
         return false;

@@ -117,7 +117,7 @@ struct ImplicitSolver::Linear {
     // its approximate inverse is a multigrid hierarchy of its equilibrium rows instead of `lu`.
     // An LU of a planar contact network costs n^1.5 and its fill grows as n log n: on the Tako
     // lattice of 80,000 disks (240,000 unknowns) UMFPACK factored in 7.5 s, the hierarchy was
-    // built in 1.7 s, and each solve took 12 GMRES iterations to 1e-10 at any size.
+    // built in 1.25 s, and each solve took 12 GMRES iterations to 1e-10 at any size.
     bool multigrid = false;
     AggregationMultigrid hierarchy;
     Eigen::VectorXd grip_column;  // `factored`'s column of λ in the equilibrium rows
@@ -198,10 +198,10 @@ struct ImplicitSolver::Linear {
         return factored_unknowns == unknowns && factored_opening == opening && (!opening || factored_contact == contact);
     }
 
-    // Factors `current`, which becomes `factored`: by a multigrid hierarchy where `with_multigrid`
-    // (and `layout` is made), else by LU.
     std::int64_t lu_factorizations = 0, hierarchies = 0;  // made so far
 
+    // Factors `current`, which becomes `factored`: by a multigrid hierarchy where `with_multigrid`
+    // (and `layout` is made), else by LU.
     bool factorize(std::int32_t unknowns, bool opening, std::int32_t contact, bool with_multigrid) {
         factored_unknowns = -1;
         factored.swap(current);

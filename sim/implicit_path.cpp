@@ -212,6 +212,7 @@ LoadStep ImplicitSolver::advance() {
 // round-off (what a correction reaches where the forces are small: the first steps of a large
 // specimen, on 200,000 disks for its first 16 corrections), anchors the predictor.
 void ImplicitSolver::accept(LoadStep& out) {
+    constexpr double anchor_residual_fraction = 0.01;  // a corrected step's 1e-10 to 1e-9, not an uncorrected one's 1e-7
     // A Newton step's state is its solve's last iterate, already evaluated (its events in
     // out.events): evaluating it again was 45 % of the evaluations of an elastic run. A
     // relaxation jump's state is the explicit solver's.

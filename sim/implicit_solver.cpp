@@ -180,7 +180,13 @@ bool ImplicitSolver::multigrid_applies(const Control& control) {
     const auto& states = a_.contacts.state;
     if (std::any_of(states.begin(), states.end(), [](const ContactState& s) { return s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear; }))
         return false;
-    if (linear_->layout) return true;
+    if (!linear_->layout) linear_->layout = multigrid_layout();
+    return true;
+}
+
+// The rigid rotation is about the reference positions' centre: at these strains the modes need
+// not follow the motion, and a run resumed from a checkpoint makes the same modes.
+std::unique_ptr<MultigridLayout> ImplicitSolver::multigrid_layout() const {
     const Disks& d = a_.disks;
     const std::size_t n = d.size();
     const std::int32_t lambda = unknowns_ - 1;
@@ -205,8 +211,8 @@ bool ImplicitSolver::multigrid_applies(const Control& control) {
     }
     double centre_x = 0.0, centre_y = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-        centre_x += d.x[k];
-        centre_y += d.y[k];
+        centre_x += d.x0[k];
+        centre_y += d.y0[k];
     }
     centre_x /= double(std::max<std::size_t>(n, 1));
     centre_y /= double(std::max<std::size_t>(n, 1));
@@ -222,13 +228,12 @@ bool ImplicitSolver::multigrid_applies(const Control& control) {
             if (!counted) ++nodes;
             counted = true;
             layout->node[std::size_t(u)] = nodes - 1;
-            if (q == 0) layout->modes.row(u) << 1.0, 0.0, -(d.y[k] - centre_y), 0.0;
-            if (q == 1) layout->modes.row(u) << 0.0, 1.0, d.x[k] - centre_x, 0.0;
+            if (q == 0) layout->modes.row(u) << 1.0, 0.0, -(d.y0[k] - centre_y), 0.0;
+            if (q == 1) layout->modes.row(u) << 0.0, 1.0, d.x0[k] - centre_x, 0.0;
             if (q == 2) layout->modes.row(u) << 0.0, 0.0, 1.0, double(colour[k]) / d.radius[k];
         }
     }
-    linear_->layout = std::move(layout);
-    return true;
+    return layout;
 }
 
 double ImplicitSolver::constraint(const Control& control) const {

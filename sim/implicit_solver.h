@@ -66,11 +66,6 @@ struct ImplicitSettings {
     std::int64_t multigrid_unknowns = 20'000;
 };
 
-// A displacement step that converged to this fraction of the force tolerance anchors the
-// predictor (PathState::secant): a corrected step's residual, where an uncorrected one keeps
-// up to the tolerance.
-inline constexpr double anchor_residual_fraction = 0.01;
-
 // How a load step was solved (recorded in every curve row).
 enum class PathControl : std::uint8_t {
     dynamic,       // an explicit solver step
@@ -151,6 +146,8 @@ struct NewtonOutcome {
     StepReport events;              // of the converged state (Newton's last evaluation was of it)
 };
 
+struct MultigridLayout;  // implicit_linear.h
+
 class ImplicitSolver {
 public:
     // `height`: H, to turn the step sizes (strains) into grip displacements; `loading_sign`:
@@ -202,7 +199,7 @@ private:
     double evaluate(bool tangent, const Control& control, StepReport* events);
     void assemble_jacobian(const Control& control);  // into Linear::current
     double constraint(const Control& control) const;
-    struct Linear;  // the Jacobian and its sparse LU factorization (Eigen, kept out of this header)
+    struct Linear;  // the Jacobian and its LU or multigrid hierarchy (Eigen, kept out of this header)
     void set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale);
     std::vector<double> iterate() const;
     std::vector<double> predictor(double grip_step, bool curved) const;
@@ -216,6 +213,7 @@ private:
     // on first use): a large system under displacement control whose contacts all harden and
     // none of whose bonds has broken.
     bool multigrid_applies(const Control& control);
+    std::unique_ptr<MultigridLayout> multigrid_layout() const;
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen
     // The next elastic limit along the last step's direction: in steps like it (at least

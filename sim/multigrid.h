@@ -30,7 +30,6 @@ public:
     double cycle_work() const { return cycle_work_; }
     double build_work() const { return build_work_; }
     std::size_t levels() const { return levels_.size() + 1; }
-    Eigen::Index coarsest_unknowns() const { return coarsest_.rows(); }
 
 private:
     using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;

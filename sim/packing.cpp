@@ -89,26 +89,26 @@ std::vector<std::pair<std::int32_t, std::int32_t>> find_bond_pairs(const Disks& 
     if (!(high_x >= low_x)) return pairs;
     const double width = high_x - low_x, height = high_y - low_y;
     double cell = std::max(2.0 * largest * (1.0 + std::max(tolerance, 0.0)), 1e-300);
-    // No more cells than about four per disk, whatever the spread (a disk far from the others).
-    cell = std::max(cell, std::sqrt(width * height / (4.0 * double(n))));
+    // No more cells than about a dozen per disk, whatever the spread (disks far apart, or
+    // along a line).
+    cell = std::max({cell, std::sqrt(width * height / (4.0 * double(n))), (width + height) / (4.0 * double(n))});
     const auto columns = std::int64_t(width / cell) + 1, rows = std::int64_t(height / cell) + 1;
-    const auto cell_of = [&](std::size_t k) -> std::int64_t {
-        if (!placed(k)) return -1;
-        const auto c = std::min(std::int64_t((disks.x[k] - low_x) / cell), columns - 1);
-        const auto r = std::min(std::int64_t((disks.y[k] - low_y) / cell), rows - 1);
-        return r * columns + c;
-    };
+    std::vector<std::int64_t> cell_of(n, -1);
+    for (std::size_t k = 0; k < n; ++k)
+        if (placed(k))
+            cell_of[k] = std::min(std::int64_t((disks.y[k] - low_y) / cell), rows - 1) * columns +
+                         std::min(std::int64_t((disks.x[k] - low_x) / cell), columns - 1);
     // Counting sort of the disks by cell, in index order within each.
     std::vector<std::int64_t> start(std::size_t(columns * rows) + 1, 0);
-    for (std::size_t k = 0; k < n; ++k)
-        if (cell_of(k) >= 0) ++start[std::size_t(cell_of(k)) + 1];
+    for (const std::int64_t home : cell_of)
+        if (home >= 0) ++start[std::size_t(home) + 1];
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
     std::vector<std::int32_t> member(std::size_t(start.back()));
     std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
     for (std::size_t k = 0; k < n; ++k)
-        if (cell_of(k) >= 0) member[std::size_t(fill[std::size_t(cell_of(k))]++)] = std::int32_t(k);
+        if (cell_of[k] >= 0) member[std::size_t(fill[std::size_t(cell_of[k])]++)] = std::int32_t(k);
     for (std::size_t k = 0; k < n; ++k) {
-        const std::int64_t home = cell_of(k), c = home % columns, r = home / columns;
+        const std::int64_t home = cell_of[k], c = home % columns, r = home / columns;
         if (home < 0) continue;
         for (std::int64_t nr = std::max<std::int64_t>(r - 1, 0); nr <= std::min(r + 1, rows - 1); ++nr)
             for (std::int64_t nc = std::max<std::int64_t>(c - 1, 0); nc <= std::min(c + 1, columns - 1); ++nc) {

@@ -17,6 +17,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         : 0.0;
     const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
     double norm = evaluate(true, control, &events);
+    out.start_residual = norm;
     double first_work = -1.0, work = 0.0;
     // Newton that has not improved on its best merit for this many iterations is cycling
     // (a contact snapping back and forth between two states): the solve has failed.

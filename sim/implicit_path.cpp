@@ -9,6 +9,22 @@
 
 namespace rockdem::sim {
 
+namespace {
+
+// Whether this occasion to try something that has failed `failures` times in a row is
+// skipped: after k failures the next 2^k − 1 occasions are (`skipped` counts them).
+bool skip_after_failures(std::int32_t failures, std::int32_t& skipped) {
+    const std::int32_t skips = failures > 0 ? (1 << std::min(failures, 10)) - 1 : 0;
+    if (skipped < skips) {
+        ++skipped;
+        return true;
+    }
+    skipped = 0;
+    return false;
+}
+
+}  // namespace
+
 // The bonded contact furthest along its loading branch: the largest α, then the highest
 // stress over strength; the lowest index among equals.
 std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState>* states) const {
@@ -84,9 +100,7 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     if (o.converged && o.unstable == 0 && !settings_.homogeneous_post_peak && std::abs(force) < 0.9 * std::abs(path_.last_force) &&
         (path_.controlled = most_damaged_contact(&converged_.contacts)) >= 0) {
         restore_converged();
-        path_.mode = PathControl::opening;
-        path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
-        path_.last_increment.clear();  // a displacement step's: it predicts no opening step
+        switch_to_opening();
         return false;
     }
     if (o.converged) {
@@ -100,7 +114,14 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
         else if (o.iterations > 8) path_.step = std::max(settings_.min_step, 0.5 * path_.step);
         return true;
     }
-    path_.step *= 0.25;
+    // A cut of the step tried: where it had landed on a limit, a cut of path_.step alone would
+    // land on the same limit again and repeat the same failed solve. Where the cut did not
+    // halve the predictor's residual, that residual is no error of the step's size but a
+    // contact that snaps under any step (one at its limit): cutting on cannot help.
+    path_.step = 0.25 * h;
+    const bool futile = failed_start_residual_ > 0.0 && o.start_residual > 0.5 * failed_start_residual_;
+    failed_start_residual_ = o.start_residual;
+    if (futile) path_.step = 0.0;
     // Just after a relaxation jump Newton gets one try: where it failed it fails again.
     if (path_.after_relaxation) {
         ++path_.failed_tries;
@@ -114,16 +135,28 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
         path_.mode = PathControl::relaxation;
         return false;
     }
+    switch_to_opening();
+    return false;
+}
+
+// Opening control of path_.controlled from here, unless it has been failing: past the
+// hexagonal lattice's peak each switch to it cut three opening steps (four factorizations
+// each) before the relaxation jump that followed all the same.
+void ImplicitSolver::switch_to_opening() {
+    path_.last_increment.clear();  // a displacement step's: it predicts no opening step
+    if (skip_after_failures(path_.failed_openings, path_.openings_skipped)) {
+        path_.mode = PathControl::relaxation;
+        return;
+    }
     path_.mode = PathControl::opening;
     path_.opening_step = settings_.opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
-    path_.last_increment.clear();
-    return false;
 }
 
 bool ImplicitSolver::try_opening_step(LoadStep& out) {
     const NewtonOutcome o = attempt_opening(path_.controlled, opening_of(path_.controlled) + sign_ * path_.opening_step);
     ++out.attempts;
     if (o.converged) {
+        path_.failed_openings = 0;
         out.control = PathControl::opening;
         out.controlled_contact = path_.controlled;
         out.iterations = o.iterations;
@@ -139,7 +172,10 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
     }
     path_.opening_step *= 0.25;
     const double smallest = settings_.min_opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
-    if (path_.opening_step < smallest) path_.mode = PathControl::relaxation;
+    if (path_.opening_step < smallest) {
+        ++path_.failed_openings;
+        path_.mode = PathControl::relaxation;
+    }
     return false;
 }
 
@@ -154,22 +190,17 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
     path_.after_relaxation = true;
     path_.step = settings_.initial_step;
-    const std::int32_t skips = path_.failed_tries > 0 ? (1 << std::min(path_.failed_tries, 10)) - 1 : 0;
-    if (path_.tries_skipped < skips) {
-        ++path_.tries_skipped;
-        path_.mode = PathControl::relaxation;
-    } else {
-        path_.tries_skipped = 0;
-        path_.mode = PathControl::displacement;
-    }
-    // Polish the relaxed state into an equilibrium at the held grip displacement,
-    // unless contacts still compete: Newton would not settle that either.
+    path_.mode = skip_after_failures(path_.failed_tries, path_.tries_skipped) ? PathControl::relaxation : PathControl::displacement;
+    // Polish the relaxed state into an equilibrium at the held grip displacement, unless
+    // contacts still compete (Newton would not settle that either) or polishing has been
+    // failing: on the Kimachi Brazilian disk 22 of 26 polishes failed, in 171 iterations.
     evaluate(false, Control{}, nullptr);
     bool settled = false;
-    if (softening_contacts_ <= 1) {
+    if (softening_contacts_ <= 1 && !skip_after_failures(path_.failed_polishes, path_.polishes_skipped)) {
         const NewtonOutcome o = attempt_displacement(lambda_, false);
         out.iterations = o.iterations;
         settled = o.converged;
+        path_.failed_polishes = settled ? 0 : path_.failed_polishes + 1;
     }
     path_.homogeneous_softening = settled && !out.events.broke() && softening > 1 ? signature : 0;
     out.residual_ratio = unbalanced_force_ratio(a_);
@@ -182,6 +213,7 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
 
 LoadStep ImplicitSolver::advance() {
     LoadStep out;
+    failed_start_residual_ = 0.0;
     for (bool accepted = false; !accepted;) {
         switch (path_.mode) {
             case PathControl::displacement: accepted = try_displacement_step(out); break;

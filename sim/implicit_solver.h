@@ -104,6 +104,13 @@ struct PathState {
     // the lattice fails them step after step, each costing several factorizations).
     std::int32_t failed_tries = 0;
     std::int32_t tries_skipped = 0;   // jumps since the last try
+    // Switches to opening control that failed in a row (to a relaxation jump), and the
+    // switches skipped since, as for the tries after a jump.
+    std::int32_t failed_openings = 0;
+    std::int32_t openings_skipped = 0;
+    // Polishes of a jump's state that failed in a row, and the ones skipped since.
+    std::int32_t failed_polishes = 0;
+    std::int32_t polishes_skipped = 0;
     // Which contacts were softening where the last relaxation jump started, if it left them
     // whole (nothing broke, the held state settled into an equilibrium): the dynamics kept the
     // homogeneous branch there, and Newton follows it while the same ones soften (0: none).
@@ -143,6 +150,7 @@ struct NewtonOutcome {
     std::int64_t unstable = 0;      // contacts whose law snapped at the converged state
     std::int32_t iterations = 0;
     double residual_ratio = 0.0;
+    double start_residual = 0.0;    // ‖r‖₂ at the predictor
     StepReport events;              // of the converged state (Newton's last evaluation was of it)
 };
 
@@ -183,6 +191,7 @@ private:
     // false after switching mode or cutting the step, for the next try.
     bool try_displacement_step(LoadStep& out);
     bool try_opening_step(LoadStep& out);
+    void switch_to_opening();
     void relaxation_step(LoadStep& out);  // always accepted
     double elastic_limit_strain() const;
     NewtonOutcome attempt_displacement(double displacement, bool curved);
@@ -262,6 +271,8 @@ private:
     std::int64_t factorizations_ = 0, multigrid_builds_ = 0, evaluations_ = 0;
 
     PathState path_;
+    // The predictor's residual of this load step's last failed displacement attempt (0: none).
+    double failed_start_residual_ = 0.0;
     std::vector<double> affine_;  // per disk: (y0 − y0 of the bottom grip) / H
 };
 

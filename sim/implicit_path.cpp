@@ -1,4 +1,4 @@
-// The implicit solver's path controller: displacement steps that land on elastic limits,
+// The implicit solver's path controller: displacement steps that land on softening limits,
 // opening control across snap-backs, dynamic-relaxation jumps where Newton finds no path,
 // and the bookkeeping of an accepted step (implicit_solver.h).
 #include "implicit_linear.h"
@@ -48,13 +48,17 @@ std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState
 }
 
 // How many more steps like the last one (as a fraction) until the first elastic bonded
-// contact reaches its strength, from each contact's stress change in the last step: the
-// response is linear there, so a step of that size lands on the limit.
-ImplicitSolver::NextLimit ImplicitSolver::steps_to_next_limit(double at_least) const {
+// contact reaches a strength from which its law softens, from each contact's stress change in
+// the last step: the response is linear there, so a step of that size lands on the limit.
+// Limits from which the law hardens are crossed within a step, Newton following the kink of
+// the tangent: landing on them too made the Akiyoshi Brazilian disk's 633 yields 476 steps
+// and 173 factorizations (118 and 80 without), the Akiyoshi irregular compression 218 steps
+// (51), at the same peaks.
+double ImplicitSolver::steps_to_next_limit(double at_least) const {
     const Contacts& c = a_.contacts;
-    NextLimit next;
+    double next = std::numeric_limits<double>::infinity();
     const auto reach = [&](double steps, const PlasticFunction& h, double alpha) {
-        if (steps >= at_least && steps < next.steps) next = {steps, plastic_function_slope(h, alpha) < 0.0};
+        if (plastic_function_slope(h, alpha) < 0.0 && steps >= at_least && steps < next) next = steps;
     };
     for (std::size_t k = 0; k < c.size(); ++k) {
         const ContactState &now = c.state[k], &before = converged_.contacts[k];
@@ -87,11 +91,11 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     const double limit = path_.limit_fraction * std::abs(path_.last_increment.empty() ? 0.0 : path_.last_increment.back()) / height_ * (1.0 - 1e-9);
     const bool landing = limit >= settings_.min_step && limit < h;
     if (landing) h = limit;
-    // Landing on a limit from which the law softens, the quadratic predictor is not used: its
-    // error (about 1e-8 of the step) exceeds the hair, and Newton started past the limit of
-    // the Tako lattice's rows converged onto the softened branch (1.0 MPa at the 3.0 MPa peak's
-    // strain, the peak 3.6 % low). The secant's error had kept on the elastic side.
-    const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_, !(landing && path_.limit_softens));
+    // Landing on a limit, the quadratic predictor is not used: its error (about 1e-8 of the
+    // step) exceeds the hair, and Newton started past the limit of the Tako lattice's rows
+    // converged onto the softened branch (1.0 MPa at the 3.0 MPa peak's strain, the peak 3.6 %
+    // low). The secant's error had kept on the elastic side.
+    const NewtonOutcome o = attempt_displacement(lambda_ + sign_ * h * height_, !landing);
     ++out.attempts;
     // A load drop of over a tenth in one step that no contact's law snapped for is a
     // structural snap-back: the grip cannot follow it, the opening of a contact can.
@@ -253,9 +257,7 @@ void ImplicitSolver::accept(LoadStep& out) {
     const bool driven = out.control == PathControl::displacement;
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
     const double last = std::abs(lambda_ - converged_.lambda) / height_;
-    const NextLimit next = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : NextLimit{0.0, false};
-    path_.limit_fraction = next.steps;
-    path_.limit_softens = next.softens;
+    path_.limit_fraction = driven && last > 0.0 ? steps_to_next_limit(settings_.min_step / last) : 0.0;
     // The step's increment predicts the next step (a relaxation jump's is set by
     // relaxation_step; the switch from driving the grip to opening control clears it).
     if (driven || out.control == PathControl::opening)

@@ -131,8 +131,7 @@ struct PathState {
     // none): with them the predictor extrapolates the quadratic through three anchors.
     std::vector<double> chord, earlier_chord;
     double last_force = 0.0;       // grip force of the last accepted step
-    double limit_fraction = 0.0;   // steps like the last until the next elastic limit (0: none known)
-    bool limit_softens = false;    // the contact of that limit softens once it yields
+    double limit_fraction = 0.0;   // steps like the last until the next softening limit (0: none known)
 };
 
 // Everything an implicit run carries from one load step to the next besides the assembly:
@@ -167,8 +166,9 @@ public:
     ImplicitState state() const;
 
     // One accepted load step along the path: displacement control with adaptive steps that
-    // land on the next elastic limit; where Newton fails at the smallest step, opening control
-    // of the most damaged contact; where that fails too, a dynamic-relaxation jump.
+    // land on the next elastic limit from which a law softens; where Newton fails at the
+    // smallest step, opening control of the most damaged contact; where that fails too, a
+    // dynamic-relaxation jump.
     LoadStep advance();
 
     // Newton to equilibrium with the grip at `displacement` (m from its start), accepted as
@@ -225,13 +225,9 @@ private:
     std::unique_ptr<MultigridLayout> multigrid_layout() const;
     std::int32_t most_damaged_contact(const std::vector<ContactState>* states = nullptr) const;
     double grip_force() const;  // N, the specimen's pull on the top grip or platen
-    // The next elastic limit along the last step's direction: in steps like it (at least
-    // `at_least`; infinity where none), and whether the contact's law softens from there.
-    struct NextLimit {
-        double steps = std::numeric_limits<double>::infinity();
-        bool softens = false;
-    };
-    NextLimit steps_to_next_limit(double at_least) const;
+    // The next elastic limit from which a contact's law softens, along the last step's
+    // direction: in steps like it (at least `at_least`; infinity where none).
+    double steps_to_next_limit(double at_least) const;
     std::int64_t relax(LoadStep& step, double grip_step);
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
 

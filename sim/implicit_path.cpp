@@ -191,7 +191,9 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     const std::int64_t softening = softening_contacts_;
     const std::uint64_t signature = softening_signature_;
     out.control = PathControl::relaxation;
-    out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_);
+    const bool past_peak = std::abs(path_.last_force) < past_peak_fraction * path_.peak_force;
+    out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_,
+                                 past_peak ? settings_.post_peak_relaxation_tolerance : settings_.relaxation_tolerance);
     path_.after_relaxation = true;
     path_.step = settings_.initial_step;
     path_.mode = skip_after_failures(path_.failed_tries, path_.tries_skipped) ? PathControl::relaxation : PathControl::displacement;
@@ -254,6 +256,7 @@ void ImplicitSolver::accept(LoadStep& out) {
     // relaxation jump's state is the explicit solver's.
     if (out.control == PathControl::relaxation) evaluate(false, Control{}, nullptr);
     path_.last_force = grip_force();
+    path_.peak_force = std::max(path_.peak_force, std::abs(path_.last_force));
     const bool driven = out.control == PathControl::displacement;
     // Contacts already at their limit (closer than a smallest step) do not cut the next step.
     const double last = std::abs(lambda_ - converged_.lambda) / height_;
@@ -331,7 +334,7 @@ bool ImplicitSolver::add_contacts_in_reach(std::int32_t* new_disk_contacts) {
     return c.size() > contacts_before || w.size() > walls_before;
 }
 
-std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
+std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tolerance) {
     // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
     // have died out: the jump across a snap-back to the next equilibrium.
     ExplicitSettings dynamic = settings_.relaxation;
@@ -395,7 +398,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step) {
             // lattice's relaxation steps; its post-peak curve the same to 7 digits without).
             if (steps % 50 == 0 && steps >= moving + 50) {
                 const double ratio = unbalanced_force_ratio(a_);
-                if (ratio < settings_.relaxation_tolerance) break;
+                if (ratio < tolerance) break;
                 // A specimen that does not settle (fragments sliding on after a collapse) ends
                 // the jump once its ratio has not halved over the last 5,000 steps: running on to
                 // relaxation_max_steps cost up to ten times the whole explicit test.

@@ -56,10 +56,17 @@ struct ImplicitSettings {
     // contacts' law to the end, paper fig. 15).
     bool homogeneous_post_peak = false;
     // A dynamic-relaxation jump (explicit steps with these settings, the grips held) ends
-    // when the unbalanced-force ratio falls below relaxation_tolerance.
+    // when the unbalanced-force ratio falls below relaxation_tolerance, or past the peak
+    // post_peak_relaxation_tolerance. Before the peak the jumps decide which contacts of a
+    // lattice's rows snap and so the peak itself: the hexagonal Kimachi lattice's came out 1.3 %
+    // lower with its pre-peak jumps settled to 1e-3. Past it the path is a chaotic sequence of
+    // cracks whichever the tolerance, and settling each jump to 1e-4 instead of 1e-3 took about
+    // twice the explicit steps (the Kimachi random packing: 30,200 against its whole explicit
+    // test's 10,703).
     ExplicitSettings relaxation;
     double relaxation_strain_rate = 1.0;  // 1/s, of the grip while the explicit solver carries it
     double relaxation_tolerance = 1e-4;
+    double post_peak_relaxation_tolerance = 1e-3;
     std::int64_t relaxation_max_steps = 50'000;
     // From this many unknowns on, a displacement step's Jacobian without softening contacts
     // is solved by GMRES with an algebraic multigrid preconditioner instead of a sparse LU.
@@ -131,6 +138,7 @@ struct PathState {
     // none): with them the predictor extrapolates the quadratic through three anchors.
     std::vector<double> chord, earlier_chord;
     double last_force = 0.0;       // grip force of the last accepted step
+    double peak_force = 0.0;       // the largest |grip force| of the accepted steps
     double limit_fraction = 0.0;   // steps like the last until the next softening limit (0: none known)
 };
 
@@ -228,7 +236,11 @@ private:
     // The next elastic limit from which a contact's law softens, along the last step's
     // direction: in steps like it (at least `at_least`; infinity where none).
     double steps_to_next_limit(double at_least) const;
-    std::int64_t relax(LoadStep& step, double grip_step);
+    // Explicit steps: the grip carried on by `grip_step` (m), then held until the
+    // unbalanced-force ratio falls below `tolerance` (or the jump ends otherwise).
+    std::int64_t relax(LoadStep& step, double grip_step, double tolerance);
+    // A jump starts past the peak where the grip force is below this fraction of its largest.
+    static constexpr double past_peak_fraction = 0.9;
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
 
     Assembly& a_;

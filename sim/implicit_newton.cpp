@@ -33,12 +33,18 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     constexpr double krylov_tolerance = 1e-10;
     double best_merit = std::numeric_limits<double>::infinity();
     int since_best = 0;
-    // Full corrections (no line-search cut) that each fail to halve the merit are linear
-    // convergence: the Jacobian no longer describes the residual (a contact cycling between
-    // branches of its law). At such rates (0.88 per iteration measured on the Kimachi
-    // Brazilian test) the budget of iterations runs out before the tolerance, so the solve is
-    // given up after this many in a row instead of at max_iterations.
-    constexpr int slow_limit = 3;
+    // Corrections that each fail to halve the merit are linear convergence: the Jacobian no
+    // longer describes the residual (a contact cycling between branches of its law), or the
+    // line search halves every correction short of a contact that would snap (the merit then
+    // halves exactly, iteration after iteration: measured on the hexagonal Kimachi lattice, 18
+    // iterations before the snap, and the solve failed all the same). At such rates (0.88 per
+    // iteration measured on the Kimachi Brazilian test) the budget of iterations runs out
+    // before the tolerance, so the solve is given up after this many in a row instead of at
+    // max_iterations. Counting only the corrections without a cut, and three in a row, the
+    // presets to their stop took 26.2 s implicit; counting all, four in a row, 21.8 s (three:
+    // 22.0 s, and the hexagonal peak 1.6 % low).
+    constexpr int slow_limit = 4;
+    constexpr double slow_contraction = 0.45;
     int slow = 0;
     for (;;) {
         if (add_contacts_in_reach()) norm = evaluate(true, control, &events);
@@ -117,7 +123,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
                 set_iterate(base, correction, scale);
                 trial = evaluate(true, control, &events);
             }
-            slow = cuts == 0 && merit(trial) > 0.5 * merit_before ? slow + 1 : 0;
+            slow = merit(trial) > slow_contraction * merit_before ? slow + 1 : 0;
         } else {
             slow = 0;
         }

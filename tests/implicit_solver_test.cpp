@@ -1,6 +1,7 @@
 // The implicit solver against exact results (model.md §6), the micromodel, an analytic
 // snap-back, and the explicit solver.
 #include "workbench/assembly_run.h"
+#include "workbench/post_peak.h"
 
 #include "paper_sets.h"
 #include "sim/implicit_linear.h"
@@ -46,6 +47,31 @@ TEST_CASE("implicit on the square packing: E = E_n and nu = 0 to 0.1 % and the p
     // Steps are cut to land on the first elastic limit: the peak is exact, not a step short.
     CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
     CHECK(run.result.rows.size() > 20);
+}
+
+// Steps land on the elastic limits from which a law softens (the snaps whose order makes the
+// path) and cross those from which it hardens: with tension hardening after its strength, the
+// square lattice's vertical contacts all yield inside one step, and the curve is still the
+// micromodel's on both sides of the kink (the return mapping is exact for the monotonic step).
+TEST_CASE("implicit: a load step crosses a limit from which the law hardens, and the lattice still follows its micromodel") {
+    const workbench::Scenario s = preset("kimachi-sandstone-regular-traction",
+                                         {"specimen.columns=6", "specimen.rows=12", "output.frames=0", "solver.kind=implicit", "test.max_strain=2e-3",
+                                          "material.tension.b1=0", "material.tension.b2=2e9", "material.tension.b3=0", "material.tension.b4=1",
+                                          "material.tension.b5=0"});
+    const auto run = only(workbench::run_assembly(s));
+    const sim::ContactParams& p = s.material.contact;
+    // The lattice's vertical contacts carry twice the specimen's stress.
+    const double yield_stress = p.tension_strength / 2;
+    const auto first_yielded = std::find_if(run.result.rows.begin(), run.result.rows.end(), [](const sim::MacroRow& r) { return r.yielded > 0; });
+    REQUIRE(first_yielded != run.result.rows.end());
+    REQUIRE(first_yielded != run.result.rows.begin());
+    MESSAGE("the yield is crossed from " << std::prev(first_yielded)->stress / yield_stress << " to " << first_yielded->stress / yield_stress
+                                         << " of the yield stress, " << run.result.rows.size() << " rows");
+    CHECK(std::prev(first_yielded)->stress < yield_stress * (1.0 - 1e-3));
+    CHECK(first_yielded->stress > yield_stress * (1.0 + 1e-3));
+    const double difference = workbench::max_difference_to_micromodel(run.result.rows, workbench::micromodel_of_square_packing(s), 1.0);
+    MESSAGE("largest difference to the micromodel: " << difference << " of its peak");
+    CHECK(difference < 1e-6);
 }
 
 TEST_CASE("implicit – hexagonal packing: E and nu of the finite specimen's linear solve to 0.5 %") {

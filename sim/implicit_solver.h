@@ -60,9 +60,8 @@ struct ImplicitSettings {
     // post_peak_relaxation_tolerance. Before the peak the jumps decide which contacts of a
     // lattice's rows snap and so the peak itself: the hexagonal Kimachi lattice's came out 1.3 %
     // lower with its pre-peak jumps settled to 1e-3. Past it the path is a chaotic sequence of
-    // cracks whichever the tolerance, and settling each jump to 1e-4 instead of 1e-3 took about
-    // twice the explicit steps (the Kimachi random packing: 30,200 against its whole explicit
-    // test's 10,703).
+    // cracks whichever the tolerance, and the jumps of the Kimachi random packing took 30,200
+    // explicit steps settled to 1e-4, 16,750 to 1e-3 (its whole explicit test takes 10,703).
     ExplicitSettings relaxation;
     double relaxation_strain_rate = 1.0;  // 1/s, of the grip while the explicit solver carries it
     double relaxation_tolerance = 1e-4;

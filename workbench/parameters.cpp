@@ -188,6 +188,11 @@ std::vector<Parameter> make_parameters() {
     p.push_back(integer("solver.max_iterations", 1, 1000, "implicit: Newton iterations of a step at most",
                         [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.max_iterations); }));
     p.push_back(boolean("solver.line_search", "implicit: Newton with a line search"));
+    p.push_back(number("solver.relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"), "implicit: a relaxation jump before the peak settles to this",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.relaxation_tolerance); }));
+    p.push_back(number("solver.post_peak_relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"),
+                       "implicit: a relaxation jump past the peak (the grip force below 90 % of its largest) settles to this",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.post_peak_relaxation_tolerance); }));
     p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
                         "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
                         [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }));

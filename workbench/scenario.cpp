@@ -234,6 +234,8 @@ Solver read_solver(const ObjectReader& r, double max_strain) {
     i.max_iterations = int(integer_or(r, "max_iterations", i.max_iterations));
     i.line_search = r.boolean_or("line_search", i.line_search);
     i.multigrid_unknowns = integer_or(r, "multigrid_unknowns", i.multigrid_unknowns);
+    i.relaxation_tolerance = number_or(r, "relaxation_tolerance", i.relaxation_tolerance);
+    i.post_peak_relaxation_tolerance = number_or(r, "post_peak_relaxation_tolerance", i.post_peak_relaxation_tolerance);
     i.relaxation = e;
     s.compare = r.boolean_or("compare", false);
     r.finish();

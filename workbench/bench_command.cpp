@@ -585,12 +585,6 @@ void bench_mpi_sweep(const BenchOptions& options) {
     if (!named_only(options, "mpi")) return;
     const std::string preset = options.dir + "/kimachi-sandstone-regular-traction.json";
     const fs::path folder = fs::temp_directory_path() / "rockdem-bench-mpi";
-    const std::string values = "-6000,-5500,-5000,-4500,-4000,-3500,-3000,-2500,-2000,-1500,-1000,-500";
-    const std::string half = values.substr(0, values.find(",-3000")), other_half = values.substr(values.find(",-3000") + 1);
-    const auto sweep = [&](const std::string& grid, const std::string& out) {
-        return fs::read_symlink("/proc/self/exe").string() + " sweep " + preset + " --vary material.tension.b4=" + grid +
-               " --set solver.threads=1 --force --quiet --out " + (folder / out).string() + " >/dev/null 2>>" + (folder / "stderr.txt").string();
-    };
     std::map<std::string, double> one_rank;  // by what the speed-up is over
     for (const int ranks : {1, 2, 0}) {
         const std::string name = ranks == 0 ? "mpi sweep of 12 members, by hand: two 6-member sweeps at once, one process each"
@@ -598,6 +592,12 @@ void bench_mpi_sweep(const BenchOptions& options) {
                                                   " (kimachi-sandstone-regular-traction)";
         if (!wanted(options, name)) continue;
 #ifdef ROCKDEM_MPIEXEC
+        const std::string values = "-6000,-5500,-5000,-4500,-4000,-3500,-3000,-2500,-2000,-1500,-1000,-500";
+        const std::string half = values.substr(0, values.find(",-3000")), other_half = values.substr(values.find(",-3000") + 1);
+        const auto sweep = [&](const std::string& grid, const std::string& out) {
+            return fs::read_symlink("/proc/self/exe").string() + " sweep " + preset + " --vary material.tension.b4=" + grid +
+                   " --set solver.threads=1 --force --quiet --out " + (folder / out).string() + " >/dev/null 2>>" + (folder / "stderr.txt").string();
+        };
         fs::create_directories(folder);
         const std::string mpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + ROCKDEM_MPIEXEC +
                                    " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";

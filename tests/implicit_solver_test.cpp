@@ -287,6 +287,19 @@ TEST_CASE("implicit post-peak: where several contacts soften at once the explici
     CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
 }
 
+// Past the peak a relaxation jump settles to solver.post_peak_relaxation_tolerance, before it to
+// solver.relaxation_tolerance: the peak is the same whatever the first, and the jumps past it
+// take fewer explicit steps at the looser one.
+TEST_CASE("implicit post-peak: the jumps past the peak settle to their own tolerance, and the peak does not depend on it") {
+    const std::vector<std::string> small = {"specimen.columns=10", "specimen.rows=20", "solver.kind=implicit", "output.frames=0"};
+    const auto strict = only(workbench::run_assembly(preset("kimachi-sandstone-regular-traction", with(small, {"solver.post_peak_relaxation_tolerance=1e-4"}))));
+    const auto loose = only(workbench::run_assembly(preset("kimachi-sandstone-regular-traction", with(small, {"solver.post_peak_relaxation_tolerance=1e-2"}))));
+    MESSAGE("jumps' explicit steps past the peak settled to 1e-4: " << strict.result.relaxation_steps << ", to 1e-2: " << loose.result.relaxation_steps);
+    CHECK(loose.metrics.peak_stress == strict.metrics.peak_stress);
+    CHECK(loose.result.relaxation_steps < strict.result.relaxation_steps);
+    CHECK(loose.result.stopped_because == "post-peak stress below stop_fraction");
+}
+
 TEST_SUITE_END();
 
 // GMRES on a stale factorization (the implicit solver's Newton where a few contacts changed

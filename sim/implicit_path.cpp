@@ -58,7 +58,7 @@ double ImplicitSolver::steps_to_next_limit(double at_least) const {
     const Contacts& c = a_.contacts;
     double next = std::numeric_limits<double>::infinity();
     const auto reach = [&](double steps, const PlasticFunction& h, double alpha) {
-        if (plastic_function_slope(h, alpha) < 0.0 && steps >= at_least && steps < next) next = steps;
+        if (steps >= at_least && steps < next && plastic_function_slope(h, alpha) < 0.0) next = steps;
     };
     for (std::size_t k = 0; k < c.size(); ++k) {
         const ContactState &now = c.state[k], &before = converged_.contacts[k];
@@ -122,10 +122,9 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     // land on the same limit again and repeat the same failed solve. Where the cut did not
     // halve the predictor's residual, that residual is no error of the step's size but a
     // contact that snaps under any step (one at its limit): cutting on cannot help.
-    path_.step = 0.25 * h;
     const bool futile = failed_start_residual_ > 0.0 && o.start_residual > 0.5 * failed_start_residual_;
     failed_start_residual_ = o.start_residual;
-    if (futile) path_.step = 0.0;
+    path_.step = futile ? 0.0 : 0.25 * h;  // 0: below min_step, on to opening control
     // Just after a relaxation jump Newton gets one try: where it failed it fails again.
     if (path_.after_relaxation) {
         ++path_.failed_tries;

@@ -7,14 +7,29 @@
 
 namespace rockdem::sim {
 
+namespace {
+
+// pow(base, exponent), without the call where its value is exact and plain: the base 1 (a
+// tension law before its first yield, α = 0 with b5 = 1, in every preset) and the exponent
+// 1. pow was 16 % of an implicit hexagonal run and 23 % of the explicit one.
+double power(double base, double exponent) {
+    if (base == 1.0) return 1.0;
+    if (exponent == 1.0) return base;
+    return std::pow(base, exponent);
+}
+
+}  // namespace
+
 double plastic_function(const PlasticFunction& h, double alpha) {
-    return h.b1 * std::pow(alpha + h.b5, h.b4) + h.b2 * alpha + h.b3;
+    // b1 = 0 (no power term: the compression and shear laws of every preset) adds 0 × pow.
+    const double power_term = h.b1 == 0.0 ? 0.0 : h.b1 * power(alpha + h.b5, h.b4);
+    return power_term + h.b2 * alpha + h.b3;
 }
 
 double plastic_function_slope(const PlasticFunction& h, double alpha) {
     // b4 = 0 makes the power term a constant; pow(0, -1) would otherwise poison it.
     if (h.b4 == 0.0 || h.b1 == 0.0) return h.b2;
-    return h.b1 * h.b4 * std::pow(alpha + h.b5, h.b4 - 1.0) + h.b2;
+    return h.b1 * h.b4 * power(alpha + h.b5, h.b4 - 1.0) + h.b2;
 }
 
 double tension_yield(const ContactParams& p, double alpha_t) {

@@ -40,6 +40,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     const std::int64_t count = std::int64_t(c.size());
     const double thickness = a_.thickness;
     local_stiffness_.resize(36 * c.size());
+    if (tangent) tangents_.resize(c.size());
     ++evaluations_;
     struct Tally {
         StepReport events;
@@ -76,7 +77,8 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
             if (!tangent) continue;
             double* s = &local_stiffness_[36 * k];
             std::fill(s, s + 36, 0.0);
-            add_material_stiffness(s, 6, gn, gt, newton_tangent(params_, u), area / length);
+            tangents_[k] = newton_tangent(params_, u);
+            add_material_stiffness(s, 6, gn, gt, tangents_[k], area / length);
             // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
             // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
             const auto [dx, dy, distance, nx, ny, sx, sy] = now;
@@ -149,6 +151,20 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
     for (std::size_t k = 0; k < w.size(); ++k) scale += w.fx[k] * w.fx[k] + w.fy[k] * w.fy[k];
     force_scale_ = std::sqrt(scale);
     return std::sqrt(norm);
+}
+
+// A tangent changed where a component moved by more than a thousandth of E_n: a contact that
+// yields, snaps or breaks, not one whose geometry moved.
+std::int64_t ImplicitSolver::changed_tangents() const {
+    const double tolerance = 1e-3 * params_.normal_modulus;
+    const std::size_t common = std::min(tangents_.size(), factored_tangents_.size());
+    std::int64_t changed = std::int64_t(tangents_.size() - common);  // contacts made since
+    for (std::size_t k = 0; k < common; ++k) {
+        const ContactTangent &now = tangents_[k], &then = factored_tangents_[k];
+        changed += std::abs(now.nn - then.nn) > tolerance || std::abs(now.nt - then.nt) > tolerance ||
+                   std::abs(now.tn - then.tn) > tolerance || std::abs(now.tt - then.tt) > tolerance;
+    }
+    return changed;
 }
 
 // The Jacobian of (r, c) from the local stiffnesses of the last evaluation with `tangent`:

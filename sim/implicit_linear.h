@@ -157,13 +157,14 @@ struct ImplicitSolver::Linear {
     // GMRES on `current` (this iterate's Jacobian), right-preconditioned by the factorization in
     // `lu` of an earlier one, while what GMRES has spent on that factorization stays below the
     // cost of a new one (ski rental: once the rent would have bought it, buy), and at most
-    // `max_iterations`; false where it does not converge then (the caller factors `current`).
+    // `max_iterations`; false where it does not converge then (the caller factors `current`),
+    // or where the caller expects it to take more than that (`expected_iterations`).
     // A factorization that has grown stale fails or costs iterations, and so gets replaced.
     // Measured without the bound on the Akiyoshi irregular compression: 926 of 1,383 solves
     // failed after 28 iterations on average, each followed by the factorization all the same.
-    bool krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int max_iterations, double tolerance) {
+    bool krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int max_iterations, double tolerance, std::int64_t expected_iterations) {
         const int budget = std::min(max_iterations, int(factorization_cost - krylov_spent));
-        if (budget <= 0) return false;
+        if (budget <= 0 || expected_iterations > budget) return false;
         const KrylovOutcome o = preconditioned_gmres(current, [&](const Eigen::VectorXd& v) { return precondition(v); }, b, x, budget, tolerance);
         krylov_spent += o.iterations;
         return o.converged;

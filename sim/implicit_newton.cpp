@@ -103,8 +103,14 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             // This iterate's Jacobian, solved by GMRES on the last factorization where that
             // converges within krylov_iterations, else factored.
             assemble_jacobian(control);
+            // On an LU, GMRES takes about two iterations more than the contacts whose tangent
+            // changed since it was factored (the hexagonal Kimachi lattice: 1 changed, 3.1 on
+            // average; 3, 5.4; 5, 7.2; 9, 12); over 20 changed, 33 of 39 solves failed after 25
+            // iterations on average, each followed by the factorization all the same. The
+            // multigrid's GMRES iterates on the whole operator, whatever changed.
+            const std::int64_t expected = linear_->multigrid ? 0 : changed_tangents() + 2;
             const bool krylov = linear_->factored_unknowns == unknowns_ &&
-                                linear_->krylov_solve(rhs, solved, krylov_iterations, linear_->multigrid ? multigrid_tolerance : krylov_tolerance);
+                                linear_->krylov_solve(rhs, solved, krylov_iterations, linear_->multigrid ? multigrid_tolerance : krylov_tolerance, expected);
             if (!krylov) {
                 const std::int64_t lu_before = linear_->lu_factorizations, hierarchies_before = linear_->hierarchies;
                 const bool factored = linear_->factorize(unknowns_, control.opening, control.contact, multigrid_applies(control));
@@ -112,6 +118,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
                 factorizations_ += linear_->lu_factorizations - lu_before;  // the refined solve may fall back to an LU
                 multigrid_builds_ += linear_->hierarchies - hierarchies_before;
                 if (!factored) return out;
+                factored_tangents_ = tangents_;
             }
             const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
             scale = correction_scale(solved.data());

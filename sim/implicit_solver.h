@@ -262,6 +262,11 @@ private:
     // Per contact: the 6 × 6 (disk–disk) or 4 × 4 (disk–wall) local stiffness of the last
     // evaluation, filled in parallel and assembled in contact order.
     std::vector<double> local_stiffness_, wall_stiffness_;
+    // Per disk–disk contact: the law's tangent at the last evaluation with `tangent`, and at the
+    // evaluation whose Jacobian was last factored. How many differ predicts the cost of GMRES on
+    // that factorization (newton).
+    std::vector<ContactTangent> tangents_, factored_tangents_;
+    std::int64_t changed_tangents() const;  // contacts whose tangent is not the factored one's
     Adjacency adjacency_;
     std::vector<double> residual_;  // (r of the free degrees of freedom, c)
     std::unique_ptr<Linear> linear_;

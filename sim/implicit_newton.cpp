@@ -16,7 +16,14 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
         : 0.0;
     const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
-    double norm = evaluate(true, control, &events);
+    // The contacts' local stiffnesses are computed only where a Jacobian is assembled from them
+    // (a fresh solve): the stale solves and the line search's trials need the residual alone.
+    bool tangent_here = false;  // whether the last evaluation, at the current iterate, computed them
+    const auto evaluate_iterate = [&](bool tangent) {
+        tangent_here = tangent;
+        return evaluate(tangent, control, &events);
+    };
+    double norm = evaluate_iterate(false);
     out.start_residual = norm;
     double first_work = -1.0, work = 0.0;
     // Newton that has not improved on its best merit for this many iterations is cycling
@@ -47,7 +54,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     constexpr double slow_contraction = 0.45;
     int slow = 0;
     for (;;) {
-        if (add_contacts_in_reach()) norm = evaluate(true, control, &events);
+        if (add_contacts_in_reach()) norm = evaluate_iterate(false);
         // N: the coordinates' round-off; a hair for a specimen without contacts.
         const double floor = std::max(1e-14 * params_.normal_modulus * a_.thickness * 1e-6, roundoff_force_);
         const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
@@ -91,10 +98,10 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             solved = linear_->stale_solve(rhs, multigrid_tolerance);
             scale = correction_scale(solved.data());
             set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), scale);
-            trial = evaluate(true, control, &events);
+            trial = evaluate_iterate(false);
             if (!(merit(trial) <= stale_contraction * merit_before)) {
                 set_iterate(base, std::vector<double>(unknowns_, 0.0), 0.0);
-                norm = evaluate(true, control, &events);
+                norm = evaluate_iterate(true);
                 fresh = true;
                 scale = 1.0;
             }
@@ -102,6 +109,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         if (fresh) {
             // This iterate's Jacobian, solved by GMRES on the last factorization where that
             // converges within krylov_iterations, else factored.
+            if (!tangent_here) norm = evaluate_iterate(true);
             assemble_jacobian(control);
             // On an LU, GMRES takes about two iterations more than the contacts whose tangent
             // changed since it was factored (the hexagonal Kimachi lattice: 1 changed, 3.1 on
@@ -123,12 +131,12 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
             const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
             scale = correction_scale(solved.data());
             set_iterate(base, correction, scale);
-            trial = evaluate(true, control, &events);
+            trial = evaluate_iterate(false);
             int cuts = 0;
             for (; settings_.line_search && cuts < 4 && !(merit(trial) < merit_before); ++cuts) {
                 scale *= 0.5;
                 set_iterate(base, correction, scale);
-                trial = evaluate(true, control, &events);
+                trial = evaluate_iterate(false);
             }
             slow = merit(trial) > slow_contraction * merit_before ? slow + 1 : 0;
         } else {

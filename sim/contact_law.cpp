@@ -85,7 +85,26 @@ ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit,
     // r(0) > 0 (the trial is outside) and r(trial/E) = −Y ≤ 0: the root is bracketed.
     double lo = 0.0;
     double hi = trial / modulus;
-    if (!residual_is_concave(h)) {
+    std::optional<YieldPoint> at_start;  // Y at Δγ = 0, once evaluated
+    if (residual_is_concave(h)) {
+        // A strength already on its zero floor that stays there to Δγ = trial/E (Y convex: on
+        // the floor over the whole bracket) has its root at that end, where the iteration below
+        // gets by bisection alone, in about 53 steps: Newton's step from 0 lands on the root but
+        // fails the test of halving the step before last. Every contact softened to nothing
+        // (sliding at zero strength) took those each step: 20 % of an implicit hexagonal run.
+        at_start = yield_point(h, limit, alpha);
+        if (at_start->strength == 0.0) {
+            const YieldPoint end = yield_point(h, limit, alpha + hi);
+            if (end.strength == 0.0) {
+                ReturnMapping out;
+                out.floored = true;
+                out.plastic_multiplier = hi;
+                out.plastic_value = end.plastic;
+                out.start_slope = at_start->slope;
+                return out;
+            }
+        }
+    } else {
         double previous = lo;
         for (int k = 1; k <= scan_intervals; ++k) {
             const double x = hi * k / scan_intervals;
@@ -110,7 +129,7 @@ ReturnMapping return_map(double modulus, const PlasticFunction& h, double limit,
     YieldPoint y{};
     std::optional<double> start_slope;
     for (int iteration = 0; iteration < max_iterations; ++iteration) {
-        y = yield_point(h, limit, alpha + x);
+        y = x == 0.0 && at_start ? *at_start : yield_point(h, limit, alpha + x);
         evaluated_at = x;
         if (x == 0.0) start_slope = y.slope;
         const double r = trial - modulus * x - y.strength;

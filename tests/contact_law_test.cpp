@@ -109,6 +109,23 @@ TEST_CASE("return mapping finds the smallest positive root when E + H' < 0 – w
     CHECK_FALSE(newton_valid);
 }
 
+TEST_CASE("return mapping on the zero floor: Δγ = trial/E exactly, whether the strength softened to zero before the step or within it") {
+    // Linear softening of a 1 MPa cohesion at −2.94 GPa (the Kimachi shear law): Y = 0 from α = 3.4e-4 on.
+    const PlasticFunction h{0.0, -2.94e9, 0.0, 1.0, 0.0};
+    const double e = 1.8e9, limit = 1e6, trial = 0.3e6;
+    for (const double alpha : {1e-3, 3.3e-4}) {  // on the floor already; 1e6 − 2.94e9 × 3.3e-4 = 29.8 kPa above it
+        CAPTURE(alpha);
+        const ReturnMapping rm = return_map(e, h, limit, trial, alpha);
+        CHECK(rm.floored);
+        CHECK(rm.plastic_multiplier == trial / e);
+        CHECK(rm.yield_strength == 0.0);
+        CHECK(rm.hardening_slope == 0.0);
+        CHECK_FALSE(rm.unstable);
+        CHECK(rm.plastic_value == plastic_function(h, alpha + trial / e));
+        CHECK(rm.start_slope == (alpha > 1e6 / 2.94e9 ? 0.0 : h.b2));
+    }
+}
+
 TEST_CASE("return mapping takes the first root when the residual has several (non-concave H)") {
     // Saturating hardening, then steep linear softening: r has a root near 0 and more later.
     const PlasticFunction h{-5e6, -3e9, 5e6, -1000.0, 1.0};

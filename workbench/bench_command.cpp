@@ -443,6 +443,45 @@ void bench_implicit_presets(const BenchOptions& options) {
     }
 }
 
+// How far a preset's peak moves under changes that should not move it: the explicit run at a
+// quarter and a sixteenth of the preset's rate with time-step safety factors 0.7, 0.75 and
+// 0.8, the implicit run with its first load step 0.9, 1 and 1.1 times the preset's. Where
+// contacts snap by the hundred at once (the hexagonal lattice) the branch each snap takes is
+// chaotic, and the peak moves with it; goal 1's "within 1 %" reads against this spread. The
+// square lattice, whose rows snap one after another, is the control. Long (a minute): only
+// with --case naming "peak spread".
+void bench_peak_spread(const BenchOptions& options) {
+    if (!named_only(options, "peak spread")) return;
+    for (const char* preset : {"kimachi-sandstone-hexagonal-traction", "kimachi-sandstone-regular-traction"}) {
+        const std::string name = std::string(preset) + " peak spread";
+        if (!wanted(options, name)) continue;
+        const std::string origin = "rockdem bench (" + name + ")";
+        const Scenario base = assigned(load_scenario((fs::path(options.dir) / (std::string(preset) + ".json")).string()),
+                                       {{"output.frames", 0, origin}, {"output.post_peak_branches", false, origin}, {"solver.compare", false, origin}});
+        const auto peak = [&](const std::vector<Assignment>& changes) {
+            return run_assembly(assigned(base, changes)).configurations.front().metrics.peak_stress;
+        };
+        std::vector<double> explicit_peaks, implicit_peaks;
+        for (const double fraction : {0.25, 0.0625})
+            for (const double safety : {0.7, 0.75, 0.8})
+                explicit_peaks.push_back(peak({{"solver.kind", "explicit", origin},
+                                               {"test.strain_rate", base.test.strain_rate * fraction, origin},
+                                               {"solver.safety", safety, origin}}));
+        for (const double factor : {0.9, 1.0, 1.1})
+            implicit_peaks.push_back(peak({{"solver.kind", "implicit", origin},
+                                           {"solver.initial_step", base.solver.implicit_settings.initial_step * factor, origin}}));
+        const double reference = median(explicit_peaks);
+        const auto [explicit_low, explicit_high] = std::minmax_element(explicit_peaks.begin(), explicit_peaks.end());
+        const auto [implicit_low, implicit_high] = std::minmax_element(implicit_peaks.begin(), implicit_peaks.end());
+        emit(options, {{"case", name}, {"explicit_peaks_pa", explicit_peaks}, {"implicit_peaks_pa", implicit_peaks},
+                       {"explicit_low", *explicit_low / reference}, {"explicit_high", *explicit_high / reference},
+                       {"implicit_low", *implicit_low / reference}, {"implicit_high", *implicit_high / reference}});
+        if (!options.json)
+            std::printf("%-44s against the explicit runs' median peak %.4g MPa: explicit %.4f to %.4f, implicit %.4f to %.4f\n", name.c_str(),
+                        reference * 1e-6, *explicit_low / reference, *explicit_high / reference, *implicit_low / reference, *implicit_high / reference);
+    }
+}
+
 // The preset's packing after 20 steps of its traction test, so contacts have states.
 BuiltSpecimen stepped_lattice(const Scenario& s) {
     BuiltSpecimen built = build_specimen(s, 0);
@@ -689,6 +728,7 @@ int bench_command(const BenchOptions& options) {
     bench_assemblies(options);
     bench_implicit(options);
     bench_implicit_presets(options);
+    bench_peak_spread(options);
     bench_implicit_growth(options);
     bench_rendering(options);
     bench_vtk(options);

@@ -149,6 +149,7 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         norm = trial;
         if (merit(trial) < best_merit) {
             best_merit = merit(trial);
+            out.best_merit = best_merit;
             since_best = 0;
         } else {
             ++since_best;

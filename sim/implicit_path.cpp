@@ -23,6 +23,10 @@ bool skip_after_failures(std::int32_t failures, std::int32_t& skipped) {
     return false;
 }
 
+// Whether a solve after a cut got no nearer equilibrium than the failed solve before it, whose
+// lowest merit was `before` (0: none): half of it not reached.
+bool no_nearer(const NewtonOutcome& o, double before) { return before > 0.0 && std::isfinite(o.best_merit) && o.best_merit > 0.5 * before; }
+
 }  // namespace
 
 // The bonded contact furthest along its loading branch: the largest α, then the highest
@@ -121,9 +125,11 @@ bool ImplicitSolver::try_displacement_step(LoadStep& out) {
     // A cut of the step tried: where it had landed on a limit, a cut of path_.step alone would
     // land on the same limit again and repeat the same failed solve. Where the cut did not
     // halve the predictor's residual, that residual is no error of the step's size but a
-    // contact that snaps under any step (one at its limit): cutting on cannot help.
-    const bool futile = failed_start_residual_ > 0.0 && o.start_residual > 0.5 * failed_start_residual_;
+    // contact that snaps under any step (one at its limit): cutting on cannot help. Nor where
+    // the cut's solve got no nearer equilibrium than the one before (try_opening_step).
+    const bool futile = (failed_start_residual_ > 0.0 && o.start_residual > 0.5 * failed_start_residual_) || no_nearer(o, failed_best_merit_);
     failed_start_residual_ = o.start_residual;
+    failed_best_merit_ = o.best_merit;
     path_.step = futile ? 0.0 : 0.25 * h;  // 0: below min_step, on to opening control
     // Just after a relaxation jump Newton gets one try: where it failed it fails again.
     if (path_.after_relaxation) {
@@ -175,7 +181,14 @@ bool ImplicitSolver::try_opening_step(LoadStep& out) {
     }
     path_.opening_step *= 0.25;
     const double smallest = settings_.min_opening_step * elastic_limit_strain() * a_.contacts.length[path_.controlled];
-    if (path_.opening_step < smallest) {
+    // A cut whose solve got no nearer equilibrium than the one before is Newton cycling on
+    // something no step removes (a contact flipping between two branches of its law): on the
+    // Kimachi Brazilian disk, opening steps cut from 0.05 to 8e-4 of the elastic opening each
+    // cycled through the same merit of 32.2, six factorizations a solve. Stopping the cuts
+    // there took the presets to their stop from 18.4 to 17.4 s.
+    const bool futile = no_nearer(o, failed_opening_merit_);
+    failed_opening_merit_ = o.best_merit;
+    if (path_.opening_step < smallest || futile) {
         ++path_.failed_openings;
         path_.mode = PathControl::relaxation;
     }
@@ -219,6 +232,8 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
 LoadStep ImplicitSolver::advance() {
     LoadStep out;
     failed_start_residual_ = 0.0;
+    failed_best_merit_ = 0.0;
+    failed_opening_merit_ = 0.0;
     for (bool accepted = false; !accepted;) {
         switch (path_.mode) {
             case PathControl::displacement: accepted = try_displacement_step(out); break;

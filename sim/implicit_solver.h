@@ -157,6 +157,7 @@ struct NewtonOutcome {
     std::int32_t iterations = 0;
     double residual_ratio = 0.0;
     double start_residual = 0.0;    // ‖r‖₂ at the predictor
+    double best_merit = std::numeric_limits<double>::infinity();  // the lowest merit of its corrections' iterates
     StepReport events;              // of the converged state (Newton's last evaluation was of it)
 };
 
@@ -283,8 +284,10 @@ private:
     std::int64_t factorizations_ = 0, multigrid_builds_ = 0, evaluations_ = 0;
 
     PathState path_;
-    // The predictor's residual of this load step's last failed displacement attempt (0: none).
+    // The predictor's residual of this load step's last failed displacement attempt, and that
+    // attempt's and the last failed opening attempt's lowest merit (0: none).
     double failed_start_residual_ = 0.0;
+    double failed_best_merit_ = 0.0, failed_opening_merit_ = 0.0;
     std::vector<double> affine_;  // per disk: (y0 − y0 of the bottom grip) / H
 };
 

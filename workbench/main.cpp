@@ -31,8 +31,13 @@ std::string version_text() {
 
 int main(int argc, char** argv) {
     // Frame-sized buffers (8 MB at 1920 × 1080) would otherwise be mmapped and returned on
-    // every frame: ≈2,000 page faults each, doubling the PNG time (stack-notes.md).
+    // every frame: ≈2,000 page faults each, doubling the PNG time (stack-notes.md). Larger
+    // blocks, above the highest threshold glibc allows (32 MB), come from the heap too
+    // (M_MMAP_MAX 0): the implicit solver's Krylov bases, multigrid levels and sparse products
+    // at 200,000 disks (100–200 MB each, made and freed on every solve) were mmapped and
+    // faulted in page by page each time, 10 % of its run in the kernel.
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_MMAP_MAX, 0);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     using namespace rockdem::workbench;
 #ifdef ROCKDEM_MPI

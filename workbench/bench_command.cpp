@@ -365,12 +365,20 @@ void bench_implicit_growth(const BenchOptions& options) {
                                                {"output.post_peak_branches", false, origin}, {"solver.kind", "implicit", origin}};
             if (std::string(series.preset).find("irregular") != std::string::npos) changes.push_back({"specimen.configurations", 1, origin});
             const Scenario scenario = load_scenario((fs::path(options.dir) / (std::string(series.preset) + ".json")).string(), changes);
-            const AssemblyRun run = run_assembly(scenario);
+            // Each run starts with the freed heap handed back to the system, as a run of its own
+            // would: a repeat of a small size otherwise found its pages already mapped by the
+            // run before, while the large sizes, run once, paid for mapping theirs (10 % of the
+            // 80,000-disk run, in the kernel), which steepened the fitted exponent.
+            const auto cold_run = [&] {
+                malloc_trim(0);
+                return run_assembly(scenario);
+            };
+            const AssemblyRun run = cold_run();
             // A run shorter than 2 s is repeated and its median taken: on this shared host the
             // small sizes' tenths of a second moved by 1.5× between benches, and with them the
             // fitted exponent (1.15 and 1.24 an hour apart, the same binary).
             std::vector<double> times = {run.wall_time_s};
-            while (times.front() < 2.0 && times.size() < 5) times.push_back(run_assembly(scenario).wall_time_s);
+            while (times.front() < 2.0 && times.size() < 5) times.push_back(cold_run().wall_time_s);
             const double t = median(times);
             const AssemblyCurve& c = run.configurations.front();
             log_disks.push_back(std::log(double(c.disks)));

@@ -203,16 +203,13 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     const std::int64_t softening = softening_contacts_;
     const std::uint64_t signature = softening_signature_;
     out.control = PathControl::relaxation;
-    const bool past_peak = std::abs(path_.last_force) < past_peak_fraction * path_.peak_force;
-    out.relaxation_steps = relax(out, sign_ * settings_.max_step * height_,
-                                 past_peak ? settings_.post_peak_relaxation_tolerance : settings_.relaxation_tolerance);
+    jump_from_peak(out);
     path_.after_relaxation = true;
     path_.step = settings_.initial_step;
     path_.mode = skip_after_failures(path_.failed_tries, path_.tries_skipped) ? PathControl::relaxation : PathControl::displacement;
     // Polish the relaxed state into an equilibrium at the held grip displacement, unless
     // contacts still compete (Newton would not settle that either) or polishing has been
     // failing: on the Kimachi Brazilian disk 22 of 26 polishes failed, in 171 iterations.
-    evaluate(false, Control{}, nullptr);
     bool settled = false;
     if (softening_contacts_ <= 1 && !skip_after_failures(path_.failed_polishes, path_.polishes_skipped)) {
         const NewtonOutcome o = attempt_displacement(lambda_, false);
@@ -227,6 +224,57 @@ void ImplicitSolver::relaxation_step(LoadStep& out) {
     // On the Akiyoshi lattice past its peak that predictor left a first residual of a tenth of
     // the contact forces, and Newton failed after each jump; the jump's motion leaves 0.007.
     path_.last_increment = increment_from(x, y, theta, lambda);
+}
+
+// The jump's grip travel is path_.jump_fraction of the largest displacement step. A jump
+// from the running peak that drops the force by over a tenth may have passed over higher
+// equilibria within its travel: the hexagonal Kimachi lattice's jumps each raised the force
+// 3.4 % until one collapsed the specimen, and the peak recorded was the equilibrium before,
+// 1.6 % below the explicit one. Such a jump is redone from its start with half the travel
+// while it drops, down to settings_.min_jump_fraction. A halved jump that ends above the
+// start force is a new peak, taken (its travel kept for the jumps that follow). Otherwise
+// the first jump stands, as if never halved: taking the halved one instead changed the
+// chaotic post-peak paths of the Kimachi random packing (164 factorizations instead of 46)
+// and of the Akiyoshi irregular compression, where nothing higher had been found.
+void ImplicitSolver::jump_from_peak(LoadStep& out) {
+    const double start_force = std::abs(path_.last_force);
+    const bool past_peak = start_force < past_peak_fraction * path_.peak_force;
+    const double tolerance = past_peak ? settings_.post_peak_relaxation_tolerance : settings_.relaxation_tolerance;
+    const auto jump = [&](double fraction) {
+        out.relaxation_steps += relax(out, sign_ * fraction * settings_.max_step * height_, tolerance);
+        evaluate(false, Control{}, nullptr);
+        return std::abs(grip_force());
+    };
+    const auto adopt = [&](const Assembly& state, double lambda, const StepReport& events) {
+        a_ = state;
+        lambda_ = lambda;
+        out.events = events;
+        search_ = ContactSearch(a_);
+        adjacency_.build(a_.disks.size(), a_.contacts);
+        save_converged();
+        evaluate(false, Control{}, nullptr);
+    };
+    const double first_fraction = path_.jump_fraction;
+    const bool from_peak = path_.peak_force > 0.0 && start_force >= path_.peak_force && first_fraction > settings_.min_jump_fraction;
+    const Assembly start = from_peak ? a_ : Assembly{};
+    const double start_lambda = lambda_;
+    const StepReport start_events = out.events;
+    const double force = jump(first_fraction);
+    if (force < start_force) path_.jump_fraction = 1.0;  // past the peak, unless a halved jump finds it on
+    if (!from_peak || force >= drop_fraction * start_force) return;
+    const Assembly first = a_;
+    const double first_lambda = lambda_;
+    const StepReport first_events = out.events;
+    for (double fraction = 0.5 * first_fraction; fraction >= settings_.min_jump_fraction; fraction *= 0.5) {
+        adopt(start, start_lambda, start_events);
+        const double halved = jump(fraction);
+        if (halved > start_force) {
+            path_.jump_fraction = fraction;
+            return;
+        }
+        if (halved >= drop_fraction * start_force) break;
+    }
+    adopt(first, first_lambda, first_events);
 }
 
 LoadStep ImplicitSolver::advance() {

@@ -67,6 +67,9 @@ struct ImplicitSettings {
     double relaxation_tolerance = 1e-4;
     double post_peak_relaxation_tolerance = 1e-3;
     std::int64_t relaxation_max_steps = 50'000;
+    // A jump's grip travel is max_step; one from the running peak that drops the force is
+    // redone with half the travel while it drops, down to this fraction of max_step (1: never).
+    double min_jump_fraction = 0.125;
     // From this many unknowns on, a displacement step's Jacobian without softening contacts
     // is solved by GMRES with an algebraic multigrid preconditioner instead of a sparse LU.
     std::int64_t multigrid_unknowns = 20'000;
@@ -139,6 +142,7 @@ struct PathState {
     double last_force = 0.0;       // grip force of the last accepted step
     double peak_force = 0.0;       // the largest |grip force| of the accepted steps
     double limit_fraction = 0.0;   // steps like the last until the next softening limit (0: none known)
+    double jump_fraction = 1.0;    // of max_step: the grip's travel in the next relaxation jump
 };
 
 // Everything an implicit run carries from one load step to the next besides the assembly:
@@ -201,6 +205,7 @@ private:
     bool try_opening_step(LoadStep& out);
     void switch_to_opening();
     void relaxation_step(LoadStep& out);  // always accepted
+    void jump_from_peak(LoadStep& out);
     double elastic_limit_strain() const;
     NewtonOutcome attempt_displacement(double displacement, bool curved);
     // Newton with the opening g_n of `contact` at `opening` (m), the grip displacement unknown.
@@ -241,6 +246,8 @@ private:
     std::int64_t relax(LoadStep& step, double grip_step, double tolerance);
     // A jump starts past the peak where the grip force is below this fraction of its largest.
     static constexpr double past_peak_fraction = 0.9;
+    // A jump that ends below this fraction of its start force has dropped (jump_from_peak).
+    static constexpr double drop_fraction = 0.9;
     double opening_of(std::int32_t contact) const;  // g_n = d − d0, m
 
     Assembly& a_;

@@ -300,6 +300,35 @@ TEST_CASE("implicit post-peak: the jumps past the peak settle to their own toler
     CHECK(loose.result.stopped_because == "post-peak stress below stop_fraction");
 }
 
+// The hexagonal Kimachi lattice's jumps raise the force 3.4 % each until one collapses the
+// specimen. Redone from the running peak with half the travel, that jump found a higher
+// equilibrium: the peak lies within the collapsing jump's travel, and the path up to that
+// jump is the same row for row.
+TEST_CASE("implicit: a jump from the peak that collapses the specimen is halved – and finds the peak within its travel" * doctest::test_suite("physics_slow")) {
+    const std::vector<std::string> implicit = {"solver.kind=implicit", "output.frames=0"};
+    const auto halved = only(workbench::run_assembly(preset("kimachi-sandstone-hexagonal-traction", implicit)));
+    const auto whole = only(workbench::run_assembly(preset("kimachi-sandstone-hexagonal-traction", with(implicit, {"solver.min_jump_fraction=1"}))));
+    const auto peak_row = [](const sim::UniaxialResult& r) {
+        return std::size_t(std::max_element(r.rows.begin(), r.rows.end(), [](const sim::MacroRow& a, const sim::MacroRow& b) { return a.stress < b.stress; }) -
+                           r.rows.begin());
+    };
+    const std::size_t whole_peak = peak_row(whole.result), halved_peak = peak_row(halved.result);
+    MESSAGE("peak " << halved.metrics.peak_stress / 1e6 << " MPa at strain " << halved.result.rows[halved_peak].strain << " halved, "
+                    << whole.metrics.peak_stress / 1e6 << " MPa at " << whole.result.rows[whole_peak].strain << " with whole jumps");
+    REQUIRE(whole_peak + 1 < whole.result.rows.size());
+    const sim::MacroRow& collapse = whole.result.rows[whole_peak + 1];
+    REQUIRE(collapse.control == sim::PathControl::relaxation);
+    CHECK(collapse.stress < 0.5 * whole.metrics.peak_stress);  // the mean of both grips, unsettled
+    REQUIRE(halved_peak > whole_peak);
+    for (std::size_t k = 0; k <= whole_peak; ++k) {
+        CAPTURE(k);
+        CHECK(halved.result.rows[k].strain == whole.result.rows[k].strain);
+        CHECK(halved.result.rows[k].stress == whole.result.rows[k].stress);
+    }
+    CHECK(halved.metrics.peak_stress > whole.metrics.peak_stress);
+    CHECK(halved.result.rows[halved_peak].strain < collapse.strain);
+}
+
 TEST_SUITE_END();
 
 // GMRES on a stale factorization (the implicit solver's Newton where a few contacts changed

@@ -193,6 +193,9 @@ std::vector<Parameter> make_parameters() {
     p.push_back(number("solver.post_peak_relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"),
                        "implicit: a relaxation jump past the peak (the grip force below 90 % of its largest) settles to this",
                        [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.post_peak_relaxation_tolerance); }));
+    p.push_back(number("solver.min_jump_fraction", above(0.0, 1.0, "of max_step"),
+                       "implicit: a relaxation jump from the peak that drops the force is redone with half the grip travel while it drops, down to this (1: never)",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.min_jump_fraction); }));
     p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
                         "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
                         [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }));

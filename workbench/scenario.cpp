@@ -236,6 +236,7 @@ Solver read_solver(const ObjectReader& r, double max_strain) {
     i.multigrid_unknowns = integer_or(r, "multigrid_unknowns", i.multigrid_unknowns);
     i.relaxation_tolerance = number_or(r, "relaxation_tolerance", i.relaxation_tolerance);
     i.post_peak_relaxation_tolerance = number_or(r, "post_peak_relaxation_tolerance", i.post_peak_relaxation_tolerance);
+    i.min_jump_fraction = number_or(r, "min_jump_fraction", i.min_jump_fraction);
     i.relaxation = e;
     s.compare = r.boolean_or("compare", false);
     r.finish();

@@ -243,7 +243,9 @@ void ViewState::capture(const Assembly& a, bool velocities) {
         vy = d.vy;
         omega = d.omega;
     }
-    contacts = a.contacts.state;
+    contacts.resize(a.contacts.size());
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+        for_each_shown_field([](auto& shown, const auto& state) { shown = state; }, contacts[k], a.contacts.state[k]);
     contact_fx = a.contacts.fx;
     contact_fy = a.contacts.fy;
     wall_y.clear();
@@ -262,6 +264,7 @@ void for_each_list_not_viewed(Contacts& live, Contacts& set_aside, F f) {
     f(live.rest_distance, set_aside.rest_distance);
     f(live.moment_i, set_aside.moment_i);
     f(live.moment_j, set_aside.moment_j);
+    f(live.state, set_aside.state);  // the view's shown fields are swapped into the rest
 }
 
 }  // namespace
@@ -293,7 +296,8 @@ void ViewShown::swap_in() {
         d.vy.swap(view_.vy);
         d.omega.swap(view_.omega);
     }
-    a_.contacts.state.swap(view_.contacts);
+    for (std::size_t k = 0; k < view_.contacts.size(); ++k)
+        for_each_shown_field([](auto& running, auto& shown) { std::swap(running, shown); }, a_.contacts.state[k], view_.contacts[k]);
     a_.contacts.fx.swap(view_.contact_fx);
     a_.contacts.fy.swap(view_.contact_fy);
     for (std::size_t k = 0; k < a_.walls.size(); ++k) std::swap(a_.walls[k].y, view_.wall_y[k]);

@@ -99,14 +99,41 @@ struct AssemblyState {
 
 AssemblyState state_of(const Assembly& a);
 
+// What pictures and VTK files read of a contact's law state (its ContactView, the stresses,
+// the plastic strains, the damage α): 64 bytes of the state's 120.
+struct ShownContactState {
+    double normal_stress = 0.0, tangential_stress = 0.0;
+    double normal_plastic_strain = 0.0, tangential_plastic_strain = 0.0;
+    double alpha_tension = 0.0, alpha_compression = 0.0, alpha_shear = 0.0;
+    std::uint32_t history = event_none;
+    ContactMode mode = ContactMode::bonded;
+    bool in_touch = true;
+};
+
+// f(x.field, …) on each field of ShownContactState, of every argument alike (a ContactState
+// or a ShownContactState).
+template <class F, class... S>
+void for_each_shown_field(F f, S&... s) {
+    f(s.normal_stress...);
+    f(s.tangential_stress...);
+    f(s.normal_plastic_strain...);
+    f(s.tangential_plastic_strain...);
+    f(s.alpha_tension...);
+    f(s.alpha_compression...);
+    f(s.alpha_shear...);
+    f(s.history...);
+    f(s.mode...);
+    f(s.in_touch...);
+}
+
 // A past state as pictures and VTK files show it, kept beside a running assembly: the disks'
-// motion, each contact's law state and force. The model and the contacts' topology are the
-// running assembly's (contacts are only ever added, so a past state's are a prefix of the
-// list), which makes it two thirds of a copy of the assembly (a key frame's state at 999,698
-// disks: 320 MB against 455, heaptrack; 24 MB less without velocities).
+// motion, what is shown of each contact's law state, and its force. The model and the
+// contacts' topology are the running assembly's (contacts are only ever added, so a past
+// state's are a prefix of the list). At the million-disk lattice's peak the full law states
+// were 240 of the view's 250 MB, and the run's peak 998 bytes per disk.
 struct ViewState {
     std::vector<double> x, y, theta, vx, vy, omega;  // the velocities only where they are wanted
-    std::vector<ContactState> contacts;
+    std::vector<ShownContactState> contacts;
     std::vector<double> contact_fx, contact_fy;
     std::vector<double> wall_y;
     WallContacts wall_contacts;
@@ -116,8 +143,10 @@ struct ViewState {
     void capture(const Assembly& a, bool velocities);
 };
 
-// Shows `view` in `a` while it lives: the disks' motion and the contacts' states and forces
-// swapped in, the contacts made after it set aside; the destructor puts `a` back bit for bit.
+// Shows `view` in `a` while it lives: the disks' motion, the shown fields of the contacts'
+// states and their forces swapped in (the other fields of a state are the running ones, which
+// nothing shown reads), the contacts made after it set aside; the destructor puts `a` back
+// bit for bit.
 class ViewShown {
 public:
     ViewShown(Assembly& a, ViewState& view);

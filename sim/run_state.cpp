@@ -30,6 +30,9 @@ struct Out {
     template <class T>
     void put(const T& v) { w.put(v); }
     void put(const ContactState& c) { contact_fields(*this, c); }
+    void put(const ShownContactState& c) {
+        for_each_shown_field([this](const auto& field) { put(field); }, c);
+    }
     void put(const MacroRow& r) { row_fields(*this, r); }
     void put(const Crack& c) { crack_fields(*this, c); }
     template <class T>
@@ -47,6 +50,9 @@ struct In {
     template <class T>
     void get(T& v) { r.get(v); }
     void get(ContactState& c) { contact_fields(*this, c); }
+    void get(ShownContactState& c) {
+        for_each_shown_field([this](auto& field) { get(field); }, c);
+    }
     void get(MacroRow& row) { row_fields(*this, row); }
     void get(Crack& c) { crack_fields(*this, c); }
     template <class T>

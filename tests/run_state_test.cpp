@@ -144,8 +144,9 @@ TEST_CASE("a view state shown in the running assembly: its disks and contacts th
         const ViewShown shown(b.assembly, view);
         CHECK(b.assembly.contacts.size() == contacts_then);
         CHECK(bytes_of().size() < now.size());
-        // As captured, but for the disk resultants and moments (the view keeps neither: no
-        // picture or VTK file reads them) and the model, which it shares.
+        // As captured, but for the disk resultants and moments and the contact states' fields
+        // that no picture or VTK file reads (the view keeps none of them), and the model,
+        // which it shares.
         const Assembly& a = b.assembly;
         ByteReader in(at_view);
         Assembly then;
@@ -156,8 +157,8 @@ TEST_CASE("a view state shown in the running assembly: its disks and contacts th
         CHECK(a.contacts.i == then.contacts.i);
         bool states_equal = a.contacts.state.size() == then.contacts.state.size();
         for (std::size_t k = 0; states_equal && k < a.contacts.size(); ++k)
-            states_equal = a.contacts.state[k].normal_strain == then.contacts.state[k].normal_strain &&
-                           a.contacts.state[k].tangential_stress == then.contacts.state[k].tangential_stress;
+            for_each_shown_field([&](const auto& shown, const auto& captured) { states_equal = states_equal && shown == captured; },
+                                 a.contacts.state[k], then.contacts.state[k]);
         CHECK(states_equal);
     }
     CHECK(bytes_of() == now);

@@ -248,6 +248,9 @@ resume_test(explicit_frames kimachi-sandstone-regular-traction 5500 specimen.col
 resume_test(explicit_2_threads_second_configuration tako-sandstone-irregular-traction 32000 specimen.configurations=2 solver.threads=2)
 resume_test(implicit_1_thread kimachi-sandstone-regular-traction 6 solver.kind=implicit)
 resume_test(implicit_2_threads kimachi-sandstone-regular-traction 5 solver.kind=implicit solver.threads=2)
+# The whole hexagonal lattice stopped at the peak its halved jump found: the next jump's
+# shorter travel comes from the checkpoint.
+resume_test(implicit_halved_jump kimachi-sandstone-hexagonal-traction 71 specimen.columns=25 specimen.rows=50 solver.kind=implicit)
 # Ctrl-C and SIGTERM from a test, and a second Ctrl-C.
 add_test(NAME cli_interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh $<TARGET_FILE:rockdem>
          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/interrupt --set output.frames=0)

@@ -249,9 +249,7 @@ void ImplicitSolver::jump_from_peak(LoadStep& out) {
         a_ = state;
         lambda_ = lambda;
         out.events = events;
-        search_ = ContactSearch(a_);
-        adjacency_.build(a_.disks.size(), a_.contacts);
-        save_converged();
+        restart_from_assembly();
         evaluate(false, Control{}, nullptr);
     };
     const double first_fraction = path_.jump_fraction;
@@ -475,10 +473,16 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tole
     }
     d.stop();  // the statics go on from rest
     // The explicit solver may have added contacts: start the bookkeeping afresh from here.
-    search_ = ContactSearch(a_);
-    adjacency_.build(d.size(), a_.contacts);
-    save_converged();
+    restart_from_assembly();
     return steps;
+}
+
+// The assembly as it is now (after explicit steps, which may have added contacts, or put back
+// from a copy) becomes the converged state, with the contact search and adjacency made afresh.
+void ImplicitSolver::restart_from_assembly() {
+    search_ = ContactSearch(a_);
+    adjacency_.build(a_.disks.size(), a_.contacts);
+    save_converged();
 }
 
 }  // namespace rockdem::sim

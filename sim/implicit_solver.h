@@ -215,6 +215,7 @@ private:
     // kind), counting the disk–disk ones into `new_disk_contacts`.
     bool add_contacts_in_reach(std::int32_t* new_disk_contacts = nullptr);
     void save_converged();
+    void restart_from_assembly();
     void restore_converged();
     // Contact states and forces at the current positions (from the converged states); with
     // `tangent`, also each contact's local stiffness. Returns ‖r‖₂ of the free degrees of freedom.

@@ -11,26 +11,32 @@ rm -rf "$out"
 mkdir -p "$out"
 "$rockdem" run "$preset" --out "$out/whole" --quiet "$@" >/dev/null 2>&1
 
-# Starts a run and sends it the signals once it has taken some steps; echoes its exit code.
-interrupt() {  # folder signal…
+# Starts a run and sends it $signal once it has taken some steps; with $again set, sends it again
+# every 20 ms for as long as the run lives, so that one lands while the stopped run writes its
+# outputs. One second signal after a fixed pause raced with that writing: on a fast host the
+# outputs were written within the pause, and the signal found the run's handlers gone.
+# Echoes the run's exit code.
+running() { local state; state=$(cut -d' ' -f3 "/proc/$1/stat" 2>/dev/null) && [ "$state" != Z ]; }  # not yet exited
+interrupt() {  # folder
   local folder=$1
-  shift
-  "$rockdem" run "$preset" --out "$folder" "$@" "${sets[@]}" >"$folder.out" 2>"$folder.err" &
+  "$rockdem" run "$preset" --out "$folder" "${sets[@]}" >"$folder.out" 2>"$folder.err" &
   local pid=$!
   for _ in $(seq 200); do grep -q "step" "$folder.err" 2>/dev/null && break; sleep 0.05; done
-  # A pause between two signals: sent together, the kernel may merge them into one. The second
-  # lands while the stopped run writes its outputs (its key frames take a few hundred ms).
-  for signal in "${signals[@]}"; do
-    kill -s "$signal" "$pid" 2>/dev/null || true
-    sleep 0.1
-  done
+  kill -s "$signal" "$pid" 2>/dev/null || true
+  if [ -n "$again" ]; then
+    for _ in $(seq 500); do
+      sleep 0.02
+      running "$pid" || break
+      kill -s "$signal" "$pid" 2>/dev/null || break
+    done
+  fi
   local status=0
   wait "$pid" || status=$?
   echo "$status"
 }
 sets=("$@")
+again=
 for signal in INT TERM; do
-  signals=("$signal")
   status=$(interrupt "$out/$signal")
   [ "$status" = 130 ] || { echo "SIG$signal: exit $status, expected 130"; cat "$out/$signal.err"; exit 1; }
   grep -q '"interrupted": true' "$out/$signal/result.json" || { echo "SIG$signal: result.json does not say interrupted"; exit 1; }
@@ -41,7 +47,7 @@ for signal in INT TERM; do
   cmp -s <(grep -v '"wall_time' "$out/whole/result.json") <(grep -v '"wall_time' "$out/$signal/result.json") ||
     { echo "SIG$signal: the resumed result.json differs"; exit 1; }
 done
-signals=(INT INT)
+signal=INT again=yes
 status=$(interrupt "$out/twice")
 [ "$status" = 130 ] || { echo "twice: exit $status, expected 130"; exit 1; }
 grep -q "interrupted twice" "$out/twice.err" || { echo "twice: no message"; cat "$out/twice.err"; exit 1; }

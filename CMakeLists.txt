@@ -100,6 +100,19 @@ foreach(head_file HEAD ${rockdem_git_branch} packed-refs)
   endif()
 endforeach()
 
+# A library's include root: a folder in the build tree holding only a link to the library's
+# sources, so that its headers are found as "<path>/x.h" by what links it, and by nothing else
+# (the source tree's root is no include directory: an include of a room that is not linked
+# fails to compile; docs/architecture.md, "Rooms").
+function(rockdem_include_root target path)
+  string(REPLACE "/" "-" root_name ${path})
+  set(root ${PROJECT_BINARY_DIR}/include-roots/${root_name})
+  get_filename_component(parent ${root}/${path} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${path} ${root}/${path} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
 if(ROCKDEM_TESTS)
   enable_testing()
 endif()

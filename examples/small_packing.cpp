@@ -1,10 +1,10 @@
 // A packing run through sim/ alone (docs/architecture.md, "Layers"): a 10 × 20 square
 // packing of Kimachi sandstone bonded, pulled apart by its grips with the explicit solver,
 // its peak and modulus printed. No presets, no files: the DEM core as a library.
-#include "sim/curve_metrics.h"
-#include "sim/model_check.h"
-#include "sim/packing.h"
-#include "sim/uniaxial_test.h"
+#include "sim/lab/curve_metrics.h"
+#include "sim/model/model_check.h"
+#include "sim/packing/packing.h"
+#include "sim/lab/uniaxial_test.h"
 
 #include <cmath>
 #include <cstdio>

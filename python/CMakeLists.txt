@@ -11,4 +11,4 @@ rockdem_require(pybind11_FOUND "pybind11-dev python3-dev")
 # NO_EXTRAS: no link-time optimisation (its serial LTRANS note would be the build's one warning).
 pybind11_add_module(rockdem_python NO_EXTRAS module.cpp)
 set_target_properties(rockdem_python PROPERTIES OUTPUT_NAME rockdem LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(rockdem_python PRIVATE rockdem::workbench rockdem_options)
+target_link_libraries(rockdem_python PRIVATE rockdem::studies rockdem_options)

@@ -2,14 +2,15 @@
 // as `rockdem run`, the micromodel's curve for optimisers, sweeps. Errors are Python exceptions
 // with the command line's messages; runs release the GIL.
 #include "render/png.h"
-#include "sim/assembly_fields.h"
-#include "workbench/figures.h"
-#include "workbench/micro_run.h"
-#include "workbench/output_files.h"
-#include "workbench/parameters.h"
-#include "workbench/preset_reader.h"
-#include "workbench/scenario.h"
-#include "workbench/sweep.h"
+#include "sim/model/assembly_fields.h"
+#include "workbench/output/figures.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/system/output_files.h"
+#include "workbench/preset/parameters.h"
+#include "workbench/preset/preset_reader.h"
+#include "workbench/preset/scenario.h"
+#include "workbench/preset/scenario_reader.h"
+#include "workbench/studies/sweep.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

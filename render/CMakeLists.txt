@@ -14,7 +14,8 @@ add_library(rockdem_render
   ${imgui_backends}/imgui_impl_opengl3.cpp
 )
 add_library(rockdem::render ALIAS rockdem_render)
-target_include_directories(rockdem_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. /usr/include/imgui/backends)
+rockdem_include_root(rockdem_render render)
+target_include_directories(rockdem_render PUBLIC /usr/include/imgui/backends)
 set_source_files_properties(${imgui_backends}/imgui_impl_opengl3.cpp PROPERTIES
   COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
   COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/gl.h;-w")

@@ -2,7 +2,7 @@
 
 #include "plot.h"
 
-#include "sim/assembly_fields.h"
+#include "sim/model/assembly_fields.h"
 
 #include <algorithm>
 #include <cmath>

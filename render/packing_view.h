@@ -4,7 +4,7 @@
 #pragma once
 
 #include "canvas.h"
-#include "sim/assembly.h"
+#include "sim/model/assembly.h"
 
 #include <string>
 #include <vector>

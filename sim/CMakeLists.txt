@@ -1,27 +1,29 @@
-# The DEM core: no rendering, no JSON, no files.
+# The DEM core: no rendering, no JSON, no files. Its rooms (docs/architecture.md, "Rooms"),
+# lowest first: support, law, model, packing, solvers/explicit, solvers/implicit, lab; one
+# library, the one-way rule between its rooms checked by tests/check_layers.py.
 add_library(rockdem_sim
-  assembly.cpp
-  assembly_fields.cpp
-  contact_events.cpp
-  contact_law.cpp
-  contact_search.cpp
-  curve_metrics.cpp
-  deposition.cpp
-  explicit_solver.cpp
-  implicit_evaluation.cpp
-  implicit_newton.cpp
-  implicit_path.cpp
-  implicit_solver.cpp
-  micromodel.cpp
-  multigrid.cpp
-  model_check.cpp
-  packing.cpp
-  parallel.cpp
-  run_state.cpp
-  serialize.cpp
-  uniaxial_test.cpp
+  support/parallel.cpp
+  support/serialize.cpp
+  law/contact_events.cpp
+  law/contact_law.cpp
+  model/assembly.cpp
+  model/assembly_fields.cpp
+  model/model_check.cpp
+  packing/contact_search.cpp
+  packing/deposition.cpp
+  packing/packing.cpp
+  solvers/explicit/explicit_solver.cpp
+  solvers/implicit/implicit_evaluation.cpp
+  solvers/implicit/implicit_newton.cpp
+  solvers/implicit/implicit_path.cpp
+  solvers/implicit/implicit_solver.cpp
+  solvers/implicit/multigrid.cpp
+  lab/curve_metrics.cpp
+  lab/micromodel.cpp
+  lab/run_state.cpp
+  lab/uniaxial_test.cpp
 )
 add_library(rockdem::sim ALIAS rockdem_sim)
-target_include_directories(rockdem_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+rockdem_include_root(rockdem_sim sim)
 find_package(Threads REQUIRED)
 target_link_libraries(rockdem_sim PUBLIC Threads::Threads PRIVATE box2d::box2d Eigen3::Eigen rockdem_umfpack rockdem_options)

@@ -28,7 +28,7 @@ add_executable(rockdem_tests
   live_test.cpp
   biaxial_test.cpp
 )
-# Eigen and UMFPACK: the implicit solver's linear algebra tested on its own (sim/implicit_linear.h).
+# Eigen and UMFPACK: the implicit solver's linear algebra tested on its own (sim/implicit_solver_linear.h).
 target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options Eigen3::Eigen rockdem_umfpack)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels are the doctest suites: unit (pure checks, fast), physics (solver results against exact
@@ -39,6 +39,16 @@ doctest_discover_tests(rockdem_tests ADD_LABELS 1 PROPERTIES TIMEOUT 900)
 
 # The program as a user runs it.
 set(test_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+# A command whose exit status (EXIT, default 0) and output (MATCH, a regular expression over
+# stdout and stderr) are both checked (expect_output.cmake).
+function(add_output_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "MATCH;EXIT" "COMMAND")
+  if(NOT DEFINED arg_EXIT)
+    set(arg_EXIT 0)
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${arg_COMMAND}" "-DMATCH=${arg_MATCH}" -DEXIT=${arg_EXIT}
+                                -P ${PROJECT_SOURCE_DIR}/tests/expect_output.cmake)
+endfunction()
 foreach(preset kimachi-sandstone-micro-traction akiyoshi-marble-micro-compression kimachi-sandstone-micro-shear)
   add_test(NAME cli_run_${preset}
            COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/${preset}.json
@@ -125,13 +135,12 @@ add_test(NAME cli_refuses_missing_file
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=run;no-such.json;--out;${test_out}/missing"
                  "-DEXPECT=rockdem: no-such.json: cannot open the preset file" -DOUT=${test_out}/missing
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
-add_test(NAME cli_validate COMMAND rockdem validate ${PROJECT_SOURCE_DIR}/presets/ideal-material-micro-sensitivity.json)
-set_tests_properties(cli_validate PROPERTIES PASS_REGULAR_EXPRESSION "valid \\(ideal-material-micro-sensitivity\\)")
-add_test(NAME cli_presets COMMAND rockdem presets)
-set_tests_properties(cli_presets PROPERTIES PASS_REGULAR_EXPRESSION "kimachi-sandstone-micro-traction +Kimachi sandstone")
-add_test(NAME cli_bench COMMAND rockdem bench --json --quick --repeat 1)
+add_output_test(cli_validate COMMAND $<TARGET_FILE:rockdem> validate ${PROJECT_SOURCE_DIR}/presets/ideal-material-micro-sensitivity.json
+                MATCH "valid \\(ideal-material-micro-sensitivity\\)")
+add_output_test(cli_presets COMMAND $<TARGET_FILE:rockdem> presets MATCH "kimachi-sandstone-micro-traction +Kimachi sandstone")
 # A lattice row carries its rate and the bytes its steps stream against the measured bandwidth.
-set_tests_properties(cli_bench PROPERTIES PASS_REGULAR_EXPRESSION "\"contact_updates_per_s\":[0-9.e+]+,.*\"of_triad_bandwidth\":[0-9.e+-]+")
+add_output_test(cli_bench COMMAND $<TARGET_FILE:rockdem> bench --json --quick --repeat 1
+                MATCH "\"contact_updates_per_s\":[0-9.e+]+,.*\"of_triad_bandwidth\":[0-9.e+-]+")
 
 # A run with frames, key frames, the animation and a laboratory curve overlay, as a user runs it.
 add_test(NAME cli_run_with_frames
@@ -176,11 +185,10 @@ if(ROCKDEM_MPI_FOUND AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/presets/tako-sandstone-irregular-traction.json --set specimen.columns=10 --set specimen.rows=20
                    --set specimen.configurations=3 --set solver.compare=true)
   # What has nothing to spread prints once, from rank 0.
-  add_test(NAME cli_mpi_validate
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:rockdem> validate
-                   ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json)
-  set_tests_properties(cli_mpi_validate PROPERTIES
-                       PASS_REGULAR_EXPRESSION "^[^\n]*kimachi-sandstone-regular-traction.json: valid \\(kimachi-sandstone-regular-traction\\)\n$")
+  add_output_test(cli_mpi_validate
+                  COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:rockdem> validate
+                          ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json
+                  MATCH "^[^\n]*kimachi-sandstone-regular-traction.json: valid \\(kimachi-sandstone-regular-traction\\)\n$")
   set(mpi_tests cli_mpi_sweep cli_mpi_scaling_study cli_mpi_run_configurations cli_mpi_validate)
   set_tests_properties(${mpi_tests} PROPERTIES ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endif()
@@ -189,15 +197,18 @@ endif()
 # a busy second page, the event endpoint fuzzed. Its latencies: build/tests/out/browser/latency.json.
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium)
+  # Skipped (77), saying how to get it, where puppeteer-core is not installed in build/node.
+  set(puppeteer ${PROJECT_BINARY_DIR}/node/node_modules/puppeteer-core)
   add_test(NAME browser_serve
-           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/serve_test.cjs $<TARGET_FILE:rockdem>
+           COMMAND sh -c "[ -d '${puppeteer}' ] || { echo 'skipped: no puppeteer-core in ${PROJECT_BINARY_DIR}/node (scripts/test.sh installs it: npm install --prefix ${PROJECT_BINARY_DIR}/node puppeteer-core@26.2.0)'; exit 77; }; exec \"$0\" \"$@\""
+                   ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/serve_test.cjs $<TARGET_FILE:rockdem>
                    ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json ${test_out}/browser 18087)
+  set_tests_properties(browser_serve PROPERTIES SKIP_RETURN_CODE 77)
   set(browser_tests browser_serve)
-  # Anything but loopback is warned about.
-  add_test(NAME cli_serve_warns_off_loopback
-           COMMAND sh -c "timeout 3 '$<TARGET_FILE:rockdem>' serve --bind 0.0.0.0 --port 18089 --out '${test_out}/serve-bind' 2>&1; true")
-  set_tests_properties(cli_serve_warns_off_loopback PROPERTIES
-                       PASS_REGULAR_EXPRESSION "warning: serving on 0.0.0.0: anyone who can reach this port drives the workbench")
+  # Anything but loopback is warned about; the server still serves when timeout stops it (124).
+  add_output_test(cli_serve_warns_off_loopback EXIT 124
+                  COMMAND timeout 3 $<TARGET_FILE:rockdem> serve --bind 0.0.0.0 --port 18089 --out ${test_out}/serve-bind
+                  MATCH "warning: serving on 0.0.0.0: anyone who can reach this port drives the workbench")
 else()
   message(STATUS "node or /usr/bin/chromium missing: the browser test of rockdem serve is left out")
 endif()
@@ -220,8 +231,7 @@ add_test(NAME cli_run_post_peak_branches
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/tako-sandstone-regular-traction.json
                  "-DSET=specimen.columns=6;specimen.rows=12;output.frames=0" "-DREPORT_HAS=post_peak.png"
                  -DOUT=${test_out}/post-peak -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_output.cmake)
-add_test(NAME cli_usage COMMAND rockdem)
-set_tests_properties(cli_usage PROPERTIES PASS_REGULAR_EXPRESSION "Subcommands:.*run.*sweep.*study.*validate.*presets.*bench")
+add_output_test(cli_usage COMMAND $<TARGET_FILE:rockdem> MATCH "Subcommands:.*run.*sweep.*study.*validate.*presets.*bench")
 # The interactive session from a script: a frame per command; the script's deliberate typo
 # makes the exit status 1 and is reported on stderr.
 add_test(NAME cli_workbench_script
@@ -280,11 +290,10 @@ add_test(NAME cli_refuses_unphysical_radius
 add_test(NAME cli_run_long_micromodel_curve
          COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json --out ${test_out}/long-curve
                  --force --quiet --set test.max_strain=0.5)
-add_test(NAME cli_warns_degenerate_branch
-         COMMAND rockdem run ${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json --out ${test_out}/degenerate
-                 --force --quiet --set material.compression.b3=-1e9)
-set_tests_properties(cli_warns_degenerate_branch PROPERTIES PASS_REGULAR_EXPRESSION
-                     "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
+add_output_test(cli_warns_degenerate_branch
+                COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json --out ${test_out}/degenerate
+                        --force --quiet --set material.compression.b3=-1e9
+                MATCH "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
 
 # VTK frames as VTK's own reader reads them (Debian python3-vtk9, for Debian's /usr/bin/python3).
 execute_process(COMMAND /usr/bin/python3 -c "import vtk" RESULT_VARIABLE vtk_missing OUTPUT_QUIET ERROR_QUIET)
@@ -309,9 +318,9 @@ if(TARGET rockdem_python)
   set(expect_calibrate_scipy "E_n 4.9[0-9]* GPa, sigma_T 3.5[0-9]* MPa, b2 -469.[0-9]+ MPa: RMS 0.0[0-9]* % of peak")
   set(expect_cyclic_loading "cycle to 0.3 ‰: [0-9.]+ MPa, unloaded at -?0.00[0-9]+ ‰")
   foreach(example sensitivity_b4 calibrate_scipy cyclic_loading)
-    add_test(NAME python_example_${example} COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/python/${example}.py ${test_out}/python-${example})
-    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
-                         PASS_REGULAR_EXPRESSION "${expect_${example}}")
+    add_output_test(python_example_${example} COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/python/${example}.py ${test_out}/python-${example}
+                    MATCH "${expect_${example}}")
+    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   endforeach()
 endif()
 
@@ -320,10 +329,10 @@ add_test(NAME cli_reproduce_quick COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FI
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reproduction.cmake)
 
 # The bench's case list, and a run against an earlier run's --json rows.
-add_test(NAME cli_bench_list COMMAND rockdem bench --list)
-set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "vtk-frame-200000-disks\nreproduce --quick \\(end to end\\)")
-add_test(NAME cli_bench_compare COMMAND sh -c "'$<TARGET_FILE:rockdem>' bench --quick --json --case micro-traction --repeat 3 > '${test_out}/bench.json' && '$<TARGET_FILE:rockdem>' bench --quick --case micro-traction --repeat 3 --compare '${test_out}/bench.json'")
-set_tests_properties(cli_bench_compare PROPERTIES PASS_REGULAR_EXPRESSION "\nkimachi-sandstone-micro-traction, 1 thr +[0-9.]+  \\(then [0-9a-f]+, [0-9]+ cores")
+add_output_test(cli_bench_list COMMAND $<TARGET_FILE:rockdem> bench --list MATCH "vtk-frame-200000-disks\nreproduce --quick \\(end to end\\)")
+add_output_test(cli_bench_compare
+                COMMAND sh -c "'$<TARGET_FILE:rockdem>' bench --quick --json --case micro-traction --repeat 3 > '${test_out}/bench.json' && '$<TARGET_FILE:rockdem>' bench --quick --case micro-traction --repeat 3 --compare '${test_out}/bench.json'"
+                MATCH "\nkimachi-sandstone-micro-traction, 1 thr +[0-9.]+  \\(then [0-9a-f]+, [0-9]+ cores")
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
@@ -350,3 +359,7 @@ target_compile_definitions(rockdem_fuzz PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SO
 add_test(NAME fuzz_presets COMMAND rockdem_fuzz --cases 3000 --runs 20 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/out/fuzz
          --rockdem $<TARGET_FILE:rockdem>)
 set_tests_properties(fuzz_presets PROPERTIES LABELS fuzz TIMEOUT 600)
+
+# The rooms' one-way rule and no include loop (docs/architecture.md, "Rooms").
+add_test(NAME include_layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS unit)

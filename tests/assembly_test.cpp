@@ -1,7 +1,9 @@
-#include "workbench/assembly_run.h"
+#include "workbench/run/assembly_run.h"
 
 #include "paper_sets.h"
-#include "workbench/micro_run.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/run/assembly_summary.h"
+#include "workbench/output/assembly_outputs.h"
 
 #include <doctest/doctest.h>
 

@@ -1,9 +1,10 @@
 // Biaxial compression: the confinement by forces on the side disks against the square
 // lattice's exact answers, the servo's hold on σ3, and the envelope's fits.
-#include "workbench/assembly_run.h"
-#include "workbench/envelope.h"
+#include "workbench/run/assembly_run.h"
+#include "workbench/studies/envelope.h"
 
 #include "paper_sets.h"
+#include "workbench/run/assembly_summary.h"
 
 #include <doctest/doctest.h>
 

@@ -1,8 +1,9 @@
 // Calibration step 1: the micromodel fitted to a curve it made itself, from elsewhere.
-#include "workbench/calibration.h"
+#include "workbench/studies/calibration.h"
 
 #include "paper_sets.h"
-#include "workbench/micro_run.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include <doctest/doctest.h>
 

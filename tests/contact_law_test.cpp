@@ -1,4 +1,4 @@
-#include "sim/contact_law.h"
+#include "sim/law/contact_law.h"
 
 #include "sim_params.h"
 

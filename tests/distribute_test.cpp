@@ -1,10 +1,12 @@
 // Tasks (workbench/distribute.h): each comes back in task order with its own failure, a
 // cluster gets them only from outside a task, and what a rank sends of a run (its summary,
 // a configuration's curve) reads back to the same bytes. Under mpirun: ctest -L mpi.
-#include "workbench/checkpoint.h"
-#include "workbench/distribute.h"
-#include "workbench/sweep.h"
+#include "workbench/run/checkpoint.h"
+#include "workbench/system/distribute.h"
+#include "workbench/studies/sweep.h"
+#include "workbench/preset/scenario_reader.h"
 
+#include <stdexcept>
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -37,6 +39,11 @@ public:
     std::size_t handed = 0;
 };
 
+// A kind of task that always fails, with its reason.
+const TaskKind failing_kind{"failing", [](const std::string&, const fs::path&) -> std::string {
+    throw std::runtime_error("failed on purpose");
+}};
+
 }  // namespace
 
 TEST_SUITE_BEGIN("unit");
@@ -44,8 +51,8 @@ TEST_SUITE_BEGIN("unit");
 TEST_CASE("tasks: results in task order – a failed one with its reason – the others complete") {
     const fs::path folder = scratch("order");
     const Scenario scenario = load_scenario(micro_preset);
-    std::vector<Task> tasks = {member_task(scenario, folder / "a"), {"no-such-kind", "", {}}, member_task(scenario, folder / "b")};
-    tasks.push_back({"member", tasks[0].input.substr(0, 10), folder / "truncated"});
+    std::vector<Task> tasks = {member_task(scenario, folder / "a"), {&failing_kind, "", {}}, member_task(scenario, folder / "b")};
+    tasks.push_back({&member_task_kind, tasks[0].input.substr(0, 10), folder / "truncated"});
     std::vector<std::size_t> started;
     const std::vector<TaskOutcome> outcomes = run_tasks(tasks, [&](std::size_t k, int rank) {
         started.push_back(k);
@@ -54,7 +61,7 @@ TEST_CASE("tasks: results in task order – a failed one with its reason – the
     REQUIRE(outcomes.size() == 4);
     CHECK(started == std::vector<std::size_t>{0, 1, 2, 3});
     CHECK(outcomes[0].error.empty());
-    CHECK(outcomes[1].error == "no such task kind: no-such-kind");
+    CHECK(outcomes[1].error == "failed on purpose");
     CHECK(outcomes[2].error.empty());
     INFO(outcomes[3].error);
     CHECK(outcomes[3].error.find("corrupted") != std::string::npos);
@@ -62,7 +69,7 @@ TEST_CASE("tasks: results in task order – a failed one with its reason – the
     CHECK(fs::exists(folder / "a" / "curve.csv"));
     CHECK(fs::exists(folder / "b" / "report.html"));
     CHECK_THROWS_WITH(throw_first_error(outcomes, [](std::size_t k) { return "task " + std::to_string(k) + ": "; }),
-                      "task 1: no such task kind: no-such-kind");
+                      "task 1: failed on purpose");
     fs::remove_all(folder);
 }
 
@@ -70,7 +77,7 @@ TEST_CASE("tasks: a cluster is handed a list only from outside a task – a task
     RecordingCluster cluster;
     install_cluster(&cluster);
     CHECK(cluster_ranks() == 2);
-    const std::vector<Task> two = {{"no-such-kind", "", {}}, {"no-such-kind", "", {}}};
+    const std::vector<Task> two = {{&failing_kind, "", {}}, {&failing_kind, "", {}}};
     run_tasks(two);
     CHECK(cluster.handed == 2);
     run_tasks({two.front()});  // a single task is not worth handing out

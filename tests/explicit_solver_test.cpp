@@ -1,4 +1,4 @@
-#include "sim/explicit_solver.h"
+#include "sim/solvers/explicit/explicit_solver.h"
 
 #include "sim_params.h"
 

@@ -8,9 +8,10 @@
 //     program in a child process under a time limit: exit 0, or 1 with a one-line reason.
 // Every case is written to OUT/current.json before it is tried, so a crash leaves it there;
 // each failure is kept in OUT/failures/. Exit status 1 if any case failed.
-#include "workbench/parameters.h"
-#include "workbench/preset_reader.h"
-#include "workbench/scenario.h"
+#include "workbench/preset/parameters.h"
+#include "workbench/preset/preset_reader.h"
+#include "workbench/preset/scenario.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include <nlohmann/json.hpp>
 

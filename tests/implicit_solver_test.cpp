@@ -1,13 +1,14 @@
 // The implicit solver against exact results (model.md §6), the micromodel, an analytic
 // snap-back, and the explicit solver.
-#include "workbench/assembly_run.h"
-#include "workbench/post_peak.h"
+#include "workbench/run/assembly_run.h"
+#include "workbench/run/post_peak.h"
 
 #include "paper_sets.h"
-#include "sim/implicit_linear.h"
-#include "sim/implicit_solver.h"
-#include "sim/micromodel.h"
-#include "sim/uniaxial_test.h"
+#include "sim/solvers/implicit/implicit_solver_linear.h"
+#include "sim/solvers/implicit/implicit_solver.h"
+#include "sim/lab/micromodel.h"
+#include "sim/lab/uniaxial_test.h"
+#include "workbench/output/assembly_outputs.h"
 
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
 // The live workbench (workbench/live.h) without a browser: what the event endpoint accepts and
 // refuses, and a console that reads and writes nothing outside its output folder. The browser
 // itself: ctest browser_serve.
-#include "workbench/live.h"
+#include "workbench/live/live.h"
 
 #include <doctest/doctest.h>
 

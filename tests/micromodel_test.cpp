@@ -1,7 +1,9 @@
-#include "sim/micromodel.h"
+#include "sim/lab/micromodel.h"
 
 #include "paper_sets.h"
-#include "workbench/micro_run.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/preset/scenario_reader.h"
+#include "workbench/output/micro_outputs.h"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>

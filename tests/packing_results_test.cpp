@@ -1,11 +1,11 @@
 // The paper's packing results (§6–7): the readings of the shear limit's pressure, the
 // irregular packing's bonds, and the two post-peak branches of the regular packing.
-#include "workbench/post_peak.h"
+#include "workbench/run/post_peak.h"
 
 #include "paper_sets.h"
-#include "sim/contact_law.h"
-#include "workbench/preset_reader.h"
-#include "workbench/study.h"
+#include "sim/law/contact_law.h"
+#include "workbench/preset/preset_reader.h"
+#include "workbench/studies/study.h"
 
 #include <doctest/doctest.h>
 

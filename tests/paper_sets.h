@@ -2,8 +2,9 @@
 // (sim_params.h, checked against the presets in scenario_test.cpp).
 #pragma once
 
-#include "workbench/assembly_run.h"
-#include "workbench/scenario.h"
+#include "workbench/run/assembly_run.h"
+#include "workbench/preset/scenario.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include "sim_params.h"
 

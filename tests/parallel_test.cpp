@@ -1,4 +1,4 @@
-#include "sim/parallel.h"
+#include "sim/support/parallel.h"
 
 #include <doctest/doctest.h>
 

@@ -1,8 +1,11 @@
-#include "workbench/report.h"
+#include "workbench/output/report.h"
 
 #include "paper_sets.h"
-#include "workbench/assembly_run.h"
-#include "workbench/micro_run.h"
+#include "workbench/run/assembly_run.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/run/assembly_summary.h"
+#include "workbench/output/assembly_outputs.h"
+#include "workbench/output/micro_outputs.h"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>

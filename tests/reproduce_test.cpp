@@ -1,6 +1,7 @@
-#include "workbench/reproduce.h"
+#include "workbench/studies/reproduce.h"
 
-#include "workbench/scenario.h"
+#include "workbench/preset/scenario.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include <doctest/doctest.h>
 

@@ -1,9 +1,9 @@
 // A run's state (sim/run_state.h): a test taken apart at a checkpoint, written to bytes, read
 // back and continued gives the same bytes as the run that was never stopped, for both
 // solvers and on 1 and 2 threads; bad state files and bad models are refused with the reason.
-#include "sim/model_check.h"
-#include "sim/packing.h"
-#include "sim/run_state.h"
+#include "sim/model/model_check.h"
+#include "sim/packing/packing.h"
+#include "sim/lab/run_state.h"
 
 #include "sim_params.h"
 

@@ -1,8 +1,9 @@
-#include "workbench/scenario.h"
+#include "workbench/preset/scenario.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include "paper_sets.h"
-#include "workbench/parameters.h"
-#include "workbench/preset_reader.h"
+#include "workbench/preset/parameters.h"
+#include "workbench/preset/preset_reader.h"
 
 #include <doctest/doctest.h>
 

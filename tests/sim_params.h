@@ -3,7 +3,7 @@
 // these very numbers, so the two cannot drift apart.
 #pragma once
 
-#include "sim/contact_law.h"
+#include "sim/law/contact_law.h"
 
 namespace rockdem::test {
 

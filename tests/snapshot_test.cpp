@@ -3,16 +3,19 @@
 // Images: decoded and compared pixel by pixel; a pixel differs when any channel differs by
 // more than 16 (of 255), and at most 0.5 % of the pixels may differ. llvmpipe renders the
 // same bits run after run, but another Mesa build may move anti-aliased edges by a level or
-// two. Curves: every value within 1e-9 relative (micromodel: exact arithmetic) or 1e-6 of the
-// peak (assembly). Refresh the goldens after an intended change with
+// two. Curves: column by column, within the relative tolerance and the per-column absolute
+// floors each golden states in its first line (check_csv). Refresh the goldens after an
+// intended change with
 //     scripts/refresh-golden.sh
 // (it runs these tests with ROCKDEM_UPDATE_GOLDEN=1, which writes instead of comparing).
 #include "paper_sets.h"
 #include "render/png.h"
-#include "workbench/assembly_run.h"
-#include "workbench/figures.h"
-#include "workbench/micro_run.h"
-#include "workbench/session.h"
+#include "workbench/run/assembly_run.h"
+#include "workbench/output/figures.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/live/session.h"
+#include "workbench/output/assembly_outputs.h"
+#include "workbench/output/micro_outputs.h"
 
 #include <doctest/doctest.h>
 
@@ -20,6 +23,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
+#include <stdexcept>
+#include <map>
 #include <unistd.h>
 
 using namespace rockdem;
@@ -60,35 +66,88 @@ void check_image(const std::string& name, const std::string& png) {
     CHECK(fraction <= 0.005);
 }
 
-// Columns of numbers, compared within `tolerance` (absolute); a column more or less fails.
-void check_csv(const std::string& name, const std::string& csv, double tolerance) {
+// How a golden CSV's numbers may differ, stated in its first line:
+//     # tolerance: relative R; absolute floors: column=F,column=F,…
+// two values agree when |a − b| ≤ max(R max(|a|, |b|), F of their column). The floors are
+// chosen per column, far below the column's values (a kinetic-energy ratio of 1e-20 is
+// checked to 1e-30, not to 1e-6 as one absolute tolerance for every column would).
+struct CsvTolerance {
+    double relative = 0.0;
+    std::map<std::string, double> floors;  // column -> absolute floor; every numeric column has one
+};
+
+std::vector<std::string> fields(const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+}
+
+std::string tolerance_line(const CsvTolerance& t) {
+    std::ostringstream line;
+    line << "# tolerance: relative " << t.relative << "; absolute floors: ";
+    const char* comma = "";
+    for (const auto& [column, floor] : t.floors) {
+        line << comma << column << '=' << floor;
+        comma = ",";
+    }
+    return line.str();
+}
+
+CsvTolerance parse_tolerance(const std::string& line, const std::string& file) {
+    const std::string head = "# tolerance: relative ", middle = "; absolute floors: ";
+    const std::size_t at = line.find(middle);
+    if (line.rfind(head, 0) != 0 || at == std::string::npos)
+        throw std::runtime_error(file + ": line 1: expected '" + head + "R" + middle + "column=F,…'");
+    CsvTolerance t;
+    t.relative = std::stod(line.substr(head.size(), at - head.size()));
+    for (const std::string& entry : fields(line.substr(at + middle.size()))) {
+        const std::size_t eq = entry.find('=');
+        t.floors[entry.substr(0, eq)] = std::stod(entry.substr(eq + 1));
+    }
+    return t;
+}
+
+// `csv` against the golden `name` column by column, within the golden's stated tolerance; a
+// row or column more or less, a text field that differs or a numeric column without a floor fails.
+// Updating writes `tolerance` as the golden's first line.
+void check_csv(const std::string& name, const std::string& csv, const CsvTolerance& tolerance) {
     const std::string path = golden_dir + name;
     if (updating()) {
-        std::ofstream(path, std::ios::binary) << csv;
+        std::ofstream(path, std::ios::binary) << tolerance_line(tolerance) << '\n' << csv;
         return;
     }
     std::istringstream want(read(path)), got(csv);
     std::string a, b;
-    std::size_t lines = 0;
+    REQUIRE(std::getline(want, a));
+    const CsvTolerance stated = parse_tolerance(a, path);
+    REQUIRE(std::getline(want, a));
+    REQUIRE(std::getline(got, b));
+    REQUIRE(a == b);  // the header
+    const std::vector<std::string> columns = fields(a);
+    std::size_t lines = 1;
     while (std::getline(want, a)) {
         REQUIRE(std::getline(got, b));
         ++lines;
-        std::istringstream fa(a), fb(b);
-        std::string x, y;
-        while (std::getline(fa, x, ',')) {
-            REQUIRE(std::getline(fb, y, ','));
+        const std::vector<std::string> x = fields(a), y = fields(b);
+        CAPTURE(lines);
+        REQUIRE(x.size() == columns.size());
+        REQUIRE(y.size() == x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) {
             char* end_x = nullptr;
             char* end_y = nullptr;
-            const double vx = std::strtod(x.c_str(), &end_x), vy = std::strtod(y.c_str(), &end_y);
-            if (end_x == x.c_str() || *end_x != '\0') {
-                CHECK(x == y);  // a text field (header, mode, events)
-            } else {
-                CAPTURE(lines);
-                CHECK(std::abs(vx - vy) <= tolerance * std::max(1.0, std::abs(vx)));
+            const double vx = std::strtod(x[k].c_str(), &end_x), vy = std::strtod(y[k].c_str(), &end_y);
+            CAPTURE(columns[k]);
+            if (x[k].empty() || end_x == x[k].c_str() || *end_x != '\0') {
+                CHECK(x[k] == y[k]);  // a text field (mode, events, control)
+                continue;
             }
+            const auto floor = stated.floors.find(columns[k]);
+            REQUIRE_MESSAGE(floor != stated.floors.end(), path << " states no floor for column " << columns[k]);
+            REQUIRE(*end_y == '\0');
+            CHECK(std::abs(vx - vy) <= std::max(stated.relative * std::max(std::abs(vx), std::abs(vy)), floor->second));
         }
-        CAPTURE(lines);
-        CHECK_MESSAGE(!std::getline(fb, y, ','), "more columns than the golden");
     }
     CHECK_FALSE(std::getline(got, b));
     CHECK(lines > 10);
@@ -184,12 +243,29 @@ TEST_CASE("plots: a marker's label at the axes' top-right corner is drawn whole,
     CHECK(corner > 0.8 * double(inside));
 }
 
-TEST_CASE("snapshot: curves as CSV – the micromodel exactly and a lattice run within 1e-6") {
+TEST_CASE("snapshot: curves as CSV – the micromodel within 1e-9 and a lattice run within 1e-6, column by column") {
+    // Floors (what a column may differ by near zero) far below each column's scale: strains
+    // ~1e-3, stresses ~1e6 Pa, ratios down to 1e-20, counts exact.
     workbench::Scenario micro = test::preset("kimachi-sandstone-micro-traction", {"output.record_every=50"});
-    check_csv("curve_kimachi_micro.csv", workbench::micro_curve_csv(micro, workbench::run_micro(micro)), 1e-9);
+    CsvTolerance micro_tolerance{1e-9, {}};
+    for (const char* exact : {"step", "unstable", "curve"}) micro_tolerance.floors[exact] = 0.0;
+    for (const char* strain : {"time_s", "strain", "normal_strain", "tangential_strain", "normal_plastic_strain", "tangential_plastic_strain",
+                               "alpha_tension", "alpha_compression", "alpha_shear"})
+        micro_tolerance.floors[strain] = 1e-18;
+    for (const char* stress : {"stress_pa", "normal_stress_pa", "tangential_stress_pa", "tangent_pa"}) micro_tolerance.floors[stress] = 1e-6;
+    check_csv("curve_kimachi_micro.csv", workbench::micro_curve_csv(micro, workbench::run_micro(micro)), micro_tolerance);
+
     const workbench::Scenario lattice = small_lattice();
     const workbench::AssemblyRun run = workbench::run_assembly(lattice);
-    check_csv("curve_lattice_10x20.csv", workbench::assembly_curve_csv(run), 1e-6);
+    CsvTolerance lattice_tolerance{1e-6, {}};
+    for (const char* exact : {"step", "yielded", "softened", "broken_tension", "broken_shear", "reclosed", "configuration", "newton_iterations",
+                              "unstable_contacts"})
+        lattice_tolerance.floors[exact] = 0.0;
+    for (const char* strain : {"time_s", "strain", "lateral_strain", "volumetric_strain"}) lattice_tolerance.floors[strain] = 1e-15;
+    for (const char* stress : {"stress_pa", "confining_stress_pa"}) lattice_tolerance.floors[stress] = 1e-3;
+    lattice_tolerance.floors["kinetic_energy_ratio"] = 1e-30;
+    lattice_tolerance.floors["unbalanced_force_ratio"] = 1e-18;
+    check_csv("curve_lattice_10x20.csv", workbench::assembly_curve_csv(run), lattice_tolerance);
 }
 
 TEST_CASE("snapshot: a scripted workbench session – frame by frame – a bad command is reported and the session goes on") {

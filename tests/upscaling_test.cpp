@@ -1,11 +1,12 @@
 // Calibration step 2: the scaling-law fit, the homogeneous change of a contact law, and the
 // paper's numerical upscaling checked against the square packing's exact conversion.
-#include "workbench/upscaling.h"
+#include "workbench/studies/upscaling.h"
 
 #include "paper_sets.h"
-#include "workbench/calibration.h"
-#include "workbench/micro_run.h"
-#include "workbench/report_common.h"
+#include "workbench/studies/calibration.h"
+#include "workbench/run/micro_run.h"
+#include "workbench/system/formatting.h"
+#include "workbench/preset/scenario_reader.h"
 
 #include <doctest/doctest.h>
 

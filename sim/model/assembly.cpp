@@ -1,0 +1,341 @@
+#include "sim/model/assembly.h"
+
+#include "sim/support/parallel.h"
+#include "sim/support/serialize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace rockdem::sim {
+
+void Disks::add(double px, double py, double r, DiskRole disk_role) {
+    x.push_back(px);
+    y.push_back(py);
+    x0.push_back(px);
+    y0.push_back(py);
+    theta.push_back(0.0);
+    vx.push_back(0.0);
+    vy.push_back(0.0);
+    omega.push_back(0.0);
+    fx.push_back(0.0);
+    fy.push_back(0.0);
+    moment.push_back(0.0);
+    radius.push_back(r);
+    mass.push_back(0.0);
+    inertia.push_back(0.0);
+    role.push_back(disk_role);
+}
+
+void Disks::set_mass(double density, double thickness) {
+    for (std::size_t k = 0; k < size(); ++k) {
+        mass[k] = density * std::numbers::pi * radius[k] * radius[k] * thickness;
+        inertia[k] = 0.5 * mass[k] * radius[k] * radius[k];
+    }
+}
+
+void Disks::stop() {
+    std::fill(vx.begin(), vx.end(), 0.0);
+    std::fill(vy.begin(), vy.end(), 0.0);
+    std::fill(omega.begin(), omega.end(), 0.0);
+}
+
+void Contacts::add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode) {
+    i.push_back(a);
+    j.push_back(b);
+    length.push_back(0.0);
+    rest_distance.push_back(0.0);
+    ContactState s;
+    s.mode = mode;
+    state.push_back(s);
+    fx.push_back(0.0);
+    fy.push_back(0.0);
+    moment_i.push_back(0.0);
+    moment_j.push_back(0.0);
+    set_rest(size() - 1, disks, disks.x, disks.y);
+}
+
+void Contacts::set_rest(std::size_t k, const Disks& disks, const std::vector<double>& x, const std::vector<double>& y) {
+    const std::int32_t a = i[k], b = j[k];
+    const double ra = disks.radius[a], rb = disks.radius[b];
+    const double d = std::hypot(x[b] - x[a], y[b] - y[a]);
+    length[k] = 2.0 * ra * rb / (ra + rb);
+    rest_distance[k] = d;
+    ContactState& s = state[k];
+    // A bond made across an overlap (a perturbed packing) is at rest there: once broken, the
+    // pair touches at that distance instead of springing apart with the locked-in overlap's
+    // force (measured: a 440 MPa spike in a 5 × 10 irregular packing when such a bond broke).
+    s.initial_gap_strain = (s.mode == ContactMode::bonded ? std::max(0.0, d - ra - rb) : d - ra - rb) / length[k];
+    s.in_touch = s.mode == ContactMode::bonded || d < ra + rb;
+}
+
+double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d) {
+    return (disks.y[d] - wall.y) * wall.facing - disks.radius[d];
+}
+
+void WallContacts::add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w) {
+    disk.push_back(d);
+    wall.push_back(w);
+    length.push_back(disks.radius[d]);
+    rest_gap.push_back(0.0);
+    ContactState s;
+    s.mode = ContactMode::frictional;
+    state.push_back(s);
+    fx.push_back(0.0);
+    fy.push_back(0.0);
+    moment.push_back(0.0);
+    set_rest(size() - 1, disks, disks.y, walls[w].y, walls[w].facing);
+}
+
+void WallContacts::set_rest(std::size_t k, const Disks& disks, const std::vector<double>& y, double wall_y, double facing) {
+    const std::int32_t d = disk[k];
+    const double gap = (y[d] - wall_y) * facing - disks.radius[d];
+    rest_gap[k] = gap;
+    state[k].initial_gap_strain = gap / disks.radius[d];
+    state[k].in_touch = gap < 0.0;
+}
+
+void Adjacency::build(std::size_t disk_count, const Contacts& contacts) {
+    offset.assign(disk_count + 1, 0);
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+        ++offset[contacts.i[c] + 1];
+        ++offset[contacts.j[c] + 1];
+    }
+    for (std::size_t k = 0; k < disk_count; ++k) offset[k + 1] += offset[k];
+    contact.assign(offset.back(), 0);
+    side.assign(offset.back(), 0);
+    std::vector<std::int32_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t c = 0; c < contacts.size(); ++c) {  // ascending c: a fixed order per disk
+        contact[fill[contacts.i[c]]] = std::int32_t(c);
+        side[fill[contacts.i[c]]++] = 1;
+        contact[fill[contacts.j[c]]] = std::int32_t(c);
+        side[fill[contacts.j[c]]++] = -1;
+    }
+}
+
+double coordination_number(const Assembly& a) {
+    if (a.disks.size() == 0) return 0.0;
+    std::size_t active = 0;
+    for (const ContactState& s : a.contacts.state)
+        if (is_bonded(s.mode) || s.in_touch) ++active;
+    return 2.0 * double(active) / double(a.disks.size());
+}
+
+void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads) {
+    Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    const std::int64_t n = std::int64_t(d.size());
+    parallel_for(n, threads, [&](std::int64_t first, std::int64_t last) {
+        for (std::int64_t k = first; k < last; ++k) {
+            double fx = 0.0, fy = 0.0, m = 0.0;
+            for (std::int32_t e = adjacency.offset[k]; e < adjacency.offset[k + 1]; ++e) {
+                const std::int32_t contact = adjacency.contact[e];
+                const double side = adjacency.side[e];
+                fx += side * c.fx[contact];
+                fy += side * c.fy[contact];
+                m += side > 0 ? c.moment_i[contact] : c.moment_j[contact];
+            }
+            d.fx[k] = fx;
+            d.fy[k] = fy;
+            d.moment[k] = m;
+        }
+    });
+    const WallContacts& w = a.wall_contacts;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        d.fx[w.disk[k]] += w.fx[k];
+        d.fy[w.disk[k]] += w.fy[k];
+        d.moment[w.disk[k]] += w.moment[k];
+    }
+}
+
+double platen_force(const Assembly& a, std::size_t wall) {
+    const WallContacts& c = a.wall_contacts;
+    double f = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (std::size_t(c.wall[k]) == wall) f -= c.fy[k];
+    return f;
+}
+
+Extent initial_extent(const Disks& d) {
+    Extent e{1e300, -1e300, 1e300, -1e300};
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        e.left = std::min(e.left, d.x0[k] - d.radius[k]);
+        e.right = std::max(e.right, d.x0[k] + d.radius[k]);
+        e.bottom = std::min(e.bottom, d.y0[k] - d.radius[k]);
+        e.top = std::max(e.top, d.y0[k] + d.radius[k]);
+    }
+    return e;
+}
+
+AverageStress average_stress(const Assembly& a, double cx, double cy, double radius) {
+    const Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    AverageStress s;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::int32_t i = c.i[k], j = c.j[k];
+        if (std::hypot(0.5 * (d.x[i] + d.x[j]) - cx, 0.5 * (d.y[i] + d.y[j]) - cy) > radius) continue;
+        const double lx = d.x[j] - d.x[i], ly = d.y[j] - d.y[i];
+        s.xx += c.fx[k] * lx;
+        s.yy += c.fy[k] * ly;
+        s.xy += 0.5 * (c.fx[k] * ly + c.fy[k] * lx);
+        ++s.contacts;
+    }
+    const double volume = std::numbers::pi * radius * radius * a.thickness;
+    s.xx /= volume;
+    s.yy /= volume;
+    s.xy /= volume;
+    return s;
+}
+
+double strain_energy(const Assembly& a, const ContactParams& params) {
+    const Contacts& c = a.contacts;
+    double e = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState& s = c.state[k];
+        const double volume = c.length[k] * c.length[k] * a.thickness;  // A ℓ
+        e += 0.5 * volume * (s.normal_stress * s.normal_stress / params.normal_modulus +
+                             s.tangential_stress * s.tangential_stress / params.tangential_modulus);
+    }
+    return e;
+}
+
+double unbalanced_force_ratio(const Assembly& a, const std::vector<double>* external_fx) {
+    const Disks& d = a.disks;
+    const Contacts& c = a.contacts;
+    double unbalanced = 0.0, contact = 0.0;
+    std::size_t free_disks = 0, loaded = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        if (d.role[k] != DiskRole::free) continue;
+        unbalanced += std::hypot(external_fx ? d.fx[k] + (*external_fx)[k] : d.fx[k], d.fy[k]);
+        ++free_disks;
+    }
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const double f = std::hypot(c.fx[k], c.fy[k]);
+        if (f == 0.0) continue;
+        contact += f;
+        ++loaded;
+    }
+    if (free_disks == 0 || loaded == 0 || contact == 0.0) return 0.0;
+    return (unbalanced / double(free_disks)) / (contact / double(loaded));
+}
+
+std::int32_t first_non_finite_disk(const Disks& d) {
+    for (std::size_t k = 0; k < d.size(); ++k)
+        if (!std::isfinite(d.x[k] + d.y[k] + d.theta[k] + d.vx[k] + d.vy[k] + d.omega[k])) return std::int32_t(k);
+    return -1;
+}
+
+AssemblyState state_of(const Assembly& a) {
+    const Disks& d = a.disks;
+    AssemblyState s{d.x, d.y, d.theta, d.vx, d.vy, d.omega, d.fx, d.fy, d.moment, a.contacts, {}, a.wall_contacts};
+    for (const Wall& w : a.walls) s.wall_y.push_back(w.y);
+    return s;
+}
+
+void ViewState::capture(const Assembly& a, bool velocities) {
+    const Disks& d = a.disks;
+    x = d.x;
+    y = d.y;
+    theta = d.theta;
+    if (velocities) {
+        vx = d.vx;
+        vy = d.vy;
+        omega = d.omega;
+    }
+    contacts.resize(a.contacts.size());
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+        for_each_shown_field([](auto& shown, const auto& state) { shown = state; }, contacts[k], a.contacts.state[k]);
+    contact_fx = a.contacts.fx;
+    contact_fy = a.contacts.fy;
+    wall_y.clear();
+    for (const Wall& w : a.walls) wall_y.push_back(w.y);
+    wall_contacts = a.wall_contacts;
+}
+
+namespace {
+
+// `f(live, set_aside)` on each per-contact list a view state does not hold.
+template <class F>
+void for_each_list_not_viewed(Contacts& live, Contacts& set_aside, F f) {
+    f(live.i, set_aside.i);
+    f(live.j, set_aside.j);
+    f(live.length, set_aside.length);
+    f(live.rest_distance, set_aside.rest_distance);
+    f(live.moment_i, set_aside.moment_i);
+    f(live.moment_j, set_aside.moment_j);
+    f(live.state, set_aside.state);  // the view's shown fields are swapped into the rest
+}
+
+}  // namespace
+
+ViewShown::ViewShown(Assembly& a, ViewState& view) : a_(a), view_(view) {
+    if (view.x.size() != a.disks.size() || view.wall_y.size() != a.walls.size() || view.contacts.size() > a.contacts.size())
+        throw std::invalid_argument("a view state of another specimen");
+    const auto made = std::ptrdiff_t(view.contacts.size());
+    for_each_list_not_viewed(a.contacts, later_, [made](auto& live, auto& later) {
+        later.assign(live.begin() + made, live.end());
+        live.resize(std::size_t(made));
+    });
+    swap_in();
+}
+
+ViewShown::~ViewShown() {
+    swap_in();
+    for_each_list_not_viewed(a_.contacts, later_, [](auto& live, const auto& later) { live.insert(live.end(), later.begin(), later.end()); });
+}
+
+// Its own inverse: the view's vectors and the assembly's trade places.
+void ViewShown::swap_in() {
+    Disks& d = a_.disks;
+    d.x.swap(view_.x);
+    d.y.swap(view_.y);
+    d.theta.swap(view_.theta);
+    if (!view_.vx.empty()) {
+        d.vx.swap(view_.vx);
+        d.vy.swap(view_.vy);
+        d.omega.swap(view_.omega);
+    }
+    for (std::size_t k = 0; k < view_.contacts.size(); ++k)
+        for_each_shown_field([](auto& running, auto& shown) { std::swap(running, shown); }, a_.contacts.state[k], view_.contacts[k]);
+    a_.contacts.fx.swap(view_.contact_fx);
+    a_.contacts.fy.swap(view_.contact_fy);
+    for (std::size_t k = 0; k < a_.walls.size(); ++k) std::swap(a_.walls[k].y, view_.wall_y[k]);
+    std::swap(a_.wall_contacts, view_.wall_contacts);
+}
+
+void restore(Assembly& a, const AssemblyState& s) {
+    Disks& d = a.disks;
+    for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.moment})
+        if (v->size() != d.size())
+            throw std::invalid_argument("the saved state has " + std::to_string(v->size()) + " disks, the assembly " + std::to_string(d.size()));
+    if (s.wall_y.size() != a.walls.size())
+        throw std::invalid_argument("the saved state has " + std::to_string(s.wall_y.size()) + " platens, the assembly " + std::to_string(a.walls.size()));
+    d.x = s.x;
+    d.y = s.y;
+    d.theta = s.theta;
+    d.vx = s.vx;
+    d.vy = s.vy;
+    d.omega = s.omega;
+    d.fx = s.fx;
+    d.fy = s.fy;
+    d.moment = s.moment;
+    a.contacts = s.contacts;
+    a.wall_contacts = s.wall_contacts;
+    for (std::size_t k = 0; k < a.walls.size(); ++k) a.walls[k].y = s.wall_y[k];
+}
+
+std::uint64_t model_fingerprint(const Assembly& a) {
+    const Disks& d = a.disks;
+    ByteWriter model;
+    for (const std::vector<double>* v : {&d.radius, &d.mass, &d.inertia, &d.x0, &d.y0}) model.put(*v);
+    model.put(d.role);
+    model.put(a.thickness);
+    for (const Wall& w : a.walls) {
+        model.put(w.y0);
+        model.put(w.facing);
+    }
+    return fnv1a(model.bytes());
+}
+
+}  // namespace rockdem::sim

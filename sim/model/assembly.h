@@ -1,0 +1,205 @@
+// Disks and contact elements as flat arrays (architecture.md, "Performance design").
+#pragma once
+
+#include "sim/law/contact_law.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rockdem::sim {
+
+enum class DiskRole : std::uint8_t { free, bottom_grip, top_grip };
+
+// Per disk, index i. Positions m, angles rad, velocities m/s and rad/s, forces N, moments N m.
+// radius, mass, inertia, x0, y0 and role are the model (fixed once the specimen is built); the
+// rest is the run's state (AssemblyState).
+struct Disks {
+    std::vector<double> x, y, theta;
+    std::vector<double> vx, vy, omega;
+    std::vector<double> fx, fy, moment;         // resultant of this step's contact forces
+    std::vector<double> radius, mass, inertia;  // m, kg, kg m²
+    std::vector<double> x0, y0;                 // initial positions, for displacement fields
+    std::vector<DiskRole> role;
+
+    std::size_t size() const { return x.size(); }
+    void add(double px, double py, double r, DiskRole disk_role = DiskRole::free);
+    void set_mass(double density, double thickness);  // plane strain: m = ρ π R² t, I = ½ m R²
+    void stop();  // every velocity to zero
+};
+
+// Per contact element, index c, between disks i < j.
+struct Contacts {
+    std::vector<std::int32_t> i, j;
+    std::vector<double> length;         // ℓ = w = R̄ = 2 R_i R_j/(R_i + R_j), m
+    std::vector<double> rest_distance;  // d0, centre distance at creation, m
+    std::vector<ContactState> state;
+    std::vector<double> fx, fy;         // force on disk i this step (disk j gets the opposite), N
+    std::vector<double> moment_i, moment_j;  // N m
+
+    std::size_t size() const { return i.size(); }
+    // A contact between i and j at their current positions; bonded or (touching) frictional.
+    void add(const Disks& disks, std::int32_t a, std::int32_t b, ContactMode mode);
+    // Contact k's rest geometry and creation state as if made with the disks at (x, y): the
+    // implicit solver dates a contact found mid-step back to the step's start.
+    void set_rest(std::size_t k, const Disks& disks, const std::vector<double>& x, const std::vector<double>& y);
+};
+
+// Each disk's contacts in ascending contact order (CSR): the fixed gather order that makes
+// sums identical on any number of threads.
+struct Adjacency {
+    std::vector<std::int32_t> offset;   // size disks + 1
+    std::vector<std::int32_t> contact;  // contact index
+    std::vector<std::int8_t> side;      // +1: the disk is the contact's i, −1: its j
+
+    void build(std::size_t disk_count, const Contacts& contacts);
+};
+
+// A rigid platen: the horizontal line y, moving with a prescribed velocity; `facing` is +1
+// for the bottom platen (its contacts push disks up) and −1 for the top one.
+struct Wall {
+    double y = 0.0, y0 = 0.0;  // m
+    double facing = 1.0;
+};
+
+// Frictional disk–wall contacts (unilateral, Coulomb; model.md §2 with R̄ = R_i).
+struct WallContacts {
+    std::vector<std::int32_t> disk, wall;
+    std::vector<double> length;     // ℓ = w = R_i, m
+    std::vector<double> rest_gap;   // gap at creation (y − y_wall) facing − R_i, m
+    std::vector<ContactState> state;
+    std::vector<double> fx, fy, moment;  // on the disk, N and N m
+
+    std::size_t size() const { return disk.size(); }
+    void add(const Disks& disks, const std::vector<Wall>& walls, std::int32_t d, std::int32_t w);
+    // Contact k's rest gap and creation state with its disk at height y[disk] and the wall at wall_y.
+    void set_rest(std::size_t k, const Disks& disks, const std::vector<double>& y, double wall_y, double facing);
+};
+
+double wall_gap(const Disks& disks, const Wall& wall, std::int32_t d);  // m, negative when overlapping
+
+// A built specimen. Its model — each disk's radius, mass, inertia, role and initial position,
+// the platens' initial positions and facing, the thickness — is fixed once it is built; the
+// run changes only its AssemblyState.
+struct Assembly {
+    Disks disks;
+    Contacts contacts;
+    std::vector<Wall> walls;         // platens: [0] bottom, [1] top (none for grip tests)
+    WallContacts wall_contacts;
+    double thickness = 1.0;  // t, m
+};
+
+// What a run changes in an assembly: the disks' motion and resultants, the contact elements
+// (the list grows as disks touch) with their states and forces, the platens' positions.
+struct AssemblyState {
+    std::vector<double> x, y, theta, vx, vy, omega, fx, fy, moment;
+    Contacts contacts;
+    std::vector<double> wall_y;
+    WallContacts wall_contacts;
+};
+
+AssemblyState state_of(const Assembly& a);
+
+// What pictures and VTK files read of a contact's law state (its ContactView, the stresses,
+// the plastic strains, the damage α): 64 bytes of the state's 120.
+struct ShownContactState {
+    double normal_stress = 0.0, tangential_stress = 0.0;
+    double normal_plastic_strain = 0.0, tangential_plastic_strain = 0.0;
+    double alpha_tension = 0.0, alpha_compression = 0.0, alpha_shear = 0.0;
+    std::uint32_t history = event_none;
+    ContactMode mode = ContactMode::bonded;
+    bool in_touch = true;
+};
+
+// f(x.field, …) on each field of ShownContactState, of every argument alike (a ContactState
+// or a ShownContactState).
+template <class F, class... S>
+void for_each_shown_field(F f, S&... s) {
+    f(s.normal_stress...);
+    f(s.tangential_stress...);
+    f(s.normal_plastic_strain...);
+    f(s.tangential_plastic_strain...);
+    f(s.alpha_tension...);
+    f(s.alpha_compression...);
+    f(s.alpha_shear...);
+    f(s.history...);
+    f(s.mode...);
+    f(s.in_touch...);
+}
+
+// A past state as pictures and VTK files show it, kept beside a running assembly: the disks'
+// motion, what is shown of each contact's law state, and its force. The model and the
+// contacts' topology are the running assembly's (contacts are only ever added, so a past
+// state's are a prefix of the list). At the million-disk lattice's peak the full law states
+// were 240 of the view's 250 MB, and the run's peak 998 bytes per disk.
+struct ViewState {
+    std::vector<double> x, y, theta, vx, vy, omega;  // the velocities only where they are wanted
+    std::vector<ShownContactState> contacts;
+    std::vector<double> contact_fx, contact_fy;
+    std::vector<double> wall_y;
+    WallContacts wall_contacts;
+
+    // Into the vectors already there (no fresh pages). Without `velocities` (no VTK file
+    // shows them), vx, vy and ω stay empty, and the running assembly's show in their place.
+    void capture(const Assembly& a, bool velocities);
+};
+
+// Shows `view` in `a` while it lives: the disks' motion, the shown fields of the contacts'
+// states and their forces swapped in (the other fields of a state are the running ones, which
+// nothing shown reads), the contacts made after it set aside; the destructor puts `a` back
+// bit for bit.
+class ViewShown {
+public:
+    ViewShown(Assembly& a, ViewState& view);
+    ~ViewShown();
+    ViewShown(const ViewShown&) = delete;
+    ViewShown& operator=(const ViewShown&) = delete;
+
+private:
+    void swap_in();
+    Assembly& a_;
+    ViewState& view_;
+    Contacts later_;  // the contacts made after the view, set aside
+};
+// Puts `state` into `a`; refuses (std::invalid_argument) a state of another number of disks or platens.
+void restore(Assembly& a, const AssemblyState& state);
+// FNV-1a of the model's fields: equal for the specimen a state was taken from and the same
+// specimen built again from its preset.
+std::uint64_t model_fingerprint(const Assembly& a);
+
+// The box the disks' surfaces fill at their initial positions (x0, y0), m.
+struct Extent {
+    double left = 0.0, right = 0.0, bottom = 0.0, top = 0.0;
+};
+Extent initial_extent(const Disks& d);
+
+// Coordination number: 2 × bonded-or-touching contacts / disks.
+double coordination_number(const Assembly& a);
+
+// Each disk's resultant of its contacts' forces and moments (fx, fy, moment), summed in the
+// fixed CSR order of `adjacency` and then the disk–wall contacts in contact order: the same
+// bits on any number of threads.
+void gather_contact_forces(Assembly& a, const Adjacency& adjacency, int threads);
+
+// The y force the specimen exerts on platen `wall` (N): compression pushes the top one up.
+double platen_force(const Assembly& a, std::size_t wall);
+
+// The Love–Weber average stress σ = (1/(A t)) Σ f ⊗ l over the disk–disk contacts whose midpoint
+// lies within `radius` of (cx, cy): f the contact's force on disk i, l the branch vector from i
+// to j, A the circle's area (Pa, tension positive).
+struct AverageStress {
+    double xx = 0.0, yy = 0.0, xy = 0.0;
+    std::size_t contacts = 0;  // averaged over
+};
+AverageStress average_stress(const Assembly& a, double cx, double cy, double radius);
+
+// Elastic energy stored in the disk–disk contacts (J).
+double strain_energy(const Assembly& a, const ContactParams& params);
+
+// The first disk with a non-finite state, or −1 (a run stops with this as its diagnosis).
+std::int32_t first_non_finite_disk(const Disks& d);
+
+// Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts; with
+// `external_fx`, per disk, the x forces applied besides the contacts' count as unbalanced too.
+double unbalanced_force_ratio(const Assembly& a, const std::vector<double>* external_fx = nullptr);
+
+}  // namespace rockdem::sim

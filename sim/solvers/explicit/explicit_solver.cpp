@@ -1,0 +1,279 @@
+#include "sim/solvers/explicit/explicit_solver.h"
+
+#include "sim/model/contact_geometry.h"
+#include "sim/support/parallel.h"
+#include "sim/support/random.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace rockdem::sim {
+
+namespace {
+
+double sign(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
+
+}  // namespace
+
+ExplicitSolver::ExplicitSolver(Assembly& assembly, const ContactParams& params, const ExplicitSettings& settings,
+                               const ExplicitState* resumed)
+    : a_(assembly), params_(params), settings_(settings), search_(resumed ? ContactSearch(resumed->search) : ContactSearch(assembly)) {
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    inverse_mass_.resize(n);
+    inverse_inertia_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        inverse_mass_[k] = 1.0 / (d.mass[k] * settings_.density_scaling);
+        inverse_inertia_[k] = 1.0 / (d.inertia[k] * settings_.density_scaling);
+    }
+    adjacency_.build(n, a_.contacts);
+
+    double top = 0.0, bottom = 0.0;
+    std::size_t tops = 0, bottoms = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (d.role[k] == DiskRole::top_grip) { top += d.y0[k]; ++tops; }
+        if (d.role[k] == DiskRole::bottom_grip) { bottom += d.y0[k]; ++bottoms; }
+    }
+    if (a_.walls.size() == 2) {
+        bottom = a_.walls[0].y0;
+        top = a_.walls[1].y0;
+    } else if (tops > 0 && bottoms > 0) {
+        top /= double(tops);
+        bottom /= double(bottoms);
+    }
+    if (top > bottom) {
+        reference_bottom_ = bottom;
+        reference_span_ = top - bottom;
+    }
+
+    if (resumed) {
+        dt_ = resumed->time_step;
+        top_velocity_ = resumed->top_velocity;
+        bottom_velocity_ = resumed->bottom_velocity;
+        moved_since_search_ = resumed->moved_since_search;
+    } else {
+        dt_ = settings_.safety * critical_time_step();
+    }
+
+    set_dashpots(0);
+    wall_params_ = params_;
+    wall_params_.friction = settings_.wall_friction;
+}
+
+ExplicitState ExplicitSolver::state() const { return {dt_, top_velocity_, bottom_velocity_, moved_since_search_, search_.state()}; }
+
+// Disk–wall contacts, in contact order: few (one row per platen), so not worth threads.
+void ExplicitSolver::wall_forces() {
+    const Disks& d = a_.disks;
+    WallContacts& c = a_.wall_contacts;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::int32_t i = c.disk[k];
+        const Wall& wall = a_.walls[c.wall[k]];
+        const double length = c.length[k];
+        const double nx = 0.0, ny = -wall.facing, sx = -ny, sy = nx;
+        const double wall_velocity = c.wall[k] == 0 ? bottom_velocity_ : top_velocity_;
+        const double strain = normal_strain(wall_gap(d, wall, i) - c.rest_gap[k], length);
+        const double slip_rate = wall_slip_rate(d, i, wall.facing, wall_velocity);
+        ContactState& state = c.state[k];
+        state = update_contact(wall_params_, length, state, strain - state.normal_strain, slip_rate * dt_ / length).state;
+        const double area = length * a_.thickness;
+        const double fn = state.normal_stress * area, ft = state.tangential_stress * area;
+        c.fx[k] = fn * nx + ft * sx;
+        c.fy[k] = fn * ny + ft * sy;
+        c.moment[k] = d.radius[i] * ft;
+    }
+}
+
+// The critical step of central differences, 2/√λ_max of M⁻¹K, with K the elastic stiffness
+// of every contact (k_n = E_n t, k_t = E_t t, rotations included). λ_max comes from power
+// iteration on the mass-normalized K (a Rayleigh quotient, which approaches λ_max from
+// below), raised by 10 % to cover the iteration's shortfall and contacts made later.
+double ExplicitSolver::critical_time_step() const {
+    const Disks& d = a_.disks;
+    const Contacts& c = a_.contacts;
+    const std::size_t n = d.size();
+    const double kn = params_.normal_modulus * a_.thickness, kt = params_.tangential_modulus * a_.thickness;
+    std::vector<double> v(3 * n), w(3 * n);
+    Random random(0x5eed);
+    for (double& x : v) x = random.uniform(-1.0, 1.0);
+    double lambda = 0.0;
+    for (int iteration = 0; iteration < 64; ++iteration) {
+        double norm = 0.0;
+        for (double x : v) norm += x * x;
+        norm = std::sqrt(norm);
+        if (norm == 0.0) break;
+        for (double& x : v) x /= norm;
+        std::fill(w.begin(), w.end(), 0.0);
+        // w = M^-1/2 K M^-1/2 v, contact by contact.
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const auto [dx, dy, distance, nx, ny, sx, sy] = pair_frame(d, i, j);
+            const double si = std::sqrt(inverse_mass_[i]), sj = std::sqrt(inverse_mass_[j]);
+            const double ri = std::sqrt(inverse_inertia_[i]), rj = std::sqrt(inverse_inertia_[j]);
+            const double ux = v[3 * j] * sj - v[3 * i] * si, uy = v[3 * j + 1] * sj - v[3 * i + 1] * si;
+            const double normal = kn * (ux * nx + uy * ny);
+            const double slip = ux * sx + uy * sy - d.radius[i] * v[3 * i + 2] * ri - d.radius[j] * v[3 * j + 2] * rj;
+            const double tangential = kt * slip;
+            const double fx = normal * nx + tangential * sx, fy = normal * ny + tangential * sy;
+            w[3 * i] -= fx * si;
+            w[3 * i + 1] -= fy * si;
+            w[3 * j] += fx * sj;
+            w[3 * j + 1] += fy * sj;
+            w[3 * i + 2] -= d.radius[i] * tangential * ri;
+            w[3 * j + 2] -= d.radius[j] * tangential * rj;
+        }
+        double quotient = 0.0;
+        for (std::size_t k = 0; k < v.size(); ++k) quotient += v[k] * w[k];
+        lambda = std::max(lambda, quotient);
+        v.swap(w);
+    }
+    if (lambda <= 0.0) lambda = 2.0 * (kn + kt) * *std::max_element(inverse_mass_.begin(), inverse_mass_.end());
+    return 2.0 / std::sqrt(1.1 * lambda);
+}
+
+// Without viscous damping there are no dashpots to store: 16 bytes per contact, 32 MB at a
+// million disks.
+void ExplicitSolver::set_dashpots(std::size_t from) {
+    if (settings_.viscous_damping == 0.0) return;
+    const Contacts& c = a_.contacts;
+    normal_dashpot_.resize(c.size());
+    tangential_dashpot_.resize(c.size());
+    const double kn = params_.normal_modulus * a_.thickness, kt = params_.tangential_modulus * a_.thickness;
+    for (std::size_t k = from; k < c.size(); ++k) {
+        const double mi = 1.0 / inverse_mass_[c.i[k]], mj = 1.0 / inverse_mass_[c.j[k]];
+        const double reduced = mi * mj / (mi + mj);
+        normal_dashpot_[k] = 2.0 * settings_.viscous_damping * std::sqrt(reduced * kn);
+        tangential_dashpot_[k] = 2.0 * settings_.viscous_damping * std::sqrt(reduced * kt);
+    }
+}
+
+StepReport ExplicitSolver::step(double top_velocity, double bottom_velocity) {
+    StepReport report;
+    top_velocity_ = top_velocity;
+    bottom_velocity_ = bottom_velocity;
+    threads_ = thread_choice_.threads();
+    contact_forces(report);
+    wall_forces();
+    gather_contact_forces(a_, adjacency_, threads_);
+    integrate(top_velocity, bottom_velocity);
+    if (moved_since_search_ > search_.margin()) detect_new_contacts(report);
+    thread_choice_.step_done(std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+    return report;
+}
+
+void ExplicitSolver::contact_forces(StepReport& report) {
+    Disks& d = a_.disks;
+    Contacts& c = a_.contacts;
+    const double dt = dt_, thickness = a_.thickness;
+    const std::int64_t count = std::int64_t(c.size());
+    const bool dashpots = !normal_dashpot_.empty();
+    const auto update = [&](std::int64_t first, std::int64_t last) {
+        StepReport events;
+        for (std::int64_t k = first; k < last; ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const PairFrame f = pair_frame(d, i, j);
+            const double length = c.length[k];
+            ContactState& state = c.state[k];
+            // model.md §2: g_n from the creation distance, Δg_t from the contact points' velocities.
+            const double strain = normal_strain(f.distance - c.rest_distance[k], length);
+            const PairRates rate = pair_rates(d, i, j, f);
+            events.count(update_contact_in_place(params_, length, state, strain - state.normal_strain, rate.slip * dt / length), std::int32_t(k));
+
+            const double area = length * thickness;  // w t
+            double fn = state.normal_stress * area;  // positive pulls the disks together
+            double ft = state.tangential_stress * area;
+            if (dashpots && (is_bonded(state.mode) || state.in_touch)) {
+                fn += normal_dashpot_[k] * rate.normal;
+                ft += tangential_dashpot_[k] * rate.slip;
+            }
+            c.fx[k] = fn * f.nx + ft * f.sx;
+            c.fy[k] = fn * f.ny + ft * f.sy;
+            c.moment_i[k] = d.radius[i] * ft;
+            c.moment_j[k] = d.radius[j] * ft;
+        }
+        return events;
+    };
+    report += parallel_reduce(count, threads_, update, [](StepReport a, const StepReport& b) { return a += b; });
+}
+
+void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
+    Disks& d = a_.disks;
+    const std::int64_t n = std::int64_t(d.size());
+    const double dt = dt_, damping = settings_.local_damping;
+    const bool lateral_fixed = settings_.lateral_grips_fixed;
+    const std::vector<double>&x_searched = search_.x_searched(), &y_searched = search_.y_searched();
+    const double* external_fx = external_fx_ ? external_fx_->data() : nullptr;
+    const auto advance = [&](std::int64_t first, std::int64_t last) {
+        double moved = 0.0;
+        for (std::int64_t k = first; k < last; ++k) {
+            // Cundall's local damping: each force component reduced by a |F| against the motion
+            // relative to the grips' affine field.
+            const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height(k);
+            const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
+            const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
+            const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
+            const double m = d.moment[k] - damping * std::abs(d.moment[k]) * sign(d.omega[k]);
+            const DiskRole role = d.role[k];
+            if (role == DiskRole::free) {
+                d.vy[k] += fy * inverse_mass_[k] * dt;
+            } else {
+                d.vy[k] = role == DiskRole::top_grip ? top_velocity : bottom_velocity;
+            }
+            if (role == DiskRole::free || !lateral_fixed) d.vx[k] += fx * inverse_mass_[k] * dt;
+            else d.vx[k] = 0.0;
+            d.omega[k] += m * inverse_inertia_[k] * dt;
+            d.x[k] += d.vx[k] * dt;
+            d.y[k] += d.vy[k] * dt;
+            d.theta[k] += d.omega[k] * dt;
+            moved = std::max(moved, std::max(std::abs(d.x[k] - x_searched[k]), std::abs(d.y[k] - y_searched[k])));
+        }
+        return moved;
+    };
+    const double moved = parallel_reduce(n, threads_, advance, [](double a, double b) { return std::max(a, b); });
+    moved_since_search_ = std::max(moved_since_search_, moved);
+    if (a_.walls.size() == 2) {
+        a_.walls[0].y += bottom_velocity * dt;
+        a_.walls[1].y += top_velocity * dt;
+        moved_since_search_ = std::max(moved_since_search_, search_.platen_moved(a_));
+    }
+}
+
+void ExplicitSolver::detect_new_contacts(StepReport& report) {
+    const std::size_t before = a_.contacts.size();
+    report.new_contacts = search_.search(a_, adjacency_);
+    if (report.new_contacts > 0) {
+        adjacency_.build(a_.disks.size(), a_.contacts);
+        set_dashpots(before);
+    }
+    moved_since_search_ = 0.0;
+}
+
+double ExplicitSolver::streamed_bytes_per_step() const {
+    const double contacts = double(a_.contacts.size()), disks = double(a_.disks.size());
+    constexpr double d = sizeof(double);
+    // Per contact. The loop: i, j, ℓ, d0 (and both dashpots, where there is viscous damping)
+    // read, the state read and written, fx, fy and both moments written. The gather: each
+    // contact twice in the CSR lists (index and side), its four force components read.
+    const double dashpots = normal_dashpot_.empty() ? 0.0 : 2.0 * d;
+    const double per_contact = 2.0 * sizeof(std::int32_t) + 2.0 * d + dashpots + 2.0 * sizeof(ContactState) + 4.0 * d +
+                               2.0 * (sizeof(std::int32_t) + sizeof(std::int8_t)) + 4.0 * d;
+    // Per disk. The loop reads x, y, θ, vx, vy, ω and R (each disk's neighbours are near in
+    // memory, so once per step); the gather reads the CSR offset and writes fx, fy, M; the
+    // integration reads those three, 1/m, 1/I, y0 (the reference height), the role and the searched
+    // x, y, and reads and writes x, y, θ, vx, vy, ω.
+    const double per_disk = 7.0 * d + sizeof(std::int32_t) + 3.0 * d + 3.0 * d + 3.0 * d + sizeof(DiskRole) + 2.0 * d + 12.0 * d;
+    return contacts * per_contact + disks * per_disk;
+}
+
+double ExplicitSolver::kinetic_energy() const {
+    const Disks& d = a_.disks;
+    double e = 0.0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const double vy = d.vy[k] - (bottom_velocity_ + (top_velocity_ - bottom_velocity_) * reference_height(k));
+        e += 0.5 * (d.vx[k] * d.vx[k] + vy * vy) / inverse_mass_[k] + 0.5 * d.omega[k] * d.omega[k] / inverse_inertia_[k];
+    }
+    return e;
+}
+
+}  // namespace rockdem::sim

@@ -1,0 +1,226 @@
+// The implicit solver's evaluation: every contact's law from the converged state at the
+// current positions, the residual of the free degrees of freedom and the consistent
+// Jacobian (implicit_solver.h).
+#include "sim/model/contact_geometry.h"
+#include "sim/solvers/implicit/implicit_solver_linear.h"
+#include "sim/support/parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem::sim {
+
+namespace {
+
+// A frictional contact whose gap is closed to within this strain gets its closed stiffness in
+// the tangent, so that Newton sees a support that the next iterate will press on.
+constexpr double touch_tolerance = 1e-9;
+
+// The law's tangent, or the closed-contact stiffness of a frictional contact just touching.
+ContactTangent newton_tangent(const ContactParams& p, const ContactUpdate& u) {
+    const ContactState& s = u.state;
+    if (!is_bonded(s.mode) && !s.in_touch && -(s.normal_strain + s.initial_gap_strain) > -touch_tolerance)
+        return {p.normal_modulus, 0.0, 0.0, p.tangential_modulus};
+    return u.tangent;
+}
+
+// K += (A/ℓ) [Gn Gt] D [Gn Gt]ᵀ for local gradients of size m (row-major m × m).
+void add_material_stiffness(double* k, int m, const double* gn, const double* gt, const ContactTangent& d, double scale) {
+    for (int r = 0; r < m; ++r)
+        for (int c = 0; c < m; ++c)
+            k[r * m + c] += scale * (gn[r] * (d.nn * gn[c] + d.nt * gt[c]) + gt[r] * (d.tn * gn[c] + d.tt * gt[c]));
+}
+
+}  // namespace
+
+double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport* events) {
+    Disks& d = a_.disks;
+    Contacts& c = a_.contacts;
+    WallContacts& w = a_.wall_contacts;
+    const std::int64_t count = std::int64_t(c.size());
+    const double thickness = a_.thickness;
+    local_stiffness_.resize(36 * c.size());
+    if (tangent) tangents_.resize(c.size());
+    ++evaluations_;
+    struct Tally {
+        StepReport events;
+        std::int64_t softening = 0;
+        std::uint64_t signature = 0;  // a sum (wrapping), so the same on any thread count
+    };
+    const auto evaluate_contacts = [&](std::int64_t first, std::int64_t last) {
+        Tally tally;
+        for (std::int64_t k = first; k < last; ++k) {
+            const std::int32_t i = c.i[k], j = c.j[k];
+            const PairFrame now = pair_frame(d, i, j), before_step = pair_frame(converged_.x, converged_.y, i, j);
+            const double ri = d.radius[i], rj = d.radius[j], length = c.length[k];
+            const double strain = normal_strain(now.distance - c.rest_distance[k], length);
+            const double slip = pair_step_slip(now, before_step, ri, rj, d.theta[i] - converged_.theta[i], d.theta[j] - converged_.theta[j]);
+            const ContactState& before = converged_.contacts[k];
+            const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
+            c.state[k] = u.state;
+            if (is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0)) {
+                ++tally.softening;
+                tally.signature += (std::uint64_t(k) + 1) * 0x9E3779B97F4A7C15ull;  // Fibonacci hashing
+            }
+            tally.events.count(u, std::int32_t(k));
+
+            const double area = length * thickness;
+            const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+            double gn[6], gt[6];
+            pair_gradients(now, before_step.distance, ri, rj, gn, gt);
+            double f[6];
+            for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
+            c.fx[k] = -f[0];
+            c.fy[k] = -f[1];
+            c.moment_i[k] = -f[2];
+            c.moment_j[k] = -f[5];
+            if (!tangent) continue;
+            double* s = &local_stiffness_[36 * k];
+            std::fill(s, s + 36, 0.0);
+            tangents_[k] = newton_tangent(params_, u);
+            add_material_stiffness(s, 6, gn, gt, tangents_[k], area / length);
+            // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
+            // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
+            const auto [dx, dy, distance, nx, ny, sx, sy] = now;
+            const double g = fn / distance, h = -ft * before_step.distance / (distance * distance);
+            const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
+                                        {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
+            constexpr int translation[4] = {0, 1, 3, 4};
+            for (int r = 0; r < 4; ++r)
+                for (int q = 0; q < 4; ++q) {
+                    const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
+                    s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
+                }
+        }
+        return tally;
+    };
+    Tally tally = parallel_reduce(count, settings_.threads, evaluate_contacts, [](Tally a, const Tally& b) {
+        a.events += b.events;
+        a.softening += b.softening;
+        a.signature += b.signature;
+        return a;
+    });
+    StepReport& report = tally.events;
+    softening_contacts_ = tally.softening;
+    softening_signature_ = tally.signature;
+
+    // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
+    // the disk and the wall's y; the wall's material point does not slide or spin.
+    wall_stiffness_.resize(16 * w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const std::int32_t i = w.disk[k];
+        const Wall& wall = a_.walls[w.wall[k]];
+        const double facing = wall.facing, length = w.length[k], r = d.radius[i];
+        const double strain = normal_strain(wall_gap(d, wall, i) - w.rest_gap[k], length);
+        const double slip = wall_step_slip(d, i, facing, converged_.x[i], converged_.theta[i]);
+        const ContactState& before = converged_.walls[k];
+        const ContactUpdate u = update_contact(wall_params_, length, before, strain - before.normal_strain, slip / length);
+        w.state[k] = u.state;
+        report.count(u, -1);  // frictional: a wall contact never breaks, so it names no break
+        const double area = length * thickness;
+        const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+        double gn[4], gt[4];
+        wall_gradients(facing, r, gn, gt);
+        double f[4];
+        for (int q = 0; q < 4; ++q) f[q] = fn * gn[q] + ft * gt[q];
+        w.fx[k] = -f[0];
+        w.fy[k] = -f[1];
+        w.moment[k] = -f[2];
+        if (!tangent) continue;
+        double* s = &wall_stiffness_[16 * k];
+        std::fill(s, s + 16, 0.0);
+        add_material_stiffness(s, 4, gn, gt, newton_tangent(wall_params_, u), area / length);
+    }
+    if (events) *events = report;
+
+    gather_contact_forces(a_, adjacency_, settings_.threads);
+    const std::size_t n = d.size();
+    residual_.assign(unknowns_, 0.0);
+    const std::vector<double>* force[disk_dofs] = {&d.fx, &d.fy, &d.moment};
+    const std::int32_t lambda = unknowns_ - 1;
+    for (std::size_t k = 0; k < n; ++k)
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u >= 0 && u != lambda) residual_[u] -= (*force[q])[k];
+        }
+    double norm = 0.0;
+    for (std::int32_t u = 0; u < lambda; ++u) norm += residual_[u] * residual_[u];
+    residual_[lambda] = constraint(control);
+    double scale = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) scale += c.fx[k] * c.fx[k] + c.fy[k] * c.fy[k];
+    for (std::size_t k = 0; k < w.size(); ++k) scale += w.fx[k] * w.fx[k] + w.fy[k] * w.fy[k];
+    force_scale_ = std::sqrt(scale);
+    return std::sqrt(norm);
+}
+
+// A tangent changed where a component moved by more than a thousandth of E_n: a contact that
+// yields, snaps or breaks, not one whose geometry moved.
+std::int64_t ImplicitSolver::changed_tangents() const {
+    const double tolerance = 1e-3 * params_.normal_modulus;
+    const std::size_t common = std::min(tangents_.size(), factored_tangents_.size());
+    std::int64_t changed = std::int64_t(tangents_.size() - common);  // contacts made since
+    for (std::size_t k = 0; k < common; ++k) {
+        const ContactTangent &now = tangents_[k], &then = factored_tangents_[k];
+        changed += std::abs(now.nn - then.nn) > tolerance || std::abs(now.nt - then.nt) > tolerance ||
+                   std::abs(now.tn - then.tn) > tolerance || std::abs(now.tt - then.tt) > tolerance;
+    }
+    return changed;
+}
+
+// The Jacobian of (r, c) from the local stiffnesses of the last evaluation with `tangent`:
+// assembled only where Newton factors it (not for a predictor that is already converged,
+// nor for each line-search trial).
+void ImplicitSolver::assemble_jacobian(const Control& control) {
+    const Disks& d = a_.disks;
+    const Contacts& c = a_.contacts;
+    const WallContacts& w = a_.wall_contacts;
+    const std::size_t n = d.size();
+    const std::int32_t lambda = unknowns_ - 1;
+    // Rows of the equilibrium of each unknown except λ (the grip's reaction is not an
+    // equation), then the control row; contact order, so the sums are always the same.
+    std::vector<Eigen::Triplet<double>>& t = linear_->triplets;
+    t.clear();
+    t.reserve(36 * c.size() + 16 * w.size() + std::size_t(unknowns_) + 8);
+    const auto scatter = [&](const std::int32_t* dofs, int m, const double* s) {
+        for (int r = 0; r < m; ++r) {
+            if (dofs[r] < 0 || dofs[r] == lambda) continue;
+            for (int q = 0; q < m; ++q)
+                if (dofs[q] >= 0 && s[r * m + q] != 0.0) t.emplace_back(dofs[r], dofs[q], s[r * m + q]);
+        }
+    };
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        std::int32_t dofs[6];
+        for (int q = 0; q < disk_dofs; ++q) {
+            dofs[q] = unknown_[disk_dofs * c.i[k] + q];
+            dofs[q + 3] = unknown_[disk_dofs * c.j[k] + q];
+        }
+        scatter(dofs, 6, &local_stiffness_[36 * k]);
+    }
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const std::int32_t i = w.disk[k];
+        const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * i + 2],
+                                      w.wall[k] == 1 ? lambda : -1};
+        scatter(dofs, 4, &wall_stiffness_[16 * k]);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u >= 0 && u != lambda) t.emplace_back(u, u, q == 2 ? rotational_regularization_ : regularization_);
+        }
+    if (control.opening) {
+        const std::int32_t k = control.contact, i = c.i[k], j = c.j[k];
+        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i];
+        const double distance = std::hypot(dx, dy);
+        const double gn[4] = {-dx / distance, -dy / distance, dx / distance, dy / distance};
+        const std::int32_t dofs[4] = {unknown_[disk_dofs * i], unknown_[disk_dofs * i + 1], unknown_[disk_dofs * j],
+                                      unknown_[disk_dofs * j + 1]};
+        for (int q = 0; q < 4; ++q)
+            if (dofs[q] >= 0) t.emplace_back(lambda, dofs[q], gn[q]);
+    } else {
+        t.emplace_back(lambda, lambda, 1.0);
+    }
+    linear_->current.resize(unknowns_, unknowns_);
+    linear_->current.setFromTriplets(t.begin(), t.end());
+}
+
+}  // namespace rockdem::sim

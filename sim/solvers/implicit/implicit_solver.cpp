@@ -1,0 +1,243 @@
+// The implicit solver's set-up and state: unknowns, the converged state and the iterate
+// (implicit_solver.h; evaluation, Newton and the path controller have files of their own).
+#include "sim/solvers/implicit/implicit_solver_linear.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rockdem::sim {
+
+const char* path_control_name(PathControl control) {
+    switch (control) {
+        case PathControl::dynamic: return "dynamic";
+        case PathControl::displacement: return "displacement";
+        case PathControl::opening: return "opening";
+        case PathControl::relaxation: return "relaxation";
+    }
+    return "?";
+}
+
+ImplicitSolver::ImplicitSolver(Assembly& assembly, const ContactParams& params, const ImplicitSettings& settings,
+                               double height, double loading_sign, const ImplicitState* resumed)
+    : a_(assembly), params_(params), settings_(settings), height_(height), sign_(loading_sign),
+      search_(resumed ? ContactSearch(resumed->search) : ContactSearch(assembly)), linear_(std::make_unique<Linear>()) {
+    wall_params_ = params_;
+    wall_params_.friction = settings_.wall_friction;
+    number_unknowns();
+    // Each disk's share of the grip's motion in the affine field: its initial height over H.
+    double bottom = a_.walls.size() == 2 ? a_.walls[0].y0 : 0.0;
+    if (a_.walls.size() != 2) {
+        double sum = 0.0;
+        std::size_t count = 0;
+        for (std::size_t k = 0; k < a_.disks.size(); ++k)
+            if (a_.disks.role[k] == DiskRole::bottom_grip) { sum += a_.disks.y0[k]; ++count; }
+        bottom = count > 0 ? sum / double(count) : 0.0;
+    }
+    affine_.resize(a_.disks.size());
+    for (std::size_t k = 0; k < a_.disks.size(); ++k) affine_[k] = (a_.disks.y0[k] - bottom) / height_;
+    adjacency_.build(a_.disks.size(), a_.contacts);
+    double squares = 0.0;  // of the reference coordinates of each contact's two disks
+    for (std::size_t k = 0; k < a_.contacts.size(); ++k)
+        for (const std::int32_t disk : {a_.contacts.i[k], a_.contacts.j[k]})
+            squares += a_.disks.x0[disk] * a_.disks.x0[disk] + a_.disks.y0[disk] * a_.disks.y0[disk];
+    roundoff_force_ = 0.5 * std::numeric_limits<double>::epsilon() * params_.normal_modulus * a_.thickness * std::sqrt(squares);
+    double mean_radius = 0.0;
+    for (double r : a_.disks.radius) mean_radius += r;
+    mean_radius /= double(std::max<std::size_t>(a_.disks.size(), 1));
+    // A spring of 1e-9 contact stiffness on every unknown, in the Jacobian only: it makes the
+    // free rigid motions of loose fragments solvable (their residual is zero) and leaves the
+    // equilibrium itself unchanged.
+    regularization_ = 1e-9 * params_.normal_modulus * a_.thickness;
+    rotational_regularization_ = regularization_ * mean_radius * mean_radius;
+    if (resumed) {
+        lambda_ = resumed->lambda;
+        converged_ = resumed->converged;
+        path_ = resumed->path;
+        factorizations_ = resumed->factorizations;
+        multigrid_builds_ = resumed->multigrid_builds;
+        evaluations_ = resumed->evaluations;
+        softening_contacts_ = resumed->softening_contacts;
+        return;  // the assembly holds the forces of the converged state
+    }
+    path_.step = settings_.initial_step;
+    save_converged();
+    Control none;
+    evaluate(false, none, nullptr);
+}
+
+ImplicitState ImplicitSolver::state() const {
+    return {lambda_, converged_, path_, factorizations_, multigrid_builds_, evaluations_, softening_contacts_, search_.state()};
+}
+
+ImplicitSolver::~ImplicitSolver() = default;
+
+void ImplicitSolver::number_unknowns() {
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    unknown_.assign(disk_dofs * n, -1);
+    // With free lateral grips nothing holds the specimen's sideways rigid motion: the x of
+    // the bottom grip disk nearest its middle is fixed (no lateral load, so no reaction).
+    std::int32_t pinned = -1;
+    if (!settings_.lateral_grips_fixed) {
+        double middle = 0.0;
+        std::size_t count = 0;
+        for (std::size_t k = 0; k < n; ++k)
+            if (d.role[k] == DiskRole::bottom_grip) { middle += d.x0[k]; ++count; }
+        middle /= double(std::max<std::size_t>(count, 1));
+        for (std::size_t k = 0; k < n; ++k)
+            if (d.role[k] == DiskRole::bottom_grip && (pinned < 0 || std::abs(d.x0[k] - middle) < std::abs(d.x0[pinned] - middle)))
+                pinned = std::int32_t(k);
+    }
+    std::int32_t next = 0;
+    std::vector<std::size_t> top;
+    for (std::size_t k = 0; k < n; ++k) {
+        const DiskRole role = d.role[k];
+        const bool x_free = role == DiskRole::free || (!settings_.lateral_grips_fixed && std::int32_t(k) != pinned);
+        if (x_free) unknown_[disk_dofs * k] = next++;
+        if (role == DiskRole::free) unknown_[disk_dofs * k + 1] = next++;
+        if (role == DiskRole::top_grip) top.push_back(k);
+        unknown_[disk_dofs * k + 2] = next++;
+    }
+    for (std::size_t k : top) unknown_[disk_dofs * k + 1] = next;  // every top grip disk moves with λ
+    unknowns_ = next + 1;
+    translation_.assign(unknowns_, 1);
+    double smallest_radius = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; ++k) {
+        translation_[unknown_[disk_dofs * k + 2]] = 0;
+        smallest_radius = std::min(smallest_radius, d.radius[k]);
+    }
+    largest_move_ = 0.1 * smallest_radius;
+}
+
+void ImplicitSolver::save_converged() {
+    converged_.x = a_.disks.x;
+    converged_.y = a_.disks.y;
+    converged_.theta = a_.disks.theta;
+    converged_.wall_y.clear();
+    for (const Wall& w : a_.walls) converged_.wall_y.push_back(w.y);
+    converged_.contacts = a_.contacts.state;
+    converged_.walls = a_.wall_contacts.state;
+    converged_.lambda = lambda_;
+}
+
+void ImplicitSolver::restore_converged() {
+    a_.disks.x = converged_.x;
+    a_.disks.y = converged_.y;
+    a_.disks.theta = converged_.theta;
+    for (std::size_t w = 0; w < a_.walls.size(); ++w) a_.walls[w].y = converged_.wall_y[w];
+    a_.contacts.state = converged_.contacts;
+    a_.wall_contacts.state = converged_.walls;
+    lambda_ = converged_.lambda;
+    evaluate(false, Control{}, nullptr);
+}
+
+std::vector<double> ImplicitSolver::iterate() const {
+    const Disks& d = a_.disks;
+    std::vector<double> z;
+    z.reserve(disk_dofs * d.size() + 2);
+    z.insert(z.end(), d.x.begin(), d.x.end());
+    z.insert(z.end(), d.y.begin(), d.y.end());
+    z.insert(z.end(), d.theta.begin(), d.theta.end());
+    z.push_back(lambda_);
+    z.push_back(a_.walls.size() == 2 ? a_.walls[1].y : 0.0);
+    return z;
+}
+
+void ImplicitSolver::set_iterate(const std::vector<double>& base, const std::vector<double>& correction, double scale) {
+    Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    std::vector<double>* coordinate[disk_dofs] = {&d.x, &d.y, &d.theta};
+    for (int c = 0; c < disk_dofs; ++c)
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::int32_t u = unknown_[disk_dofs * k + c];
+            (*coordinate[c])[k] = base[c * n + k] + (u >= 0 ? scale * correction[u] : 0.0);
+        }
+    const double step = scale * correction[unknowns_ - 1];
+    lambda_ = base[disk_dofs * n] + step;
+    if (a_.walls.size() == 2) a_.walls[1].y = base[disk_dofs * n + 1] + step;
+}
+
+double ImplicitSolver::grip_force() const {
+    if (a_.walls.size() == 2) return platen_force(a_, 1);
+    double f = 0.0;
+    for (std::size_t k = 0; k < a_.disks.size(); ++k)
+        if (a_.disks.role[k] == DiskRole::top_grip) f -= a_.disks.fy[k];
+    return f;
+}
+
+double ImplicitSolver::opening_of(std::int32_t c) const {
+    const Disks& d = a_.disks;
+    const std::int32_t i = a_.contacts.i[c], j = a_.contacts.j[c];
+    return std::hypot(d.x[j] - d.x[i], d.y[j] - d.y[i]) - a_.contacts.rest_distance[c];
+}
+
+bool ImplicitSolver::multigrid_applies(const Control& control) {
+    if (control.opening || unknowns_ < settings_.multigrid_unknowns || softening_contacts_ > 0) return false;
+    // Once a bond has broken the Jacobians turn indefinite and near-singular (loose fragments)
+    // and are factored often: on the Tako lattice of 20,000 disks through its post-peak,
+    // hierarchies there (437, GMRES failing on many) made it take 522 s, 376 s without them.
+    const auto& states = a_.contacts.state;
+    if (std::any_of(states.begin(), states.end(), [](const ContactState& s) { return s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear; }))
+        return false;
+    if (!linear_->layout) linear_->layout = multigrid_layout();
+    return true;
+}
+
+// The rigid rotation is about the reference positions' centre: at these strains the modes need
+// not follow the motion, and a run resumed from a checkpoint makes the same modes.
+std::unique_ptr<MultigridLayout> ImplicitSolver::multigrid_layout() const {
+    const Disks& d = a_.disks;
+    const std::size_t n = d.size();
+    const std::int32_t lambda = unknowns_ - 1;
+    // The gear mode's sign: a breadth-first 2-colouring of the disks by their contacts.
+    std::vector<std::int8_t> colour(n, 0);
+    std::vector<std::int32_t> queue;
+    queue.reserve(n);
+    for (std::size_t start = 0; start < n; ++start) {
+        if (colour[start] != 0) continue;
+        colour[start] = 1;
+        queue.assign(1, std::int32_t(start));
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const std::int32_t i = queue[head];
+            for (std::int32_t e = adjacency_.offset[i]; e < adjacency_.offset[i + 1]; ++e) {
+                const std::int32_t k = adjacency_.contact[e];
+                const std::int32_t j = a_.contacts.i[k] == i ? a_.contacts.j[k] : a_.contacts.i[k];
+                if (colour[j] != 0) continue;
+                colour[j] = std::int8_t(-colour[i]);
+                queue.push_back(j);
+            }
+        }
+    }
+    double centre_x = 0.0, centre_y = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        centre_x += d.x0[k];
+        centre_y += d.y0[k];
+    }
+    centre_x /= double(std::max<std::size_t>(n, 1));
+    centre_y /= double(std::max<std::size_t>(n, 1));
+    auto layout = std::make_unique<MultigridLayout>();
+    layout->node.assign(std::size_t(lambda), -1);
+    layout->modes = Eigen::MatrixXd::Zero(lambda, 4);
+    std::int32_t nodes = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        bool counted = false;
+        for (int q = 0; q < disk_dofs; ++q) {
+            const std::int32_t u = unknown_[disk_dofs * k + q];
+            if (u < 0 || u == lambda) continue;
+            if (!counted) ++nodes;
+            counted = true;
+            layout->node[std::size_t(u)] = nodes - 1;
+            if (q == 0) layout->modes.row(u) << 1.0, 0.0, -(d.y0[k] - centre_y), 0.0;
+            if (q == 1) layout->modes.row(u) << 0.0, 1.0, d.x0[k] - centre_x, 0.0;
+            if (q == 2) layout->modes.row(u) << 0.0, 0.0, 1.0, double(colour[k]) / d.radius[k];
+        }
+    }
+    return layout;
+}
+
+double ImplicitSolver::constraint(const Control& control) const {
+    return control.opening ? opening_of(control.contact) - control.target : lambda_ - control.target;
+}
+
+}  // namespace rockdem::sim

@@ -1,0 +1,332 @@
+#include "workbench/preset/parameters.h"
+
+#include "render/packing_view.h"
+#include "workbench/system/formatting.h"
+#include "workbench/preset/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace rockdem::workbench {
+
+namespace {
+
+using Value = std::optional<double>;
+using Get = Value (*)(const Scenario&);
+
+constexpr double unbounded = std::numeric_limits<double>::infinity();
+
+Parameter number(std::string path, Range range, std::string help, Get value) {
+    return {std::move(path), ParameterType::number, range, {}, std::move(help), value};
+}
+Parameter integer(std::string path, double min, double max, std::string help, Get value) {
+    return {std::move(path), ParameterType::integer, Range::between(min, max, ""), {}, std::move(help), value};
+}
+Parameter boolean(std::string path, std::string help) { return {std::move(path), ParameterType::boolean, {}, {}, std::move(help), nullptr}; }
+Parameter text(std::string path, std::string help) { return {std::move(path), ParameterType::text, {}, {}, std::move(help), nullptr}; }
+Parameter choice(std::string path, const std::vector<std::string>& choices, std::string help) {
+    return {std::move(path), ParameterType::choice, {}, choices, std::move(help), nullptr};
+}
+Parameter numbers(std::string path, Range range, std::string help) {
+    return {std::move(path), ParameterType::numbers, range, {}, std::move(help), nullptr};
+}
+
+// Open at the bottom (> lo) or the top (< hi) where the model needs it.
+Range above(double lo, double hi, const char* unit) { return {lo, hi, true, false, unit}; }
+Range below(double lo, double hi, const char* unit) { return {lo, hi, false, true, unit}; }
+
+// Physical ranges (presets/README.md, "Ranges"): wide enough for any rock and any laboratory,
+// narrow enough that no product of them (forces σ ℓ t, masses ρ π R² t, stiffnesses E t, the
+// time step) overflows or underflows a double. A strength of 1e12 Pa stands for "never breaks".
+const Range stress_range = Range::between(0.0, 1e12, "Pa");
+const Range modulus_range = Range::between(1e3, 1e14, "Pa");
+const Range length_range = Range::between(1e-7, 10.0, "m");
+
+Value assembly_only(const Scenario& s, double v) { return s.specimen.is_assembly() ? Value(v) : std::nullopt; }
+Value for_kinds(const Scenario& s, std::initializer_list<SpecimenKind> kinds, double v) {
+    return std::find(kinds.begin(), kinds.end(), s.specimen.kind) != kinds.end() ? Value(v) : std::nullopt;
+}
+Value irregular_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular}, v); }
+Value seeded_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular, SpecimenKind::random}, v); }
+
+template <sim::PlasticFunction sim::ContactParams::*branch, double sim::PlasticFunction::*coefficient>
+Value plastic_coefficient(const Scenario& s) {
+    return (s.material.contact.*branch).*coefficient;
+}
+
+template <sim::PlasticFunction sim::ContactParams::*branch>
+void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name) {
+    const std::string of = " of " + name + "'s H(α) = b1 (α + b5)^b4 + b2 α + b3";
+    list.push_back(number(block + ".b1", Range::between(-1e12, 1e12, "Pa"), "b1" + of, plastic_coefficient<branch, &sim::PlasticFunction::b1>));
+    list.push_back(number(block + ".b2", Range::between(-1e16, 1e16, "Pa"), "b2" + of + " (Pa per unit plastic strain)",
+                          plastic_coefficient<branch, &sim::PlasticFunction::b2>));
+    list.push_back(number(block + ".b3", Range::between(-1e12, 1e12, "Pa"), "b3" + of, plastic_coefficient<branch, &sim::PlasticFunction::b3>));
+    list.push_back(number(block + ".b4", Range::between(-1e6, 1e6, ""), "exponent b4" + of + "; b1 (α + b5)^b4 must be finite at α = 0 and 1",
+                          plastic_coefficient<branch, &sim::PlasticFunction::b4>));
+    list.push_back(number(block + ".b5", Range::between(-1e3, 1e3, ""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1",
+                          plastic_coefficient<branch, &sim::PlasticFunction::b5>));
+}
+
+std::vector<Parameter> make_parameters() {
+    std::vector<Parameter> p;
+    p.push_back(text("name", "the preset's name: the output folder and the reports' titles"));
+    p.push_back(text("description", "a sentence on what the preset shows"));
+    p.push_back(text("source", "where its numbers come from"));
+
+    p.push_back(text("material.rock", "the rock's name, for the reports"));
+    p.push_back(number("material.density", Range::between(100.0, 30000.0, "kg/m³"), "the disks' density",
+                       [](const Scenario& s) -> Value { return s.material.density; }));
+    p.push_back(number("material.normal_modulus", modulus_range, "E_n, the contact element's normal modulus",
+                       [](const Scenario& s) -> Value { return s.material.contact.normal_modulus; }));
+    p.push_back(number("material.tangential_modulus", modulus_range, "E_t, the contact element's tangential modulus",
+                       [](const Scenario& s) -> Value { return s.material.contact.tangential_modulus; }));
+    p.push_back(number("material.tension.strength", stress_range, "σ_T, the contact's tension strength",
+                       [](const Scenario& s) -> Value { return s.material.contact.tension_strength; }));
+    add_plastic_function<&sim::ContactParams::tension>(p, "material.tension", "tension");
+    p.push_back(number("material.compression.strength", stress_range, "σ_C, the contact's compression strength",
+                       [](const Scenario& s) -> Value { return s.material.contact.compression_strength; }));
+    add_plastic_function<&sim::ContactParams::compression>(p, "material.compression", "compression");
+    add_plastic_function<&sim::ContactParams::shear>(p, "material.shear", "shear");
+    p.push_back(number("material.cohesion", stress_range, "c in the shear limit ñ(p) = η (c + p)",
+                       [](const Scenario& s) -> Value { return s.material.contact.cohesion; }));
+    p.push_back(number("material.friction", Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken",
+                       [](const Scenario& s) -> Value { return s.material.contact.friction; }));
+    p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3); default compression_only"));
+    p.push_back(number("material.normal_cutoff", Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension",
+                       [](const Scenario& s) -> Value { return s.material.contact.normal_cutoff; }));
+    p.push_back(number("material.tangential_cutoff", Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear",
+                       [](const Scenario& s) -> Value { return s.material.contact.tangential_cutoff; }));
+
+    p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing"));
+    p.push_back(number("specimen.radius", length_range, "R, the disks' (mean) radius",
+                       [](const Scenario& s) -> Value { return s.specimen.radius; }));
+    p.push_back(number("specimen.thickness", Range::between(1e-7, 100.0, "m"), "t, the out-of-plane thickness",
+                       [](const Scenario& s) -> Value { return s.specimen.thickness; }));
+    p.push_back(integer("specimen.columns", 2, 2000, "packings: disks across",
+                        [](const Scenario& s) { return assembly_only(s, s.specimen.columns); }));
+    p.push_back(integer("specimen.rows", 3, 2000, "packings: rows of disks, the gripped end rows included",
+                        [](const Scenario& s) { return assembly_only(s, s.specimen.rows); }));
+    p.push_back(number("specimen.bond_tolerance", Range::between(0.0, 1.0, "× R̄"), "packings: pairs whose gap is below this × R̄ are bonded",
+                       [](const Scenario& s) { return assembly_only(s, s.specimen.bond_tolerance); }));
+    p.push_back(choice("specimen.lattice", kind_names<sim::Lattice>(), "irregular: the regular packing it perturbs"));
+    p.push_back(integer("specimen.seed", 0, 9007199254740992.0, "irregular, random: the first configuration's seed",
+                        [](const Scenario& s) { return seeded_only(s, double(s.specimen.perturbation.seed)); }));
+    p.push_back(number("specimen.amplitude", Range::between(0.0, 1.0, "× R"), "irregular: the largest displacement of a perturbed disk",
+                       [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.amplitude); }));
+    p.push_back(boolean("specimen.keep_lattice_bonds", "irregular: also bond every pair of the unperturbed lattice, whatever its new gap"));
+    p.push_back(number("specimen.fraction", Range::between(0.0, 1.0, ""), "irregular: the fraction of free disks perturbed",
+                       [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.fraction); }));
+    p.push_back(number("specimen.radius_scatter", Range::between(0.0, 0.5, "× R"), "irregular: radii scattered uniformly by up to this",
+                       [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.radius_scatter); }));
+    p.push_back(integer("specimen.configurations", 1, 100, "irregular, random: configurations run (seeds seed, seed + 1, …)",
+                        [](const Scenario& s) { return seeded_only(s, s.specimen.configurations); }));
+    p.push_back(number("specimen.radius_spread", below(0.0, 1.0, "× R"), "random: radii uniform in R × [1 − spread, 1 + spread]",
+                       [](const Scenario& s) { return for_kinds(s, {SpecimenKind::random}, s.specimen.radius_spread); }));
+
+    p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)"));
+    p.push_back(number("test.strain_rate", Range::between(1e-12, 1e4, "1/s"), "the imposed strain rate (the micromodel's pseudo-time)",
+                       [](const Scenario& s) -> Value { return s.test.strain_rate; }));
+    p.push_back(number("test.max_strain", above(0.0, 1.0, ""), "the strain magnitude at which the test ends",
+                       [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? s.test.uniaxial.max_strain : s.test.protocol.max_strain; }));
+    p.push_back(number("test.stop_fraction", below(0.0, 1.0, ""), "end once past the peak and |σ| < this × peak (0: never); packings' default 0.02",
+                       [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? s.test.uniaxial.stop_fraction : s.test.protocol.stop_fraction; }));
+    p.push_back(integer("test.stop_hold_steps", 1, 1e9, "packings: … for this many consecutive steps",
+                        [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.stop_hold_steps)); }));
+    p.push_back(integer("test.max_steps", 1, 1e12, "packings: steps at most",
+                        [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.max_steps)); }));
+    p.push_back(boolean("test.affine_start", "packings: start from the imposed strain rate's affine velocity field"));
+    p.push_back(integer("test.ramp_steps", 0, 1e9, "packings without affine_start: steps over which the grips' velocity ramps up",
+                        [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.ramp_steps)); }));
+    p.push_back(choice("test.loading", kind_names<Loading>(), "packings: gripped end rows, or rigid frictional platens (compression, biaxial)"));
+    p.push_back(numbers("test.confining", stress_range, "biaxial: the confining stress σ3 on the sides; a list runs the family and fits its envelope"));
+    p.push_back(number("test.diameter", Range::between(0.0, 100.0, "m"), "brazilian: the disc's diameter D, ≥ 20 R (default: the largest the packing's footprint holds)",
+                       [](const Scenario& s) -> Value {
+                           if (s.test.kind != TestKind::brazilian || s.test.diameter <= 0.0) return std::nullopt;
+                           return s.test.diameter;
+                       }));
+    p.push_back(number("test.confinement_tolerance", Range::between(1e-9, 1.0, ""),
+                       "biaxial: axial loading starts once the unbalanced-force ratio under σ3 is below this",
+                       [](const Scenario& s) -> Value {
+                           if (s.test.kind != TestKind::biaxial) return std::nullopt;
+                           return s.test.uniaxial.confinement_tolerance;
+                       }));
+    p.push_back(number("test.platen_friction", Range::between(0.0, 10.0, ""), "platens: Coulomb coefficient disk–platen (default material.friction)",
+                       [](const Scenario& s) { return assembly_only(s, s.test.platen_friction); }));
+    p.push_back(choice("test.lateral", kind_names<Lateral>(), "packings: grips free to move sideways (lubricated) or fixed"));
+    p.push_back(choice("test.post_peak", kind_names<PostPeak>(), "packings: the post-peak branch (homogeneous needs the implicit solver)"));
+    p.push_back(number("test.strain_increment", above(0.0, 1e-2, ""), "micromodel: the strain step",
+                       [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? std::nullopt : Value(s.test.protocol.strain_increment); }));
+    p.push_back(numbers("test.unload_at_strains", {0.0, 1.0, true, true, ""}, "cyclic_traction: increasing strains at which to unload, below max_strain"));
+    p.push_back(numbers("test.normal_stresses", stress_range, "shear: the normal stresses p of the family, below the compression strength"));
+
+    p.push_back({"test.families", ParameterType::families, {}, {}, "sensitivity families (micromodel, paper §3): members that set material or specimen numbers", nullptr});
+
+    p.push_back(choice("solver.kind", kind_names<SolverKind>(), "packings: explicit DEM or the implicit quasi-static solver"));
+    p.push_back(integer("solver.threads", 1, 256, "threads of a run's parallel loops, at most (results do not depend on them)",
+                        [](const Scenario& s) { return assembly_only(s, s.solver.threads()); }));
+    p.push_back(number("solver.local_damping", below(0.0, 1.0, ""), "explicit: Cundall's local damping coefficient",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.explicit_settings.local_damping); }));
+    p.push_back(number("solver.viscous_damping", Range::between(0.0, 1.0, "of critical"), "explicit: contact dashpots",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.explicit_settings.viscous_damping); }));
+    p.push_back(number("solver.safety", above(0.0, 1.0, "of the critical time step"), "explicit: the time step",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.explicit_settings.safety); }));
+    p.push_back(number("solver.density_scaling", Range::between(1.0, 1e12, ""), "explicit: mass and inertia × this",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.explicit_settings.density_scaling); }));
+    p.push_back(number("solver.initial_step", above(0.0, 1.0, "strain"), "implicit: the first load step, ≤ test.max_strain (default max_strain / 300)",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.initial_step); }));
+    p.push_back(number("solver.max_step", Range::between(0.0, 1.0, "strain"), "implicit: the largest load step, in [initial_step, max_strain]",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.max_step); }));
+    p.push_back(number("solver.min_step", above(0.0, 1.0, "strain"), "implicit: the smallest load step, ≤ initial_step",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.min_step); }));
+    p.push_back(number("solver.opening_step", above(0.0, 10.0, "× the contact's elastic-limit opening"), "implicit: a step of opening control",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.opening_step); }));
+    p.push_back(number("solver.force_tolerance", above(0.0, 0.1, "of the contact forces' norm"), "implicit: Newton's residual tolerance",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.force_tolerance); }));
+    p.push_back(number("solver.energy_tolerance", above(0.0, 0.1, "of the first iteration's work"), "implicit: Newton's work tolerance",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.energy_tolerance); }));
+    p.push_back(integer("solver.max_iterations", 1, 1000, "implicit: Newton iterations of a step at most",
+                        [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.max_iterations); }));
+    p.push_back(boolean("solver.line_search", "implicit: Newton with a line search"));
+    p.push_back(number("solver.relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"), "implicit: a relaxation jump before the peak settles to this",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.relaxation_tolerance); }));
+    p.push_back(number("solver.post_peak_relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"),
+                       "implicit: a relaxation jump past the peak (the grip force below 90 % of its largest) settles to this",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.post_peak_relaxation_tolerance); }));
+    p.push_back(number("solver.min_jump_fraction", above(0.0, 1.0, "of max_step"),
+                       "implicit: a relaxation jump from the peak that drops the force is redone with half the grip travel while it drops, down to this (1: never)",
+                       [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.min_jump_fraction); }));
+    p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
+                        "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
+                        [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }));
+    p.push_back(boolean("solver.compare", "also run the other solver on configuration 0 and compare"));
+
+    p.push_back(integer("output.record_every", 1, 1e9, "keep every n-th step in curve.csv (always the peak and the last)",
+                        [](const Scenario& s) -> Value { return double(s.output.record_every); }));
+    p.push_back(integer("output.frames", 0, 1e9, "a frame every n steps (0: none), a multiple of record_every",
+                        [](const Scenario& s) -> Value { return double(s.output.frames); }));
+    p.push_back(number("output.magnification", Range::between(1.0, 1e6, ""), "frames draw displacements × this",
+                       [](const Scenario& s) -> Value { return s.output.magnification; }));
+    p.push_back(choice("output.field", render::field_keys(), "the disks' colour in frames"));
+    p.push_back(integer("output.frame_width", 320, 7680, "pixels of frames, key frames and plots",
+                        [](const Scenario& s) -> Value { return s.output.frame_width; }));
+    p.push_back(integer("output.frame_height", 240, 4320, "pixels of frames, key frames and plots",
+                        [](const Scenario& s) -> Value { return s.output.frame_height; }));
+    p.push_back(text("output.laboratory_curve", "a CSV (strain,stress_pa; tension positive) drawn over the curve plots"));
+    p.push_back(boolean("output.post_peak_branches", "square packings: also the other post-peak branch and the micromodel"));
+    p.push_back(boolean("output.vtk", "packings: VTK frames (disks as points, contacts as lines) and run.pvd for ParaView"));
+
+    p.push_back(text("targets.source", "where the laboratory values come from"));
+    for (const std::string& key : target_keys())
+        p.push_back({"targets." + key, ParameterType::number, Range::any(""), {}, "the laboratory value of result.json's " + key, nullptr});
+    return p;
+}
+
+std::string quoted_list(const std::vector<std::string>& words) {
+    std::string list;
+    for (const std::string& w : words) list += (list.empty() ? "\"" : ", \"") + w + "\"";
+    return list;
+}
+
+}  // namespace
+
+std::string Parameter::expected() const {
+    switch (type) {
+    case ParameterType::number: return range.describe();
+    case ParameterType::integer:
+        return "an integer in [" + format_number(range.min, "%.0f") + ", " + format_number(range.max, "%.0f") + "]";
+    case ParameterType::boolean: return "true or false";
+    case ParameterType::choice: return "one of " + quoted_list(choices);
+    case ParameterType::text: return "a string";
+    case ParameterType::numbers: return "an array of " + range.describe();
+    case ParameterType::families: return "an array of {\"name\": …, \"members\": [{\"label\": …, \"set\": {PATH: number}}]}";
+    }
+    return "";
+}
+
+const std::vector<Parameter>& parameters() {
+    static const std::vector<Parameter> list = make_parameters();
+    return list;
+}
+
+const Parameter* find_parameter(const std::string& path) {
+    // The reader looks up every field of every preset it reads (a calibration reads thousands).
+    static const std::map<std::string, const Parameter*> by_path = [] {
+        std::map<std::string, const Parameter*> index;
+        for (const Parameter& p : parameters()) index[p.path] = &p;
+        return index;
+    }();
+    const auto it = by_path.find(path);
+    return it == by_path.end() ? nullptr : it->second;
+}
+
+const Parameter& parameter(const std::string& path, const std::string& origin) {
+    if (const Parameter* p = find_parameter(path)) return *p;
+    std::vector<std::string> known;
+    for (const Parameter& p : parameters()) known.push_back(p.path);
+    const std::string near = nearest_name(path, known);
+    throw PresetError(origin, path, "unknown parameter" + (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)") +
+                                        "; `rockdem parameters` lists them");
+}
+
+Assignment parse_assignment(const std::string& text, const std::string& flag) {
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw PresetError(flag + " " + text, "", "expected PATH=VALUE, e.g. material.normal_modulus=4.9e9");
+    Assignment a{text.substr(0, eq), nullptr, flag + " " + text};
+    const std::string value = text.substr(eq + 1);
+    const Parameter* p = find_parameter(a.path);
+    // A value that is not JSON (a bare word) is a string; so is any value of a text field.
+    nlohmann::json parsed = nlohmann::json::parse(value, nullptr, false);
+    if (parsed.is_discarded() || (p && p->type == ParameterType::text && !parsed.is_string())) parsed = value;
+    a.value = std::move(parsed);
+    return a;
+}
+
+std::vector<Assignment> parse_assignments(const std::vector<std::string>& texts, const std::string& flag) {
+    std::vector<Assignment> out;
+    for (const std::string& t : texts) out.push_back(parse_assignment(t, flag));
+    return out;
+}
+
+void check_assignment(const Assignment& a) {
+    const Parameter& p = parameter(a.path, a.origin);
+    const auto refuse = [&](const std::string& found) { throw PresetError(a.origin, a.path, "expected " + p.expected() + ", found " + found); };
+    const nlohmann::json& v = a.value;
+    switch (p.type) {
+    case ParameterType::number:
+        if (!v.is_number()) refuse(describe_json(v));
+        if (!std::isfinite(v.get<double>())) refuse("a non-finite number");
+        if (!p.range.contains(v.get<double>())) refuse(format_number(v.get<double>(), "%.6g"));
+        return;
+    case ParameterType::integer:
+        if (!v.is_number_integer()) refuse(describe_json(v));
+        if (!p.range.contains(v.get<double>())) refuse(v.dump());
+        return;
+    case ParameterType::boolean:
+        if (!v.is_boolean()) refuse(describe_json(v));
+        return;
+    case ParameterType::choice: {
+        if (!v.is_string()) refuse(describe_json(v));
+        const std::string word = v.get<std::string>();
+        if (std::find(p.choices.begin(), p.choices.end(), word) != p.choices.end()) return;
+        const std::string near = nearest_name(word, p.choices);
+        refuse("\"" + word + "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+        return;
+    }
+    case ParameterType::text:
+        if (!v.is_string()) refuse(describe_json(v));
+        return;
+    case ParameterType::numbers:
+        if (v.is_number() && std::isfinite(v.get<double>()) && p.range.contains(v.get<double>())) return;  // a list of one
+        if (!v.is_array()) refuse(describe_json(v));
+        for (const nlohmann::json& x : v)
+            if (!x.is_number() || !std::isfinite(x.get<double>()) || !p.range.contains(x.get<double>())) refuse(v.dump());
+        return;
+    case ParameterType::families:
+        if (!v.is_array()) refuse(describe_json(v));
+        return;
+    }
+}
+
+}  // namespace rockdem::workbench

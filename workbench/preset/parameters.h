@@ -1,0 +1,59 @@
+// Every field of a preset by its path ("material.tension.b2"): its type, unit and range, a line
+// of help and, for numbers, its value in a read Scenario. The preset reader takes its ranges from
+// here, and every way of changing a field from outside the file — --set, --vary, --free, a
+// family member, a study's "set", the session's `set`, the upscaling's law change — goes through
+// an Assignment checked against it (architecture.md, "Where each concept lives").
+#pragma once
+
+#include "workbench/preset/preset_reader.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+struct Scenario;
+
+// families: test.families, an array of {name, members: [{label, set: {PATH: number}}]} the reader checks.
+enum class ParameterType : std::uint8_t { number, integer, boolean, choice, text, numbers, families };
+
+struct Parameter {
+    std::string path;
+    ParameterType type = ParameterType::number;
+    Range range;                       // number, integer, numbers (each element): every value is in it
+    std::vector<std::string> choices;  // choice: the preset words
+    std::string help;                  // one line; a bound that depends on other fields is said here
+    // number, integer: the value a read scenario holds; none where the field does not apply to it.
+    std::optional<double> (*value)(const Scenario&) = nullptr;
+
+    std::string expected() const;  // what a value must be: "a number > 0 Pa", "one of \"a\", \"b\""
+};
+
+// Every parameter, in the order of a preset's blocks.
+const std::vector<Parameter>& parameters();
+// The parameter at `path`, or nullptr.
+const Parameter* find_parameter(const std::string& path);
+// The parameter at `path`; a PresetError from `origin` that names the nearest known path if none.
+const Parameter& parameter(const std::string& path, const std::string& origin);
+
+// A value given to a preset field from outside its file.
+struct Assignment {
+    std::string path;
+    nlohmann::json value;
+    std::string origin;  // where it came from, for messages: "--set material.friction=0.5"
+};
+
+// "PATH=VALUE" as `flag` (--set, --vary …) gives it: VALUE is JSON, or else a bare word taken as
+// a string. Refuses text without PATH= with an example.
+Assignment parse_assignment(const std::string& text, const std::string& flag);
+std::vector<Assignment> parse_assignments(const std::vector<std::string>& texts, const std::string& flag);
+
+// Refuses an assignment to an unknown path, or with a value of the wrong type or outside the
+// parameter's range, naming its origin (the reader then checks what depends on other fields).
+void check_assignment(const Assignment& assignment);
+
+}  // namespace rockdem::workbench

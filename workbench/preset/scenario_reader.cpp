@@ -1,0 +1,439 @@
+#include "workbench/preset/scenario_reader.h"
+
+#include "workbench/preset/preset_reader.h"
+#include "workbench/system/formatting.h"
+#include "render/packing_view.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace rockdem::workbench {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double max_steps = 5e7;
+
+// Writes an assignment into a preset's document (the reader then checks it with the rest).
+void apply_assignment(json& document, const Assignment& a) {
+    check_assignment(a);
+    json* node = &document;
+    std::string walked;
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = a.path.find('.', start);
+        const std::string key = a.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (node->is_null()) *node = json::object();  // a block the preset left out
+        if (!node->is_object())
+            throw PresetError(a.origin, a.path, "'" + walked + "' is " + describe_json(*node) + ", not an object");
+        walked += (walked.empty() ? "" : ".") + key;
+        if (dot == std::string::npos) {
+            (*node)[key] = a.value;
+            return;
+        }
+        node = &(*node)[key];
+        start = dot + 1;
+    }
+}
+
+// The registry's entry for a field the reader reads (a field missing there is a bug here).
+const Parameter& field_parameter(const ObjectReader& r, const std::string& key) {
+    const Parameter* p = find_parameter(r.path_of(key));
+    if (!p) throw std::logic_error("the preset reader reads " + r.path_of(key) + ", which parameters.cpp does not list");
+    return *p;
+}
+
+double number(const ObjectReader& r, const std::string& key) { return r.number(key, field_parameter(r, key).range); }
+
+double number_or(const ObjectReader& r, const std::string& key, double fallback) {
+    return r.number_or(key, fallback, field_parameter(r, key).range);
+}
+
+long long integer_or(const ObjectReader& r, const std::string& key, long long fallback) {
+    const Range& range = field_parameter(r, key).range;
+    return r.integer_or(key, fallback, static_cast<long long>(range.min), static_cast<long long>(range.max));
+}
+
+sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
+    sim::PlasticFunction h;
+    h.b1 = number(r, "b1");
+    h.b2 = number(r, "b2");
+    h.b3 = number(r, "b3");
+    h.b4 = number(r, "b4");
+    h.b5 = number(r, "b5");
+    // (α + b5)^b4 must stay finite with a finite slope from α = 0 on.
+    if (h.b1 != 0.0 && h.b4 != 0.0 && h.b4 != 1.0) {
+        if (h.b4 < 1.0 && h.b5 <= 0.0) r.fail("b5", "expected a number > 0 when b1 ≠ 0 and b4 < 1 (H(0) = b1 b5^b4 and H' must be finite), found " + r.raw("b5").dump());
+        if (h.b5 < 0.0) r.fail("b5", "expected a number >= 0 when b1 ≠ 0 (the power of a negative base), found " + r.raw("b5").dump());
+    }
+    // Within their ranges b1 (α + b5)^b4 may still overflow: over α in [0, 1] it must not.
+    for (double alpha : {0.0, 1.0})
+        if (!std::isfinite(sim::plastic_function(h, alpha)) || !std::isfinite(sim::plastic_function_slope(h, alpha)))
+            r.fail("b4", "expected H(α) = b1 (α + b5)^b4 + b2 α + b3 and its slope finite for α in [0, 1], found " +
+                             format_number(sim::plastic_function(h, alpha), "%.6g") + " at α = " + format_number(alpha, "%g") +
+                             " (b1 " + format_number(h.b1, "%.6g") + ", b4 " + format_number(h.b4, "%.6g") + ", b5 " + format_number(h.b5, "%.6g") + ")");
+    r.finish();
+    return h;
+}
+
+template <class Kind>
+Kind read_kind(const ObjectReader& r, const std::string& key) {
+    return kind_named<Kind>(r.choice(key, kind_names<Kind>()));
+}
+
+template <class Kind>
+Kind read_kind_or(const ObjectReader& r, const std::string& key, Kind fallback) {
+    return kind_named<Kind>(r.choice_or(key, kind_names<Kind>(), kind_name(fallback)));
+}
+
+Material read_material(const ObjectReader& r) {
+    Material m;
+    m.rock = r.text("rock");
+    m.density = number(r, "density");
+    sim::ContactParams& c = m.contact;
+    c.normal_modulus = number(r, "normal_modulus");
+    c.tangential_modulus = number(r, "tangential_modulus");
+    const ObjectReader tension = r.object("tension");
+    c.tension_strength = number(tension, "strength");
+    c.tension = read_plastic_function(tension);
+    const ObjectReader compression = r.object("compression");
+    c.compression_strength = number(compression, "strength");
+    c.compression = read_plastic_function(compression);
+    c.shear = read_plastic_function(r.object("shear"));
+    c.cohesion = number(r, "cohesion");
+    c.friction = number(r, "friction");
+    c.shear_pressure = shear_pressure_reading(r.choice_or("shear_pressure", field_parameter(r, "shear_pressure").choices, "compression_only"));
+    c.normal_cutoff = number(r, "normal_cutoff");
+    c.tangential_cutoff = number(r, "tangential_cutoff");
+    r.finish();
+    return m;
+}
+
+Specimen read_specimen(const ObjectReader& r) {
+    Specimen s;
+    s.kind = read_kind<SpecimenKind>(r, "kind");
+    s.radius = number_or(r, "radius", s.radius);
+    s.thickness = number_or(r, "thickness", s.thickness);
+    if (s.is_assembly()) {
+        s.columns = int(integer_or(r, "columns", s.columns));
+        s.rows = int(integer_or(r, "rows", s.rows));
+        s.bond_tolerance = number_or(r, "bond_tolerance", s.bond_tolerance);
+    }
+    if (s.kind == SpecimenKind::irregular) {
+        s.lattice = read_kind<sim::Lattice>(r, "lattice");
+        s.perturbation.seed = std::uint64_t(integer_or(r, "seed", 1));
+        s.perturbation.amplitude = number(r, "amplitude");
+        s.keep_lattice_bonds = r.boolean_or("keep_lattice_bonds", s.keep_lattice_bonds);
+        s.perturbation.fraction = number_or(r, "fraction", 1.0);
+        s.perturbation.radius_scatter = number_or(r, "radius_scatter", 0.0);
+        s.configurations = int(integer_or(r, "configurations", 1));
+    } else if (s.kind == SpecimenKind::random) {
+        s.perturbation.seed = std::uint64_t(integer_or(r, "seed", 1));
+        s.radius_spread = number_or(r, "radius_spread", s.radius_spread);
+        s.configurations = int(integer_or(r, "configurations", 1));
+    } else {
+        s.lattice = s.kind == SpecimenKind::hexagonal ? sim::Lattice::hexagonal : sim::Lattice::square;
+    }
+    r.finish();
+    return s;
+}
+
+// Both solvers' settings are read whatever the kind: the explicit ones also drive the
+// implicit solver's relaxation jumps, and either set serves `compare`.
+Solver read_solver(const ObjectReader& r, double max_strain) {
+    Solver s;
+    s.kind = read_kind<SolverKind>(r, "kind");
+    sim::ExplicitSettings& e = s.explicit_settings;
+    e.threads = int(integer_or(r, "threads", e.threads));
+    e.local_damping = number_or(r, "local_damping", e.local_damping);
+    e.viscous_damping = number_or(r, "viscous_damping", e.viscous_damping);
+    e.safety = number_or(r, "safety", e.safety);
+    e.density_scaling = number_or(r, "density_scaling", e.density_scaling);
+    sim::ImplicitSettings& i = s.implicit_settings;
+    i.threads = e.threads;
+    i.initial_step = r.number_or("initial_step", max_strain / 300.0, {0.0, max_strain, true, false, "strain"});
+    i.max_step = r.number_or("max_step", std::max(i.initial_step, max_strain / 100.0), {i.initial_step, max_strain, false, false, "strain, ≥ initial_step"});
+    i.min_step = r.number_or("min_step", i.initial_step / 64.0, {0.0, i.initial_step, true, false, "strain, ≤ initial_step"});
+    i.opening_step = number_or(r, "opening_step", i.opening_step);
+    i.force_tolerance = number_or(r, "force_tolerance", i.force_tolerance);
+    i.energy_tolerance = number_or(r, "energy_tolerance", i.energy_tolerance);
+    i.max_iterations = int(integer_or(r, "max_iterations", i.max_iterations));
+    i.line_search = r.boolean_or("line_search", i.line_search);
+    i.multigrid_unknowns = integer_or(r, "multigrid_unknowns", i.multigrid_unknowns);
+    i.relaxation_tolerance = number_or(r, "relaxation_tolerance", i.relaxation_tolerance);
+    i.post_peak_relaxation_tolerance = number_or(r, "post_peak_relaxation_tolerance", i.post_peak_relaxation_tolerance);
+    i.min_jump_fraction = number_or(r, "min_jump_fraction", i.min_jump_fraction);
+    i.relaxation = e;
+    s.compare = r.boolean_or("compare", false);
+    r.finish();
+    return s;
+}
+
+std::vector<Family> read_families(const ObjectReader& test) {
+    std::vector<Family> families;
+    if (!test.has("families")) return families;
+    for (const ObjectReader& f : test.objects("families")) {
+        Family family;
+        family.name = f.text("name");
+        for (const ObjectReader& m : f.objects("members")) {
+            FamilyMember member;
+            member.label = m.text("label");
+            const ObjectReader set = m.object("set");
+            for (const auto& [path, value] : set.raw_object().items()) {
+                set.has(path);
+                // Members share the base's loading steps, so their curves line up column by column.
+                if (path.rfind("test.", 0) == 0) set.fail(path, "a family varies the material or specimen, not the test");
+                const Parameter& p = parameter(path, set.path_of(path));
+                if (p.type != ParameterType::number && p.type != ParameterType::integer)
+                    set.fail(path, "a family varies numbers; this field holds " + p.expected());
+                if (!value.is_number()) set.fail(path, "expected a number, found " + describe_json(value));
+                member.values[path] = value.get<double>();
+            }
+            if (member.values.empty()) m.fail("set", "expected at least one PATH: VALUE override");
+            set.finish();
+            m.finish();
+            family.members.push_back(std::move(member));
+        }
+        if (family.members.empty()) f.fail("members", "expected at least one member");
+        f.finish();
+        families.push_back(std::move(family));
+    }
+    return families;
+}
+
+Test read_test(const ObjectReader& r, const Material& material, const Specimen& specimen) {
+    Test t;
+    if (specimen.is_assembly()) {
+        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression", "biaxial", "brazilian"}));
+        sim::UniaxialProtocol& u = t.uniaxial;
+        u.tension = t.kind == TestKind::traction;
+        u.strain_rate = number(r, "strain_rate");
+        u.max_strain = number(r, "max_strain");
+        u.stop_fraction = number_or(r, "stop_fraction", 0.02);
+        u.stop_hold_steps = integer_or(r, "stop_hold_steps", u.stop_hold_steps);
+        u.max_steps = integer_or(r, "max_steps", u.max_steps);
+        u.affine_start = r.boolean_or("affine_start", u.affine_start);
+        u.ramp_steps = integer_or(r, "ramp_steps", u.ramp_steps);
+        const bool biaxial = t.kind == TestKind::biaxial, brazilian = t.kind == TestKind::brazilian;
+        t.loading = read_kind_or(r, "loading", biaxial || brazilian ? Loading::platens : Loading::grips);
+        if (t.loading == Loading::platens && !compresses(t.kind))
+            r.fail("loading", "platens only push (frictional disk–platen contacts): use grips for traction");
+        if (biaxial && t.loading != Loading::platens)
+            r.fail("loading", "a biaxial test loads between platens, its sides free to take the confining stress: expected \"platens\"");
+        if (brazilian && t.loading != Loading::platens)
+            r.fail("loading", "a Brazilian disc is compressed between two flat platens: expected \"platens\"");
+        if (brazilian) {
+            t.diameter = number_or(r, "diameter", 0.0);
+            if (r.has("diameter") && t.diameter < 20.0 * specimen.radius)
+                r.fail("diameter", "expected a disc of 10 disk diameters at least (" + format_number(20.0 * specimen.radius, "%.6g") +
+                                       " m for specimen.radius " + format_number(specimen.radius, "%.6g") + " m): a smaller one is a handful of "
+                                       "grains, not a specimen; found " + format_number(t.diameter, "%.6g") + " m");
+        }
+        if (biaxial) {
+            // The side contacts of a packing carry about 2 σ3 (force σ3 × 2R t on a contact of width R):
+            // at half the crushing strength they yield under the confinement alone.
+            const double crushing = 0.5 * sim::compression_yield(material.contact, 0.0);
+            t.confining_stresses = r.numbers_or("confining", {0.0, crushing, false, true,
+                                                              "Pa (σ3, below half the contacts' compression strength σ_C + H_C(0), which the "
+                                                              "side contacts reach under the confinement alone)"});
+            if (t.confining_stresses.empty()) r.fail("confining", "expected the confining stress σ3 (Pa), or a list of them for the envelope");
+            u.confining = t.confining_stresses.front();
+            u.confinement_tolerance = number_or(r, "confinement_tolerance", u.confinement_tolerance);
+        }
+        t.platen_friction = number_or(r, "platen_friction", material.contact.friction);
+        t.lateral = read_kind_or(r, "lateral", Lateral::free);
+        t.post_peak = read_kind_or(r, "post_peak", t.post_peak);
+        t.strain_rate = u.strain_rate;
+        r.finish();
+        return t;
+    }
+    t.kind = read_kind<TestKind>(r, "kind");
+    if (t.kind == TestKind::biaxial || t.kind == TestKind::brazilian)
+        r.fail("kind", std::string(t.kind == TestKind::biaxial ? "a biaxial test confines the sides of a packing" : "a Brazilian disc is cut from a packing") +
+                           "; the micromodel is one contact element: use a packing (specimen.kind)");
+    sim::MicroProtocol& p = t.protocol;
+    p.kind = t.kind == TestKind::traction      ? sim::MicroTestKind::traction
+             : t.kind == TestKind::compression ? sim::MicroTestKind::compression
+             : t.kind == TestKind::shear       ? sim::MicroTestKind::shear
+                                               : sim::MicroTestKind::cyclic_traction;
+    p.strain_increment = number(r, "strain_increment");
+    p.max_strain = number(r, "max_strain");
+    if (p.max_strain / p.strain_increment > max_steps)
+        r.fail("strain_increment", "expected at most " + std::to_string(long(max_steps)) +
+                                       " steps up to max_strain, found " + r.raw("strain_increment").dump() +
+                                       " (that is " + std::to_string(p.max_strain / p.strain_increment) + " steps)");
+    t.strain_rate = number_or(r, "strain_rate", t.strain_rate);
+    p.stop_fraction = number_or(r, "stop_fraction", 0.0);
+    if (t.kind == TestKind::cyclic_traction) {
+        p.unload_at_strains = r.numbers_or("unload_at_strains", {0.0, p.max_strain, true, true, ""});
+        if (p.unload_at_strains.empty()) r.fail("unload_at_strains", "expected at least one strain at which to unload");
+        for (std::size_t i = 1; i < p.unload_at_strains.size(); ++i)
+            if (p.unload_at_strains[i] <= p.unload_at_strains[i - 1])
+                r.fail("unload_at_strains", "expected increasing strains, found " + r.raw("unload_at_strains").dump());
+    }
+    if (t.kind == TestKind::shear) {
+        const double crushing = sim::compression_yield(material.contact, 0.0);
+        t.normal_stresses = r.numbers_or("normal_stresses", {0.0, crushing, false, true, "Pa (below the compression strength)"});
+        if (t.normal_stresses.empty()) r.fail("normal_stresses", "expected at least one normal stress p (Pa)");
+    }
+    t.families = read_families(r);
+    r.finish();
+    return t;
+}
+
+Output read_output(const ObjectReader& r) {
+    Output o;
+    o.record_every = integer_or(r, "record_every", o.record_every);
+    o.frames = integer_or(r, "frames", o.frames);
+    o.magnification = number_or(r, "magnification", o.magnification);
+    o.field = r.choice_or("field", field_parameter(r, "field").choices, o.field);
+    o.frame_width = int(integer_or(r, "frame_width", o.frame_width));
+    o.frame_height = int(integer_or(r, "frame_height", o.frame_height));
+    o.laboratory_curve = r.text_or("laboratory_curve", "");
+    o.post_peak_branches = r.boolean_or("post_peak_branches", o.post_peak_branches);
+    o.vtk = r.boolean_or("vtk", o.vtk);
+    r.finish();
+    return o;
+}
+
+void read_targets(const ObjectReader& r, Scenario& s) {
+    s.targets_source = r.text_or("source", "");
+    for (const auto& [key, value] : r.raw_object().items()) {
+        if (key == "source") continue;
+        const auto& keys = target_keys();
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) continue;  // finish() names it
+        s.targets[key] = r.number(key, Range::any(""));
+    }
+    r.finish();
+}
+
+// A branch whose yield strength is max(0, …) = 0 from the start yields at once: legal, but
+// rarely meant (e.g. b3 below −σ), so the run says so.
+std::vector<std::string> degenerate_branches(const Scenario& s) {
+    const sim::ContactParams& p = s.material.contact;
+    const bool assembly = s.specimen.is_assembly();
+    const TestKind test = s.test.kind;
+    std::vector<std::string> warnings;
+    const auto check = [&](bool loaded, const char* block, const char* symbol, double start) {
+        if (loaded && start <= 0.0)
+            warnings.push_back(std::string(block) + ": the yield strength " + symbol + " = " + format_number(start, "%.6g") +
+                               " Pa from the start, floored at 0: the branch is plastic from the first step");
+    };
+    check(assembly || test == TestKind::traction || test == TestKind::cyclic_traction, "material.tension", "σ_T + H_T(0)",
+          p.tension_strength + sim::plastic_function(p.tension, 0.0));
+    check(assembly || test == TestKind::compression, "material.compression", "σ_C + H_C(0)",
+          p.compression_strength + sim::plastic_function(p.compression, 0.0));
+    const std::vector<double> pressures = test == TestKind::shear ? s.test.normal_stresses : std::vector<double>{0.0};
+    for (double pressure : pressures)
+        check(assembly || test == TestKind::shear, "material.shear", ("ñ(" + format_number(pressure, "%.6g") + " Pa) + H_S(0)").c_str(),
+              sim::shear_limit(p, -pressure) + sim::plastic_function(p.shear, 0.0));
+    return warnings;
+}
+
+Scenario read_scenario(const std::string& file, const json& document) {
+    const ObjectReader top(file, document, "");
+    Scenario s;
+    s.file = file;
+    s.name = top.text("name");
+    s.description = top.text_or("description", "");
+    s.source = top.text_or("source", "");
+    s.material = read_material(top.object("material"));
+    s.specimen = read_specimen(top.object("specimen"));
+    s.test = read_test(top.object("test"), s.material, s.specimen);
+    if (s.specimen.is_assembly()) {
+        s.solver = read_solver(top.object("solver"), s.test.uniaxial.max_strain);
+        for (sim::ExplicitSettings* e : {&s.solver.explicit_settings, &s.solver.implicit_settings.relaxation}) {
+            e->lateral_grips_fixed = s.test.lateral == Lateral::fixed;
+            e->wall_friction = s.test.platen_friction;
+        }
+        s.solver.implicit_settings.lateral_grips_fixed = s.test.lateral == Lateral::fixed;
+        s.solver.implicit_settings.relaxation_strain_rate = s.test.strain_rate;
+        s.solver.implicit_settings.wall_friction = s.test.platen_friction;
+        s.solver.implicit_settings.homogeneous_post_peak = s.test.post_peak == PostPeak::homogeneous;
+        if (s.test.kind == TestKind::biaxial && (s.solver.kind == SolverKind::implicit || s.solver.compare))
+            throw PresetError(file, s.solver.compare ? "solver.compare" : "solver.kind",
+                              "a biaxial test needs the explicit solver alone: the implicit solver has no force-controlled boundary "
+                              "for the confining stress yet");
+        if (s.test.post_peak == PostPeak::homogeneous && s.solver.kind != SolverKind::implicit)
+            throw PresetError(file, "test.post_peak", "\"homogeneous\" needs solver.kind \"implicit\" (the explicit solver's dynamics "
+                                                      "pick the row that localizes), found solver.kind \"" + kind_name(s.solver.kind) + "\"");
+    } else if (top.has("solver")) {
+        top.fail("solver", "the micromodel is solved exactly by the contact law and takes no solver block; "
+                           "found " + describe_json(top.raw("solver")));
+    }
+    s.output = top.has("output") ? read_output(top.object("output")) : Output{};
+    s.test.uniaxial.record_every = s.output.record_every;
+    if (!s.output.laboratory_curve.empty()) {
+        std::filesystem::path curve = s.output.laboratory_curve;
+        if (curve.is_relative()) curve = std::filesystem::path(file).parent_path() / curve;
+        std::error_code unreadable;  // a name too long or not a path at all is "no file" too
+        if (!std::filesystem::is_regular_file(curve, unreadable))
+            throw PresetError(file, "output.laboratory_curve", "expected a CSV file (strain,stress_pa), found no file at " + curve.string());
+        s.output.laboratory_curve = curve.string();
+        try {
+            s.output.laboratory = read_curve_csv(curve.string());
+        } catch (const PresetError& e) {
+            throw PresetError(file, "output.laboratory_curve", std::string("expected a laboratory curve CSV: ") + e.what());
+        }
+    }
+    if (s.output.frames % s.output.record_every != 0)
+        throw PresetError(file, "output.frames", "expected a multiple of output.record_every (" + std::to_string(s.output.record_every) +
+                                                     ": frames are drawn at recorded steps), found " + std::to_string(s.output.frames));
+    if (s.output.post_peak_branches && (s.specimen.kind != SpecimenKind::square || s.test.loading != Loading::grips))
+        throw PresetError(file, "output.post_peak_branches",
+                          "expected false unless the specimen is a square packing between grips (the micromodel it is drawn "
+                          "against is the square packing's law taken back), found true with specimen.kind \"" + kind_name(s.specimen.kind) +
+                              "\" and test.loading \"" + kind_name(s.test.loading) + "\"");
+    if (s.output.vtk && !s.specimen.is_assembly())
+        throw PresetError(file, "output.vtk", "expected false for a micromodel (two disks: curve.csv holds its whole state), found true");
+    if (top.has("targets")) read_targets(top.object("targets"), s);
+    top.finish();
+    s.document = document;
+    s.warnings = degenerate_branches(s);
+    return s;
+}
+
+}  // namespace
+
+Scenario read_preset(const std::string& name, json document, const std::vector<Assignment>& assignments) {
+    for (const Assignment& a : assignments) apply_assignment(document, a);
+    try {
+        Scenario s = read_scenario(name, document);
+        // Every family member must be a valid preset too, before any work starts.
+        for (const Family& family : s.test.families)
+            for (const FamilyMember& member : family.members) member_scenario(s, family, member);
+        return s;
+    } catch (const PresetError& e) {
+        // A bad value that came from outside the file is reported as such.
+        for (const Assignment& a : assignments)
+            if (e.path() == a.path) throw PresetError(a.origin, a.path, e.message());
+        throw;
+    }
+}
+
+Scenario parse_scenario(const std::string& name, const std::string& text, const std::vector<Assignment>& assignments) {
+    return read_preset(name, parse_json(name, text), assignments);
+}
+
+Scenario load_scenario(const std::string& file, const std::vector<Assignment>& assignments) {
+    return parse_scenario(file, read_text_file(file, "the preset file"), assignments);
+}
+
+Scenario assigned(const Scenario& base, const std::vector<Assignment>& assignments) {
+    return read_preset(base.file, base.document, assignments);
+}
+
+Scenario member_scenario(const Scenario& base, const Family& family, const FamilyMember& member) {
+    const std::string origin = base.file + " (family \"" + family.name + "\", member \"" + member.label + "\")";
+    json variant = base.document;
+    variant["test"].erase("families");
+    for (const auto& [path, value] : member.values) apply_assignment(variant, {path, value, origin});
+    return read_scenario(origin, variant);
+}
+
+}  // namespace rockdem::workbench

@@ -1,0 +1,66 @@
+#include "workbench/run/checkpoint.h"
+
+#include "workbench/system/output_files.h"
+#include "workbench/preset/preset_reader.h"
+#include "sim/lab/run_state.h"
+#include "workbench/system/version.h"
+
+#include <iostream>
+#include <stdexcept>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* magic = "RDMCKPT";
+constexpr std::uint32_t format_version = 12;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks; 6: the implicit path's failed tries; 7: the frames hold no initial key state (written at the start) and the peak as a view state (no model); the search no pair list; 8: the implicit path's homogeneous softening; 9: its predictor's secant; 10: its anchors' chords and the next limit's softening; 11: its failed switches to opening control and polishes, the next limit's softening gone (only softening limits are landed on), the peak force; 12: the relaxation jumps' grip travel, the peak view's shown contact states only
+
+}  // namespace
+
+void write_checkpoint(const fs::path& folder, const AssemblyCheckpoint& c) {
+    sim::ByteWriter out;
+    for (const std::string* text : {&c.rockdem_version, &c.git_commit, &c.preset_file, &c.document}) out.put(std::string_view(*text));
+    out.put(c.checkpoint_every);
+    out.put(c.configuration);
+    out.put(std::uint64_t(c.done.size()));
+    for (const AssemblyCurve& curve : c.done) write_curve(out, curve);
+    sim::write(out, c.state);
+    out.put(std::string_view(c.observer));
+    write_file_atomically(folder / checkpoint_file_name, sim::seal(magic, format_version, out.bytes()));
+}
+
+AssemblyCheckpoint read_checkpoint(const fs::path& folder) {
+    const fs::path file = folder / checkpoint_file_name;
+    if (!fs::exists(file))
+        throw std::runtime_error(file.string() + ": no checkpoint here (a run writes one with --checkpoint-every N or when interrupted; a finished run removes it)");
+    AssemblyCheckpoint c;
+    try {
+        const std::string payload = sim::unseal(magic, format_version, read_text_file(file.string(), "the checkpoint"));
+        sim::ByteReader in(payload);
+        for (std::string* text : {&c.rockdem_version, &c.git_commit, &c.preset_file, &c.document}) in.get(*text);
+        in.get(c.checkpoint_every);
+        in.get(c.configuration);
+        c.done.resize(in.count(1));
+        for (AssemblyCurve& curve : c.done) curve = read_curve(in);
+        sim::read(in, c.state);
+        in.get(c.observer);
+        if (!in.done()) throw sim::StateFileError("corrupted: bytes left over after the state");
+    } catch (const sim::StateFileError& e) {
+        throw std::runtime_error(file.string() + ": " + e.what() + "; it cannot be resumed");
+    }
+    if (c.rockdem_version != ROCKDEM_VERSION)
+        throw std::runtime_error(file.string() + ": written by rockdem " + c.rockdem_version + ", this is rockdem " + ROCKDEM_VERSION +
+                                 ": a run resumes only with the version that started it");
+    if (c.git_commit != ROCKDEM_GIT_COMMIT)
+        std::cerr << "rockdem: " << file.string() << " was written by build " << c.git_commit << ", this is " << ROCKDEM_GIT_COMMIT
+                  << ": the resumed run may differ from an unbroken one\n";
+    const fs::path preset = folder / "preset.json";
+    if (!fs::exists(preset) || read_text_file(preset.string(), "the preset") != c.document + "\n")
+        throw std::runtime_error(file.string() + ": it was written by a run of another preset than " + preset.string() +
+                                 " (or that file was changed): it cannot be resumed here");
+    return c;
+}
+
+}  // namespace rockdem::workbench

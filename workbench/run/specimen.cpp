@@ -1,0 +1,126 @@
+#include "workbench/run/specimen.h"
+
+#include "workbench/preset/preset_reader.h"
+#include "workbench/system/formatting.h"
+#include "sim/packing/deposition.h"
+#include "sim/packing/packing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+namespace rockdem::workbench {
+
+namespace {
+
+using Pairs = std::vector<std::pair<std::int32_t, std::int32_t>>;
+
+// Refuses a perturbation that pushes two disks more than the mean radius into each other:
+// such a pair is no longer two grains.
+void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks) {
+    double mean_radius = 0.0;
+    for (double r : disks.radius) mean_radius += r;
+    mean_radius /= double(disks.size());
+    for (const auto& [i, j] : sim::find_bond_pairs(disks, 0.0)) {
+        const double overlap = disks.radius[i] + disks.radius[j] - std::hypot(disks.x[j] - disks.x[i], disks.y[j] - disks.y[i]);
+        if (overlap <= mean_radius) continue;
+        throw PresetError(scenario.file, "specimen.amplitude",
+                          "expected a perturbation that leaves no two disks overlapping by more than R; configuration " +
+                              std::to_string(index) + " (seed " + std::to_string(scenario.specimen.perturbation.seed + std::uint64_t(index)) +
+                              ") moves disks " + std::to_string(i) + " and " + std::to_string(j) + " " + format_number(std::round(overlap / mean_radius * 100.0) / 100.0) +
+                              " R into each other (amplitude " + format_number(scenario.specimen.perturbation.amplitude) +
+                              ", radius_scatter " + format_number(scenario.specimen.perturbation.radius_scatter) + "): lower them");
+    }
+}
+
+}  // namespace
+
+BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
+    const Specimen& spec = scenario.specimen;
+    sim::LatticeSpec lattice;
+    lattice.lattice = spec.lattice;
+    lattice.columns = spec.columns;
+    lattice.rows = spec.rows;
+    lattice.radius = spec.radius;
+    sim::Specimen specimen;
+    if (spec.kind == SpecimenKind::random) {
+        // The footprint of the lattice of the same columns × rows.
+        sim::DepositionSpec deposition;
+        deposition.width = 2.0 * spec.radius * spec.columns;
+        deposition.height = 2.0 * spec.radius * spec.rows;
+        deposition.mean_radius = spec.radius;
+        deposition.radius_spread = spec.radius_spread;
+        deposition.seed = spec.perturbation.seed + std::uint64_t(index);
+        specimen = sim::deposit_packing(deposition);
+    } else {
+        specimen = sim::lattice_specimen(lattice);
+    }
+    double disc = 0.0;
+    if (scenario.test.kind == TestKind::brazilian) {
+        const double room = std::min(specimen.width, specimen.box_height);
+        disc = scenario.test.diameter > 0.0 ? scenario.test.diameter : room;
+        if (disc > room * (1.0 + 1e-9))
+            throw PresetError(scenario.file, "test.diameter", "expected a disc the packing holds, at most " + format_number(room, "%.6g") +
+                                                                  " m (the smaller of its width and height), found " + format_number(disc, "%.6g") + " m");
+        if (disc < 20.0 * spec.radius)
+            throw PresetError(scenario.file, "test.diameter", "expected a disc of 10 disk diameters at least (" + format_number(20.0 * spec.radius, "%.6g") +
+                                                                  " m); the packing holds " + format_number(room, "%.6g") + " m: add columns and rows");
+        sim::cut_disc(specimen, disc);
+    }
+    Pairs lattice_bonds;
+    if (spec.kind == SpecimenKind::irregular) {
+        lattice_bonds = sim::find_bond_pairs(specimen.disks, spec.bond_tolerance);
+        sim::Perturbation p = spec.perturbation;
+        p.seed += std::uint64_t(index);
+        sim::perturb(specimen, p);
+        check_overlaps(scenario, index, specimen.disks);
+    }
+    BuiltSpecimen built;
+    built.porosity = sim::porosity(specimen);
+    built.frame = {specimen.width, specimen.height};
+    built.disc_diameter = disc;
+    if (scenario.test.loading == Loading::platens) {
+        // Every row is free; the platens touch the lowest and highest disk surfaces.
+        sim::Disks& d = specimen.disks;
+        double low = 1e300, high = -1e300;
+        for (std::size_t k = 0; k < d.size(); ++k) {
+            d.role[k] = sim::DiskRole::free;
+            low = std::min(low, d.y[k] - d.radius[k]);
+            high = std::max(high, d.y[k] + d.radius[k]);
+        }
+        built.assembly.walls = {{low, low, 1.0}, {high, high, -1.0}};
+        built.frame.height = high - low;
+    }
+    if (disc > 0.0) {
+        double solid = 0.0;
+        for (double r : specimen.disks.radius) solid += std::numbers::pi * r * r;
+        built.porosity = 1.0 - solid / (0.25 * std::numbers::pi * disc * disc);
+        // σ = F/(L t) with L = π D/2 is the Brazilian tensile stress 2F/(π D t) at the disc's centre.
+        built.frame.width = 0.5 * std::numbers::pi * disc;
+    }
+    built.row = specimen.row;
+    built.assembly.disks = std::move(specimen.disks);
+    built.assembly.thickness = spec.thickness;
+    built.assembly.disks.set_mass(scenario.material.density, spec.thickness);
+    Pairs bonds = sim::find_bond_pairs(built.assembly.disks, spec.bond_tolerance);
+    if (spec.kind == SpecimenKind::irregular) {
+        Pairs kept, gained, all;
+        std::set_intersection(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(kept));
+        std::set_difference(bonds.begin(), bonds.end(), lattice_bonds.begin(), lattice_bonds.end(), std::back_inserter(gained));
+        built.bonds = {lattice_bonds.size(), lattice_bonds.size() - kept.size(), gained.size()};
+        if (spec.keep_lattice_bonds) {
+            std::set_union(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(all));
+            bonds = std::move(all);
+            built.bonds.lost = 0;
+        }
+    }
+    for (const auto& [i, j] : bonds) built.assembly.contacts.add(built.assembly.disks, i, j, sim::ContactMode::bonded);
+    return built;
+}
+
+void check_packings(const Scenario& scenario) {
+    if (scenario.specimen.kind != SpecimenKind::irregular && scenario.test.kind != TestKind::brazilian) return;
+    for (int k = 0; k < scenario.specimen.configurations; ++k) build_specimen(scenario, k);
+}
+
+}  // namespace rockdem::workbench

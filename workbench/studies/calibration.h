@@ -1,0 +1,144 @@
+// Calibration, step 1 of issue 7: micromodel parameters fitted to a laboratory curve by least
+// squares. A derivative-free simplex search copes with the sudden drop, where the misfit jumps
+// as the drop passes the curve's points; the micromodel is cheap enough for thousands of runs.
+#pragma once
+
+#include "workbench/preset/curve_file.h"
+#include "workbench/preset/scenario.h"
+#include "sim/lab/curve_metrics.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rockdem::workbench {
+
+// A measure of the curve (a result.json key: young_modulus_pa, peak_stress_pa, strain_at_peak,
+// post_peak_drop_fraction, final_stress_fraction) to hit, with its weight.
+struct MetricTarget {
+    std::string key;
+    double value = 0.0, weight = 1.0;
+    // "": of the base preset's test; "traction" or "compression": of the same material in that
+    // test (a joint calibration fits both senses with one set of parameters).
+    std::string test;
+    std::string label() const { return test.empty() ? key : test + "." + key; }
+};
+
+// {"young_modulus_pa": 4.9e9, …, "weights": {"young_modulus_pa": 2, …}}, or for a joint
+// calibration {"traction": {…}, "compression": {…}}, each section of that form; refused with the
+// file, the key and what was expected.
+std::vector<MetricTarget> read_metric_targets(const std::string& file);
+
+// The base preset run as the micromodel `test` ("traction" or "compression") up to `max_strain`,
+// in as many strain increments as the base's test has.
+Scenario in_test(const Scenario& base, const std::string& test, double max_strain);
+
+
+// A preset path the fit may move, within [lower, upper], from `start`.
+struct FreeParameter {
+    std::string path;
+    double start = 0.0, lower = 0.0, upper = 0.0;
+};
+
+// What the data say: E from the curve's initial slope (least squares over its rising part up to
+// 40 % of the peak) and its peak; or the metrics' young_modulus_pa and peak_stress_pa.
+struct DataStart {
+    std::optional<double> modulus, peak;  // Pa, loading sense
+    std::optional<double> other_peak;     // a joint calibration: the other sense's peak_stress_pa
+};
+DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics);
+
+// The base preset's micromodel curve moved onto the data's modulus and peak — the fit's start,
+// however far the rock is from the preset: with r = E_data/E_n and s = peak_data/(σ + H(0)) of
+// the loaded branch, the moduli × r, the branch's σ, b1, b3 × s, b2 × r, b4 × r/s (its decay in
+// the plastic strain, which scales as s/r), the cut-offs × s/r; the other branch's σ, b1, b3 ×
+// its own s where the data give its peak (a joint calibration). What the data do not give stays.
+Scenario scaled_to_data(const Scenario& base, const DataStart& data);
+
+// The paths a fit moves by default: E_n and the loaded branch's strength; its b1 and b4 when it
+// has a hyperbolic part (b1 ≠ 0), its b2 when it has a linear one; the same of the other branch
+// when `metrics` target the other sense too.
+std::vector<std::string> default_free_paths(const Scenario& base, const std::vector<MetricTarget>& metrics = {});
+
+// The free parameters of `entries` (PATH, or PATH=LOW:HIGH; empty: default_free_paths), started
+// at `start`'s values. Without bounds, E_n and the branch's strength may move a factor 3 either
+// side of the start, a b4 a factor 10, the others a factor 2 (within the registry's range).
+// Refused with the entry that is wrong.
+std::vector<FreeParameter> free_parameters(const Scenario& start, const std::vector<std::string>& entries,
+                                           const std::vector<MetricTarget>& metrics = {});
+
+struct MicroFit {
+    std::vector<double> values;          // per free parameter
+    double rms_pct_of_peak = 0.0;        // RMS of (model − target) over the target's points, % of its peak (0: no curve)
+    double objective = 0.0;              // √(curve RMS² + Σ weight × (100 relative metric error)²)
+    std::vector<double> metric_values;   // the model's, per metric target
+    std::vector<double> fitted_stress;   // the model at the target's strains, Pa, loading sense
+    int evaluations = 0;
+    double wall_time_s = 0.0;
+};
+
+// The stress of `rows` (anything with .strain and .stress, tension positive) at each of the
+// target's strains, both in the loading sense (× `sign`: +1 traction, −1 compression), by
+// linear interpolation, held at the ends; the rows' loading-sense strains mostly increase.
+template <class Row>
+std::vector<double> stress_at_strains(const std::vector<Row>& rows, const std::vector<CurvePoint>& target, double sign = 1.0) {
+    std::vector<double> out;
+    if (rows.size() < 2) return out;
+    std::size_t k = 1;
+    for (const CurvePoint& p : target) {
+        while (k + 1 < rows.size() && sign * rows[k].strain < p.strain) ++k;
+        const double ea = sign * rows[k - 1].strain, eb = sign * rows[k].strain;
+        const double w = eb > ea ? std::clamp((p.strain - ea) / (eb - ea), 0.0, 1.0) : 1.0;
+        out.push_back(sign * (rows[k - 1].stress + w * (rows[k].stress - rows[k - 1].stress)));
+    }
+    return out;
+}
+
+// The curve × `sign`: tension-positive to the loading sense and back.
+inline std::vector<CurvePoint> signed_curve(std::vector<CurvePoint> curve, double sign) {
+    for (CurvePoint& p : curve) {
+        p.strain *= sign;
+        p.stress *= sign;
+    }
+    return curve;
+}
+
+// RMS of (model − target) in % of the target's peak magnitude.
+double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target);
+
+// The misfit of `scenario` (a monotonic micromodel test, traction or compression): the RMS of
+// its curve against `target` (in the loading sense) in % of the target's peak, combined with the weighted relative errors (in %) of
+// `metrics`. The model's stress at the target's strains in `fitted`, its metrics in
+// `metric_values`, the curve part alone in `curve_rms`, if given.
+double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr,
+                    const std::vector<MetricTarget>& metrics = {}, std::vector<double>* metric_values = nullptr,
+                    double* curve_rms = nullptr);
+
+// The derivative-free local searches compared on the round trips (calibration_test.cpp): our
+// Nelder–Mead, NLopt's bounded BOBYQA (quadratic models) and Sbplx (Nelder–Mead on subspaces),
+// and `all`: the three from the same start, the best kept (each alone stalls on one of the round
+// trips' rocks, and none of the others escapes from where one stalled: the best of the three
+// stalls on none).
+enum class Optimizer : std::uint8_t { nelder_mead, bobyqa, sbplx, all };
+const char* optimizer_name(Optimizer optimizer);
+Optimizer optimizer_named(const std::string& name);  // one of the names optimizer_name gives
+
+// Minimizes `objective` over [0, 1]ⁿ from `start`, restarted from the best point with a search
+// half the size each time (0.2 of the box, down to 1e-4); returns the best point. `all` gives
+// each of its searches `max_evaluations`.
+std::vector<double> minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
+                                         Optimizer optimizer, int max_evaluations, int& evaluations);
+
+// Minimizes micro_misfit over the free parameters (on [0, 1]-scaled values), starting from each
+// parameter's `start`. `target` or `metrics` may be empty (not both); the objective is the misfit above.
+MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
+                        const std::vector<MetricTarget>& metrics = {}, int max_evaluations = 4000, Optimizer optimizer = Optimizer::all);
+
+// Where a fitted value sits on its bound (within 1e-3 of the range): a warning naming the
+// parameter and the bound, else empty.
+std::vector<std::string> bound_warnings(const std::vector<FreeParameter>& free, const std::vector<double>& values);
+
+}  // namespace rockdem::workbench

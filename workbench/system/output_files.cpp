@@ -1,0 +1,72 @@
+#include "workbench/system/output_files.h"
+
+#include "workbench/system/interrupt.h"
+
+#include <cerrno>
+#include <fcntl.h>
+#include <fstream>
+#include <unistd.h>
+#include <iostream>
+#include <mutex>
+#include <stdexcept>
+
+namespace rockdem::workbench {
+
+namespace fs = std::filesystem;
+
+void write_file_atomically(const fs::path& path, const std::string& content) {
+    // One at a time: the interrupt handler knows of one file in progress, and rank 0 of an MPI
+    // job writes what other ranks sent while its own task writes (mpi_cluster.h).
+    static std::mutex one_at_a_time;
+    const std::lock_guard<std::mutex> guard(one_at_a_time);
+    const fs::path temporary = path.string() + ".tmp";
+    set_file_in_progress(temporary);
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) throw std::runtime_error("cannot write " + temporary.string());
+        out.write(content.data(), std::streamsize(content.size()));
+        out.flush();
+        if (!out) throw std::runtime_error("cannot write " + temporary.string() + " (disk full?)");
+    }
+    fs::rename(temporary, path);
+    set_file_in_progress({});
+}
+
+namespace {
+
+// Takes an empty (or new) `folder` for this run by the exclusive create of its claim file:
+// of two runs started at once, exactly one creates it, and the other goes on to the next name.
+bool claim(const fs::path& folder) {
+    std::error_code error;
+    fs::create_directory(folder, error);
+    if (!fs::is_directory(folder, error) || !fs::is_empty(folder, error)) return false;
+    const int fd = open((folder / ".rockdem-claim").c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+    if (fd < 0) return false;
+    close(fd);
+    return true;
+}
+
+}  // namespace
+
+fs::path prepare_output_folder(const fs::path& requested, bool force) {
+    if (fs::exists(requested) && !fs::is_directory(requested)) throw std::runtime_error(requested.string() + " exists and is not a folder");
+    if (!requested.parent_path().empty()) fs::create_directories(requested.parent_path());
+    if (force) {
+        fs::create_directories(requested);
+        return requested;
+    }
+    for (int suffix = 1;; ++suffix) {
+        const fs::path chosen = suffix == 1 ? requested : fs::path(requested.string() + "-" + std::to_string(suffix));
+        if (claim(chosen)) return chosen;
+    }
+}
+
+fs::path output_folder(const std::string& out, const std::string& name, bool force) {
+    const fs::path requested = out.empty() ? fs::path("out") / name : fs::path(out);
+    const fs::path folder = prepare_output_folder(requested, force);
+    if (folder != requested)
+        std::cerr << "rockdem: " << requested.string() << " is not empty; writing to " << folder.string() << " instead (--force to reuse it)\n";
+    return folder;
+}
+
+}  // namespace rockdem::workbench

@@ -81,6 +81,8 @@ if(ROCKDEM_SANITIZE)
   target_compile_options(rockdem_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
                                                    -fno-omit-frame-pointer)
   target_link_options(rockdem_options INTERFACE -fsanitize=address,undefined)
+  # The DEM core's invariant checks (sim/support/checks.h): contact indices, finite forces, damage.
+  target_compile_definitions(rockdem_options INTERFACE ROCKDEM_CHECKS)
 endif()
 
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -1,5 +1,7 @@
 #include "sim/law/contact_law.h"
 
+#include "sim/support/checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -294,6 +296,8 @@ ContactOutcome update_contact_in_place(const ContactParams& params, double lengt
     double frictional_increment = tangential_strain_increment;
     if (is_bonded(s.mode)) {
         update_bonded(params, length, s, u);
+        // The return mapping only accumulates damage (model.md §3): α ≥ 0 and never NaN.
+        ROCKDEM_CHECK(s.alpha_tension >= 0.0 && s.alpha_compression >= 0.0 && s.alpha_shear >= 0.0, "damage α ≥ 0 after the return mapping");
         if (is_bonded(s.mode)) return u;
         // Broken in this step: friction takes over from the bonded shear stress of this step
         // (which already holds the increment), capped by Coulomb on the geometric overlap.

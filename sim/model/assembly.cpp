@@ -1,5 +1,7 @@
 #include "sim/model/assembly.h"
 
+#include "sim/support/checks.h"
+
 #include "sim/support/parallel.h"
 #include "sim/support/serialize.h"
 
@@ -99,6 +101,8 @@ void WallContacts::set_rest(std::size_t k, const Disks& disks, const std::vector
 void Adjacency::build(std::size_t disk_count, const Contacts& contacts) {
     offset.assign(disk_count + 1, 0);
     for (std::size_t c = 0; c < contacts.size(); ++c) {
+        ROCKDEM_CHECK(0 <= contacts.i[c] && contacts.i[c] < contacts.j[c] && std::size_t(contacts.j[c]) < disk_count,
+                      "a contact joins two disks of the assembly, i < j");
         ++offset[contacts.i[c] + 1];
         ++offset[contacts.j[c] + 1];
     }

@@ -1,5 +1,7 @@
 #include "sim/solvers/explicit/explicit_solver.h"
 
+#include "sim/support/checks.h"
+
 #include "sim/model/contact_geometry.h"
 #include "sim/support/parallel.h"
 #include "sim/support/random.h"
@@ -172,6 +174,7 @@ void ExplicitSolver::contact_forces(StepReport& report) {
         StepReport events;
         for (std::int64_t k = first; k < last; ++k) {
             const std::int32_t i = c.i[k], j = c.j[k];
+            ROCKDEM_CHECK(0 <= i && i < j && std::size_t(j) < d.size(), "a contact joins two disks of the assembly, i < j");
             const PairFrame f = pair_frame(d, i, j);
             const double length = c.length[k];
             ContactState& state = c.state[k];
@@ -191,6 +194,10 @@ void ExplicitSolver::contact_forces(StepReport& report) {
             c.fy[k] = fn * f.ny + ft * f.sy;
             c.moment_i[k] = d.radius[i] * ft;
             c.moment_j[k] = d.radius[j] * ft;
+            // The law makes no non-finite force from a finite state: a run that goes non-finite
+            // does so through its disks' motion, where first_non_finite_disk diagnoses it.
+            ROCKDEM_CHECK(!std::isfinite(f.distance) || (std::isfinite(c.fx[k]) && std::isfinite(c.fy[k]) && std::isfinite(c.moment_i[k])),
+                          "a finite contact geometry gives a finite contact force");
         }
         return events;
     };

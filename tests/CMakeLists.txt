@@ -6,11 +6,18 @@ target_link_libraries(rockdem_test_main PUBLIC doctest::doctest rockdem_options)
 # The DEM core alone: these tests link sim/ and nothing above it.
 add_executable(rockdem_sim_tests
   contact_law_test.cpp
+  contact_search_test.cpp
+  curve_metrics_test.cpp
+  deposition_test.cpp
   explicit_solver_test.cpp
+  multigrid_test.cpp
+  packing_test.cpp
   parallel_test.cpp
   run_state_test.cpp
+  serialize_test.cpp
 )
-target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim rockdem_test_main rockdem_options)
+# Eigen and UMFPACK: multigrid.h's types (the library links them privately).
+target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim rockdem_test_main rockdem_options Eigen3::Eigen rockdem_umfpack)
 doctest_discover_tests(rockdem_sim_tests TEST_PREFIX "sim." ADD_LABELS 1 PROPERTIES TIMEOUT 600)
 
 add_executable(rockdem_tests

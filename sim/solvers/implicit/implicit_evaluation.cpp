@@ -31,17 +31,42 @@ void add_material_stiffness(double* k, int m, const double* gn, const double* gt
             k[r * m + c] += scale * (gn[r] * (d.nn * gn[c] + d.nt * gt[c]) + gt[r] * (d.tn * gn[c] + d.tt * gt[c]));
 }
 
+// Geometric terms on the translations of a disk–disk stiffness `s` (6 × 6): F_n ∂²g_n/∂d² =
+// F_n s sᵀ/d and F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
+void add_geometric_stiffness(double* s, const PairFrame& now, double distance_before, double fn, double ft) {
+    const auto [dx, dy, distance, nx, ny, sx, sy] = now;
+    const double g = fn / distance, h = -ft * distance_before / (distance * distance);
+    const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
+                                {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
+    constexpr int translation[4] = {0, 1, 3, 4};
+    for (int r = 0; r < 4; ++r)
+        for (int q = 0; q < 4; ++q) {
+            const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
+            s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
+        }
+}
+
 }  // namespace
 
+// Three stages: the disk–disk contacts (in parallel), the disk–wall contacts, and the
+// residual from the gathered forces.
 double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport* events) {
-    Disks& d = a_.disks;
+    ++evaluations_;
+    StepReport report = evaluate_disk_contacts(tangent);
+    evaluate_wall_contacts(tangent, report);
+    if (events) *events = report;
+    return residual_norm(control);
+}
+
+// Every disk–disk contact's law from the converged state at the current positions, its forces
+// and (with `tangent`) its local stiffness; counts the softening contacts.
+StepReport ImplicitSolver::evaluate_disk_contacts(bool tangent) {
+    const Disks& d = a_.disks;
     Contacts& c = a_.contacts;
-    WallContacts& w = a_.wall_contacts;
     const std::int64_t count = std::int64_t(c.size());
     const double thickness = a_.thickness;
     local_stiffness_.resize(36 * c.size());
     if (tangent) tangents_.resize(c.size());
-    ++evaluations_;
     struct Tally {
         StepReport events;
         std::int64_t softening = 0;
@@ -79,18 +104,7 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
             std::fill(s, s + 36, 0.0);
             tangents_[k] = newton_tangent(params_, u);
             add_material_stiffness(s, 6, gn, gt, tangents_[k], area / length);
-            // Geometric terms on the translations: F_n ∂²g_n/∂d² = F_n s sᵀ/d and
-            // F_t ∂²g_t/∂d² = −F_t d0 (s nᵀ + n sᵀ)/d², with d = x_j − x_i.
-            const auto [dx, dy, distance, nx, ny, sx, sy] = now;
-            const double g = fn / distance, h = -ft * before_step.distance / (distance * distance);
-            const double block[2][2] = {{g * sx * sx + 2.0 * h * sx * nx, g * sx * sy + h * (sx * ny + nx * sy)},
-                                        {g * sy * sx + h * (sy * nx + ny * sx), g * sy * sy + 2.0 * h * sy * ny}};
-            constexpr int translation[4] = {0, 1, 3, 4};
-            for (int r = 0; r < 4; ++r)
-                for (int q = 0; q < 4; ++q) {
-                    const double side = (r < 2) == (q < 2) ? 1.0 : -1.0;
-                    s[translation[r] * 6 + translation[q]] += side * block[r % 2][q % 2];
-                }
+            add_geometric_stiffness(s, now, before_step.distance, fn, ft);
         }
         return tally;
     };
@@ -100,12 +114,17 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         a.signature += b.signature;
         return a;
     });
-    StepReport& report = tally.events;
     softening_contacts_ = tally.softening;
     softening_signature_ = tally.signature;
+    return tally.events;
+}
 
-    // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of
-    // the disk and the wall's y; the wall's material point does not slide or spin.
+// Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of the
+// disk and the wall's y; the wall's material point does not slide or spin.
+void ImplicitSolver::evaluate_wall_contacts(bool tangent, StepReport& report) {
+    const Disks& d = a_.disks;
+    WallContacts& w = a_.wall_contacts;
+    const double thickness = a_.thickness;
     wall_stiffness_.resize(16 * w.size());
     for (std::size_t k = 0; k < w.size(); ++k) {
         const std::int32_t i = w.disk[k];
@@ -131,8 +150,14 @@ double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport
         std::fill(s, s + 16, 0.0);
         add_material_stiffness(s, 4, gn, gt, newton_tangent(wall_params_, u), area / length);
     }
-    if (events) *events = report;
+}
 
+// The residual of the free degrees of freedom from the contacts' forces gathered per disk, and
+// the control's misfit as its last entry; returns ‖r‖₂ of the free degrees of freedom.
+double ImplicitSolver::residual_norm(const Control& control) {
+    const Disks& d = a_.disks;
+    const Contacts& c = a_.contacts;
+    const WallContacts& w = a_.wall_contacts;
     gather_contact_forces(a_, adjacency_, settings_.threads);
     const std::size_t n = d.size();
     residual_.assign(unknowns_, 0.0);

@@ -9,37 +9,23 @@
 
 namespace rockdem::sim {
 
-NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events) {
-    NewtonOutcome out;
-    // The opening constraint is met once within 1e-9 of the contact's elastic-limit opening.
-    const double constraint_tolerance = control.opening
-        ? 1e-9 * params_.tension_strength / params_.normal_modulus * a_.contacts.length[control.contact]
-        : 0.0;
-    const double step_motion = std::abs(control.target - (control.opening ? opening_of(control.contact) : converged_.lambda));
-    // The contacts' local stiffnesses are computed only where a Jacobian is assembled from them
-    // (a fresh solve): the stale solves and the line search's trials need the residual alone.
-    bool tangent_here = false;  // whether the last evaluation, at the current iterate, computed them
-    const auto evaluate_iterate = [&](bool tangent) {
-        tangent_here = tangent;
-        return evaluate(tangent, control, &events);
-    };
-    double norm = evaluate_iterate(false);
-    out.start_residual = norm;
-    double first_work = -1.0, work = 0.0;
+// One Newton solve (ImplicitSolver::newton) in its stages: the convergence test; a correction,
+// first on the last factorization (stale) and else on this iterate's Jacobian (fresh: GMRES on
+// that factorization or a new one, then the backtracking line search); and the bookkeeping of
+// progress by which a solve that cycles or converges only linearly is given up.
+struct ImplicitSolver::NewtonRun {
     // Newton that has not improved on its best merit for this many iterations is cycling
     // (a contact snapping back and forth between two states): the solve has failed.
-    constexpr int stagnation_limit = 3;
-    constexpr double stale_contraction = 0.1;
+    static constexpr int stagnation_limit = 3;
+    static constexpr double stale_contraction = 0.1;
     // GMRES on a stale factorization gets at most 30 iterations a solve (and the rest of what a
     // factorization costs, Linear::krylov_solve), and must solve accurately enough for
     // Newton's energy test (1e-9 of the first correction's work): to 1e-10 of the residual. At
     // 1e-8 the irregular packings' Newton took more iterations and fell back to factorizations
     // (186 instead of 27 on the Kimachi random packing). A fresh factorization's solve is
     // refined to the same tolerance.
-    constexpr int krylov_iterations = 30;
-    constexpr double krylov_tolerance = 1e-10;
-    double best_merit = std::numeric_limits<double>::infinity();
-    int since_best = 0;
+    static constexpr int krylov_iterations = 30;
+    static constexpr double krylov_tolerance = 1e-10;
     // Corrections that each fail to halve the merit are linear convergence: the Jacobian no
     // longer describes the residual (a contact cycling between branches of its law), or the
     // line search halves every correction short of a contact that would snap (the merit then
@@ -50,100 +36,137 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
     // max_iterations. Counting only the corrections without a cut, and three in a row, the
     // presets to their stop took 26.2 s implicit; counting all, four in a row, 21.8 s (three:
     // 22.0 s, and the hexagonal peak 1.6 % low).
-    constexpr int slow_limit = 4;
-    constexpr double slow_contraction = 0.45;
-    int slow = 0;
-    for (;;) {
-        if (add_contacts_in_reach()) norm = evaluate_iterate(false);
+    static constexpr int slow_limit = 4;
+    static constexpr double slow_contraction = 0.45;
+
+    NewtonRun(ImplicitSolver& solver, const Control& control, StepReport& events)
+        : s(solver), control(control), events(events),
+          // The opening constraint is met once within 1e-9 of the contact's elastic-limit opening.
+          constraint_tolerance(control.opening ? 1e-9 * s.params_.tension_strength / s.params_.normal_modulus *
+                                                     s.a_.contacts.length[control.contact]
+                                               : 0.0),
+          step_motion(std::abs(control.target - (control.opening ? s.opening_of(control.contact) : s.converged_.lambda))),
+          stiffness(s.params_.normal_modulus * s.a_.thickness) {
+        norm = evaluate_iterate(false);
+        out.start_residual = norm;
+    }
+
+    // The contacts' local stiffnesses are computed only where a Jacobian is assembled from them
+    // (a fresh solve): the stale solves and the line search's trials need the residual alone.
+    double evaluate_iterate(bool tangent) {
+        tangent_here = tangent;
+        return s.evaluate(tangent, control, &events);
+    }
+    // The line search's merit √(‖r‖² + (k c)²), k = E_n t turning the control's misfit into a force.
+    double merit(double force_norm) const { return std::hypot(force_norm, stiffness * s.residual_[s.unknowns_ - 1]); }
+
+    enum class Verdict { converged, failed, going_on };
+    Verdict test() {
         // N: the coordinates' round-off; a hair for a specimen without contacts.
-        const double floor = std::max(1e-14 * params_.normal_modulus * a_.thickness * 1e-6, roundoff_force_);
-        const bool forces = norm <= settings_.force_tolerance * force_scale_ + floor;
-        const bool path = std::abs(residual_[unknowns_ - 1]) <= constraint_tolerance;
+        const double floor = std::max(1e-14 * s.params_.normal_modulus * s.a_.thickness * 1e-6, s.roundoff_force_);
+        const bool forces = norm <= s.settings_.force_tolerance * s.force_scale_ + floor;
+        const bool path = std::abs(s.residual_[s.unknowns_ - 1]) <= constraint_tolerance;
         // The work is measured against the larger of the first correction's and the contact
         // forces' work over the step's motion: a predictor that was nearly exact leaves a
         // first work at round-off, which no later iteration could undercut.
-        const double reference = std::max(first_work, force_scale_ * step_motion);
-        const bool energy = first_work <= 0.0 || work <= settings_.energy_tolerance * reference;
-        out.residual_ratio = force_scale_ > 0.0 ? norm / force_scale_ : 0.0;
-        if (!std::isfinite(norm)) return out;
+        const double reference = std::max(first_work, s.force_scale_ * step_motion);
+        const bool energy = first_work <= 0.0 || work <= s.settings_.energy_tolerance * reference;
+        out.residual_ratio = s.force_scale_ > 0.0 ? norm / s.force_scale_ : 0.0;
+        if (!std::isfinite(norm)) return Verdict::failed;
         if (forces && path && energy) {
             out.converged = true;
             out.unstable = events.unstable;
             out.events = events;
-            return out;
+            return Verdict::converged;
         }
-        if (out.iterations >= settings_.max_iterations || since_best >= stagnation_limit || slow >= slow_limit) return out;
+        if (out.iterations >= s.settings_.max_iterations || since_best >= stagnation_limit || slow >= slow_limit) return Verdict::failed;
+        return Verdict::going_on;
+    }
+
+    // One correction from the current iterate; false where a factorization failed.
+    bool correct() {
         ++out.iterations;
-        const Eigen::Map<const Eigen::VectorXd> r(residual_.data(), unknowns_);
-        const Eigen::VectorXd rhs = -r;
-        const std::vector<double> base = iterate();
-        // Backtracking line search on the merit √(‖r‖² + (k c)²), k = E_n t turning the
-        // control's misfit into a force: halve the correction until the merit falls.
-        const double stiffness = params_.normal_modulus * a_.thickness;
-        const auto merit = [&](double force_norm) { return std::hypot(force_norm, stiffness * residual_[unknowns_ - 1]); };
-        const double merit_before = merit(norm);
-        Eigen::VectorXd solved;
-        double scale = 1.0, trial = 0.0;
+        const Eigen::Map<const Eigen::VectorXd> r(s.residual_.data(), s.unknowns_);
+        rhs = -r;
+        base = s.iterate();
+        merit_before = merit(norm);
+        scale = 1.0;
+        trial = 0.0;
+        // With a multigrid hierarchy the solves are iterative, and need to leave no less than
+        // the residual at which a step anchors the predictor's secant (accept), a tenth of it:
+        // about 1e-3 of the right-hand side's norm where a step needs its one correction.
+        multigrid_tolerance =
+            std::clamp(1e-3 * s.settings_.force_tolerance * s.force_scale_ / std::max(rhs.norm(), 1e-300), krylov_tolerance, 1e-2);
         // Modified Newton: the last factorization (an earlier iterate's or step's, with this
         // control) serves while it cuts the merit tenfold per iteration; else this iterate's
         // Jacobian is factored. In the elastic range and along smooth yielding one
         // factorization then carries many steps.
-        bool fresh = !linear_->factored_for(unknowns_, control.opening, control.contact);
-        // With a multigrid hierarchy the solves are iterative, and need to leave no less than
-        // the residual at which a step anchors the predictor's secant (accept), a tenth of it:
-        // about 1e-3 of the right-hand side's norm where a step needs its one correction.
-        const double multigrid_tolerance =
-            std::clamp(1e-3 * settings_.force_tolerance * force_scale_ / std::max(rhs.norm(), 1e-300), krylov_tolerance, 1e-2);
-        if (!fresh) {
-            solved = linear_->stale_solve(rhs, multigrid_tolerance);
-            scale = correction_scale(solved.data());
-            set_iterate(base, std::vector<double>(solved.data(), solved.data() + unknowns_), scale);
-            trial = evaluate_iterate(false);
-            if (!(merit(trial) <= stale_contraction * merit_before)) {
-                set_iterate(base, std::vector<double>(unknowns_, 0.0), 0.0);
-                norm = evaluate_iterate(true);
-                fresh = true;
-                scale = 1.0;
-            }
-        }
-        if (fresh) {
-            // This iterate's Jacobian, solved by GMRES on the last factorization where that
-            // converges within krylov_iterations, else factored.
-            if (!tangent_here) norm = evaluate_iterate(true);
-            assemble_jacobian(control);
-            // On an LU, GMRES takes about two iterations more than the contacts whose tangent
-            // changed since it was factored (the hexagonal Kimachi lattice: 1 changed, 3.1 on
-            // average; 3, 5.4; 5, 7.2; 9, 12); over 20 changed, 33 of 39 solves failed after 25
-            // iterations on average, each followed by the factorization all the same. The
-            // multigrid's GMRES iterates on the whole operator, whatever changed.
-            const std::int64_t expected = linear_->multigrid ? 0 : changed_tangents() + 2;
-            const bool krylov = linear_->factored_unknowns == unknowns_ &&
-                                linear_->krylov_solve(rhs, solved, krylov_iterations, linear_->multigrid ? multigrid_tolerance : krylov_tolerance, expected);
-            if (!krylov) {
-                const std::int64_t lu_before = linear_->lu_factorizations, hierarchies_before = linear_->hierarchies;
-                const bool factored = linear_->factorize(unknowns_, control.opening, control.contact, multigrid_applies(control));
-                if (factored) solved = linear_->refined_solve(rhs, linear_->multigrid ? multigrid_tolerance : krylov_tolerance);
-                factorizations_ += linear_->lu_factorizations - lu_before;  // the refined solve may fall back to an LU
-                multigrid_builds_ += linear_->hierarchies - hierarchies_before;
-                if (!factored) return out;
-                factored_tangents_ = tangents_;
-            }
-            const std::vector<double> correction(solved.data(), solved.data() + unknowns_);
-            scale = correction_scale(solved.data());
-            set_iterate(base, correction, scale);
-            trial = evaluate_iterate(false);
-            int cuts = 0;
-            for (; settings_.line_search && cuts < 4 && !(merit(trial) < merit_before); ++cuts) {
-                scale *= 0.5;
-                set_iterate(base, correction, scale);
-                trial = evaluate_iterate(false);
-            }
-            slow = merit(trial) > slow_contraction * merit_before ? slow + 1 : 0;
-        } else {
+        if (s.linear_->factored_for(s.unknowns_, control.opening, control.contact) && stale_correction()) {
             slow = 0;
+            return true;
         }
+        return fresh_correction();
+    }
+
+    // The correction on the last factorization, kept where it cuts the merit tenfold; else the
+    // iterate is put back and evaluated with its tangent for a fresh correction.
+    bool stale_correction() {
+        solved = s.linear_->stale_solve(rhs, multigrid_tolerance);
+        scale = s.correction_scale(solved.data());
+        s.set_iterate(base, std::vector<double>(solved.data(), solved.data() + s.unknowns_), scale);
+        trial = evaluate_iterate(false);
+        if (merit(trial) <= stale_contraction * merit_before) return true;
+        s.set_iterate(base, std::vector<double>(s.unknowns_, 0.0), 0.0);
+        norm = evaluate_iterate(true);
+        scale = 1.0;
+        return false;
+    }
+
+    // This iterate's Jacobian, solved by GMRES on the last factorization where that converges
+    // within krylov_iterations, else factored; then the line search along the correction.
+    bool fresh_correction() {
+        if (!tangent_here) norm = evaluate_iterate(true);
+        s.assemble_jacobian(control);
+        Linear& linear = *s.linear_;
+        // On an LU, GMRES takes about two iterations more than the contacts whose tangent
+        // changed since it was factored (the hexagonal Kimachi lattice: 1 changed, 3.1 on
+        // average; 3, 5.4; 5, 7.2; 9, 12); over 20 changed, 33 of 39 solves failed after 25
+        // iterations on average, each followed by the factorization all the same. The
+        // multigrid's GMRES iterates on the whole operator, whatever changed.
+        const std::int64_t expected = linear.multigrid ? 0 : s.changed_tangents() + 2;
+        const bool krylov = linear.factored_unknowns == s.unknowns_ &&
+                            linear.krylov_solve(rhs, solved, krylov_iterations, linear.multigrid ? multigrid_tolerance : krylov_tolerance, expected);
+        if (!krylov) {
+            const std::int64_t lu_before = linear.lu_factorizations, hierarchies_before = linear.hierarchies;
+            const bool factored = linear.factorize(s.unknowns_, control.opening, control.contact, s.multigrid_applies(control));
+            if (factored) solved = linear.refined_solve(rhs, linear.multigrid ? multigrid_tolerance : krylov_tolerance);
+            s.factorizations_ += linear.lu_factorizations - lu_before;  // the refined solve may fall back to an LU
+            s.multigrid_builds_ += linear.hierarchies - hierarchies_before;
+            if (!factored) return false;
+            s.factored_tangents_ = s.tangents_;
+        }
+        line_search();
+        slow = merit(trial) > slow_contraction * merit_before ? slow + 1 : 0;
+        return true;
+    }
+
+    // Backtracking: the correction halved until the merit falls (at most four times).
+    void line_search() {
+        const std::vector<double> correction(solved.data(), solved.data() + s.unknowns_);
+        scale = s.correction_scale(solved.data());
+        s.set_iterate(base, correction, scale);
+        trial = evaluate_iterate(false);
+        for (int cuts = 0; s.settings_.line_search && cuts < 4 && !(merit(trial) < merit_before); ++cuts) {
+            scale *= 0.5;
+            s.set_iterate(base, correction, scale);
+            trial = evaluate_iterate(false);
+        }
+    }
+
+    // After a correction: the merit's best so far, and the work for the energy test.
+    void record_progress() {
         const auto force_work = [&](const Eigen::VectorXd& forces) {
-            return std::abs(solved.head(unknowns_ - 1).dot(forces.head(unknowns_ - 1)));
+            return std::abs(solved.head(s.unknowns_ - 1).dot(forces.head(s.unknowns_ - 1)));
         };
         if (first_work <= 0.0) first_work = force_work(rhs);
         norm = trial;
@@ -154,8 +177,31 @@ NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events)
         } else {
             ++since_best;
         }
-        work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(residual_.data(), unknowns_));
+        work = scale * force_work(Eigen::Map<const Eigen::VectorXd>(s.residual_.data(), s.unknowns_));
         if (first_work <= 0.0) first_work = work;  // opening control: the step's load comes with the first correction
+    }
+
+    ImplicitSolver& s;
+    const Control& control;
+    StepReport& events;
+    const double constraint_tolerance, step_motion, stiffness;
+    NewtonOutcome out;
+    bool tangent_here = false;  // whether the last evaluation, at the current iterate, computed the tangents
+    double norm = 0.0, first_work = -1.0, work = 0.0;
+    double best_merit = std::numeric_limits<double>::infinity();
+    int since_best = 0, slow = 0;
+    // The correction under way.
+    Eigen::VectorXd rhs, solved;
+    std::vector<double> base;
+    double merit_before = 0.0, scale = 1.0, trial = 0.0, multigrid_tolerance = 0.0;
+};
+
+NewtonOutcome ImplicitSolver::newton(const Control& control, StepReport& events) {
+    NewtonRun run(*this, control, events);
+    for (;;) {
+        if (add_contacts_in_reach()) run.norm = run.evaluate_iterate(false);
+        if (run.test() != NewtonRun::Verdict::going_on || !run.correct()) return run.out;
+        run.record_progress();
     }
 }
 

@@ -394,6 +394,96 @@ bool ImplicitSolver::add_contacts_in_reach(std::int32_t* new_disk_contacts) {
     return c.size() > contacts_before || w.size() > walls_before;
 }
 
+// A relaxation jump's explicit run (ImplicitSolver::relax) in its stages: the grip's travel
+// planned in whole steps of the explicit solver, each step driving or holding the grip, the
+// time step taken anew where contacts are made, and the tests that end the jump (balanced,
+// stalled, collapsed, non-finite).
+struct ImplicitSolver::Relaxation {
+    // A jump whose grip force falls below this fraction of its start is a collapse: nothing
+    // carries the grip any more, and the fragments' motion on is no quasi-static state. Run
+    // on, the Akiyoshi irregular compression's crushed bonds (compressive strength softened
+    // to zero) let disks pass through each other until two centres met (0.08 % of the force
+    // was left 90 steps before) and the run went non-finite.
+    static constexpr double collapse_fraction = 0.01;
+
+    Relaxation(ImplicitSolver& solver, const ExplicitSettings& dynamic, double grip_step, double tolerance)
+        : s(solver), dynamics(s.a_, s.params_, dynamic), grip_step(grip_step), tolerance(tolerance),
+          // The grip moves on by `grip_step` at the test's strain rate, then is held.
+          speed(s.sign_ * s.settings_.relaxation_strain_rate * s.height_) {
+        plan_grip();
+        // From the affine velocity field of the grip's motion, as the explicit test starts:
+        // from rest, the grip would first stretch the contacts next to it alone.
+        Disks& d = s.a_.disks;
+        for (std::size_t k = 0; k < d.size(); ++k)
+            if (d.role[k] == DiskRole::free) d.vy[k] = velocity * s.affine_[k];
+        timed_contacts = s.a_.contacts.size();
+        start_force = std::abs(s.grip_force());
+    }
+
+    // The rest of the grip's travel in whole steps of the solver's.
+    void plan_grip() {
+        const double rest = grip_step - travelled;
+        const std::int64_t left = std::int64_t(std::ceil(std::abs(rest) / (std::abs(speed) * dynamics.time_step())));
+        moving = steps + left;
+        velocity = left > 0 ? rest / (double(left) * dynamics.time_step()) : 0.0;
+    }
+
+    // One explicit step; false once the jump ends.
+    bool step(LoadStep& load_step) {
+        Disks& d = s.a_.disks;
+        const bool driving = steps < moving;
+        if (steps == moving) {
+            // The grip stops: so does everything (kinetic damping), and the held specimen
+            // settles from rest near its equilibrium instead of ringing.
+            d.stop();
+        }
+        const StepReport r = dynamics.step(driving ? velocity : 0.0, 0.0);
+        if (driving) {
+            s.lambda_ += velocity * dynamics.time_step();
+            travelled += velocity * dynamics.time_step();
+        }
+        ++steps;
+        load_step.events.then(r);
+        // Contacts made during the jump (a specimen collapsing) stiffen it: 97 new ones
+        // among the Akiyoshi packing's 2,428 cut its critical step by 21 %, past the step's
+        // 10 % margin, and the jump went non-finite.
+        if (steps % 50 == 0 && s.a_.contacts.size() != timed_contacts) {
+            timed_contacts = s.a_.contacts.size();
+            dynamics.update_time_step();
+            if (steps < moving) plan_grip();
+        }
+        if (steps % 50 == 0 && std::abs(s.grip_force()) < collapse_fraction * start_force) return false;
+        // The held specimen's balance is checked from 50 steps on: the jump ends at
+        // equilibrium, whenever that comes (a wait of 200 was a quarter of the Kimachi
+        // lattice's relaxation steps; its post-peak curve the same to 7 digits without).
+        if (steps % 50 == 0 && steps >= moving + 50 && balanced_or_stalled()) return false;
+        return !(steps % 1000 == 0 && first_non_finite_disk(d) >= 0);
+    }
+
+    bool balanced_or_stalled() {
+        const double ratio = unbalanced_force_ratio(s.a_);
+        if (ratio < tolerance) return true;
+        // A specimen that does not settle (fragments sliding on after a collapse) ends the
+        // jump once its ratio has not halved over the last 5,000 steps: running on to
+        // relaxation_max_steps cost up to ten times the whole explicit test.
+        if (steps % 1000 == 0) {
+            if (ratios.size() == 5 && ratio > 0.5 * ratios.front()) return true;
+            if (ratios.size() == 5) ratios.erase(ratios.begin());
+            ratios.push_back(ratio);
+        }
+        return false;
+    }
+
+    ImplicitSolver& s;
+    ExplicitSolver dynamics;
+    const double grip_step, tolerance, speed;
+    std::int64_t steps = 0, moving = 0;  // steps so far; the step at which the grip stops
+    double velocity = 0.0, travelled = 0.0;
+    std::vector<double> ratios;  // the unbalanced-force ratio every 1,000 steps, the last five
+    std::size_t timed_contacts = 0;
+    double start_force = 0.0;
+};
+
 std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tolerance) {
     // Explicit steps from rest with the grips (or platens) held, until the unbalanced forces
     // have died out: the jump across a snap-back to the next equilibrium.
@@ -401,77 +491,15 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tole
     dynamic.threads = settings_.threads;
     dynamic.lateral_grips_fixed = settings_.lateral_grips_fixed;
     dynamic.wall_friction = settings_.wall_friction;
-    Disks& d = a_.disks;
-    d.stop();
+    a_.disks.stop();
     std::int64_t steps = 0;
     {
-        ExplicitSolver solver(a_, params_, dynamic);
-        // The grip moves on by `grip_step` at the test's strain rate, then is held.
-        const double speed = sign_ * settings_.relaxation_strain_rate * height_;
-        std::int64_t moving = 0;  // the step at which the grip stops
-        double velocity = 0.0, travelled = 0.0;
-        const auto plan_grip = [&] {  // the rest of the grip's travel in whole steps of the solver's
-            const double rest = grip_step - travelled;
-            const std::int64_t left = std::int64_t(std::ceil(std::abs(rest) / (std::abs(speed) * solver.time_step())));
-            moving = steps + left;
-            velocity = left > 0 ? rest / (double(left) * solver.time_step()) : 0.0;
-        };
-        plan_grip();
-        // From the affine velocity field of the grip's motion, as the explicit test starts:
-        // from rest, the grip would first stretch the contacts next to it alone.
-        for (std::size_t k = 0; k < d.size(); ++k)
-            if (d.role[k] == DiskRole::free) d.vy[k] = velocity * affine_[k];
-        std::vector<double> ratios;  // the unbalanced-force ratio every 1,000 steps, the last five
-        std::size_t timed_contacts = a_.contacts.size();
-        // A jump whose grip force falls below this fraction of its start is a collapse: nothing
-        // carries the grip any more, and the fragments' motion on is no quasi-static state. Run
-        // on, the Akiyoshi irregular compression's crushed bonds (compressive strength softened
-        // to zero) let disks pass through each other until two centres met (0.08 % of the force
-        // was left 90 steps before) and the run went non-finite.
-        constexpr double collapse_fraction = 0.01;
-        const double start_force = std::abs(grip_force());
-        while (steps < settings_.relaxation_max_steps) {
-            const bool driving = steps < moving;
-            if (steps == moving) {
-                // The grip stops: so does everything (kinetic damping), and the held specimen
-                // settles from rest near its equilibrium instead of ringing.
-                d.stop();
-            }
-            const StepReport r = solver.step(driving ? velocity : 0.0, 0.0);
-            if (driving) {
-                lambda_ += velocity * solver.time_step();
-                travelled += velocity * solver.time_step();
-            }
-            ++steps;
-            step.events.then(r);
-            // Contacts made during the jump (a specimen collapsing) stiffen it: 97 new ones
-            // among the Akiyoshi packing's 2,428 cut its critical step by 21 %, past the step's
-            // 10 % margin, and the jump went non-finite.
-            if (steps % 50 == 0 && a_.contacts.size() != timed_contacts) {
-                timed_contacts = a_.contacts.size();
-                solver.update_time_step();
-                if (steps < moving) plan_grip();
-            }
-            if (steps % 50 == 0 && std::abs(grip_force()) < collapse_fraction * start_force) break;
-            // The held specimen's balance is checked from 50 steps on: the jump ends at
-            // equilibrium, whenever that comes (a wait of 200 was a quarter of the Kimachi
-            // lattice's relaxation steps; its post-peak curve the same to 7 digits without).
-            if (steps % 50 == 0 && steps >= moving + 50) {
-                const double ratio = unbalanced_force_ratio(a_);
-                if (ratio < tolerance) break;
-                // A specimen that does not settle (fragments sliding on after a collapse) ends
-                // the jump once its ratio has not halved over the last 5,000 steps: running on to
-                // relaxation_max_steps cost up to ten times the whole explicit test.
-                if (steps % 1000 == 0) {
-                    if (ratios.size() == 5 && ratio > 0.5 * ratios.front()) break;
-                    if (ratios.size() == 5) ratios.erase(ratios.begin());
-                    ratios.push_back(ratio);
-                }
-            }
-            if (steps % 1000 == 0 && first_non_finite_disk(d) >= 0) break;
+        Relaxation jump(*this, dynamic, grip_step, tolerance);
+        while (jump.steps < settings_.relaxation_max_steps && jump.step(step)) {
         }
+        steps = jump.steps;
     }
-    d.stop();  // the statics go on from rest
+    a_.disks.stop();  // the statics go on from rest
     // The explicit solver may have added contacts: start the bookkeeping afresh from here.
     restart_from_assembly();
     return steps;

@@ -220,6 +220,9 @@ private:
     // Contact states and forces at the current positions (from the converged states); with
     // `tangent`, also each contact's local stiffness. Returns ‖r‖₂ of the free degrees of freedom.
     double evaluate(bool tangent, const Control& control, StepReport* events);
+    StepReport evaluate_disk_contacts(bool tangent);
+    void evaluate_wall_contacts(bool tangent, StepReport& report);
+    double residual_norm(const Control& control);
     void assemble_jacobian(const Control& control);  // into Linear::current
     double constraint(const Control& control) const;
     struct Linear;  // the Jacobian and its LU or multigrid hierarchy (Eigen, kept out of this header)
@@ -232,6 +235,7 @@ private:
                                        double lambda) const;
     double correction_scale(const double* correction) const;  // (0, 1], of the unknowns' correction
     NewtonOutcome newton(const Control& control, StepReport& events);
+    struct NewtonRun;  // newton's stages and bookkeeping (implicit_newton.cpp)
     // Whether the Jacobian about to be factored gets a multigrid hierarchy (making its layout
     // on first use): a large system under displacement control whose contacts all harden and
     // none of whose bonds has broken.
@@ -245,6 +249,7 @@ private:
     // Explicit steps: the grip carried on by `grip_step` (m), then held until the
     // unbalanced-force ratio falls below `tolerance` (or the jump ends otherwise).
     std::int64_t relax(LoadStep& step, double grip_step, double tolerance);
+    struct Relaxation;  // relax's stages (implicit_path.cpp)
     // A jump starts past the peak where the grip force is below this fraction of its largest.
     static constexpr double past_peak_fraction = 0.9;
     // A jump that ends below this fraction of its start force has dropped (jump_from_peak).

@@ -84,6 +84,54 @@ double spectral_radius(const RowMatrix& a, const Eigen::VectorXd& inverse_diagon
     return radius;
 }
 
+// Each aggregate's unknowns, in order: aggregate g's are members[start[g] … start[g + 1]).
+struct AggregateMembers {
+    std::vector<Eigen::Index> start, members;
+};
+AggregateMembers members_of(const std::vector<std::int32_t>& of, const std::vector<std::int32_t>& level_node, Eigen::Index rows,
+                            std::int32_t aggregates) {
+    AggregateMembers m{std::vector<Eigen::Index>(std::size_t(aggregates) + 1, 0), std::vector<Eigen::Index>(std::size_t(rows))};
+    for (Eigen::Index u = 0; u < rows; ++u) ++m.start[std::size_t(of[std::size_t(level_node[std::size_t(u)])]) + 1];
+    for (std::size_t k = 1; k < m.start.size(); ++k) m.start[k] += m.start[k - 1];
+    std::vector<Eigen::Index> fill(m.start.begin(), m.start.end() - 1);
+    for (Eigen::Index u = 0; u < rows; ++u) m.members[std::size_t(fill[std::size_t(of[std::size_t(level_node[std::size_t(u)])])]++)] = u;
+    return m;
+}
+
+// The tentative prolongation: on each aggregate, an orthonormal basis of the modes `b`
+// restricted to it (Gram–Schmidt, twice; a mode the others already span is dropped), and the
+// coarse modes the coefficients of the restricted modes in that basis.
+struct Tentative {
+    std::vector<Eigen::Triplet<double>> prolongation;
+    std::vector<Eigen::VectorXd> coarse_rows;
+    std::vector<std::int32_t> coarse_node;  // the aggregate of each coarse unknown
+};
+Tentative tentative_prolongation(const Eigen::MatrixXd& b, const AggregateMembers& m) {
+    Tentative t;
+    for (std::int32_t g = 0; g + 1 < std::int32_t(m.start.size()); ++g) {
+        const Eigen::Index first = m.start[std::size_t(g)], count = m.start[std::size_t(g) + 1] - first;
+        Eigen::MatrixXd local(count, b.cols());
+        for (Eigen::Index r = 0; r < count; ++r) local.row(r) = b.row(m.members[std::size_t(first + r)]);
+        Eigen::MatrixXd basis(count, 0);
+        for (Eigen::Index mode = 0; mode < local.cols(); ++mode) {
+            Eigen::VectorXd v = local.col(mode);
+            const double before = v.norm();
+            for (int pass = 0; pass < 2; ++pass)
+                for (Eigen::Index q = 0; q < basis.cols(); ++q) v -= basis.col(q).dot(v) * basis.col(q);
+            if (!(v.norm() > 1e-10 * before)) continue;
+            basis.conservativeResize(Eigen::NoChange, basis.cols() + 1);
+            basis.col(basis.cols() - 1) = v / v.norm();
+        }
+        for (Eigen::Index q = 0; q < basis.cols(); ++q) {
+            const auto column = std::int32_t(t.coarse_rows.size());
+            for (Eigen::Index r = 0; r < count; ++r) t.prolongation.emplace_back(m.members[std::size_t(first + r)], column, basis(r, q));
+            t.coarse_rows.push_back(local.transpose() * basis.col(q));
+            t.coarse_node.push_back(g);
+        }
+    }
+    return t;
+}
+
 }  // namespace
 
 bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, const std::vector<std::int32_t>& node, const Eigen::MatrixXd& modes) {
@@ -111,46 +159,14 @@ bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, cons
         if (!(level.spectral_radius > 0.0)) return false;
         std::int32_t aggregates = 0;
         const std::vector<std::int32_t> of = aggregate(a, level_node, nodes, aggregates);
-        // Each aggregate's unknowns, in order.
-        std::vector<Eigen::Index> start(std::size_t(aggregates) + 1, 0), members(std::size_t(a.rows()));
-        for (Eigen::Index u = 0; u < a.rows(); ++u) ++start[std::size_t(of[std::size_t(level_node[std::size_t(u)])]) + 1];
-        for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-        std::vector<Eigen::Index> fill(start.begin(), start.end() - 1);
-        for (Eigen::Index u = 0; u < a.rows(); ++u) members[std::size_t(fill[std::size_t(of[std::size_t(level_node[std::size_t(u)])])]++)] = u;
-        // The tentative prolongation: on each aggregate, an orthonormal basis of the modes
-        // restricted to it (Gram–Schmidt, twice; a mode the others already span is dropped), and
-        // the coarse modes the coefficients of the restricted modes in that basis.
-        std::vector<Eigen::Triplet<double>> tentative;
-        std::vector<Eigen::VectorXd> coarse_rows;
-        std::vector<std::int32_t> coarse_node;
-        for (std::int32_t g = 0; g < aggregates; ++g) {
-            const Eigen::Index first = start[std::size_t(g)], count = start[std::size_t(g) + 1] - first;
-            Eigen::MatrixXd local(count, b.cols());
-            for (Eigen::Index r = 0; r < count; ++r) local.row(r) = b.row(members[std::size_t(first + r)]);
-            Eigen::MatrixXd basis(count, 0);
-            for (Eigen::Index m = 0; m < local.cols(); ++m) {
-                Eigen::VectorXd v = local.col(m);
-                const double before = v.norm();
-                for (int pass = 0; pass < 2; ++pass)
-                    for (Eigen::Index q = 0; q < basis.cols(); ++q) v -= basis.col(q).dot(v) * basis.col(q);
-                if (!(v.norm() > 1e-10 * before)) continue;
-                basis.conservativeResize(Eigen::NoChange, basis.cols() + 1);
-                basis.col(basis.cols() - 1) = v / v.norm();
-            }
-            for (Eigen::Index q = 0; q < basis.cols(); ++q) {
-                const auto column = std::int32_t(coarse_rows.size());
-                for (Eigen::Index r = 0; r < count; ++r) tentative.emplace_back(members[std::size_t(first + r)], column, basis(r, q));
-                coarse_rows.push_back(local.transpose() * basis.col(q));
-                coarse_node.push_back(g);
-            }
-        }
-        const auto coarse = Eigen::Index(coarse_rows.size());
+        Tentative tentative = tentative_prolongation(b, members_of(of, level_node, a.rows(), aggregates));
+        const auto coarse = Eigen::Index(tentative.coarse_rows.size());
         if (coarse >= a.rows()) {  // nothing to gain: solve this level directly
             levels_.pop_back();
             break;
         }
         RowMatrix p0(a.rows(), coarse);
-        p0.setFromTriplets(tentative.begin(), tentative.end());
+        p0.setFromTriplets(tentative.prolongation.begin(), tentative.prolongation.end());
         // Smoothing the prolongation by one damped Jacobi step, (I − ω D⁻¹A) P₀ with ω = 4/(3ρ),
         // makes the coarse functions low in energy; Galerkin's RAP makes the coarse matrix.
         RowMatrix jacobi_ap0 = a * p0;
@@ -161,13 +177,13 @@ bool AggregationMultigrid::build(const Eigen::SparseMatrix<double>& matrix, cons
         build_work_ += product_work(a, p0) + 2.0 * product_work(a, level.prolongation) + product_work(restriction, ap);
         RowMatrix next = restriction * ap;
         b.resize(coarse, modes.cols());
-        for (Eigen::Index r = 0; r < coarse; ++r) b.row(r) = coarse_rows[std::size_t(r)].transpose();
+        for (Eigen::Index r = 0; r < coarse; ++r) b.row(r) = tentative.coarse_rows[std::size_t(r)].transpose();
         // A cycle's products on this level: 2 × degree with A (the smoothers' residuals and the
         // restricted one), one with P and one with R.
         cycle_work_ += double(2 * chebyshev_degree) * double(a.nonZeros()) + 2.0 * double(level.prolongation.nonZeros());
         level.matrix.swap(a);
         a.swap(next);
-        level_node = std::move(coarse_node);
+        level_node = std::move(tentative.coarse_node);
         nodes = aggregates;
     }
     // The coarsest LU (at most coarsest_unknowns_at_most unknowns) is left out of the work:

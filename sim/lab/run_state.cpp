@@ -77,14 +77,16 @@ void contact_lists(Stream& s, C& c, W& w) {
 template <class Stream, class A>
 void assembly_fields(Stream& s, A& a) {
     auto& d = a.disks;
-    s(d.x, d.y, d.theta, d.vx, d.vy, d.omega, d.fx, d.fy, d.moment, d.radius, d.mass, d.inertia, d.x0, d.y0, d.role);
+    for_each_motion_field([&](auto& field) { s(field); }, d);
+    s(d.radius, d.mass, d.inertia, d.x0, d.y0, d.role);
     contact_lists(s, a.contacts, a.wall_contacts);
     s(a.thickness);
 }
 
 template <class Stream, class V>
 void view_fields(Stream& s, V& v) {
-    s(v.x, v.y, v.theta, v.vx, v.vy, v.omega, v.contacts, v.contact_fx, v.contact_fy, v.wall_y);
+    auto& d = v.disks;  // positions and velocities: a view keeps no resultants
+    s(d.x, d.y, d.theta, d.vx, d.vy, d.omega, v.contacts, v.contact_fx, v.contact_fy, v.wall_y);
     wall_contact_lists(s, v.wall_contacts);
 }
 
@@ -112,7 +114,7 @@ void search_fields(Stream& s, S& search) {
 
 template <class Stream, class A>
 void assembly_state_fields(Stream& s, A& a) {
-    s(a.x, a.y, a.theta, a.vx, a.vy, a.omega, a.fx, a.fy, a.moment);
+    for_each_motion_field([&](auto& field) { s(field); }, a.disks);
     contact_lists(s, a.contacts, a.wall_contacts);
     s(a.wall_y);
 }

@@ -13,17 +13,11 @@
 namespace rockdem::sim {
 
 void Disks::add(double px, double py, double r, DiskRole disk_role) {
-    x.push_back(px);
-    y.push_back(py);
+    for_each_motion_field([](std::vector<double>& field) { field.push_back(0.0); }, static_cast<DiskMotion&>(*this));
+    x.back() = px;
+    y.back() = py;
     x0.push_back(px);
     y0.push_back(py);
-    theta.push_back(0.0);
-    vx.push_back(0.0);
-    vy.push_back(0.0);
-    omega.push_back(0.0);
-    fx.push_back(0.0);
-    fy.push_back(0.0);
-    moment.push_back(0.0);
     radius.push_back(r);
     mass.push_back(0.0);
     inertia.push_back(0.0);
@@ -231,21 +225,20 @@ std::int32_t first_non_finite_disk(const Disks& d) {
 }
 
 AssemblyState state_of(const Assembly& a) {
-    const Disks& d = a.disks;
-    AssemblyState s{d.x, d.y, d.theta, d.vx, d.vy, d.omega, d.fx, d.fy, d.moment, a.contacts, {}, a.wall_contacts};
+    AssemblyState s{static_cast<const DiskMotion&>(a.disks), a.contacts, {}, a.wall_contacts};
     for (const Wall& w : a.walls) s.wall_y.push_back(w.y);
     return s;
 }
 
 void ViewState::capture(const Assembly& a, bool velocities) {
     const Disks& d = a.disks;
-    x = d.x;
-    y = d.y;
-    theta = d.theta;
+    disks.x = d.x;
+    disks.y = d.y;
+    disks.theta = d.theta;
     if (velocities) {
-        vx = d.vx;
-        vy = d.vy;
-        omega = d.omega;
+        disks.vx = d.vx;
+        disks.vy = d.vy;
+        disks.omega = d.omega;
     }
     contacts.resize(a.contacts.size());
     for (std::size_t k = 0; k < contacts.size(); ++k)
@@ -274,7 +267,7 @@ void for_each_list_not_viewed(Contacts& live, Contacts& set_aside, F f) {
 }  // namespace
 
 ViewShown::ViewShown(Assembly& a, ViewState& view) : a_(a), view_(view) {
-    if (view.x.size() != a.disks.size() || view.wall_y.size() != a.walls.size() || view.contacts.size() > a.contacts.size())
+    if (view.disks.x.size() != a.disks.size() || view.wall_y.size() != a.walls.size() || view.contacts.size() > a.contacts.size())
         throw std::invalid_argument("a view state of another specimen");
     const auto made = std::ptrdiff_t(view.contacts.size());
     for_each_list_not_viewed(a.contacts, later_, [made](auto& live, auto& later) {
@@ -292,13 +285,14 @@ ViewShown::~ViewShown() {
 // Its own inverse: the view's vectors and the assembly's trade places.
 void ViewShown::swap_in() {
     Disks& d = a_.disks;
-    d.x.swap(view_.x);
-    d.y.swap(view_.y);
-    d.theta.swap(view_.theta);
-    if (!view_.vx.empty()) {
-        d.vx.swap(view_.vx);
-        d.vy.swap(view_.vy);
-        d.omega.swap(view_.omega);
+    DiskMotion& v = view_.disks;
+    d.x.swap(v.x);
+    d.y.swap(v.y);
+    d.theta.swap(v.theta);
+    if (!v.vx.empty()) {
+        d.vx.swap(v.vx);
+        d.vy.swap(v.vy);
+        d.omega.swap(v.omega);
     }
     for (std::size_t k = 0; k < view_.contacts.size(); ++k)
         for_each_shown_field([](auto& running, auto& shown) { std::swap(running, shown); }, a_.contacts.state[k], view_.contacts[k]);
@@ -310,20 +304,13 @@ void ViewShown::swap_in() {
 
 void restore(Assembly& a, const AssemblyState& s) {
     Disks& d = a.disks;
-    for (const std::vector<double>* v : {&s.x, &s.y, &s.theta, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.moment})
-        if (v->size() != d.size())
-            throw std::invalid_argument("the saved state has " + std::to_string(v->size()) + " disks, the assembly " + std::to_string(d.size()));
+    for_each_motion_field([&](const std::vector<double>& field) {
+        if (field.size() != d.size())
+            throw std::invalid_argument("the saved state has " + std::to_string(field.size()) + " disks, the assembly " + std::to_string(d.size()));
+    }, s.disks);
     if (s.wall_y.size() != a.walls.size())
         throw std::invalid_argument("the saved state has " + std::to_string(s.wall_y.size()) + " platens, the assembly " + std::to_string(a.walls.size()));
-    d.x = s.x;
-    d.y = s.y;
-    d.theta = s.theta;
-    d.vx = s.vx;
-    d.vy = s.vy;
-    d.omega = s.omega;
-    d.fx = s.fx;
-    d.fy = s.fy;
-    d.moment = s.moment;
+    static_cast<DiskMotion&>(d) = s.disks;
     a.contacts = s.contacts;
     a.wall_contacts = s.wall_contacts;
     for (std::size_t k = 0; k < a.walls.size(); ++k) a.walls[k].y = s.wall_y[k];

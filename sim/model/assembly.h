@@ -10,17 +10,38 @@ namespace rockdem::sim {
 
 enum class DiskRole : std::uint8_t { free, bottom_grip, top_grip };
 
-// Per disk, index i. Positions m, angles rad, velocities m/s and rad/s, forces N, moments N m.
-// radius, mass, inertia, x0, y0 and role are the model (fixed once the specimen is built); the
-// rest is the run's state (AssemblyState).
-struct Disks {
+// What a run changes of the disks, per disk (index i): positions m, angles rad, velocities m/s
+// and rad/s, forces N, moments N m. Declared once: the running disks, a saved state
+// (AssemblyState) and a past state kept for its picture (ViewState) hold these fields.
+struct DiskMotion {
     std::vector<double> x, y, theta;
     std::vector<double> vx, vy, omega;
-    std::vector<double> fx, fy, moment;         // resultant of this step's contact forces
+    std::vector<double> fx, fy, moment;  // resultant of this step's contact forces
+};
+
+// f(m.field, …) on each field of DiskMotion in the order above, of every argument alike.
+template <class F, class... M>
+void for_each_motion_field(F f, M&... m) {
+    f(m.x...);
+    f(m.y...);
+    f(m.theta...);
+    f(m.vx...);
+    f(m.vy...);
+    f(m.omega...);
+    f(m.fx...);
+    f(m.fy...);
+    f(m.moment...);
+}
+
+// The disks' model, per disk: fixed once the specimen is built.
+struct DiskModel {
     std::vector<double> radius, mass, inertia;  // m, kg, kg m²
     std::vector<double> x0, y0;                 // initial positions, for displacement fields
     std::vector<DiskRole> role;
+};
 
+// The disks of a specimen: their model and their motion, side by side as flat arrays.
+struct Disks : DiskMotion, DiskModel {
     std::size_t size() const { return x.size(); }
     void add(double px, double py, double r, DiskRole disk_role = DiskRole::free);
     void set_mass(double density, double thickness);  // plane strain: m = ρ π R² t, I = ½ m R²
@@ -91,7 +112,7 @@ struct Assembly {
 // What a run changes in an assembly: the disks' motion and resultants, the contact elements
 // (the list grows as disks touch) with their states and forces, the platens' positions.
 struct AssemblyState {
-    std::vector<double> x, y, theta, vx, vy, omega, fx, fy, moment;
+    DiskMotion disks;
     Contacts contacts;
     std::vector<double> wall_y;
     WallContacts wall_contacts;
@@ -132,7 +153,7 @@ void for_each_shown_field(F f, S&... s) {
 // state's are a prefix of the list). At the million-disk lattice's peak the full law states
 // were 240 of the view's 250 MB, and the run's peak 998 bytes per disk.
 struct ViewState {
-    std::vector<double> x, y, theta, vx, vy, omega;  // the velocities only where they are wanted
+    DiskMotion disks;  // positions; velocities only where they are wanted; no resultants
     std::vector<ShownContactState> contacts;
     std::vector<double> contact_fx, contact_fy;
     std::vector<double> wall_y;

@@ -168,7 +168,7 @@ public:
         render::PackingStyle style;
         style.magnification = scenario_.output.magnification;
         render::parse_field(scenario_.output.field, style.field);
-        write_file_atomically(path, render::encode_png(render_frame(canvas, scenario_, built_->assembly, rows_, test_->current(), style)));
+        write_file_atomically(path, render::encode_png(render_frame(canvas, scenario_, rockdem::sim::ShownPacking(built_->assembly), rows_, test_->current(), style)));
     }
 
 private:

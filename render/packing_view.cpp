@@ -59,15 +59,15 @@ ImU32 state_color(ContactView s) {
 }
 
 // Per-disk values of the field (Love–Weber stress for σyy: Σ f_y l_y / (π R² t)).
-std::vector<double> field_values(const sim::Assembly& a, DiskField field) {
-    const sim::Disks& d = a.disks;
-    std::vector<double> v(d.size(), 0.0);
+std::vector<double> field_values(const sim::ShownPacking& a, DiskField field) {
+    const sim::DiskModel& d = a.model;
+    std::vector<double> v(a.disks(), 0.0);
     switch (field) {
     case DiskField::displacement:
-        for (std::size_t k = 0; k < d.size(); ++k) v[k] = std::hypot(d.x[k] - d.x0[k], d.y[k] - d.y0[k]) * 1e6;
+        for (std::size_t k = 0; k < a.disks(); ++k) v[k] = std::hypot(a.x[k] - d.x0[k], a.y[k] - d.y0[k]) * 1e6;
         break;
     case DiskField::rotation:
-        for (std::size_t k = 0; k < d.size(); ++k) v[k] = d.theta[k] * 1e3;
+        for (std::size_t k = 0; k < a.disks(); ++k) v[k] = a.theta[k] * 1e3;
         break;
     case DiskField::axial_stress:
         v = sim::disk_axial_stress(a);
@@ -81,9 +81,9 @@ std::vector<double> field_values(const sim::Assembly& a, DiskField field) {
 
 }  // namespace
 
-void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::Assembly& a,
+void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::ShownPacking& a,
                   const PackingStyle& style) {
-    const sim::Disks& d = a.disks;
+    const sim::DiskModel& d = a.model;
     const Fonts& fonts = canvas.fonts();
     const float body = fonts.body->FontSize;
     const bool colored = style.field != DiskField::none;
@@ -91,19 +91,19 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     const ImVec2 a0(region_min.x + body, region_min.y + 2.2f * body);
     const ImVec2 a1(region_max.x - 12.5f * body, region_max.y - 2.6f * body);
 
-    const auto drawn_x = [&](std::size_t k) { return d.x0[k] + style.magnification * (d.x[k] - d.x0[k]); };
-    const auto drawn_y = [&](std::size_t k) { return d.y0[k] + style.magnification * (d.y[k] - d.y0[k]); };
+    const auto drawn_x = [&](std::size_t k) { return d.x0[k] + style.magnification * (a.x[k] - d.x0[k]); };
+    const auto drawn_y = [&](std::size_t k) { return d.y0[k] + style.magnification * (a.y[k] - d.y0[k]); };
     double x0 = style.view_x0, y0 = style.view_y0, x1 = style.view_x1, y1 = style.view_y1;
     if (!(x1 > x0 && y1 > y0)) {
         x0 = y0 = 1e300;
         x1 = y1 = -1e300;
-        for (std::size_t k = 0; k < d.size(); ++k) {
+        for (std::size_t k = 0; k < a.disks(); ++k) {
             x0 = std::min(x0, drawn_x(k) - d.radius[k]);
             x1 = std::max(x1, drawn_x(k) + d.radius[k]);
             y0 = std::min(y0, drawn_y(k) - d.radius[k]);
             y1 = std::max(y1, drawn_y(k) + d.radius[k]);
         }
-        for (const sim::Wall& w : a.walls) { y0 = std::min(y0, w.y); y1 = std::max(y1, w.y); }
+        for (double wall_y : a.wall_y) { y0 = std::min(y0, wall_y); y1 = std::max(y1, wall_y); }
     }
     const double scale = std::min((a1.x - a0.x) / (x1 - x0), (a1.y - a0.y) / (y1 - y0));  // px per m
     const float ox = a0.x + float(0.5 * ((a1.x - a0.x) - scale * (x1 - x0)));
@@ -125,9 +125,9 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
     if (!(high > low)) high = low + 1.0;
 
     canvas.clip = ImVec4(a0.x, a0.y, a1.x, a1.y);
-    canvas.disks.reserve(d.size());
+    canvas.disks.reserve(a.disks());
     double mean_radius_px = 0.0;
-    for (std::size_t k = 0; k < d.size(); ++k) {
+    for (std::size_t k = 0; k < a.disks(); ++k) {
         const ImVec2 p = to_px(drawn_x(k), drawn_y(k));
         const float r = float(d.radius[k] * scale);
         mean_radius_px += r;
@@ -139,29 +139,31 @@ void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 re
         if (d.role[k] != sim::DiskRole::free) fill = IM_COL32(120, 120, 130, 255);  // grips
         canvas.disks.push_back({p.x, p.y, r, fill});
     }
-    mean_radius_px /= double(std::max<std::size_t>(d.size(), 1));
+    mean_radius_px /= double(std::max<std::size_t>(a.disks(), 1));
 
     // Contacts: at a few pixels per disk the elastic network is a grey fog, so only the
     // contacts that changed state are drawn then.
     std::vector<int> counts(sim::contact_view_count, 0);
     if (style.contacts) {
-        const sim::Contacts& c = a.contacts;
+        const sim::Contacts& c = a.topology;
         double largest = 0.0;
-        for (const sim::ContactState& s : c.state) largest = std::max(largest, std::abs(s.normal_stress));
+        for (std::size_t k = 0; k < a.contacts; ++k) largest = std::max(largest, std::abs(a.state(k).normal_stress));
         const bool dense = mean_radius_px < 4.0;
-        for (std::size_t k = 0; k < c.size(); ++k) {
-            const ContactView s = sim::contact_view(c.state[k]);
+        for (std::size_t k = 0; k < a.contacts; ++k) {
+            const sim::ShownContactState state = a.state(k);
+            const ContactView s = sim::contact_view(state);
             ++counts[int(s)];
             if (s == ContactView::open || (dense && (s == ContactView::elastic || s == ContactView::frictional))) continue;
             const ImVec2 p = to_px(drawn_x(c.i[k]), drawn_y(c.i[k])), q = to_px(drawn_x(c.j[k]), drawn_y(c.j[k]));
-            const double force = largest > 0.0 ? std::abs(c.state[k].normal_stress) / largest : 0.0;
+            const double force = largest > 0.0 ? std::abs(state.normal_stress) / largest : 0.0;
             const bool broken = s == ContactView::broken_tension || s == ContactView::broken_shear;
             const float width = broken ? std::max(1.5f, float(0.2 * mean_radius_px)) : float(0.6 + 0.25 * mean_radius_px * force);
             canvas.segments.push_back({p.x, p.y, q.x, q.y, std::min(width, std::max(1.0f, float(0.3 * mean_radius_px))), state_color(s)});
         }
     }
-    for (const sim::Wall& w : a.walls) {
-        const ImVec2 p = to_px(x0, w.y), q = to_px(x1, w.y);
+    for (std::size_t k = 0; k < a.walls.size(); ++k) {
+        const sim::Wall& w = a.walls[k];
+        const ImVec2 p = to_px(x0, a.wall_y[k]), q = to_px(x1, a.wall_y[k]);
         const float thick = std::max(3.0f, 0.4f * float(mean_radius_px));
         list->AddRectFilled(ImVec2(p.x, p.y - (w.facing > 0 ? 0 : thick)), ImVec2(q.x, q.y + (w.facing > 0 ? thick : 0)), IM_COL32(60, 60, 70, 255));
     }

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "canvas.h"
-#include "sim/model/assembly.h"
+#include "sim/model/assembly_fields.h"
 
 #include <string>
 #include <vector>
@@ -29,8 +29,9 @@ const char* field_name(DiskField field);  // with its unit, for the colour bar
 const std::vector<std::string>& field_keys();
 bool parse_field(const std::string& key, DiskField& field);
 
-// Draws into `region` of the canvas (pixels). The canvas frame must have begun.
-void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::Assembly& assembly,
+// Draws `packing` (the running assembly or a past state of it) into `region` of the canvas
+// (pixels). The canvas frame must have begun.
+void draw_packing(Canvas& canvas, ImDrawList* list, ImVec2 region_min, ImVec2 region_max, const sim::ShownPacking& packing,
                   const PackingStyle& style);
 
 }  // namespace rockdem::render

@@ -1,6 +1,7 @@
 // A run's state (sim/run_state.h): a test taken apart at a checkpoint, written to bytes, read
 // back and continued gives the same bytes as the run that was never stopped, for both
 // solvers and on 1 and 2 threads; bad state files and bad models are refused with the reason.
+#include "sim/model/assembly_fields.h"
 #include "sim/model/model_check.h"
 #include "sim/packing/packing.h"
 #include "sim/lab/run_state.h"
@@ -126,49 +127,47 @@ TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on wit
     CHECK(state_bytes(test.checkpoint()) != bytes);
 }
 
-TEST_CASE("a view state shown in the running assembly: its disks and contacts there – and the assembly back to the bit after") {
+TEST_CASE("a view state shown beside the running assembly: its disks, contacts and fields as they were – the assembly untouched") {
     Bonded b = small_packing(4, 8);
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 40; ++k) test.step();
     ViewState view;
     view.capture(b.assembly, true);
     const std::string at_view = [&] { ByteWriter out; write(out, b.assembly); return out.bytes(); }();
-    const std::size_t contacts_then = b.assembly.contacts.size();
     for (int k = 0; k < 40; ++k) test.step();
     // A contact made after the view (the list only grows): the view shows the list as it was.
     b.assembly.contacts.add(b.assembly.disks, 0, std::int32_t(b.assembly.disks.size()) - 1, ContactMode::frictional);
     const auto bytes_of = [&] { ByteWriter out; write(out, b.assembly); return out.bytes(); };
     const std::string now = bytes_of();
     REQUIRE(now != at_view);
-    {
-        const ViewShown shown(b.assembly, view);
-        CHECK(b.assembly.contacts.size() == contacts_then);
-        CHECK(bytes_of().size() < now.size());
-        // As captured, but for the disk resultants and moments and the contact states' fields
-        // that no picture or VTK file reads (the view keeps none of them), and the model,
-        // which it shares.
-        const Assembly& a = b.assembly;
-        ByteReader in(at_view);
-        Assembly then;
-        read(in, then);
-        CHECK(a.disks.x == then.disks.x);
-        CHECK(a.disks.omega == then.disks.omega);
-        CHECK(a.contacts.fy == then.contacts.fy);
-        CHECK(a.contacts.i == then.contacts.i);
-        bool states_equal = a.contacts.state.size() == then.contacts.state.size();
-        for (std::size_t k = 0; states_equal && k < a.contacts.size(); ++k)
-            for_each_shown_field([&](const auto& shown, const auto& captured) { states_equal = states_equal && shown == captured; },
-                                 a.contacts.state[k], then.contacts.state[k]);
-        CHECK(states_equal);
+    ByteReader in(at_view);
+    Assembly then;
+    read(in, then);
+    const ShownPacking past(b.assembly, view), was(then);
+    CHECK(past.contacts == then.contacts.size());
+    CHECK(past.contacts < b.assembly.contacts.size());
+    CHECK(past.x == then.disks.x);
+    CHECK(past.omega == then.disks.omega);
+    CHECK(past.contact_fy == then.contacts.fy);
+    CHECK(past.wall_y == was.wall_y);
+    bool states_equal = true;
+    for (std::size_t k = 0; k < past.contacts; ++k) {
+        const ShownContactState shown = past.state(k), captured = was.state(k);
+        for_each_shown_field([&](const auto& x, const auto& y) { states_equal = states_equal && x == y; }, shown, captured);
     }
+    CHECK(states_equal);
+    // What pictures and VTK files compute from it: the fields of the state it was taken from.
+    CHECK(disk_axial_stress(past) == disk_axial_stress(was));
+    CHECK(disk_damage(past) == disk_damage(was));
+    CHECK(disk_axial_stress(past) != disk_axial_stress(ShownPacking(b.assembly)));
     CHECK(bytes_of() == now);
     // Its bytes (a checkpoint holds the peak's view) read back to the same view.
     ByteWriter out;
     write(out, view);
     ViewState again;
-    ByteReader in(out.bytes());
-    read(in, again);
-    CHECK(in.done());
+    ByteReader view_in(out.bytes());
+    read(view_in, again);
+    CHECK(view_in.done());
     ByteWriter out_again;
     write(out_again, again);
     CHECK(out_again.bytes() == out.bytes());

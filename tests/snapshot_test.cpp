@@ -191,10 +191,10 @@ TEST_CASE("snapshot: a run frame of a 10 x 20 lattice after its crack – 640 x 
     render::Canvas canvas(640, 480);
     render::PackingStyle style;
     style.magnification = 20;
-    const std::string png = render::encode_png(workbench::render_frame(canvas, s, b.assembly, r.rows, r.rows.back(), style));
+    const std::string png = render::encode_png(workbench::render_frame(canvas, s, sim::ShownPacking(b.assembly), r.rows, r.rows.back(), style));
     check_image("frame_lattice_10x20.png", png);
     // The same render twice is byte-identical.
-    CHECK(render::encode_png(workbench::render_frame(canvas, s, b.assembly, r.rows, r.rows.back(), style)) == png);
+    CHECK(render::encode_png(workbench::render_frame(canvas, s, sim::ShownPacking(b.assembly), r.rows, r.rows.back(), style)) == png);
 }
 
 TEST_CASE("snapshot: a curve plot and a shaded map – 640 x 480") {

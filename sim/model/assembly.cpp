@@ -241,65 +241,12 @@ void ViewState::capture(const Assembly& a, bool velocities) {
         disks.omega = d.omega;
     }
     contacts.resize(a.contacts.size());
-    for (std::size_t k = 0; k < contacts.size(); ++k)
-        for_each_shown_field([](auto& shown, const auto& state) { shown = state; }, contacts[k], a.contacts.state[k]);
+    for (std::size_t k = 0; k < contacts.size(); ++k) contacts[k] = shown_of(a.contacts.state[k]);
     contact_fx = a.contacts.fx;
     contact_fy = a.contacts.fy;
     wall_y.clear();
     for (const Wall& w : a.walls) wall_y.push_back(w.y);
     wall_contacts = a.wall_contacts;
-}
-
-namespace {
-
-// `f(live, set_aside)` on each per-contact list a view state does not hold.
-template <class F>
-void for_each_list_not_viewed(Contacts& live, Contacts& set_aside, F f) {
-    f(live.i, set_aside.i);
-    f(live.j, set_aside.j);
-    f(live.length, set_aside.length);
-    f(live.rest_distance, set_aside.rest_distance);
-    f(live.moment_i, set_aside.moment_i);
-    f(live.moment_j, set_aside.moment_j);
-    f(live.state, set_aside.state);  // the view's shown fields are swapped into the rest
-}
-
-}  // namespace
-
-ViewShown::ViewShown(Assembly& a, ViewState& view) : a_(a), view_(view) {
-    if (view.disks.x.size() != a.disks.size() || view.wall_y.size() != a.walls.size() || view.contacts.size() > a.contacts.size())
-        throw std::invalid_argument("a view state of another specimen");
-    const auto made = std::ptrdiff_t(view.contacts.size());
-    for_each_list_not_viewed(a.contacts, later_, [made](auto& live, auto& later) {
-        later.assign(live.begin() + made, live.end());
-        live.resize(std::size_t(made));
-    });
-    swap_in();
-}
-
-ViewShown::~ViewShown() {
-    swap_in();
-    for_each_list_not_viewed(a_.contacts, later_, [](auto& live, const auto& later) { live.insert(live.end(), later.begin(), later.end()); });
-}
-
-// Its own inverse: the view's vectors and the assembly's trade places.
-void ViewShown::swap_in() {
-    Disks& d = a_.disks;
-    DiskMotion& v = view_.disks;
-    d.x.swap(v.x);
-    d.y.swap(v.y);
-    d.theta.swap(v.theta);
-    if (!v.vx.empty()) {
-        d.vx.swap(v.vx);
-        d.vy.swap(v.vy);
-        d.omega.swap(v.omega);
-    }
-    for (std::size_t k = 0; k < view_.contacts.size(); ++k)
-        for_each_shown_field([](auto& running, auto& shown) { std::swap(running, shown); }, a_.contacts.state[k], view_.contacts[k]);
-    a_.contacts.fx.swap(view_.contact_fx);
-    a_.contacts.fy.swap(view_.contact_fy);
-    for (std::size_t k = 0; k < a_.walls.size(); ++k) std::swap(a_.walls[k].y, view_.wall_y[k]);
-    std::swap(a_.wall_contacts, view_.wall_contacts);
 }
 
 void restore(Assembly& a, const AssemblyState& s) {

@@ -147,10 +147,17 @@ void for_each_shown_field(F f, S&... s) {
     f(s.in_touch...);
 }
 
+// What is shown of a running contact's state.
+inline ShownContactState shown_of(const ContactState& s) {
+    ShownContactState shown;
+    for_each_shown_field([](auto& to, const auto& from) { to = from; }, shown, s);
+    return shown;
+}
+
 // A past state as pictures and VTK files show it, kept beside a running assembly: the disks'
 // motion, what is shown of each contact's law state, and its force. The model and the
 // contacts' topology are the running assembly's (contacts are only ever added, so a past
-// state's are a prefix of the list). At the million-disk lattice's peak the full law states
+// state's are a prefix of the list); ShownPacking (assembly_fields.h) puts the two together. At the million-disk lattice's peak the full law states
 // were 240 of the view's 250 MB, and the run's peak 998 bytes per disk.
 struct ViewState {
     DiskMotion disks;  // positions; velocities only where they are wanted; no resultants
@@ -162,24 +169,6 @@ struct ViewState {
     // Into the vectors already there (no fresh pages). Without `velocities` (no VTK file
     // shows them), vx, vy and ω stay empty, and the running assembly's show in their place.
     void capture(const Assembly& a, bool velocities);
-};
-
-// Shows `view` in `a` while it lives: the disks' motion, the shown fields of the contacts'
-// states and their forces swapped in (the other fields of a state are the running ones, which
-// nothing shown reads), the contacts made after it set aside; the destructor puts `a` back
-// bit for bit.
-class ViewShown {
-public:
-    ViewShown(Assembly& a, ViewState& view);
-    ~ViewShown();
-    ViewShown(const ViewShown&) = delete;
-    ViewShown& operator=(const ViewShown&) = delete;
-
-private:
-    void swap_in();
-    Assembly& a_;
-    ViewState& view_;
-    Contacts later_;  // the contacts made after the view, set aside
 };
 // Puts `state` into `a`; refuses (std::invalid_argument) a state of another number of disks or platens.
 void restore(Assembly& a, const AssemblyState& state);

@@ -1,10 +1,11 @@
 #include "sim/model/assembly_fields.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace rockdem::sim {
 
-ContactView contact_view(const ContactState& s) {
+ContactView contact_view(const ShownContactState& s) {
     if (s.mode == ContactMode::broken_tension || s.mode == ContactMode::broken_shear) {
         if (s.in_touch) return ContactView::reclosed;
         return s.mode == ContactMode::broken_tension ? ContactView::broken_tension : ContactView::broken_shear;
@@ -29,26 +30,50 @@ const char* contact_view_label(ContactView v) {
     return "";
 }
 
-std::vector<double> disk_axial_stress(const Assembly& a) {
-    const Disks& d = a.disks;
-    const Contacts& c = a.contacts;
-    std::vector<double> v(d.size(), 0.0);
-    for (std::size_t k = 0; k < c.size(); ++k) {
+namespace {
+
+std::vector<double> wall_heights(const std::vector<Wall>& walls) {
+    std::vector<double> y;
+    for (const Wall& w : walls) y.push_back(w.y);
+    return y;
+}
+
+}  // namespace
+
+ShownPacking::ShownPacking(const Assembly& a)
+    : model(a.disks), x(a.disks.x), y(a.disks.y), theta(a.disks.theta), vx(a.disks.vx), vy(a.disks.vy), omega(a.disks.omega),
+      topology(a.contacts), contacts(a.contacts.size()), contact_fx(a.contacts.fx), contact_fy(a.contacts.fy), walls(a.walls),
+      wall_y(wall_heights(a.walls)), thickness(a.thickness), running_states_(&a.contacts.state) {}
+
+ShownPacking::ShownPacking(const Assembly& a, const ViewState& past)
+    : model(a.disks), x(past.disks.x), y(past.disks.y), theta(past.disks.theta),
+      vx(past.disks.vx.empty() ? a.disks.vx : past.disks.vx), vy(past.disks.vx.empty() ? a.disks.vy : past.disks.vy),
+      omega(past.disks.vx.empty() ? a.disks.omega : past.disks.omega), topology(a.contacts), contacts(past.contacts.size()),
+      contact_fx(past.contact_fx), contact_fy(past.contact_fy), walls(a.walls), wall_y(past.wall_y), thickness(a.thickness),
+      past_states_(&past.contacts) {
+    if (past.disks.x.size() != a.disks.size() || past.wall_y.size() != a.walls.size() || past.contacts.size() > a.contacts.size())
+        throw std::invalid_argument("a view state of another specimen");
+}
+
+std::vector<double> disk_axial_stress(const ShownPacking& p) {
+    const Contacts& c = p.topology;
+    std::vector<double> v(p.disks(), 0.0);
+    for (std::size_t k = 0; k < p.contacts; ++k) {
         const std::int32_t i = c.i[k], j = c.j[k];
-        const double dx = d.x[j] - d.x[i], dy = d.y[j] - d.y[i], dist = std::hypot(dx, dy);
+        const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dist = std::hypot(dx, dy);
         // Force on i is (fx, fy) at its branch R_i n; on j the opposite at −R_j n.
-        v[i] += c.fy[k] * d.radius[i] * dy / dist;
-        v[j] += c.fy[k] * d.radius[j] * dy / dist;
+        v[i] += p.contact_fy[k] * p.model.radius[i] * dy / dist;
+        v[j] += p.contact_fy[k] * p.model.radius[j] * dy / dist;
     }
-    for (std::size_t k = 0; k < d.size(); ++k) v[k] /= M_PI * d.radius[k] * d.radius[k] * a.thickness;
+    for (std::size_t k = 0; k < p.disks(); ++k) v[k] /= M_PI * p.model.radius[k] * p.model.radius[k] * p.thickness;
     return v;
 }
 
-std::vector<double> disk_damage(const Assembly& a) {
-    const Contacts& c = a.contacts;
-    std::vector<double> v(a.disks.size(), 0.0), count(a.disks.size(), 0.0);
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& s = c.state[k];
+std::vector<double> disk_damage(const ShownPacking& p) {
+    const Contacts& c = p.topology;
+    std::vector<double> v(p.disks(), 0.0), count(p.disks(), 0.0);
+    for (std::size_t k = 0; k < p.contacts; ++k) {
+        const ShownContactState s = p.state(k);
         const double alpha = s.alpha_tension + s.alpha_compression + s.alpha_shear;
         v[c.i[k]] += alpha;
         v[c.j[k]] += alpha;

@@ -523,7 +523,7 @@ void bench_rendering(const BenchOptions& options) {
         std::size_t bytes = 0;
         for (int k = 0; k < std::max(3, options.repeat / 3) + 1; ++k) {
             const auto start = std::chrono::steady_clock::now();
-            const render::Image image = render_frame(canvas, s, built.assembly, rows, rows.back(), {});
+            const render::Image image = render_frame(canvas, s, sim::ShownPacking(built.assembly), rows, rows.back(), {});
             bytes = render::encode_png(image).size();
             if (k > 0) times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());  // k = 0 compiles shaders
         }
@@ -558,7 +558,7 @@ void bench_vtk(const BenchOptions& options) {
         std::size_t bytes = 0;
         for (int k = 0; k < 3; ++k) {
             const auto start = std::chrono::steady_clock::now();
-            const std::string vtp = vtk_polydata(built.assembly, sim::MacroRow{}, broken);
+            const std::string vtp = vtk_polydata(sim::ShownPacking(built.assembly), sim::MacroRow{}, broken);
             write_file_atomically(file, vtp);
             times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
             bytes = vtp.size();

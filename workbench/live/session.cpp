@@ -259,7 +259,7 @@ RunViewLayout draw_run_views(render::Canvas& canvas, ImDrawList* list, float lef
     layout.packing_to = ImVec2(view.view == "packing" ? right : 0.66f * right, height);
     // The packing fills its box at the view's aspect: metres per pixel along the tighter side.
     layout.metres_per_pixel = std::max(2.0 * hw / (layout.packing_to.x - layout.packing_from.x), 2.0 * hh / height);
-    if (view.view != "curve") render::draw_packing(canvas, list, layout.packing_from, layout.packing_to, assembly, style);
+    if (view.view != "curve") render::draw_packing(canvas, list, layout.packing_from, layout.packing_to, sim::ShownPacking(assembly), style);
     if (view.view != "packing") {
         render::PlotSpec plot;
         plot.title = "stress–strain";

@@ -110,7 +110,7 @@ void write_png(const fs::path& path, const render::Image& image) { write_file_at
 
 }  // namespace
 
-render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::Assembly& assembly,
+render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::ShownPacking& packing,
                            const std::vector<sim::MacroRow>& rows, const sim::MacroRow& now,
                            const render::PackingStyle& style) {
     ImDrawList* list = canvas.begin();
@@ -119,13 +119,13 @@ render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, con
     if (titled.title.empty())
         titled.title = scenario.name + "  ·  step " + std::to_string(now.step) +
                        printf_string("  ·  ε %.3f ‰  ·  σ %.3f MPa", now.strain * 1e3, now.stress / 1e6);
-    render::draw_packing(canvas, list, ImVec2(0, 0), ImVec2(0.56f * w, h), assembly, titled);
+    render::draw_packing(canvas, list, ImVec2(0, 0), ImVec2(0.56f * w, h), packing, titled);
     render::PlotSpec plot;
     plot.title = "stress–strain";
     plot.x_label = strain_axis_label(scenario);
     plot.y_label = stress_axis_label(scenario);
     const double sign = loading_sign(scenario);
-    plot.series.push_back(curve_series(rows, sign, std::to_string(assembly.disks.size()) + " disks", render::series_color(0)));
+    plot.series.push_back(curve_series(rows, sign, std::to_string(packing.disks()) + " disks", render::series_color(0)));
     plot.markers.push_back({sign * now.strain * 1e3, sign * now.stress / 1e6, "now"});
     add_target(plot, scenario);
     render::draw_plot(list, canvas.fonts(), ImVec2(0.56f * w, 0), ImVec2(w, 0.62f * h), plot);
@@ -158,7 +158,7 @@ FrameRecorder::FrameRecorder(const Scenario& scenario, const fs::path& folder)
 
 FrameRecorder::~FrameRecorder() = default;
 
-render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::MacroRow& row) {
+render::Image FrameRecorder::frame(const sim::ShownPacking& packing, const sim::MacroRow& row) {
     render::PackingStyle style;
     style.magnification = scenario_.output.magnification;
     style.field = disk_field(scenario_.output.field);
@@ -166,7 +166,7 @@ render::Image FrameRecorder::frame(const sim::Assembly& assembly, const sim::Mac
     std::vector<sim::MacroRow> so_far;
     for (const sim::MacroRow& r : rows_)
         if (r.step <= row.step) so_far.push_back(r);
-    return render_frame(*canvas_, scenario_, assembly, so_far, row, style);
+    return render_frame(*canvas_, scenario_, packing, so_far, row, style);
 }
 
 long long FrameRecorder::frame_every() const {
@@ -174,18 +174,18 @@ long long FrameRecorder::frame_every() const {
     return scenario_.solver.kind == SolverKind::implicit ? scenario_.output.frames / scenario_.output.record_every : scenario_.output.frames;
 }
 
-void FrameRecorder::write_vtk(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) const {
+void FrameRecorder::write_vtk(const std::string& name, const sim::ShownPacking& packing, const sim::MacroRow& row) const {
     // A key state shows the contacts broken by its own step only.
     std::vector<std::int64_t> broken = broken_by_step_;
     for (std::int64_t& step : broken)
         if (step > row.step) step = -1;
-    write_file_atomically(folder_ / "vtk" / name, vtk_polydata(assembly, row, broken));
+    write_file_atomically(folder_ / "vtk" / name, vtk_polydata(packing, row, broken));
 }
 
-render::Image FrameRecorder::write_key(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) {
-    render::Image image = frame(assembly, row);
+render::Image FrameRecorder::write_key(const std::string& name, const sim::ShownPacking& packing, const sim::MacroRow& row) {
+    render::Image image = frame(packing, row);
     write_png(folder_ / (name + ".png"), image);
-    if (scenario_.output.vtk) write_vtk(name + ".vtp", assembly, row);
+    if (scenario_.output.vtk) write_vtk(name + ".vtp", packing, row);
     return image;
 }
 
@@ -200,7 +200,8 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     }
     // The start's key frame shows no curve yet: written now, it needs no copy of the
     // assembly held to the end (460 bytes per disk).
-    if (rows_.size() == 1) write_key("key_initial", assembly, row);
+    const sim::ShownPacking shown(assembly);
+    if (rows_.size() == 1) write_key("key_initial", shown, row);
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
         // Before the peak every row is a new one: copying into the same vectors reuses their
         // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
@@ -210,11 +211,11 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     }
     const long long every = frame_every();
     if (every <= 0 || row.step % every != 0) return;
-    const render::Image image = frame(assembly, row);
+    const render::Image image = frame(shown, row);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d", written_++);
     write_png(folder_ / "frames" / (std::string(name) + ".png"), image);
-    if (scenario_.output.vtk) write_vtk(std::string(name) + ".vtp", assembly, row);
+    if (scenario_.output.vtk) write_vtk(std::string(name) + ".vtp", shown, row);
     gif_->animation.add(image);
 }
 
@@ -251,13 +252,10 @@ void FrameRecorder::restore(const std::string& saved) {
     for (std::int64_t& step : broken_by_step_) step = in.get<std::int64_t>();
 }
 
-void FrameRecorder::finish(sim::Assembly& final_state) {
+void FrameRecorder::finish(const sim::Assembly& final_state) {
     const sim::MacroRow last = rows_.empty() ? sim::MacroRow{} : rows_.back();
-    {
-        const sim::ViewShown peak(final_state, *peak_);
-        write_key("key_peak", final_state, peak_row_);
-    }
-    const render::Image final_image = write_key("key_final", final_state, last);
+    write_key("key_peak", sim::ShownPacking(final_state, *peak_), peak_row_);
+    const render::Image final_image = write_key("key_final", sim::ShownPacking(final_state), last);
     if (written_ > 0) {
         gif_->animation.add(final_image);
         write_file_atomically(folder_ / "animation.gif", gif_->animation.finish());
@@ -455,7 +453,7 @@ void write_micro_plots(const Scenario& scenario, const MicroRun& run, const fs::
         const std::pair<const char*, std::size_t> keys[] = {{"key_initial.png", 0}, {"key_peak.png", peak}, {"key_final.png", micro.size() - 1}};
         for (const auto& [name, index] : keys) {
             const std::vector<sim::MacroRow> so_far(rows.begin(), rows.begin() + std::ptrdiff_t(index) + 1);
-            write_png(folder / name, render_frame(canvas, scenario, two_disks(scenario, micro[index]), so_far, rows[index], style));
+            write_png(folder / name, render_frame(canvas, scenario, sim::ShownPacking(two_disks(scenario, micro[index])), so_far, rows[index], style));
         }
     }
     render::PlotSpec plot;

@@ -27,19 +27,19 @@ public:
     void record(const sim::MacroRow& row, const sim::Assembly& assembly);
     // Writes key_peak.png, key_final.png and animation.gif (with output.vtk also
     // vtk/key_*.vtp and vtk/run.pvd: every frame and the final state); key_initial.png (and
-    // .vtp) were written with the first row. The peak's key frame is drawn from `final_state`
-    // with the peak's state shown in it, and `final_state` is as it was on return.
-    void finish(sim::Assembly& final_state);
+    // .vtp) were written with the first row. The peak's key frame is drawn from the peak's
+    // state kept beside `final_state` (sim::ShownPacking).
+    void finish(const sim::Assembly& final_state);
     // What it holds so far (rows, key states, frame count, the animation), for a checkpoint.
     std::string save() const;
     void restore(const std::string& saved);
 
 private:
-    render::Image frame(const sim::Assembly& assembly, const sim::MacroRow& row);
+    render::Image frame(const sim::ShownPacking& packing, const sim::MacroRow& row);
     long long frame_every() const;  // steps between frames (≤ 0: none)
-    void write_vtk(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row) const;
+    void write_vtk(const std::string& name, const sim::ShownPacking& packing, const sim::MacroRow& row) const;
     // NAME.png and, with output.vtk, vtk/NAME.vtp of a key state; returns the picture.
-    render::Image write_key(const std::string& name, const sim::Assembly& assembly, const sim::MacroRow& row);
+    render::Image write_key(const std::string& name, const sim::ShownPacking& packing, const sim::MacroRow& row);
 
     const Scenario& scenario_;
     std::filesystem::path folder_;
@@ -61,7 +61,7 @@ std::string stress_axis_label(const Scenario& scenario);
 render::Series curve_series(const std::vector<sim::MacroRow>& rows, double sign, const std::string& label, ImU32 color);
 
 // A frame: the packing (left) beside the stress–strain curve so far and the state (right).
-render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::Assembly& assembly,
+render::Image render_frame(render::Canvas& canvas, const Scenario& scenario, const sim::ShownPacking& packing,
                            const std::vector<sim::MacroRow>& rows, const sim::MacroRow& now,
                            const render::PackingStyle& style);
 

@@ -31,7 +31,7 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
             frames.record(row, assembly);
             progress.update(row.step, row.strain, row.stress, row.broken_tension + row.broken_shear);
         };
-        observer.finish = [&](sim::Assembly& assembly) {
+        observer.finish = [&](const sim::Assembly& assembly) {
             progress.finish();
             frames.finish(assembly);
         };

@@ -43,10 +43,10 @@ private:
 
 }  // namespace
 
-std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const std::vector<std::int64_t>& broken_by_step) {
-    const sim::Disks& d = a.disks;
-    const sim::Contacts& c = a.contacts;
-    const std::size_t n = d.size(), m = c.size();
+std::string vtk_polydata(const sim::ShownPacking& a, const sim::MacroRow& row, const std::vector<std::int64_t>& broken_by_step) {
+    const sim::DiskModel& d = a.model;
+    const sim::Contacts& c = a.topology;
+    const std::size_t n = a.disks(), m = a.contacts;
     // 14 doubles and an int per disk; 6 doubles, an int and four int64 per contact; headers.
     Appended out(n * (14 * 8 + 4) + m * (6 * 8 + 4 + 4 * 8) + 64 * 32);
 
@@ -55,30 +55,26 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
     field_data += out.field("Float64", "time_s", std::vector<double>{row.time});
     field_data += out.field("Float64", "strain", std::vector<double>{row.strain});
     field_data += out.field("Float64", "stress_pa", std::vector<double>{row.stress});
-    if (!a.walls.empty()) {
-        std::vector<double> platen_y;
-        for (const sim::Wall& w : a.walls) platen_y.push_back(w.y);
-        field_data += out.field("Float64", "platen_y_m", platen_y);  // [0] bottom, [1] top: horizontal lines
-    }
+    if (!a.wall_y.empty()) field_data += out.field("Float64", "platen_y_m", a.wall_y);  // [0] bottom, [1] top: horizontal lines
     field_data += "</FieldData>\n";
 
     std::vector<double> displacement(3 * n, 0.0), velocity(3 * n, 0.0), points(3 * n, 0.0);
     std::vector<std::int32_t> role(n);
     for (std::size_t k = 0; k < n; ++k) {
-        points[3 * k] = d.x[k];
-        points[3 * k + 1] = d.y[k];
-        displacement[3 * k] = d.x[k] - d.x0[k];
-        displacement[3 * k + 1] = d.y[k] - d.y0[k];
-        velocity[3 * k] = d.vx[k];
-        velocity[3 * k + 1] = d.vy[k];
+        points[3 * k] = a.x[k];
+        points[3 * k + 1] = a.y[k];
+        displacement[3 * k] = a.x[k] - d.x0[k];
+        displacement[3 * k + 1] = a.y[k] - d.y0[k];
+        velocity[3 * k] = a.vx[k];
+        velocity[3 * k + 1] = a.vy[k];
         role[k] = std::int32_t(d.role[k]);
     }
     std::string point_data = "<PointData Scalars=\"radius_m\">\n";
     point_data += out.array("Float64", "radius_m", 1, d.radius);
     point_data += out.array("Float64", "displacement_m", 3, displacement);
     point_data += out.array("Float64", "velocity_m_per_s", 3, velocity);
-    point_data += out.array("Float64", "rotation_rad", 1, d.theta);
-    point_data += out.array("Float64", "angular_velocity_rad_per_s", 1, d.omega);
+    point_data += out.array("Float64", "rotation_rad", 1, a.theta);
+    point_data += out.array("Float64", "angular_velocity_rad_per_s", 1, a.omega);
     point_data += out.array("Float64", "axial_stress_pa", 1, sim::disk_axial_stress(a));
     point_data += out.array("Float64", "damage", 1, sim::disk_damage(a));
     point_data += out.array("Int32", "role", 1, role);  // 0 free, 1 bottom grip, 2 top grip
@@ -88,7 +84,7 @@ std::string vtk_polydata(const sim::Assembly& a, const sim::MacroRow& row, const
     std::vector<double> normal_force(m), tangential_force(m), normal_stress(m), tangential_stress(m), normal_plastic(m), tangential_plastic(m);
     std::vector<std::int64_t> broken(m, -1), connectivity(2 * m), offsets(m);
     for (std::size_t k = 0; k < m; ++k) {
-        const sim::ContactState& s = c.state[k];
+        const sim::ShownContactState s = a.state(k);
         state[k] = std::int32_t(sim::contact_view(s));
         const double area = c.length[k] * a.thickness;  // w t
         normal_stress[k] = s.normal_stress;

@@ -20,7 +20,7 @@ namespace rockdem::workbench {
 // its own state goes into checkpoints and comes back from them.
 struct RunObserver {
     std::function<void(const sim::MacroRow&, const sim::Assembly&)> record;
-    std::function<void(sim::Assembly&)> finish;  // the final state, as it is on return
+    std::function<void(const sim::Assembly&)> finish;  // the final state
     std::function<std::string()> save;
     std::function<void(const std::string&)> restore;
 };

@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -87,6 +88,37 @@ TEST_CASE("the parameter registry: every field of every bundled preset is a para
     }
     // The bundled presets use most of the registry: it does not list fields nobody has.
     CHECK(seen.size() * 10 >= workbench::parameters().size() * 7);
+}
+
+TEST_CASE("the parameter registry: each word and truth is the scenario's – the file's where it has one, the default the run uses where it has none") {
+    for (const std::filesystem::path& file : bundled_presets()) {
+        CAPTURE(file.string());
+        const workbench::Scenario s = workbench::load_scenario(file.string());
+        std::map<std::string, nlohmann::json> fields;
+        leaves(s.document, "", fields);
+        for (const workbench::Parameter& p : workbench::parameters()) {
+            CAPTURE(p.path);
+            const auto in_file = fields.find(p.path);
+            if (p.type == workbench::ParameterType::choice) {
+                REQUIRE(bool(p.word));
+                const std::string word = p.word(s);
+                CHECK(std::find(p.choices.begin(), p.choices.end(), word) != p.choices.end());
+                if (in_file != fields.end()) CHECK(word == in_file->second.get<std::string>());
+            } else if (p.type == workbench::ParameterType::boolean) {
+                REQUIRE(bool(p.truth));
+                if (in_file != fields.end()) CHECK(p.truth(s) == in_file->second.get<bool>());
+            }
+        }
+    }
+    // Left out, the defaults the run takes (the live panel once showed "signed" and unchecked boxes for these).
+    nlohmann::json document = test::preset("kimachi-sandstone-micro-traction").document;
+    document["material"].erase("shear_pressure");
+    const workbench::Scenario micro = workbench::read_preset("without shear_pressure", document);
+    CHECK(workbench::parameter("material.shear_pressure", "test").word(micro) == "compression_only");
+    CHECK(workbench::parameter("solver.line_search", "test").truth(micro));
+    CHECK(workbench::parameter("test.affine_start", "test").truth(micro));
+    const workbench::Scenario brazilian = test::preset("kimachi-sandstone-regular-brazilian");
+    CHECK(workbench::parameter("test.loading", "test").word(brazilian) == "platens");
 }
 
 TEST_CASE("the parameter registry: each parameter is taken by the reader – and a value outside its range is refused with the registry's words") {

@@ -69,19 +69,6 @@ std::string short_text(const json& e, const char* key) {
     return text;
 }
 
-// A parameter's value in the preset as it runs: its number, or its word, or its truth.
-const json* document_value(const Scenario& scenario, const std::string& path) {
-    const json* at = &scenario.document;
-    for (std::size_t start = 0; start <= path.size();) {
-        const std::size_t dot = std::min(path.find('.', start), path.size());
-        const auto it = at->find(path.substr(start, dot - start));
-        if (it == at->end()) return nullptr;
-        at = &*it;
-        start = dot + 1;
-    }
-    return at;
-}
-
 }  // namespace
 
 std::vector<InputEvent> parse_input_events(const std::string& body, int width, int height) {
@@ -560,9 +547,9 @@ void LiveWorkbench::parameter_widgets(const Scenario& scenario) {
             }
             if (ImGui::IsItemDeactivatedAfterEdit() && value != *held && p.range.contains(value))
                 changed(p.type == ParameterType::integer ? json(std::llround(value)) : json(value));
-        } else if (p.type == ParameterType::choice) {
-            const json* now = document_value(scenario, p.path);
-            const std::string word = now && now->is_string() ? now->get<std::string>() : p.choices.front();
+        } else if (p.type == ParameterType::choice && p.word) {
+            // The scenario's word, also where the preset leaves the field to its default.
+            const std::string word = p.word(scenario);
             ImGui::SetNextItemWidth(150);
             if (ImGui::BeginCombo(label.c_str(), word.c_str())) {
                 for (const std::string& c : p.choices)
@@ -570,9 +557,8 @@ void LiveWorkbench::parameter_widgets(const Scenario& scenario) {
                 ImGui::EndCombo();
             }
             remember(p.path);
-        } else if (p.type == ParameterType::boolean) {
-            const json* now = document_value(scenario, p.path);
-            bool value = now && now->is_boolean() && now->get<bool>();
+        } else if (p.type == ParameterType::boolean && p.truth) {
+            bool value = p.truth(scenario);
             if (ImGui::Checkbox(label.c_str(), &value)) changed(value);
             remember(p.path);
         }

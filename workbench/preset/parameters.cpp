@@ -23,10 +23,12 @@ Parameter number(std::string path, Range range, std::string help, Get value) {
 Parameter integer(std::string path, double min, double max, std::string help, Get value) {
     return {std::move(path), ParameterType::integer, Range::between(min, max, ""), {}, std::move(help), value};
 }
-Parameter boolean(std::string path, std::string help) { return {std::move(path), ParameterType::boolean, {}, {}, std::move(help), nullptr}; }
+Parameter boolean(std::string path, std::string help, bool (*truth)(const Scenario&)) {
+    return {std::move(path), ParameterType::boolean, {}, {}, std::move(help), nullptr, nullptr, truth};
+}
 Parameter text(std::string path, std::string help) { return {std::move(path), ParameterType::text, {}, {}, std::move(help), nullptr}; }
-Parameter choice(std::string path, const std::vector<std::string>& choices, std::string help) {
-    return {std::move(path), ParameterType::choice, {}, choices, std::move(help), nullptr};
+Parameter choice(std::string path, const std::vector<std::string>& choices, std::string help, std::string (*word)(const Scenario&)) {
+    return {std::move(path), ParameterType::choice, {}, choices, std::move(help), nullptr, word};
 }
 Parameter numbers(std::string path, Range range, std::string help) {
     return {std::move(path), ParameterType::numbers, range, {}, std::move(help), nullptr};
@@ -92,13 +94,15 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) -> Value { return s.material.contact.cohesion; }));
     p.push_back(number("material.friction", Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken",
                        [](const Scenario& s) -> Value { return s.material.contact.friction; }));
-    p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3); default compression_only"));
+    p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3); default compression_only",
+                      [](const Scenario& s) { return shear_pressure_name(s.material.contact.shear_pressure); }));
     p.push_back(number("material.normal_cutoff", Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension",
                        [](const Scenario& s) -> Value { return s.material.contact.normal_cutoff; }));
     p.push_back(number("material.tangential_cutoff", Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear",
                        [](const Scenario& s) -> Value { return s.material.contact.tangential_cutoff; }));
 
-    p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing"));
+    p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing",
+                      [](const Scenario& s) { return kind_name(s.specimen.kind); }));
     p.push_back(number("specimen.radius", length_range, "R, the disks' (mean) radius",
                        [](const Scenario& s) -> Value { return s.specimen.radius; }));
     p.push_back(number("specimen.thickness", Range::between(1e-7, 100.0, "m"), "t, the out-of-plane thickness",
@@ -109,12 +113,14 @@ std::vector<Parameter> make_parameters() {
                         [](const Scenario& s) { return assembly_only(s, s.specimen.rows); }));
     p.push_back(number("specimen.bond_tolerance", Range::between(0.0, 1.0, "× R̄"), "packings: pairs whose gap is below this × R̄ are bonded",
                        [](const Scenario& s) { return assembly_only(s, s.specimen.bond_tolerance); }));
-    p.push_back(choice("specimen.lattice", kind_names<sim::Lattice>(), "irregular: the regular packing it perturbs"));
+    p.push_back(choice("specimen.lattice", kind_names<sim::Lattice>(), "irregular: the regular packing it perturbs",
+                      [](const Scenario& s) { return kind_name(s.specimen.lattice); }));
     p.push_back(integer("specimen.seed", 0, 9007199254740992.0, "irregular, random: the first configuration's seed",
                         [](const Scenario& s) { return seeded_only(s, double(s.specimen.perturbation.seed)); }));
     p.push_back(number("specimen.amplitude", Range::between(0.0, 1.0, "× R"), "irregular: the largest displacement of a perturbed disk",
                        [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.amplitude); }));
-    p.push_back(boolean("specimen.keep_lattice_bonds", "irregular: also bond every pair of the unperturbed lattice, whatever its new gap"));
+    p.push_back(boolean("specimen.keep_lattice_bonds", "irregular: also bond every pair of the unperturbed lattice, whatever its new gap",
+                       [](const Scenario& s) { return s.specimen.keep_lattice_bonds; }));
     p.push_back(number("specimen.fraction", Range::between(0.0, 1.0, ""), "irregular: the fraction of free disks perturbed",
                        [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.fraction); }));
     p.push_back(number("specimen.radius_scatter", Range::between(0.0, 0.5, "× R"), "irregular: radii scattered uniformly by up to this",
@@ -124,7 +130,8 @@ std::vector<Parameter> make_parameters() {
     p.push_back(number("specimen.radius_spread", below(0.0, 1.0, "× R"), "random: radii uniform in R × [1 − spread, 1 + spread]",
                        [](const Scenario& s) { return for_kinds(s, {SpecimenKind::random}, s.specimen.radius_spread); }));
 
-    p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)"));
+    p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)",
+                      [](const Scenario& s) { return kind_name(s.test.kind); }));
     p.push_back(number("test.strain_rate", Range::between(1e-12, 1e4, "1/s"), "the imposed strain rate (the micromodel's pseudo-time)",
                        [](const Scenario& s) -> Value { return s.test.strain_rate; }));
     p.push_back(number("test.max_strain", above(0.0, 1.0, ""), "the strain magnitude at which the test ends",
@@ -135,10 +142,12 @@ std::vector<Parameter> make_parameters() {
                         [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.stop_hold_steps)); }));
     p.push_back(integer("test.max_steps", 1, 1e12, "packings: steps at most",
                         [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.max_steps)); }));
-    p.push_back(boolean("test.affine_start", "packings: start from the imposed strain rate's affine velocity field"));
+    p.push_back(boolean("test.affine_start", "packings: start from the imposed strain rate's affine velocity field",
+                       [](const Scenario& s) { return s.test.uniaxial.affine_start; }));
     p.push_back(integer("test.ramp_steps", 0, 1e9, "packings without affine_start: steps over which the grips' velocity ramps up",
                         [](const Scenario& s) { return assembly_only(s, double(s.test.uniaxial.ramp_steps)); }));
-    p.push_back(choice("test.loading", kind_names<Loading>(), "packings: gripped end rows, or rigid frictional platens (compression, biaxial)"));
+    p.push_back(choice("test.loading", kind_names<Loading>(), "packings: gripped end rows, or rigid frictional platens (compression, biaxial)",
+                      [](const Scenario& s) { return kind_name(s.test.loading); }));
     p.push_back(numbers("test.confining", stress_range, "biaxial: the confining stress σ3 on the sides; a list runs the family and fits its envelope"));
     p.push_back(number("test.diameter", Range::between(0.0, 100.0, "m"), "brazilian: the disc's diameter D, ≥ 20 R (default: the largest the packing's footprint holds)",
                        [](const Scenario& s) -> Value {
@@ -153,8 +162,10 @@ std::vector<Parameter> make_parameters() {
                        }));
     p.push_back(number("test.platen_friction", Range::between(0.0, 10.0, ""), "platens: Coulomb coefficient disk–platen (default material.friction)",
                        [](const Scenario& s) { return assembly_only(s, s.test.platen_friction); }));
-    p.push_back(choice("test.lateral", kind_names<Lateral>(), "packings: grips free to move sideways (lubricated) or fixed"));
-    p.push_back(choice("test.post_peak", kind_names<PostPeak>(), "packings: the post-peak branch (homogeneous needs the implicit solver)"));
+    p.push_back(choice("test.lateral", kind_names<Lateral>(), "packings: grips free to move sideways (lubricated) or fixed",
+                      [](const Scenario& s) { return kind_name(s.test.lateral); }));
+    p.push_back(choice("test.post_peak", kind_names<PostPeak>(), "packings: the post-peak branch (homogeneous needs the implicit solver)",
+                      [](const Scenario& s) { return kind_name(s.test.post_peak); }));
     p.push_back(number("test.strain_increment", above(0.0, 1e-2, ""), "micromodel: the strain step",
                        [](const Scenario& s) -> Value { return s.specimen.is_assembly() ? std::nullopt : Value(s.test.protocol.strain_increment); }));
     p.push_back(numbers("test.unload_at_strains", {0.0, 1.0, true, true, ""}, "cyclic_traction: increasing strains at which to unload, below max_strain"));
@@ -162,7 +173,8 @@ std::vector<Parameter> make_parameters() {
 
     p.push_back({"test.families", ParameterType::families, {}, {}, "sensitivity families (micromodel, paper §3): members that set material or specimen numbers", nullptr});
 
-    p.push_back(choice("solver.kind", kind_names<SolverKind>(), "packings: explicit DEM or the implicit quasi-static solver"));
+    p.push_back(choice("solver.kind", kind_names<SolverKind>(), "packings: explicit DEM or the implicit quasi-static solver",
+                      [](const Scenario& s) { return kind_name(s.solver.kind); }));
     p.push_back(integer("solver.threads", 1, 256, "threads of a run's parallel loops, at most (results do not depend on them)",
                         [](const Scenario& s) { return assembly_only(s, s.solver.threads()); }));
     p.push_back(number("solver.local_damping", below(0.0, 1.0, ""), "explicit: Cundall's local damping coefficient",
@@ -187,7 +199,8 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.energy_tolerance); }));
     p.push_back(integer("solver.max_iterations", 1, 1000, "implicit: Newton iterations of a step at most",
                         [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.max_iterations); }));
-    p.push_back(boolean("solver.line_search", "implicit: Newton with a line search"));
+    p.push_back(boolean("solver.line_search", "implicit: Newton with a line search",
+                        [](const Scenario& s) { return s.solver.implicit_settings.line_search; }));
     p.push_back(number("solver.relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"), "implicit: a relaxation jump before the peak settles to this",
                        [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.relaxation_tolerance); }));
     p.push_back(number("solver.post_peak_relaxation_tolerance", above(0.0, 1.0, "unbalanced-force ratio"),
@@ -199,7 +212,8 @@ std::vector<Parameter> make_parameters() {
     p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
                         "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
                         [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }));
-    p.push_back(boolean("solver.compare", "also run the other solver on configuration 0 and compare"));
+    p.push_back(boolean("solver.compare", "also run the other solver on configuration 0 and compare",
+                       [](const Scenario& s) { return s.solver.compare; }));
 
     p.push_back(integer("output.record_every", 1, 1e9, "keep every n-th step in curve.csv (always the peak and the last)",
                         [](const Scenario& s) -> Value { return double(s.output.record_every); }));
@@ -207,14 +221,16 @@ std::vector<Parameter> make_parameters() {
                         [](const Scenario& s) -> Value { return double(s.output.frames); }));
     p.push_back(number("output.magnification", Range::between(1.0, 1e6, ""), "frames draw displacements × this",
                        [](const Scenario& s) -> Value { return s.output.magnification; }));
-    p.push_back(choice("output.field", render::field_keys(), "the disks' colour in frames"));
+    p.push_back(choice("output.field", render::field_keys(), "the disks' colour in frames", [](const Scenario& s) { return s.output.field; }));
     p.push_back(integer("output.frame_width", 320, 7680, "pixels of frames, key frames and plots",
                         [](const Scenario& s) -> Value { return s.output.frame_width; }));
     p.push_back(integer("output.frame_height", 240, 4320, "pixels of frames, key frames and plots",
                         [](const Scenario& s) -> Value { return s.output.frame_height; }));
     p.push_back(text("output.laboratory_curve", "a CSV (strain,stress_pa; tension positive) drawn over the curve plots"));
-    p.push_back(boolean("output.post_peak_branches", "square packings: also the other post-peak branch and the micromodel"));
-    p.push_back(boolean("output.vtk", "packings: VTK frames (disks as points, contacts as lines) and run.pvd for ParaView"));
+    p.push_back(boolean("output.post_peak_branches", "square packings: also the other post-peak branch and the micromodel",
+                       [](const Scenario& s) { return s.output.post_peak_branches; }));
+    p.push_back(boolean("output.vtk", "packings: VTK frames (disks as points, contacts as lines) and run.pvd for ParaView",
+                       [](const Scenario& s) { return s.output.vtk; }));
 
     p.push_back(text("targets.source", "where the laboratory values come from"));
     for (const std::string& key : target_keys())

@@ -29,6 +29,10 @@ struct Parameter {
     std::string help;                  // one line; a bound that depends on other fields is said here
     // number, integer: the value a read scenario holds; none where the field does not apply to it.
     std::optional<double> (*value)(const Scenario&) = nullptr;
+    // choice: the word a read scenario holds; boolean: its truth (the default where the preset
+    // leaves the field out, as the run uses it).
+    std::string (*word)(const Scenario&) = nullptr;
+    bool (*truth)(const Scenario&) = nullptr;
 
     std::string expected() const;  // what a value must be: "a number > 0 Pa", "one of \"a\", \"b\""
 };

@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 
@@ -96,6 +98,18 @@ TEST_CASE("grips, frame and rows follow the documented bands") {
     CHECK(s.box_height == top);
     CHECK(s.height == doctest::Approx(top_sum / tops - bottom_sum / bottoms));
     CHECK(top > spec.height - 2.0 * spec.mean_radius);  // filled to the top
+}
+
+// Equal radii meet in exact triple contacts that the rolling misses: the drops then overlap and
+// the box never fills. Refused once more disks than the box holds are placed, not run for ever.
+TEST_CASE("deposition: equal radii are refused, not deposited for ever") {
+    DepositionSpec spec;
+    spec.width = 10e-3;
+    spec.height = 10e-3;
+    spec.radius_spread = 0.0;
+    CHECK_THROWS_AS(deposit_packing(spec), std::invalid_argument);
+    spec.radius_spread = 1e-9;  // the least spread settles
+    CHECK(deposit_packing(spec).disks.size() > 50);
 }
 
 TEST_SUITE_END();

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace rockdem::sim {
 
@@ -177,11 +179,21 @@ private:
 Specimen deposit_packing(const DepositionSpec& spec) {
     Random random(spec.seed);
     Deposit deposit(spec);
-    // Stop after a run of drops that no longer fit under the fill height.
+    // Stop after a run of drops that no longer fit under the fill height. More disks than the
+    // box's area holds, even packed solid, mean drops that overlapped (exactly equal radii
+    // meet in exact triple contacts, where a rolling disk misses the neighbour it starts on):
+    // refused rather than run on for ever.
+    const double smallest = spec.mean_radius * (1.0 - spec.radius_spread);
+    const double most = spec.width * (spec.height + 2.0 * spec.mean_radius) / (std::numbers::pi * smallest * smallest);
+    std::size_t placed = 0;
     for (int misses = 0; misses < 64;) {
         const double r = spec.mean_radius * random.uniform(1.0 - spec.radius_spread, 1.0 + spec.radius_spread);
         const double x = random.uniform(r, spec.width - r);
-        misses = deposit.drop(r, x) ? 0 : misses + 1;
+        const bool fits = deposit.drop(r, x);
+        misses = fits ? 0 : misses + 1;
+        if (fits && double(++placed) > most)
+            throw std::invalid_argument("the deposition placed more disks than its box holds (radius_spread " + std::to_string(spec.radius_spread) +
+                                        "): equal radii do not settle; use a spread > 0 or a lattice");
     }
     return deposit.finish();
 }

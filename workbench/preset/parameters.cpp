@@ -127,7 +127,8 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) { return irregular_only(s, s.specimen.perturbation.radius_scatter); }));
     p.push_back(integer("specimen.configurations", 1, 100, "irregular, random: configurations run (seeds seed, seed + 1, …)",
                         [](const Scenario& s) { return seeded_only(s, s.specimen.configurations); }));
-    p.push_back(number("specimen.radius_spread", below(0.0, 1.0, "× R"), "random: radii uniform in R × [1 − spread, 1 + spread]",
+    p.push_back(number("specimen.radius_spread", Range{0.0, 1.0, true, true, "× R"},
+                       "random: radii uniform in R × [1 − spread, 1 + spread] (equal radii do not settle: take a lattice)",
                        [](const Scenario& s) { return for_kinds(s, {SpecimenKind::random}, s.specimen.radius_spread); }));
 
     p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)",

@@ -23,6 +23,15 @@ Parameter number(std::string path, Range range, std::string help, Get value) {
 Parameter integer(std::string path, double min, double max, std::string help, Get value) {
     return {std::move(path), ParameterType::integer, Range::between(min, max, ""), {}, std::move(help), value};
 }
+// A number every scenario holds, declared by one accessor of its field
+// (`[](auto& s) -> auto& { return s.material.density; }`): the registry reads it through
+// `value`, the preset reader stores it through `assign`.
+template <auto field>
+Parameter field_number(std::string path, Range range, std::string help) {
+    return {std::move(path), ParameterType::number, range, {}, std::move(help), [](const Scenario& s) -> Value { return field(s); },
+            nullptr, nullptr, [](Scenario& s, double v) { field(s) = v; }};
+}
+
 Parameter boolean(std::string path, std::string help, bool (*truth)(const Scenario&)) {
     return {std::move(path), ParameterType::boolean, {}, {}, std::move(help), nullptr, nullptr, truth};
 }
@@ -52,22 +61,19 @@ Value for_kinds(const Scenario& s, std::initializer_list<SpecimenKind> kinds, do
 Value irregular_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular}, v); }
 Value seeded_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular, SpecimenKind::random}, v); }
 
-template <sim::PlasticFunction sim::ContactParams::*branch, double sim::PlasticFunction::*coefficient>
-Value plastic_coefficient(const Scenario& s) {
-    return (s.material.contact.*branch).*coefficient;
-}
-
 template <sim::PlasticFunction sim::ContactParams::*branch>
 void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name) {
     const std::string of = " of " + name + "'s H(α) = b1 (α + b5)^b4 + b2 α + b3";
-    list.push_back(number(block + ".b1", Range::between(-1e12, 1e12, "Pa"), "b1" + of, plastic_coefficient<branch, &sim::PlasticFunction::b1>));
-    list.push_back(number(block + ".b2", Range::between(-1e16, 1e16, "Pa"), "b2" + of + " (Pa per unit plastic strain)",
-                          plastic_coefficient<branch, &sim::PlasticFunction::b2>));
-    list.push_back(number(block + ".b3", Range::between(-1e12, 1e12, "Pa"), "b3" + of, plastic_coefficient<branch, &sim::PlasticFunction::b3>));
-    list.push_back(number(block + ".b4", Range::between(-1e6, 1e6, ""), "exponent b4" + of + "; b1 (α + b5)^b4 must be finite at α = 0 and 1",
-                          plastic_coefficient<branch, &sim::PlasticFunction::b4>));
-    list.push_back(number(block + ".b5", Range::between(-1e3, 1e3, ""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1",
-                          plastic_coefficient<branch, &sim::PlasticFunction::b5>));
+    list.push_back(field_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b1; }>(block + ".b1", Range::between(-1e12, 1e12, "Pa"),
+                                                                                                   "b1" + of));
+    list.push_back(field_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b2; }>(
+        block + ".b2", Range::between(-1e16, 1e16, "Pa"), "b2" + of + " (Pa per unit plastic strain)"));
+    list.push_back(field_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b3; }>(block + ".b3", Range::between(-1e12, 1e12, "Pa"),
+                                                                                                   "b3" + of));
+    list.push_back(field_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b4; }>(
+        block + ".b4", Range::between(-1e6, 1e6, ""), "exponent b4" + of + "; b1 (α + b5)^b4 must be finite at α = 0 and 1"));
+    list.push_back(field_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b5; }>(
+        block + ".b5", Range::between(-1e3, 1e3, ""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1"));
 }
 
 std::vector<Parameter> make_parameters() {
@@ -77,29 +83,29 @@ std::vector<Parameter> make_parameters() {
     p.push_back(text("source", "where its numbers come from"));
 
     p.push_back(text("material.rock", "the rock's name, for the reports"));
-    p.push_back(number("material.density", Range::between(100.0, 30000.0, "kg/m³"), "the disks' density",
-                       [](const Scenario& s) -> Value { return s.material.density; }));
-    p.push_back(number("material.normal_modulus", modulus_range, "E_n, the contact element's normal modulus",
-                       [](const Scenario& s) -> Value { return s.material.contact.normal_modulus; }));
-    p.push_back(number("material.tangential_modulus", modulus_range, "E_t, the contact element's tangential modulus",
-                       [](const Scenario& s) -> Value { return s.material.contact.tangential_modulus; }));
-    p.push_back(number("material.tension.strength", stress_range, "σ_T, the contact's tension strength",
-                       [](const Scenario& s) -> Value { return s.material.contact.tension_strength; }));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.density; }>("material.density", Range::between(100.0, 30000.0, "kg/m³"),
+                                                                                   "the disks' density"));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.normal_modulus; }>("material.normal_modulus", modulus_range,
+                                                                                                  "E_n, the contact element's normal modulus"));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.tangential_modulus; }>(
+        "material.tangential_modulus", modulus_range, "E_t, the contact element's tangential modulus"));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.tension_strength; }>("material.tension.strength", stress_range,
+                                                                                                    "σ_T, the contact's tension strength"));
     add_plastic_function<&sim::ContactParams::tension>(p, "material.tension", "tension");
-    p.push_back(number("material.compression.strength", stress_range, "σ_C, the contact's compression strength",
-                       [](const Scenario& s) -> Value { return s.material.contact.compression_strength; }));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.compression_strength; }>(
+        "material.compression.strength", stress_range, "σ_C, the contact's compression strength"));
     add_plastic_function<&sim::ContactParams::compression>(p, "material.compression", "compression");
     add_plastic_function<&sim::ContactParams::shear>(p, "material.shear", "shear");
-    p.push_back(number("material.cohesion", stress_range, "c in the shear limit ñ(p) = η (c + p)",
-                       [](const Scenario& s) -> Value { return s.material.contact.cohesion; }));
-    p.push_back(number("material.friction", Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken",
-                       [](const Scenario& s) -> Value { return s.material.contact.friction; }));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.cohesion; }>("material.cohesion", stress_range,
+                                                                                            "c in the shear limit ñ(p) = η (c + p)"));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.friction; }>(
+        "material.friction", Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken"));
     p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3); default compression_only",
                       [](const Scenario& s) { return shear_pressure_name(s.material.contact.shear_pressure); }));
-    p.push_back(number("material.normal_cutoff", Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension",
-                       [](const Scenario& s) -> Value { return s.material.contact.normal_cutoff; }));
-    p.push_back(number("material.tangential_cutoff", Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear",
-                       [](const Scenario& s) -> Value { return s.material.contact.tangential_cutoff; }));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.normal_cutoff; }>(
+        "material.normal_cutoff", Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension"));
+    p.push_back(field_number<[](auto& s) -> auto& { return s.material.contact.tangential_cutoff; }>(
+        "material.tangential_cutoff", Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear"));
 
     p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing",
                       [](const Scenario& s) { return kind_name(s.specimen.kind); }));

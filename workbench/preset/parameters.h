@@ -33,6 +33,9 @@ struct Parameter {
     // leaves the field out, as the run uses it).
     std::string (*word)(const Scenario&) = nullptr;
     bool (*truth)(const Scenario&) = nullptr;
+    // number: where the preset reader stores the value it read (what `value` reads back), for
+    // the fields it reads through their declaration (the contact law's).
+    void (*assign)(Scenario&, double) = nullptr;
 
     std::string expected() const;  // what a value must be: "a number > 0 Pa", "one of \"a\", \"b\""
 };

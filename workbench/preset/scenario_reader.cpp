@@ -59,13 +59,15 @@ long long integer_or(const ObjectReader& r, const std::string& key, long long fa
     return r.integer_or(key, fallback, static_cast<long long>(range.min), static_cast<long long>(range.max));
 }
 
-sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
-    sim::PlasticFunction h;
-    h.b1 = number(r, "b1");
-    h.b2 = number(r, "b2");
-    h.b3 = number(r, "b3");
-    h.b4 = number(r, "b4");
-    h.b5 = number(r, "b5");
+// A field read through its parameter's declaration: its range, and where it goes.
+void read_declared(const ObjectReader& r, const std::string& key, Scenario& s) {
+    const Parameter& p = field_parameter(r, key);
+    p.assign(s, r.number(key, p.range));
+}
+
+// b1 … b5 of a branch of the law into `h` (the scenario's field of that branch), checked together.
+void read_plastic_function(const ObjectReader& r, Scenario& s, const sim::PlasticFunction& h) {
+    for (const char* key : {"b1", "b2", "b3", "b4", "b5"}) read_declared(r, key, s);
     // (α + b5)^b4 must stay finite with a finite slope from α = 0 on.
     if (h.b1 != 0.0 && h.b4 != 0.0 && h.b4 != 1.0) {
         if (h.b4 < 1.0 && h.b5 <= 0.0) r.fail("b5", "expected a number > 0 when b1 ≠ 0 and b4 < 1 (H(0) = b1 b5^b4 and H' must be finite), found " + r.raw("b5").dump());
@@ -78,7 +80,6 @@ sim::PlasticFunction read_plastic_function(const ObjectReader& r) {
                              format_number(sim::plastic_function(h, alpha), "%.6g") + " at α = " + format_number(alpha, "%g") +
                              " (b1 " + format_number(h.b1, "%.6g") + ", b4 " + format_number(h.b4, "%.6g") + ", b5 " + format_number(h.b5, "%.6g") + ")");
     r.finish();
-    return h;
 }
 
 template <class Kind>
@@ -91,27 +92,23 @@ Kind read_kind_or(const ObjectReader& r, const std::string& key, Kind fallback) 
     return kind_named<Kind>(r.choice_or(key, kind_names<Kind>(), kind_name(fallback)));
 }
 
-Material read_material(const ObjectReader& r) {
-    Material m;
-    m.rock = r.text("rock");
-    m.density = number(r, "density");
-    sim::ContactParams& c = m.contact;
-    c.normal_modulus = number(r, "normal_modulus");
-    c.tangential_modulus = number(r, "tangential_modulus");
+// The material: every number of the contact law read through its declaration (parameters.cpp),
+// in the order the preset's errors name them.
+void read_material(const ObjectReader& r, Scenario& s) {
+    s.material.rock = r.text("rock");
+    sim::ContactParams& c = s.material.contact;
+    for (const char* key : {"density", "normal_modulus", "tangential_modulus"}) read_declared(r, key, s);
     const ObjectReader tension = r.object("tension");
-    c.tension_strength = number(tension, "strength");
-    c.tension = read_plastic_function(tension);
+    read_declared(tension, "strength", s);
+    read_plastic_function(tension, s, c.tension);
     const ObjectReader compression = r.object("compression");
-    c.compression_strength = number(compression, "strength");
-    c.compression = read_plastic_function(compression);
-    c.shear = read_plastic_function(r.object("shear"));
-    c.cohesion = number(r, "cohesion");
-    c.friction = number(r, "friction");
+    read_declared(compression, "strength", s);
+    read_plastic_function(compression, s, c.compression);
+    read_plastic_function(r.object("shear"), s, c.shear);
+    for (const char* key : {"cohesion", "friction"}) read_declared(r, key, s);
     c.shear_pressure = shear_pressure_reading(r.choice_or("shear_pressure", field_parameter(r, "shear_pressure").choices, "compression_only"));
-    c.normal_cutoff = number(r, "normal_cutoff");
-    c.tangential_cutoff = number(r, "tangential_cutoff");
+    for (const char* key : {"normal_cutoff", "tangential_cutoff"}) read_declared(r, key, s);
     r.finish();
-    return m;
 }
 
 Specimen read_specimen(const ObjectReader& r) {
@@ -342,7 +339,7 @@ Scenario read_scenario(const std::string& file, const json& document) {
     s.name = top.text("name");
     s.description = top.text_or("description", "");
     s.source = top.text_or("source", "");
-    s.material = read_material(top.object("material"));
+    read_material(top.object("material"), s);
     s.specimen = read_specimen(top.object("specimen"));
     s.test = read_test(top.object("test"), s.material, s.specimen);
     if (s.specimen.is_assembly()) {

@@ -10,13 +10,15 @@ add_executable(rockdem_sim_tests
   curve_metrics_test.cpp
   deposition_test.cpp
   explicit_solver_test.cpp
+  implicit_solver_test.cpp
   multigrid_test.cpp
   packing_test.cpp
   parallel_test.cpp
   run_state_test.cpp
   serialize_test.cpp
 )
-# Eigen and UMFPACK: multigrid.h's types (the library links them privately).
+# Eigen and UMFPACK: the implicit solver's linear algebra and multigrid.h's types, tested on
+# their own (the library links them privately).
 target_link_libraries(rockdem_sim_tests PRIVATE rockdem::sim rockdem_test_main rockdem_options Eigen3::Eigen rockdem_umfpack)
 doctest_discover_tests(rockdem_sim_tests TEST_PREFIX "sim." ADD_LABELS 1 PROPERTIES TIMEOUT 600)
 
@@ -24,7 +26,7 @@ add_executable(rockdem_tests
   micromodel_test.cpp
   scenario_test.cpp
   assembly_test.cpp
-  implicit_solver_test.cpp
+  implicit_presets_test.cpp
   calibration_test.cpp
   upscaling_test.cpp
   snapshot_test.cpp
@@ -35,8 +37,7 @@ add_executable(rockdem_tests
   live_test.cpp
   biaxial_test.cpp
 )
-# Eigen and UMFPACK: the implicit solver's linear algebra tested on its own (sim/implicit_solver_linear.h).
-target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options Eigen3::Eigen rockdem_umfpack)
+target_link_libraries(rockdem_tests PRIVATE rockdem::workbench rockdem_test_main rockdem_options)
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Labels are the doctest suites: unit (pure checks, fast), physics (solver results against exact
 # ones and the paper; physics_slow: seconds each), snapshot (golden pictures), and cli for the

@@ -76,10 +76,12 @@ TEST_CASE("byte layout and checked counts") {
     ByteReader in(list.bytes());
     std::vector<double> values;
     CHECK_THROWS_AS(in.get(values), StateFileError);
-    ByteReader huge(std::string(8, '\xff'));  // 2^64 − 1 items
+    const std::string all_ones(8, '\xff');  // 2^64 − 1 items (a reader views its bytes: they must outlive it)
+    ByteReader huge(all_ones);
     std::string text;
     CHECK_THROWS_AS(huge.get(text), StateFileError);
-    ByteReader short_field(std::string(3, '\0'));
+    const std::string three(3, '\0');
+    ByteReader short_field(three);
     CHECK_THROWS_AS(short_field.get<std::uint32_t>(), StateFileError);
 }
 

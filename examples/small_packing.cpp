@@ -1,4 +1,4 @@
-// A packing run through sim/ alone (docs/architecture.md, "Layers"): a 10 × 20 square
+// A packing run through sim/ alone (docs/architecture.md, "Rooms: the map"): a 10 × 20 square
 // packing of Kimachi sandstone bonded, pulled apart by its grips with the explicit solver,
 // its peak and modulus printed. No presets, no files: the DEM core as a library.
 #include "sim/lab/curve_metrics.h"

@@ -2,7 +2,7 @@
 // of help and, for numbers, its value in a read Scenario. The preset reader takes its ranges from
 // here, and every way of changing a field from outside the file — --set, --vary, --free, a
 // family member, a study's "set", the session's `set`, the upscaling's law change — goes through
-// an Assignment checked against it (architecture.md, "Where each concept lives").
+// an Assignment checked against it (architecture.md, "Where each concept lives (workbench/)").
 #pragma once
 
 #include "workbench/preset/preset_reader.h"

@@ -1,6 +1,6 @@
 // What one run measured, typed: the printed summary, the report, sweeps and studies read it,
 // and result.json is written from it (with the run's details) at the output edge
-// (architecture.md, "Data flow of one run").
+// (architecture.md, "The run path").
 #pragma once
 
 #include "workbench/preset/scenario.h"

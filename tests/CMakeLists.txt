@@ -5,12 +5,14 @@ target_link_libraries(rockdem_test_main PUBLIC doctest::doctest rockdem_options)
 
 # The DEM core alone: these tests link sim/ and nothing above it.
 add_executable(rockdem_sim_tests
+  contact_events_test.cpp
   contact_law_test.cpp
   contact_search_test.cpp
   curve_metrics_test.cpp
   deposition_test.cpp
   explicit_solver_test.cpp
   implicit_solver_test.cpp
+  model_check_test.cpp
   multigrid_test.cpp
   packing_test.cpp
   parallel_test.cpp

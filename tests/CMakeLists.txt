@@ -6,6 +6,7 @@ target_link_libraries(rockdem_test_main PUBLIC doctest::doctest rockdem_options)
 # The DEM core alone: these tests link sim/ and nothing above it.
 add_executable(rockdem_sim_tests
   contact_events_test.cpp
+  contact_geometry_test.cpp
   contact_law_test.cpp
   contact_search_test.cpp
   curve_metrics_test.cpp

@@ -19,6 +19,7 @@ add_executable(rockdem_sim_tests
   parallel_test.cpp
   run_state_test.cpp
   serialize_test.cpp
+  uniaxial_test_test.cpp
 )
 # Eigen and UMFPACK: the implicit solver's linear algebra and multigrid.h's types, tested on
 # their own (the library links them privately).

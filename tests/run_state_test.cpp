@@ -17,24 +17,8 @@ using namespace rockdem::sim;
 
 namespace {
 
-struct Bonded {
-    Assembly assembly;
-    SpecimenFrame frame;
-};
-
-// A small bonded square packing between grips (Kimachi, table 5).
-Bonded small_packing(int columns, int rows) {
-    LatticeSpec spec;
-    spec.columns = columns;
-    spec.rows = rows;
-    Specimen s = lattice_specimen(spec);
-    Bonded b;
-    b.frame = {s.width, s.height};
-    b.assembly.disks = std::move(s.disks);
-    b.assembly.disks.set_mass(2170.0, 1.0);
-    for (const auto& [i, j] : find_bond_pairs(b.assembly.disks, 0.1)) b.assembly.contacts.add(b.assembly.disks, i, j, ContactMode::bonded);
-    return b;
-}
+using Bonded = rockdem::test::BondedPacking;
+using rockdem::test::bonded_square_packing;
 
 SolverChoice solver(bool implicit, int threads) {
     if (implicit) {
@@ -64,7 +48,7 @@ std::string result_bytes(const UniaxialResult& r) {
 // The test run to its end, or stopped after `stop_after` steps and continued from the state
 // written to bytes and read back into the specimen built afresh (its model, the state's start).
 UniaxialResult run(bool implicit, int threads, std::optional<std::int64_t> stop_after) {
-    const Bonded b = small_packing(6, 12);
+    const Bonded b = bonded_square_packing(6, 12);
     const ContactParams params = rockdem::test::kimachi();
     Assembly assembly = b.assembly, elsewhere = b.assembly;
     std::optional<UniaxialTest> test;
@@ -117,7 +101,7 @@ TEST_CASE("implicit run: stopped at a checkpoint and resumed from its bytes – 
 }
 
 TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on without changing it") {
-    Bonded b = small_packing(4, 8);
+    Bonded b = bonded_square_packing(4, 8);
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 50; ++k) test.step();
     const RunState saved = test.checkpoint();
@@ -128,7 +112,7 @@ TEST_CASE("a checkpoint's state is a copy: the run it was taken from goes on wit
 }
 
 TEST_CASE("a view state shown beside the running assembly: its disks, contacts and fields as they were – the assembly untouched") {
-    Bonded b = small_packing(4, 8);
+    Bonded b = bonded_square_packing(4, 8);
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 40; ++k) test.step();
     ViewState view;
@@ -174,17 +158,17 @@ TEST_CASE("a view state shown beside the running assembly: its disks, contacts a
 }
 
 TEST_CASE("a state carries no model: it is refused by another specimen – and its bytes hold no radius") {
-    Bonded b = small_packing(4, 8);
+    Bonded b = bonded_square_packing(4, 8);
     UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), b.frame);
     for (int k = 0; k < 20; ++k) test.step();
     const RunState saved = test.checkpoint();
     CHECK(saved.model == model_fingerprint(b.assembly));
-    Bonded other = small_packing(4, 8);
+    Bonded other = bonded_square_packing(4, 8);
     other.assembly.disks.radius[3] *= 1.01;
     CHECK_THROWS_WITH_AS(UniaxialTest(other.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), other.frame, RecordCallback{}, &saved),
                          "the saved run state is of another specimen", std::invalid_argument);
     // The same specimen built again takes it.
-    Bonded again = small_packing(4, 8);
+    Bonded again = bonded_square_packing(4, 8);
     CHECK_NOTHROW(UniaxialTest(again.assembly, rockdem::test::kimachi(), solver(false, 1), traction(), again.frame, RecordCallback{}, &saved));
     CHECK(again.assembly.disks.x == b.assembly.disks.x);
 }
@@ -209,7 +193,7 @@ TEST_CASE("sealed state files: a truncated – corrupted or other-version file i
 }
 
 TEST_CASE("model check: E_n = 0 is refused with the list of problems – before any division by it") {
-    Bonded b = small_packing(3, 6);
+    Bonded b = bonded_square_packing(3, 6);
     ContactParams p = rockdem::test::kimachi();
     CHECK(model_problems(b.assembly, p).empty());
     p.normal_modulus = 0.0;

@@ -1,9 +1,13 @@
-// The paper's contact parameter sets (model.md §4, tables 1–3) in SI, for the tests of sim/
-// alone (no presets, no workbench). The workbench suite checks that the bundled presets hold
-// these very numbers, so the two cannot drift apart.
+// The paper's contact parameter sets (model.md §4, tables 1–3) in SI, and a bonded square
+// packing between grips, for the tests of sim/ alone (no presets, no workbench). The workbench
+// suite checks that the bundled presets hold these very numbers, so the two cannot drift apart.
 #pragma once
 
 #include "sim/law/contact_law.h"
+#include "sim/lab/uniaxial_test.h"
+#include "sim/packing/packing.h"
+
+#include <utility>
 
 namespace rockdem::test {
 
@@ -53,6 +57,24 @@ inline sim::ContactParams akiyoshi() {
     p.normal_cutoff = 2.5e-4;
     p.tangential_cutoff = 5.8e-6;
     return p;
+}
+
+// A bonded square packing of columns × rows disks between grips (Kimachi's density, table 5).
+struct BondedPacking {
+    sim::Assembly assembly;
+    sim::SpecimenFrame frame;
+};
+inline BondedPacking bonded_square_packing(int columns, int rows) {
+    sim::LatticeSpec spec;
+    spec.columns = columns;
+    spec.rows = rows;
+    sim::Specimen s = sim::lattice_specimen(spec);
+    BondedPacking b;
+    b.frame = {s.width, s.height};
+    b.assembly.disks = std::move(s.disks);
+    b.assembly.disks.set_mass(2170.0, 1.0);
+    for (const auto& [i, j] : sim::find_bond_pairs(b.assembly.disks, 0.1)) b.assembly.contacts.add(b.assembly.disks, i, j, sim::ContactMode::bonded);
+    return b;
 }
 
 }  // namespace rockdem::test

@@ -3,7 +3,6 @@
 // solver, in either sense, and the test stops once it reaches its protocol's strain.
 #include "sim/lab/uniaxial_test.h"
 
-#include "sim/packing/packing.h"
 #include "sim_params.h"
 
 #include <doctest/doctest.h>
@@ -15,20 +14,13 @@ using namespace rockdem::sim;
 namespace {
 
 UniaxialResult run(bool implicit, bool tension, double max_strain) {
-    LatticeSpec spec;
-    spec.columns = 6;
-    spec.rows = 12;
-    Specimen s = lattice_specimen(spec);
-    Assembly a;
-    a.disks = std::move(s.disks);
-    a.disks.set_mass(2170.0, 1.0);
-    for (const auto& [i, j] : find_bond_pairs(a.disks, 0.1)) a.contacts.add(a.disks, i, j, ContactMode::bonded);
+    rockdem::test::BondedPacking b = rockdem::test::bonded_square_packing(6, 12);
     UniaxialProtocol p;
     p.tension = tension;
     p.max_strain = max_strain;
     p.strain_rate = 1.0;
     const SolverChoice solver = implicit ? SolverChoice(ImplicitSettings{}) : SolverChoice(ExplicitSettings{});
-    UniaxialTest test(a, rockdem::test::kimachi(), solver, p, SpecimenFrame{s.width, s.height});
+    UniaxialTest test(b.assembly, rockdem::test::kimachi(), solver, p, b.frame);
     while (test.step()) {
     }
     return test.finish();

@@ -200,8 +200,7 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     }
     // The start's key frame shows no curve yet: written now, it needs no copy of the
     // assembly held to the end (460 bytes per disk).
-    const sim::ShownPacking shown(assembly);
-    if (rows_.size() == 1) write_key("key_initial", shown, row);
+    if (rows_.size() == 1) write_key("key_initial", sim::ShownPacking(assembly), row);
     if (!peak_ || std::abs(row.stress) > std::abs(peak_row_.stress)) {
         // Before the peak every row is a new one: copying into the same vectors reuses their
         // memory (a fresh copy page-faulted 100 MB per row at 200,000 disks, a tenth of the run).
@@ -211,6 +210,7 @@ void FrameRecorder::record(const sim::MacroRow& row, const sim::Assembly& assemb
     }
     const long long every = frame_every();
     if (every <= 0 || row.step % every != 0) return;
+    const sim::ShownPacking shown(assembly);  // made only for a frame: rows come every few steps
     const render::Image image = frame(shown, row);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d", written_++);

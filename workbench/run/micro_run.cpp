@@ -1,4 +1,5 @@
 #include "workbench/run/micro_run.h"
+
 #include "workbench/preset/scenario_reader.h"
 
 #include <algorithm>

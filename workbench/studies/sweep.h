@@ -1,5 +1,5 @@
-// Runs into output folders: one preset (`rockdem run`), a grid of one preset's variants
-// (`rockdem sweep`), shared by the study of several presets over one grid (study.h).
+// A grid of one preset's variants run into member folders (`rockdem sweep`), shared by the
+// study of several presets over one grid (study.h); one run into a folder is run_folder.h.
 #pragma once
 
 #include "render/plot.h"

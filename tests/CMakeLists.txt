@@ -152,11 +152,14 @@ add_test(NAME cli_refuses_bad_set
                  "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/tako-sandstone-micro-traction.json;--out;${test_out}/refused;--set;material.tension.b4=x"
                  "-DEXPECT=--set material.tension.b4=x: material.tension.b4: expected a number in [-1e+06, 1e+06], found the string \"x\""
                  -DOUT=${test_out}/refused -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
-add_test(NAME cli_refuses_parallel_bond_implicit
-         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
-                 "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/parallel-bond-random-traction.json;--out;${test_out}/refused-bond;--set;solver.kind=implicit"
-                 "-DEXPECT=solver.kind: expected the explicit solver alone with material.law \"parallel_bond\""
-                 -DOUT=${test_out}/refused-bond -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+# Both solvers on the parallel bond's random packing, in traction and in compression: the
+# implicit over the explicit modulus within 0.5 %, peak within 1 % (issue 41).
+foreach(kind traction compression)
+  add_test(NAME cli_parallel_bond_solvers_agree_${kind}
+           COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DPRESET=${PROJECT_SOURCE_DIR}/presets/parallel-bond-random-traction.json
+                   "-DSET=test.kind=${kind};test.max_strain=0.02;specimen.columns=10;specimen.rows=20" -DE_TOL=0.005 -DPEAK_TOL=0.01
+                   -DOUT=${test_out}/bond-agree-${kind} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_solvers_agree.cmake)
+endforeach()
 # The second law end to end: a packing of parallel bonds breaks in traction, its report written.
 add_output_test(cli_run_parallel_bond
                 COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/parallel-bond-random-traction.json --out ${test_out}/parallel-bond --force

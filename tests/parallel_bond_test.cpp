@@ -2,15 +2,18 @@
 // beam section of area Ā = 2 R̄ t and inertia Ī = (2/3) R̄³ t under axial pull, shear and
 // bending; it breaks at the stress its criterion states; the linear contact carries no
 // tension, slides at μ F_n, and remains after the break; the strengths drawn per bond have the
-// spread they are drawn from; the explicit solver steps a bonded pair with those forces.
+// spread they are drawn from; the explicit solver steps a bonded pair with those forces, and
+// the implicit one finds the equilibria of bonded disks with them (its tangent with rotations).
 #include "sim/law/parallel_bond.h"
 #include "sim/lab/uniaxial_test.h"
 #include "sim/solvers/explicit/explicit_solver.h"
+#include "sim/solvers/implicit/implicit_solver.h"
 
 #include "sim_params.h"
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -340,35 +343,136 @@ TEST_CASE("parallel bond in the explicit solver: a disk pressed and dragged by a
     }
 }
 
+// The implicit solver over bonded disks whose rotations are free: its equilibria against the
+// beam section's closed form (grip disks held sideways, settings tight enough for 1e-10).
+namespace {
+
+ImplicitSettings tight_settings() {
+    ImplicitSettings settings;
+    settings.lateral_grips_fixed = true;
+    settings.force_tolerance = 1e-13;
+    settings.energy_tolerance = 1e-20;
+    return settings;
+}
+
+Assembly disks_in_a_row(const std::vector<std::array<double, 2>>& centres, const std::vector<DiskRole>& roles, double radius) {
+    Disks disks;
+    for (std::size_t k = 0; k < centres.size(); ++k) disks.add(centres[k][0], centres[k][1], radius, roles[k]);
+    Assembly a;
+    a.set_disks(std::move(disks), 2630.0, thickness);
+    for (std::int32_t k = 0; k + 1 < std::int32_t(centres.size()); ++k) a.add_bond(k, k + 1);
+    return a;
+}
+
+}  // namespace
+
+TEST_SUITE_BEGIN("unit");
+
+TEST_CASE("parallel bond in the implicit solver: a pulled pair carries k̄_n Ā δ, and sheared disks free to turn balance F_s and M̄ as the beam does") {
+    const ContactChoice law(granite(), 3);
+    const double r = 0.5e-3;
+    {  // A vertical pair, the top grip pulled by δ.
+        Assembly a = disks_in_a_row({{0.0, 0.0}, {0.0, 2.0 * r}}, {DiskRole::bottom_grip, DiskRole::top_grip}, r);
+        ImplicitState run;
+        ImplicitSolver solver(a.model, a.state, run, law, tight_settings(), 2.0 * r, 1.0);
+        const double delta = 1e-7;
+        REQUIRE(solver.solve_displacement(delta).converged);
+        const auto [tensile, shear] = bond_strengths(law, 0);
+        const BondSection s = bond_section(granite(), r, r, thickness, tensile, shear);
+        CHECK(std::abs(a.state.contacts.fy[0] / (s.bond_normal_stiffness * s.area * delta) - 1.0) < 1e-10);  // pulls disk i up
+        CHECK(std::abs(a.state.contacts.bond_state[0].bond_moment) < 1e-12 * s.bond_normal_stiffness * s.area * delta * r);
+    }
+    {  // Three disks in a row; the middle one (the top grip) moved up by δ, the outer ones (the
+       // bottom grip) turn freely. Disk L's balance R F_s + M̄ = 0 with F_s = k_s (δ − R θ_L) and
+       // M̄ = −k_b θ_L gives θ_L = R k_s δ / (R² k_s + k_b), k_s = k̄_s Ā, k_b = k̄_n Ī.
+        Assembly a = disks_in_a_row({{-2.0 * r, 0.0}, {0.0, 0.0}, {2.0 * r, 0.0}},
+                                    {DiskRole::bottom_grip, DiskRole::top_grip, DiskRole::bottom_grip}, r);
+        ImplicitState run;
+        ImplicitSolver solver(a.model, a.state, run, law, tight_settings(), 2.0 * r, 1.0);
+        const double delta = 1e-8;
+        REQUIRE(solver.solve_displacement(delta).converged);
+        const auto [tensile, shear] = bond_strengths(law, 0);
+        const BondSection s = bond_section(granite(), r, r, thickness, tensile, shear);
+        const double ks = s.bond_shear_stiffness * s.area, kb = s.bond_normal_stiffness * s.inertia;
+        const DiskMotion& d = a.state.disks;
+        const ParallelBondState& b = a.state.contacts.bond_state[0];
+        // The bond's forces from the converged motion: g_t = d0 Δφ − R θ_L − R θ_C, θ_rel = θ_C − θ_L.
+        const double slip = 2.0 * r * std::atan2(d.y[1] - d.y[0], d.x[1] - d.x[0]) - r * d.theta[0] - r * d.theta[1];
+        CHECK(std::abs(b.bond_shear / (ks * slip) - 1.0) < 1e-10);
+        CHECK(std::abs(b.bond_moment / (kb * (d.theta[1] - d.theta[0])) - 1.0) < 1e-10);
+        // Equilibrium against the closed form, to the small rotation's φ = δ / 2R.
+        const double theta = r * ks * delta / (r * r * ks + kb);
+        MESSAGE("θ_L " << d.theta[0] << " rad (closed form " << theta << "), F_s " << b.bond_shear << " N, M̄ " << b.bond_moment << " N m");
+        CHECK(std::abs(d.theta[0] / theta - 1.0) < 1e-6);
+        CHECK(std::abs(d.theta[2] / -theta - 1.0) < 1e-6);
+        CHECK(std::abs(d.theta[1]) < 1e-9 * theta);
+        CHECK(std::abs(b.bond_shear / (ks * (delta - r * theta)) - 1.0) < 1e-6);
+        CHECK(std::abs(r * b.bond_shear + b.bond_moment) < 1e-10 * std::abs(b.bond_moment));  // disk L balanced
+    }
+}
+
+TEST_CASE("parallel bond in the implicit solver: a pulled pair's load steps land on the bond's strength, and it breaks there, once") {
+    ParallelBondParams weak = granite();
+    weak.tensile_strength = {1e7, 0.0};  // a first load step (2e-5 of H) reaches an eighth of it
+    const ContactChoice law(weak, 1);
+    const double r = 0.5e-3;
+    Assembly a = disks_in_a_row({{0.0, 0.0}, {0.0, 2.0 * r}}, {DiskRole::bottom_grip, DiskRole::top_grip}, r);
+    ImplicitSettings settings;
+    settings.lateral_grips_fixed = true;
+    ImplicitState run;
+    ImplicitSolver solver(a.model, a.state, run, law, settings, 2.0 * r, 1.0);
+    const BondSection s = bond_section(weak, r, r, thickness, 1e7, 157e6);
+    double largest = 0.0;  // σ̄ of the bond before it breaks
+    int breaks = 0;
+    for (int step = 0; step < 200 && breaks == 0; ++step) {
+        const LoadStep l = solver.advance();
+        breaks += l.events.broken_tension;
+        if (breaks == 0) largest = std::max(largest, bond_stress(s, a.state.contacts.bond_state[0]).tensile);
+    }
+    MESSAGE("the largest σ̄ before the break: " << largest << " Pa (strength 1e7 Pa)");
+    REQUIRE(breaks == 1);
+    CHECK(largest <= 1e7);
+    CHECK(largest > 1e7 * (1.0 - 1e-6));
+    CHECK(a.state.contacts.state[0].mode == ContactMode::broken_tension);
+    CHECK(a.state.contacts.fy[0] == 0.0);
+}
+
+TEST_SUITE_END();
+
+TEST_SUITE_BEGIN("unit");
+
 // A square lattice of bonds 2R apart between grips: each column is a chain of bonds k̄_n Ā =
 // Ē_c t in series, so σ/ε = Ē_c in traction; in compression the touching disks' linear contacts
-// (k_n = E_c t) add E_c. To 1 %, as the paper's law's lattice (the grips' inertia at 1/s).
-TEST_CASE("parallel bond: a square lattice's modulus is Ē_c in traction and Ē_c + E_c in compression (explicit)") {
+// (k_n = E_c t) add E_c. To 1 % with the explicit solver, as the paper's law's lattice (the
+// grips' inertia at 1/s); to 1e-6 with the implicit one (statics).
+TEST_CASE("parallel bond: a square lattice's modulus is Ē_c in traction and Ē_c + E_c in compression (both solvers)") {
     ParallelBondParams p = granite();
     p.bond_modulus = 30e9;  // apart from E_c, so that the two cases tell the terms apart
     p.tensile_strength = p.shear_strength = {1e12, 0.0};
-    for (const bool tension : {true, false}) {
-        CAPTURE(tension);
-        rockdem::test::BondedPacking b = rockdem::test::bonded_square_packing(6, 12);
-        UniaxialProtocol protocol;
-        protocol.tension = tension;
-        protocol.max_strain = 1e-4;
-        protocol.strain_rate = 1.0;
-        UniaxialTest test(b.assembly, ContactChoice(p, 1), SolverChoice(ExplicitSettings{}), protocol, b.frame);
-        while (test.step()) {
+    for (const bool implicit : {false, true})
+        for (const bool tension : {true, false}) {
+            CAPTURE(implicit);
+            CAPTURE(tension);
+            rockdem::test::BondedPacking b = rockdem::test::bonded_square_packing(6, 12);
+            UniaxialProtocol protocol;
+            protocol.tension = tension;
+            protocol.max_strain = 1e-4;
+            protocol.strain_rate = 1.0;
+            const SolverChoice solver = implicit ? SolverChoice(ImplicitSettings{}) : SolverChoice(ExplicitSettings{});
+            UniaxialTest test(b.assembly, ContactChoice(p, 1), solver, protocol, b.frame);
+            while (test.step()) {
+            }
+            const UniaxialResult r = test.finish();
+            REQUIRE(r.rows.size() > 2);
+            const MacroRow& last = r.rows.back();
+            const double expected = tension ? p.bond_modulus : p.bond_modulus + p.contact_modulus;
+            const std::string label = std::string(implicit ? "implicit " : "explicit ") + (tension ? "traction" : "compression");
+            MESSAGE(label << ": sigma/epsilon " << last.stress / last.strain << " Pa, expected " << expected);
+            CHECK(last.stress / last.strain == doctest::Approx(expected).epsilon(implicit ? 1e-6 : 1e-2));
+            CHECK(last.broken_tension + last.broken_shear == 0);
+            CHECK(std::isfinite(last.kinetic_ratio));
         }
-        const UniaxialResult r = test.finish();
-        REQUIRE(r.rows.size() > 2);
-        const MacroRow& last = r.rows.back();
-        const double expected = tension ? p.bond_modulus : p.bond_modulus + p.contact_modulus;
-        MESSAGE(std::string(tension ? "traction" : "compression") << ": sigma/epsilon " << last.stress / last.strain << " Pa, expected " << expected);
-        CHECK(last.stress / last.strain == doctest::Approx(expected).epsilon(1e-2));
-        CHECK(last.broken_tension + last.broken_shear == 0);
-        CHECK(std::isfinite(last.kinetic_ratio));
-    }
     rockdem::test::BondedPacking b = rockdem::test::bonded_square_packing(3, 6);
-    CHECK_THROWS_WITH_AS(UniaxialTest(b.assembly, ContactChoice(p, 1), SolverChoice(ImplicitSettings{}), UniaxialProtocol{}, b.frame),
-                         doctest::Contains("explicit solver so far"), std::invalid_argument);
     p.bond_modulus = 0.0;
     CHECK_THROWS_WITH_AS(UniaxialTest(b.assembly, ContactChoice(p, 1), SolverChoice(ExplicitSettings{}), UniaxialProtocol{}, b.frame),
                          doctest::Contains("contact parameters: bond_modulus (Ē_c) is 0; expected a finite number > 0"), std::invalid_argument);

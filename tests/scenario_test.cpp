@@ -343,9 +343,10 @@ TEST_CASE("the parallel bond's presets: an unknown law, the other law's numbers 
         {{"material.parallel_bond.tensile_strength.mean=-1e6"}, "material.parallel_bond.tensile_strength.mean: expected a number in [0, 1e+12] Pa, found -1e+06"},
         {{"material.parallel_bond.shear_strength.deviation=1e13"}, "material.parallel_bond.shear_strength.deviation: expected a number in [0, 1e+12] Pa, found 1e+13"},
         {{"material.parallel_bond.bond_modulus=\"stiff\""}, "material.parallel_bond.bond_modulus: expected a number in [1000, 1e+14] Pa, found the string \"stiff\""},
-        {{"solver.kind=implicit"}, "solver.kind: expected the explicit solver alone with material.law \"parallel_bond\""},
+        {{"material.parallel_bond.contact_modulus=1e20"}, "material.parallel_bond.contact_modulus: expected a number in [1000, 1e+14] Pa, found 1e+20"},
     };
     check_refusals(bond, cases);
+    CHECK(refusal(bond, {"solver.kind=implicit", "solver.compare=true"}).empty());  // both solvers run the bond
     // The micromodel is one element of the paper's law.
     nlohmann::json micro = nlohmann::json::parse(preset_text("kimachi-sandstone-micro-traction"));
     micro["material"] = nlohmann::json::parse(bond)["material"];

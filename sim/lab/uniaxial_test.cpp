@@ -92,8 +92,6 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactChoice& law, const S
         s_ = resumed->test;
     }
     if (const auto problems = model_problems(assembly, law); !problems.empty()) throw std::invalid_argument(describe_problems(problems));
-    if (law.kind == LawKind::parallel_bond && solver.implicit)
-        throw std::invalid_argument("the parallel bond runs with the explicit solver so far (solver.kind \"explicit\")");
     const bool biaxial = protocol.confining > 0.0;
     if (biaxial && (model_.walls.size() != 2 || protocol.tension))
         throw std::invalid_argument("a biaxial test compresses between platens (test.loading \"platens\")");
@@ -101,7 +99,7 @@ UniaxialTest::UniaxialTest(Assembly& assembly, const ContactChoice& law, const S
         throw std::invalid_argument("a biaxial test needs the explicit solver (solver.kind \"explicit\"): the implicit one "
                                     "has no force-controlled boundary for the confining stress yet");
     if (solver.implicit)
-        implicit_ = std::make_unique<ImplicitSolver>(model_, state_, implicit_state_, params_, solver.implicit_settings, frame.height,
+        implicit_ = std::make_unique<ImplicitSolver>(model_, state_, implicit_state_, law, solver.implicit_settings, frame.height,
                                                      protocol.tension ? 1.0 : -1.0);
     else
         explicit_ = std::make_unique<ExplicitSolver>(model_, state_, explicit_state_, law, solver.explicit_settings);
@@ -278,8 +276,10 @@ void UniaxialTest::add_cracks(std::int64_t step) {
 }
 
 void UniaxialTest::record(MacroRow row) {
-    const double stored = law_.kind == LawKind::parallel_bond ? explicit_->stored_energy() : strain_energy(model_, state_, params_);
-    row.kinetic_ratio = explicit_ && stored > 0.0 ? explicit_->kinetic_energy() / stored : 0.0;
+    if (explicit_) {  // the implicit solver's states are static
+        const double stored = law_.kind == LawKind::parallel_bond ? explicit_->stored_energy() : strain_energy(model_, state_, params_);
+        row.kinetic_ratio = stored > 0.0 ? explicit_->kinetic_energy() / stored : 0.0;
+    }
     row.unbalanced_ratio = unbalanced_force_ratio(model_, state_, confining_fx_.empty() ? nullptr : &confining_fx_);
     s_.result.rows.push_back(row);
     if (on_record_) on_record_(row, specimen_);

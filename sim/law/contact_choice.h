@@ -5,10 +5,12 @@
 #pragma once
 
 #include "sim/law/contact_law.h"
+#include "sim/law/nardin_law.h"
 #include "sim/law/parallel_bond.h"
 
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace rockdem::sim {
 
@@ -39,6 +41,16 @@ inline std::pair<double, double> bond_strengths(const ContactChoice& law, std::s
     Random random(law.strength_seed * 0x9e3779b97f4a7c15ull + contact);
     const double tensile = draw_strength(law.parallel_bond.tensile_strength, random);
     return {tensile, draw_strength(law.parallel_bond.shear_strength, random)};
+}
+
+// Calls f with the policy (law_step.h) of the law `kind`: the paper's with `paper`, the bond's
+// with `bond` and its sections per contact. The one place a LawKind becomes its policy: adding a
+// law is a line here.
+template <class F>
+decltype(auto) with_law_policy(LawKind kind, const ContactParams& paper, const ParallelBondParams& bond,
+                               const std::vector<BondSection>& sections, double thickness, F&& f) {
+    if (kind == LawKind::parallel_bond) return f(ParallelBondLaw{bond, sections, thickness});
+    return f(NardinLaw{paper, thickness});
 }
 
 }  // namespace rockdem::sim

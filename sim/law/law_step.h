@@ -10,9 +10,23 @@
 //   double normal_stiffness(k), shear_stiffness(k), bending_stiffness(k)
 //                                              the elastic stiffnesses (N/m, N/m, N m/rad) for the
 //                                              time step and the dashpots
-//   void platen_step(ContactState&, const PlatenStep&)
+//   ContactOutcome platen_step(ContactState&, const PlatenStep&)
 //                                              a disk against a platen (the law over the platens'
 //                                              friction), its state the one pictures read
+//   ContactTangent newton_tangent(k, const State&, const LawForces&, const PairStep&, touch)
+//   ContactTangent platen_newton_tangent(const ContactState&, const ContactOutcome&, const PlatenStep&, touch)
+//                                              the tangent the implicit solver assembles: the law's,
+//                                              or where a contact apart is closed to within `touch`
+//                                              of its length, its closed stiffness (Newton then sees
+//                                              the support the next iterate presses on)
+//   double steps_to_limit(k, const State& now, const State& before, double at_least)
+//                                              how many more steps like the last (now from before)
+//                                              until the contact reaches a limit past which it
+//                                              softens or breaks, the first at least `at_least`
+//                                              away (infinity: none); the implicit solver lands on it
+//   static constexpr bool has_softening_branch;
+//                                              its contacts soften along a branch that opening
+//                                              control can follow (else a bond breaks outright)
 //
 // The solvers hold each law once and pick it by LawKind in one place (ExplicitSolver::with_law).
 #pragma once
@@ -40,8 +54,11 @@ struct PlatenStep {
 
 // On disk i: the normal force along n (tension positive) and the shear force along s, N; the
 // law's own couple M on disk i (−M on disk j), N m, besides R × the shear force each disk takes.
+// The tangent at the step's end: outcome.tangent is d(F_n, F_s)/d(g_n, g_t) × ℓ / (ℓ t), the
+// paper's law's d(σ, τ)/d(ε_n, ε_t) (Pa), and rotation_tangent dM/dθ_rel (N m/rad).
 struct LawForces {
     double normal_force = 0.0, shear_force = 0.0, moment = 0.0;
+    double rotation_tangent = 0.0;
     bool touching = false;   // it carries load (bonded, or in touch): the dashpots act
     ContactOutcome outcome;  // the tangent and the step's events
 };

@@ -18,8 +18,10 @@
 #include "sim/law/law_step.h"
 #include "sim/support/random.h"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace rockdem::sim {
@@ -169,6 +171,7 @@ ParallelBondUpdate update_parallel_bond(const ParallelBondParams& p, const BondS
 struct ParallelBondLaw {
     using State = ParallelBondState;
     static constexpr bool has_couple = true;
+    static constexpr bool has_softening_branch = false;
 
     const ParallelBondParams& params;
     const std::vector<BondSection>& sections;  // per contact
@@ -183,8 +186,10 @@ struct ParallelBondLaw {
         out.normal_force = u.normal_force;
         out.shear_force = u.shear_force;
         out.moment = u.moment;
+        out.rotation_tangent = u.rotation_tangent;
         out.touching = is_bonded(state.mode) || m.gap < 0.0;
         out.outcome.events = u.events;
+        out.outcome.tangent = {u.normal_tangent / thickness, 0.0, 0.0, u.shear_tangent / thickness};  // over ℓ t, per strain g/ℓ
         return out;
     }
     void show(std::size_t, const State& state, const LawForces& forces, double area, ContactState& shown) const {
@@ -196,7 +201,7 @@ struct ParallelBondLaw {
     }
     // PFC's disk–platen contact is the linear one, on the true gap; its shear force is kept as
     // σ_t ℓ t, what pictures read.
-    void platen_step(ContactState& state, const PlatenStep& m) const {
+    ContactOutcome platen_step(ContactState& state, const PlatenStep& m) const {
         const double area = m.length * thickness;
         const double kn = platen_normal_stiffness(params, thickness);
         const LinearContact linear =
@@ -204,6 +209,36 @@ struct ParallelBondLaw {
         state.in_touch = m.gap < 0.0;
         state.normal_stress = linear.normal_force / area;
         state.tangential_stress = linear.shear_force / area;
+        ContactOutcome out;
+        out.tangent = {linear.normal_tangent / thickness, 0.0, 0.0, linear.shear_tangent / thickness};
+        return out;
+    }
+    // A contact apart (unbonded) is closed where its gap is below `touch` × ℓ.
+    ContactTangent newton_tangent(std::size_t k, const State& state, const LawForces& forces, const PairStep& m, double touch) const {
+        if (!is_bonded(state.mode) && m.gap >= 0.0 && m.gap < touch * m.length)
+            return {sections[k].normal_stiffness / thickness, 0.0, 0.0, sections[k].shear_stiffness / thickness};
+        return forces.outcome.tangent;
+    }
+    ContactTangent platen_newton_tangent(const ContactState&, const ContactOutcome& outcome, const PlatenStep& m, double touch) const {
+        if (m.gap >= 0.0 && m.gap < touch * m.length) {
+            const double kn = platen_normal_stiffness(params, thickness);
+            return {kn / thickness, 0.0, 0.0, kn / params.stiffness_ratio / thickness};
+        }
+        return outcome.tangent;
+    }
+    // A bonded contact breaks where its periphery's normal or shear stress reaches its strength;
+    // both are linear in the motion while it holds (the moment keeping its sign).
+    double steps_to_limit(std::size_t k, const State& now, const State& before, double at_least) const {
+        double next = std::numeric_limits<double>::infinity();
+        if (!is_bonded(now.mode)) return next;
+        const BondStress s = bond_stress(sections[k], now), s0 = bond_stress(sections[k], before);
+        const auto reach = [&](double stress, double stress_before, double strength) {
+            const double rise = stress - stress_before, room = strength - stress;
+            if (rise > 0.0 && room > 0.0 && room / rise >= at_least) next = std::min(next, room / rise);
+        };
+        reach(s.tensile, s0.tensile, sections[k].tensile_strength);
+        reach(s.shear, s0.shear, sections[k].shear_strength);
+        return next;
     }
     // The bond's and the linear contact's, as if both act: the time step holds from the stiffest state on.
     double normal_stiffness(std::size_t k) const { return sections[k].bond_normal_stiffness * sections[k].area + sections[k].normal_stiffness; }

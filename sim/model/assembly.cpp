@@ -279,4 +279,16 @@ std::uint64_t model_fingerprint(const Model& m) {
     return fnv1a(model.bytes());
 }
 
+void make_bond_sections(const ContactChoice& law, const Model& model, Contacts& c, std::vector<BondSection>& sections, std::size_t from) {
+    const DiskModel& md = model.disks;
+    sections.resize(c.size());
+    const std::size_t held = c.bond_state.size();  // a resumed run holds the states already
+    c.bond_state.resize(c.size());
+    for (std::size_t k = from; k < c.size(); ++k) {
+        const auto [tensile, shear] = bond_strengths(law, k);
+        sections[k] = bond_section(law.parallel_bond, md.radius[c.i[k]], md.radius[c.j[k]], model.thickness, tensile, shear);
+        if (k >= held) c.bond_state[k].mode = c.state[k].mode;
+    }
+}
+
 }  // namespace rockdem::sim

@@ -1,6 +1,7 @@
 // Disks and contact elements as flat arrays (architecture.md, "Performance design").
 #pragma once
 
+#include "sim/law/contact_choice.h"
 #include "sim/law/contact_law.h"
 #include "sim/law/parallel_bond.h"
 
@@ -71,6 +72,10 @@ struct Contacts {
     void set_rest(std::size_t k, const DiskModel& model, const std::vector<double>& x, const std::vector<double>& y);
 };
 
+// Where each law's per-contact states live (law_step.h's policies).
+inline std::vector<ContactState>& states_of(Contacts& c, const NardinLaw&) { return c.state; }
+inline std::vector<ParallelBondState>& states_of(Contacts& c, const ParallelBondLaw&) { return c.bond_state; }
+
 // Each disk's contacts in ascending contact order (CSR): the fixed gather order that makes
 // sums identical on any number of threads.
 struct Adjacency {
@@ -139,6 +144,13 @@ struct Assembly {
     void add_wall(double y, double facing);  // a platen at y, at rest
     void add_bond(std::int32_t i, std::int32_t j) { state.contacts.add(model.disks, state.disks, i, j, ContactMode::bonded); }
 };
+
+// Under the parallel bond, each contact's section from contact `from` on (`sections` sized to
+// the contacts), its strengths drawn from the law's seed; contacts from there without a bond
+// state (a run starting, or contacts just made) get one, bonded where the specimen bonded them,
+// else frictional. Both solvers make theirs so.
+void make_bond_sections(const ContactChoice& law, const Model& model, Contacts& contacts, std::vector<BondSection>& sections,
+                        std::size_t from);
 
 // What pictures and VTK files read of a contact's law state (its ContactView, the stresses,
 // the plastic strains, the damage α): 64 bytes of the state's 120.

@@ -389,15 +389,12 @@ void read_targets(const ObjectReader& r, Scenario& s) {
 
 // A branch whose yield strength is max(0, …) = 0 from the start yields at once: legal, but
 // rarely meant (e.g. b3 below −σ), so the run says so.
-// What the parallel bond does not run yet, refused before any work: the micromodel (the paper's
-// law's two disks), the implicit solver, platens (their disk–platen contacts are the paper's law).
+// What the parallel bond does not run, refused before any work: the micromodel (the paper's
+// law's two disks) and the branches drawn against it.
 void check_law_support(const std::string& file, const Scenario& s) {
     if (s.material.law != sim::LawKind::parallel_bond) return;
     if (!s.specimen.is_assembly())
         throw PresetError(file, "material.law", "expected \"nardin\" for the micromodel (one element of the paper's law); the parallel bond runs in packings");
-    if (s.solver.kind == SolverKind::implicit || s.solver.compare)
-        throw PresetError(file, s.solver.compare ? "solver.compare" : "solver.kind",
-                          "expected the explicit solver alone with material.law \"parallel_bond\": the implicit solver does not run it yet");
     if (s.output.post_peak_branches)
         throw PresetError(file, "output.post_peak_branches", "expected false with material.law \"parallel_bond\": the branches are drawn against the paper's micromodel");
 }

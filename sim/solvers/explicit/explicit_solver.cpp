@@ -17,10 +17,6 @@ namespace {
 
 double sign(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
 
-// Where each law's per-contact states live.
-std::vector<ContactState>& states_of(Contacts& c, const NardinLaw&) { return c.state; }
-std::vector<ParallelBondState>& states_of(Contacts& c, const ParallelBondLaw&) { return c.bond_state; }
-
 }  // namespace
 
 ExplicitSolver::ExplicitSolver(const Model& model, AssemblyState& state, ExplicitState& run, const ContactChoice& law,
@@ -40,7 +36,7 @@ ExplicitSolver::ExplicitSolver(const Model& model, AssemblyState& state, Explici
         inverse_inertia_[k] = 1.0 / (md.inertia[k] * settings_.density_scaling);
     }
     adjacency_.build(n, state_.contacts);
-    if (law_.kind == LawKind::parallel_bond) make_bond_sections(0);
+    if (law_.kind == LawKind::parallel_bond) make_bond_sections(law_, model_, state_.contacts, sections_, 0);
 
     double top = 0.0, bottom = 0.0;
     std::size_t tops = 0, bottoms = 0;
@@ -261,19 +257,6 @@ void ExplicitSolver::law_forces(const Law& law, std::vector<typename Law::State>
     report += parallel_reduce(count, threads_, update, [](StepReport a, const StepReport& b) { return a += b; });
 }
 
-void ExplicitSolver::make_bond_sections(std::size_t from) {
-    const DiskModel& md = model_.disks;
-    Contacts& c = state_.contacts;
-    sections_.resize(c.size());
-    const bool started = c.bond_state.size() > from;  // a resumed run holds the states already
-    c.bond_state.resize(c.size());
-    for (std::size_t k = from; k < c.size(); ++k) {
-        const auto [tensile, shear] = bond_strengths(law_, k);
-        sections_[k] = bond_section(law_.parallel_bond, md.radius[c.i[k]], md.radius[c.j[k]], model_.thickness, tensile, shear);
-        if (!started) c.bond_state[k].mode = c.state[k].mode;  // bonded where the specimen bonded it, else frictional
-    }
-}
-
 void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     const DiskModel& md = model_.disks;
     DiskMotion& d = state_.disks;
@@ -322,7 +305,7 @@ void ExplicitSolver::detect_new_contacts(StepReport& report) {
     report.new_contacts = search_contacts(run_.search, model_, state_, adjacency_);
     if (report.new_contacts > 0) {
         adjacency_.build(model_.disks.size(), state_.contacts);
-        if (law_.kind == LawKind::parallel_bond) make_bond_sections(before);
+        if (law_.kind == LawKind::parallel_bond) make_bond_sections(law_, model_, state_.contacts, sections_, before);
         set_dashpots(before);
     }
     run_.moved_since_search = 0.0;

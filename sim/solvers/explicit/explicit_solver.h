@@ -89,23 +89,18 @@ public:
     double streamed_bytes_per_step() const;
 
 private:
-    // The contact laws (law_step.h), each once: adding a law is a line here and its member.
-    NardinLaw nardin_law() const { return {params_, model_.thickness}; }
-    ParallelBondLaw bond_law() const { return {law_.parallel_bond, sections_, model_.thickness}; }
+    // The contact law's policy (law_step.h), and the same over the platens' friction for the
+    // disk–platen contacts.
     template <class F>
     decltype(auto) with_law(F&& f) const {
-        if (law_.kind == LawKind::parallel_bond) return f(bond_law());
-        return f(nardin_law());
+        return with_law_policy(law_.kind, params_, law_.parallel_bond, sections_, model_.thickness, f);
     }
-    // The same laws over the platens' friction, for the disk–platen contacts.
     template <class F>
     decltype(auto) with_platen_law(F&& f) const {
-        if (law_.kind == LawKind::parallel_bond) return f(ParallelBondLaw{platen_bond_params_, sections_, model_.thickness});
-        return f(NardinLaw{wall_params_, model_.thickness});
+        return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, model_.thickness, f);
     }
     template <class Law>
     void law_forces(const Law& law, std::vector<typename Law::State>& states, StepReport& report);
-    void make_bond_sections(std::size_t from_contact);  // and the bond states of contacts from this one
     void integrate(double top_velocity, double bottom_velocity);
     void detect_new_contacts(StepReport& report);
     void set_dashpots(std::size_t from_contact);

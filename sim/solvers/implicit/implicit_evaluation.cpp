@@ -16,14 +16,6 @@ namespace {
 // the tangent, so that Newton sees a support that the next iterate will press on.
 constexpr double touch_tolerance = 1e-9;
 
-// The law's tangent, or the closed-contact stiffness of a frictional contact just touching.
-ContactTangent newton_tangent(const ContactParams& p, const ContactUpdate& u) {
-    const ContactState& s = u.state;
-    if (!is_bonded(s.mode) && !s.in_touch && -(s.normal_strain + s.initial_gap_strain) > -touch_tolerance)
-        return {p.normal_modulus, 0.0, 0.0, p.tangential_modulus};
-    return u.tangent;
-}
-
 // K += (A/ℓ) [Gn Gt] D [Gn Gt]ᵀ for local gradients of size m (row-major m × m).
 void add_material_stiffness(double* k, int m, const double* gn, const double* gt, const ContactTangent& d, double scale) {
     for (int r = 0; r < m; ++r)
@@ -52,18 +44,21 @@ void add_geometric_stiffness(double* s, const PairFrame& now, double distance_be
 // residual from the gathered forces.
 double ImplicitSolver::evaluate(bool tangent, const Control& control, StepReport* events) {
     ++run_.evaluations;
-    StepReport report = evaluate_disk_contacts(tangent);
-    evaluate_wall_contacts(tangent, report);
+    StepReport report = with_law([&](const auto& law) { return evaluate_disk_contacts(law, tangent); });
+    with_platen_law([&](const auto& law) { evaluate_wall_contacts(law, tangent, report); });
     if (events) *events = report;
     return residual_norm(control);
 }
 
 // Every disk–disk contact's law from the converged state at the current positions, its forces
 // and (with `tangent`) its local stiffness; counts the softening contacts.
-StepReport ImplicitSolver::evaluate_disk_contacts(bool tangent) {
+template <class Law>
+StepReport ImplicitSolver::evaluate_disk_contacts(const Law& law, bool tangent) {
     const DiskModel& md = model_.disks;
     const DiskMotion& d = state_.disks;
     Contacts& c = state_.contacts;
+    auto& states = states_of(c, law);
+    const auto& converged = states_of(run_.converged, law);
     const std::int64_t count = std::int64_t(c.size());
     const double thickness = model_.thickness;
     local_stiffness_.resize(36 * c.size());
@@ -78,24 +73,37 @@ StepReport ImplicitSolver::evaluate_disk_contacts(bool tangent) {
         for (std::int64_t k = first; k < last; ++k) {
             const std::int32_t i = c.i[k], j = c.j[k];
             const PairFrame now = pair_frame(d, i, j), before_step = pair_frame(run_.converged.disks.x, run_.converged.disks.y, i, j);
-            const double ri = md.radius[i], rj = md.radius[j], length = c.length[k];
-            const double strain = normal_strain(now.distance - c.rest_distance[k], length);
-            const double slip = pair_step_slip(now, before_step, ri, rj, d.theta[i] - run_.converged.disks.theta[i], d.theta[j] - run_.converged.disks.theta[j]);
-            const ContactState& before = run_.converged.contacts[k];
-            const ContactUpdate u = update_contact(params_, length, before, strain - before.normal_strain, slip / length);
-            c.state[k] = u.state;
-            if (is_bonded(u.state.mode) && (u.tangent.nn < 0.0 || u.tangent.tt < 0.0)) {
+            const double ri = md.radius[i], rj = md.radius[j];
+            const double turn_i = d.theta[i] - run_.converged.disks.theta[i], turn_j = d.theta[j] - run_.converged.disks.theta[j];
+            PairStep motion;
+            motion.length = c.length[k];
+            motion.opening = now.distance - c.rest_distance[k];
+            motion.slip_increment = pair_step_slip(now, before_step, ri, rj, turn_i, turn_j);
+            if constexpr (Law::has_couple) {
+                motion.gap = now.distance - ri - rj;
+                motion.rotation_increment = turn_j - turn_i;
+            }
+            typename Law::State state = converged[std::size_t(k)];
+            const LawForces out = law.step(std::size_t(k), state, motion);
+            const double area = motion.length * thickness;
+            law.show(std::size_t(k), state, out, area, c.state[k]);
+            const ContactTangent& d_law = out.outcome.tangent;
+            if (is_bonded(state.mode) && (d_law.nn < 0.0 || d_law.tt < 0.0)) {
                 ++tally.softening;
                 tally.signature += (std::uint64_t(k) + 1) * 0x9E3779B97F4A7C15ull;  // Fibonacci hashing
             }
-            tally.events.count(u, std::int32_t(k));
+            tally.events.count(out.outcome, std::int32_t(k));
+            states[k] = state;
 
-            const double area = length * thickness;
-            const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+            const double fn = out.normal_force, ft = out.shear_force;
             double gn[6], gt[6];
             pair_gradients(now, before_step.distance, ri, rj, gn, gt);
             double f[6];
             for (int r = 0; r < 6; ++r) f[r] = fn * gn[r] + ft * gt[r];  // ∂W/∂q: the disks feel −f
+            if constexpr (Law::has_couple) {  // the law's couple M on θ_rel = θ_j − θ_i: ∂θ_rel/∂θ_i = −1
+                f[2] -= out.moment;
+                f[5] += out.moment;
+            }
             c.fx[k] = -f[0];
             c.fy[k] = -f[1];
             c.moment_i[k] = -f[2];
@@ -103,8 +111,15 @@ StepReport ImplicitSolver::evaluate_disk_contacts(bool tangent) {
             if (!tangent) continue;
             double* s = &local_stiffness_[36 * k];
             std::fill(s, s + 36, 0.0);
-            tangents_[k] = newton_tangent(params_, u);
-            add_material_stiffness(s, 6, gn, gt, tangents_[k], area / length);
+            tangents_[k] = law.newton_tangent(std::size_t(k), state, out, motion, touch_tolerance);
+            add_material_stiffness(s, 6, gn, gt, tangents_[k], area / motion.length);
+            if constexpr (Law::has_couple) {
+                const double kr = out.rotation_tangent;
+                s[2 * 6 + 2] += kr;
+                s[5 * 6 + 5] += kr;
+                s[2 * 6 + 5] -= kr;
+                s[5 * 6 + 2] -= kr;
+            }
             add_geometric_stiffness(s, now, before_step.distance, fn, ft);
         }
         return tally;
@@ -122,7 +137,8 @@ StepReport ImplicitSolver::evaluate_disk_contacts(bool tangent) {
 
 // Disk–wall contacts (one row per platen), in contact order. Local unknowns x, y, θ of the
 // disk and the wall's y; the wall's material point does not slide or spin.
-void ImplicitSolver::evaluate_wall_contacts(bool tangent, StepReport& report) {
+template <class Law>
+void ImplicitSolver::evaluate_wall_contacts(const Law& law, bool tangent, StepReport& report) {
     const DiskModel& md = model_.disks;
     const DiskMotion& d = state_.disks;
     WallContacts& w = state_.wall_contacts;
@@ -131,15 +147,15 @@ void ImplicitSolver::evaluate_wall_contacts(bool tangent, StepReport& report) {
     for (std::size_t k = 0; k < w.size(); ++k) {
         const std::int32_t i = w.disk[k];
         const Wall& wall = model_.walls[w.wall[k]];
-        const double facing = wall.facing, length = w.length[k], r = md.radius[i];
-        const double strain = normal_strain(wall_gap(md, d, wall, state_.wall_y[w.wall[k]], i) - w.rest_gap[k], length);
-        const double slip = wall_step_slip(md, d, i, facing, run_.converged.disks.x[i], run_.converged.disks.theta[i]);
-        const ContactState& before = run_.converged.walls[k];
-        const ContactUpdate u = update_contact(wall_params_, length, before, strain - before.normal_strain, slip / length);
-        w.state[k] = u.state;
-        report.count(u, -1);  // frictional: a wall contact never breaks, so it names no break
-        const double area = length * thickness;
-        const double fn = u.state.normal_stress * area, ft = u.state.tangential_stress * area;
+        const double facing = wall.facing, r = md.radius[i];
+        const PlatenStep motion{w.length[k], wall_gap(md, d, wall, state_.wall_y[w.wall[k]], i), w.rest_gap[k],
+                                wall_step_slip(md, d, i, facing, run_.converged.disks.x[i], run_.converged.disks.theta[i])};
+        ContactState state = run_.converged.walls[k];
+        const ContactOutcome outcome = law.platen_step(state, motion);
+        w.state[k] = state;
+        report.count(outcome, -1);  // frictional: a wall contact never breaks, so it names no break
+        const double area = motion.length * thickness;
+        const double fn = state.normal_stress * area, ft = state.tangential_stress * area;
         double gn[4], gt[4];
         wall_gradients(facing, r, gn, gt);
         double f[4];
@@ -150,7 +166,7 @@ void ImplicitSolver::evaluate_wall_contacts(bool tangent, StepReport& report) {
         if (!tangent) continue;
         double* s = &wall_stiffness_[16 * k];
         std::fill(s, s + 16, 0.0);
-        add_material_stiffness(s, 4, gn, gt, newton_tangent(wall_params_, u), area / length);
+        add_material_stiffness(s, 4, gn, gt, law.platen_newton_tangent(state, outcome, motion, touch_tolerance), area / motion.length);
     }
 }
 
@@ -180,10 +196,10 @@ double ImplicitSolver::residual_norm(const Control& control) {
     return std::sqrt(norm);
 }
 
-// A tangent changed where a component moved by more than a thousandth of E_n: a contact that
+// A tangent changed where a component moved by more than a thousandth of the contacts' modulus: a contact that
 // yields, snaps or breaks, not one whose geometry moved.
 std::int64_t ImplicitSolver::changed_tangents() const {
-    const double tolerance = 1e-3 * params_.normal_modulus;
+    const double tolerance = 1e-3 * modulus_;
     const std::size_t common = std::min(tangents_.size(), factored_tangents_.size());
     std::int64_t changed = std::int64_t(tangents_.size() - common);  // contacts made since
     for (std::size_t k = 0; k < common; ++k) {

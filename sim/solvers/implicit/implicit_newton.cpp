@@ -46,7 +46,7 @@ struct ImplicitSolver::NewtonRun {
                                                      s.state_.contacts.length[control.contact]
                                                : 0.0),
           step_motion(std::abs(control.target - (control.opening ? s.opening_of(control.contact) : s.run_.converged.lambda))),
-          stiffness(s.params_.normal_modulus * s.model_.thickness) {
+          stiffness(s.modulus_ * s.model_.thickness) {
         norm = evaluate_iterate(false);
         out.start_residual = norm;
     }
@@ -57,13 +57,13 @@ struct ImplicitSolver::NewtonRun {
         tangent_here = tangent;
         return s.evaluate(tangent, control, &events);
     }
-    // The line search's merit √(‖r‖² + (k c)²), k = E_n t turning the control's misfit into a force.
+    // The line search's merit √(‖r‖² + (k c)²), k = E t (the contacts' modulus) turning the control's misfit into a force.
     double merit(double force_norm) const { return std::hypot(force_norm, stiffness * s.residual_[s.unknowns_ - 1]); }
 
     enum class Verdict { converged, failed, going_on };
     Verdict test() {
         // N: the coordinates' round-off; a hair for a specimen without contacts.
-        const double floor = std::max(1e-14 * s.params_.normal_modulus * s.model_.thickness * 1e-6, s.roundoff_force_);
+        const double floor = std::max(1e-14 * s.modulus_ * s.model_.thickness * 1e-6, s.roundoff_force_);
         const bool forces = norm <= s.settings_.force_tolerance * s.force_scale_ + floor;
         const bool path = std::abs(s.residual_[s.unknowns_ - 1]) <= constraint_tolerance;
         // The work is measured against the larger of the first correction's and the contact

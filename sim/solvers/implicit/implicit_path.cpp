@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace rockdem::sim {
 
@@ -32,6 +33,8 @@ bool no_nearer(const NewtonOutcome& o, double before) { return before > 0.0 && s
 // The bonded contact furthest along its loading branch: the largest α, then the highest
 // stress over strength; the lowest index among equals.
 std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState>* states) const {
+    // A law without a softening branch has nothing for opening control to follow.
+    if (!with_law([](const auto& law) { return std::decay_t<decltype(law)>::has_softening_branch; })) return -1;
     const Contacts& c = state_.contacts;
     const std::vector<ContactState>& state = states ? *states : c.state;
     std::int32_t best = -1;
@@ -51,39 +54,17 @@ std::int32_t ImplicitSolver::most_damaged_contact(const std::vector<ContactState
     return best;
 }
 
-// How many more steps like the last one (as a fraction) until the first elastic bonded
-// contact reaches a strength from which its law softens, from each contact's stress change in
-// the last step: the response is linear there, so a step of that size lands on the limit.
-// Limits from which the law hardens are crossed within a step, Newton following the kink of
-// the tangent: landing on them too made the Akiyoshi Brazilian disk's 633 yields 476 steps
-// and 173 factorizations (118 and 80 without), the Akiyoshi irregular compression 218 steps
-// (51), at the same peaks.
+// How many more steps like the last one (as a fraction) until the first contact reaches a
+// limit from which its law softens or breaks (law_step.h): the response is linear up to it, so
+// a step of that size lands on the limit.
 double ImplicitSolver::steps_to_next_limit(double at_least) const {
-    const Contacts& c = state_.contacts;
-    double next = std::numeric_limits<double>::infinity();
-    const auto reach = [&](double steps, const PlasticFunction& h, double alpha) {
-        if (steps >= at_least && steps < next && plastic_function_slope(h, alpha) < 0.0) next = steps;
-    };
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState &now = c.state[k], &before = run_.converged.contacts[k];
-        if (!is_bonded(now.mode) || now.alpha_tension != before.alpha_tension ||
-            now.alpha_compression != before.alpha_compression || now.alpha_shear != before.alpha_shear)
-            continue;
-        const double dn = now.normal_stress - before.normal_stress;
-        if (dn * now.normal_stress > 0.0) {
-            const bool tension = now.normal_stress > 0.0;
-            const double strength = tension ? tension_yield(params_, now.alpha_tension) : compression_yield(params_, now.alpha_compression);
-            const double room = strength - std::abs(now.normal_stress);
-            if (room > 0.0)
-                reach(room / std::abs(dn), tension ? params_.tension : params_.compression, tension ? now.alpha_tension : now.alpha_compression);
-        }
-        const double dt = now.tangential_stress - before.tangential_stress;
-        if (dt * now.tangential_stress > 0.0) {
-            const double room = shear_yield(params_, now.alpha_shear, now.normal_stress) - std::abs(now.tangential_stress);
-            if (room > 0.0) reach(room / std::abs(dt), params_.shear, now.alpha_shear);
-        }
-    }
-    return next;
+    return with_law([&](const auto& law) {
+        const auto& now = states_of(state_.contacts, law);
+        const auto& before = states_of(run_.converged, law);
+        double next = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < now.size(); ++k) next = std::min(next, law.steps_to_limit(k, now[k], before[k], at_least));
+        return next;
+    });
 }
 
 // The elastic-limit strain σ_T/E_n: opening steps are fractions of a contact's opening there.
@@ -383,9 +364,11 @@ bool ImplicitSolver::add_contacts_in_reach(std::int32_t* new_disk_contacts) {
     const std::int32_t added = search_contacts(run_.search, model_, state_, adjacency_);
     if (new_disk_contacts) *new_disk_contacts += added;
     if (added > 0) adjacency_.build(model_.disks.size(), c);
+    if (law_.kind == LawKind::parallel_bond) make_bond_sections(law_, model_, c, sections_, contacts_before);
     for (std::size_t k = contacts_before; k < c.size(); ++k) {
         c.set_rest(k, model_.disks, run_.converged.disks.x, run_.converged.disks.y);
         run_.converged.contacts.push_back(c.state[k]);
+        if (law_.kind == LawKind::parallel_bond) run_.converged.bonds.push_back(c.bond_state[k]);
     }
     for (std::size_t k = walls_before; k < w.size(); ++k) {
         w.set_rest(k, model_.disks, run_.converged.disks.y, run_.converged.wall_y[w.wall[k]], model_.walls[w.wall[k]].facing);
@@ -407,7 +390,7 @@ struct ImplicitSolver::Relaxation {
     static constexpr double collapse_fraction = 0.01;
 
     Relaxation(ImplicitSolver& solver, const ExplicitSettings& dynamic, double grip_step, double tolerance)
-        : s(solver), dynamics(s.model_, s.state_, run, s.params_, dynamic), grip_step(grip_step), tolerance(tolerance),
+        : s(solver), dynamics(s.model_, s.state_, run, s.law_, dynamic), grip_step(grip_step), tolerance(tolerance),
           // The grip moves on by `grip_step` at the test's strain rate, then is held.
           speed(s.sign_ * s.settings_.relaxation_strain_rate * s.height_) {
         plan_grip();
@@ -511,6 +494,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tole
 // from a copy) becomes the converged state, with the contact search and adjacency made afresh.
 void ImplicitSolver::restart_from_assembly() {
     run_.search = start_search(model_, state_);
+    make_sections();  // the contacts may be others from the first made since
     adjacency_.build(model_.disks.size(), state_.contacts);
     save_converged();
 }

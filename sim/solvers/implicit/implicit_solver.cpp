@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace rockdem::sim {
 
@@ -18,14 +19,19 @@ const char* path_control_name(PathControl control) {
     return "?";
 }
 
-ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, ImplicitState& run, const ContactParams& params,
+ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, ImplicitState& run, const ContactChoice& law,
                                const ImplicitSettings& settings, double height, double loading_sign)
-    : model_(model), state_(state), run_(run), params_(params), settings_(settings), height_(height), sign_(loading_sign),
-      linear_(std::make_unique<Linear>()) {
+    : model_(model), state_(state), run_(run), law_(law), params_(law.nardin), modulus_(stiffness_modulus(law)), settings_(settings),
+      height_(height), sign_(loading_sign), linear_(std::make_unique<Linear>()) {
     const bool starting = !run_.started();
+    if (law_.kind == LawKind::parallel_bond && !starting && run_.converged.bonds.size() != run_.converged.contacts.size())
+        throw std::invalid_argument("a parallel-bond run goes on only from its own bond states: this state holds none");
     if (starting) run_.search = start_search(model_, state_);
     wall_params_ = params_;
     wall_params_.friction = settings_.wall_friction;
+    platen_bond_params_ = law_.parallel_bond;
+    platen_bond_params_.friction = settings_.wall_friction;
+    make_sections();
     number_unknowns();
     // Each disk's share of the grip's motion in the affine field: its initial height over H.
     double bottom = model_.walls.size() == 2 ? model_.walls[0].y0 : 0.0;
@@ -43,14 +49,14 @@ ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, Implici
     for (std::size_t k = 0; k < state_.contacts.size(); ++k)
         for (const std::int32_t disk : {state_.contacts.i[k], state_.contacts.j[k]})
             squares += model_.disks.x0[disk] * model_.disks.x0[disk] + model_.disks.y0[disk] * model_.disks.y0[disk];
-    roundoff_force_ = 0.5 * std::numeric_limits<double>::epsilon() * params_.normal_modulus * model_.thickness * std::sqrt(squares);
+    roundoff_force_ = 0.5 * std::numeric_limits<double>::epsilon() * modulus_ * model_.thickness * std::sqrt(squares);
     double mean_radius = 0.0;
     for (double r : model_.disks.radius) mean_radius += r;
     mean_radius /= double(std::max<std::size_t>(model_.disks.size(), 1));
     // A spring of 1e-9 contact stiffness on every unknown, in the Jacobian only: it makes the
     // free rigid motions of loose fragments solvable (their residual is zero) and leaves the
     // equilibrium itself unchanged.
-    regularization_ = 1e-9 * params_.normal_modulus * model_.thickness;
+    regularization_ = 1e-9 * modulus_ * model_.thickness;
     rotational_regularization_ = regularization_ * mean_radius * mean_radius;
     if (!starting) return;  // the assembly's state holds the forces of the converged state
     run_.path.step = settings_.initial_step;
@@ -60,6 +66,10 @@ ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, Implici
 }
 
 ImplicitSolver::~ImplicitSolver() = default;
+
+void ImplicitSolver::make_sections() {
+    if (law_.kind == LawKind::parallel_bond) make_bond_sections(law_, model_, state_.contacts, sections_, 0);
+}
 
 void ImplicitSolver::number_unknowns() {
     const DiskModel& md = model_.disks;
@@ -106,6 +116,7 @@ void ImplicitSolver::save_converged() {
     run_.converged.disks.theta = state_.disks.theta;
     run_.converged.wall_y = state_.wall_y;
     run_.converged.contacts = state_.contacts.state;
+    run_.converged.bonds = state_.contacts.bond_state;
     run_.converged.walls = state_.wall_contacts.state;
     run_.converged.lambda = run_.lambda;
 }
@@ -116,6 +127,7 @@ void ImplicitSolver::restore_converged() {
     state_.disks.theta = run_.converged.disks.theta;
     state_.wall_y = run_.converged.wall_y;
     state_.contacts.state = run_.converged.contacts;
+    state_.contacts.bond_state = run_.converged.bonds;
     state_.wall_contacts.state = run_.converged.walls;
     run_.lambda = run_.converged.lambda;
     evaluate(false, Control{}, nullptr);

@@ -101,8 +101,13 @@ struct ConvergedState {
     DiskMotion disks;  // positions and angles only (x, y, θ): no velocities, no resultants
     std::vector<double> wall_y;
     std::vector<ContactState> contacts, walls;
+    std::vector<ParallelBondState> bonds;  // under the parallel bond, per contact (else empty)
     double lambda = 0.0;
 };
+
+// Where each law's converged per-contact states live.
+inline const std::vector<ContactState>& states_of(const ConvergedState& c, const NardinLaw&) { return c.contacts; }
+inline const std::vector<ParallelBondState>& states_of(const ConvergedState& c, const ParallelBondLaw&) { return c.bonds; }
 
 // The path controller's state: how the next load step is taken.
 struct PathState {
@@ -175,10 +180,11 @@ class ImplicitSolver {
 public:
     // Steps `state` of a specimen of `model`, carrying `run` (both outlive the solver): a run
     // not started (ImplicitState{}) starts from the state as it is, in equilibrium; a started
-    // one (a checkpoint's) goes on from its last converged state. `height`: H, to turn the
+    // one (a checkpoint's) goes on from its last converged state. `law`: the paper's (a
+    // ContactParams) or the parallel bond, as for the explicit solver. `height`: H, to turn the
     // step sizes (strains) into grip displacements; `loading_sign`: +1 to pull the grips
     // apart, −1 to push them together.
-    ImplicitSolver(const Model& model, AssemblyState& state, ImplicitState& run, const ContactParams& params,
+    ImplicitSolver(const Model& model, AssemblyState& state, ImplicitState& run, const ContactChoice& law,
                    const ImplicitSettings& settings, double height, double loading_sign);
     ~ImplicitSolver();
 
@@ -225,8 +231,20 @@ private:
     // Contact states and forces at the current positions (from the converged states); with
     // `tangent`, also each contact's local stiffness. Returns ‖r‖₂ of the free degrees of freedom.
     double evaluate(bool tangent, const Control& control, StepReport* events);
-    StepReport evaluate_disk_contacts(bool tangent);
-    void evaluate_wall_contacts(bool tangent, StepReport& report);
+    template <class Law>
+    StepReport evaluate_disk_contacts(const Law& law, bool tangent);
+    template <class Law>
+    void evaluate_wall_contacts(const Law& law, bool tangent, StepReport& report);
+    // The contact law's policy (law_step.h), and the same over the platens' friction.
+    template <class F>
+    decltype(auto) with_law(F&& f) const {
+        return with_law_policy(law_.kind, params_, law_.parallel_bond, sections_, model_.thickness, f);
+    }
+    template <class F>
+    decltype(auto) with_platen_law(F&& f) const {
+        return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, model_.thickness, f);
+    }
+    void make_sections();  // under the parallel bond, every contact's (and bond states where missing)
     double residual_norm(const Control& control);
     void assemble_jacobian(const Control& control);  // into Linear::current
     double constraint(const Control& control) const;
@@ -264,8 +282,13 @@ private:
     const Model& model_;
     AssemblyState& state_;
     ImplicitState& run_;
-    const ContactParams params_;
-    ContactParams wall_params_;
+    const ContactChoice law_;
+    const ContactParams params_;  // the paper's law's
+    ContactParams wall_params_;   // the laws with the platens' friction
+    ParallelBondParams platen_bond_params_;
+    std::vector<BondSection> sections_;  // per contact under the parallel bond
+    // Pa: the modulus that scales the contacts' stiffness (stiffness_modulus), for tolerances.
+    const double modulus_;
     const ImplicitSettings settings_;
     const double height_, sign_;
 

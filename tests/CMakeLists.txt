@@ -115,6 +115,19 @@ add_test(NAME cli_calibrate_compression
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/akiyoshi-marble-micro-compression.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--free;material.normal_modulus,material.compression.strength,material.compression.b2;--set;material.normal_modulus=8e9;--set;material.compression.strength=80e6;--set;material.compression.b2=-3e9;--packing;square;--packing-set;specimen.columns=10;--packing-set;specimen.rows=20;--packing-set;output.vtk=true;--quiet;--force"
                  -DPACKING_RUN=1
                  -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+# The parallel bond fitted on its packing (no micromodel), from the data alone, to a curve of the
+# same 8 × 16 random packing made with E_c 40 GPa, Ē_c 90 GPa, σ̄_c 120 MPa and τ̄_c 200 MPa
+# (the base: 62, 62, 157, 157; implicit solver, test.max_strain 0.0012, stop_fraction 0):
+# within 1 % RMS of its peak, on no bound.
+add_test(NAME cli_calibrate_parallel_bond
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-parallel-bond -DTRUE_MODULUS=none -DRMS_BELOW=1 -DNO_WARNINGS=1
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/parallel-bond-random-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/parallel-bond-synthetic-traction-curve.csv;--set;specimen.columns=8;--set;specimen.rows=16;--set;solver.kind=implicit;--optimizer;nelder_mead;--max-runs;150;--quiet;--force"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
+add_test(NAME cli_calibrate_parallel_bond_refuses_packing
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/parallel-bond-random-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/parallel-bond-synthetic-traction-curve.csv;--packing;square;--out;${test_out}/calibrate-refused-bond-packing"
+                 "-DEXPECT=--packing square: expected no --packing with material.law \"parallel_bond\": the fit runs its packing itself"
+                 -DOUT=${test_out}/calibrate-refused-bond-packing -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME cli_calibrate_refuses_curve_of_other_sense
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/akiyoshi-micro-synthetic-compression-curve.csv;--out;${test_out}/calibrate-refused-sense"

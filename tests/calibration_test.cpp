@@ -37,7 +37,7 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
         {"material.tension.strength", 0.85 * p.tension_strength, 0.6 * p.tension_strength, 1.6 * p.tension_strength},
         {"material.tension.b2", 0.6 * p.tension.b2, 1.6 * p.tension.b2, 0.0},
     };
-    const workbench::MicroFit fit = workbench::fit_micromodel(truth, target, free);
+    const workbench::ModelFit fit = workbench::fit_model(truth, target, free);
     MESSAGE("fit: E " << fit.values[0] / p.normal_modulus << ", sigma_T " << fit.values[1] / p.tension_strength << ", b2 "
                       << fit.values[2] / p.tension.b2 << " of the truth; RMS " << fit.rms_pct_of_peak << " % of peak; "
                       << fit.evaluations << " evaluations in " << fit.wall_time_s << " s");
@@ -49,7 +49,7 @@ TEST_CASE("micromodel calibration: a synthetic Kimachi curve gives back E and si
     const workbench::Scenario start = workbench::assigned(
         truth, {{free[0].path, free[0].start, "test"}, {free[1].path, free[1].start, "test"}, {free[2].path, free[2].start, "test"},
                 {"test.max_strain", 0.002, "test"}, {"test.stop_fraction", 0, "test"}});
-    CHECK(workbench::micro_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
+    CHECK(workbench::model_misfit(start, target) > 10.0 * fit.rms_pct_of_peak);
 }
 
 TEST_CASE("calibration curves: strains move one way – increasing for traction and decreasing for compression") {
@@ -148,7 +148,7 @@ TEST_CASE("calibration finds any rock: three synthetic rocks far from the base p
         CAPTURE(rock.modulus);
         // The default search (Nelder–Mead, BOBYQA and Sbplx each alone stall on one of these rocks:
         // docs/calibration.md has the figures).
-        const workbench::MicroFit fit = workbench::fit_micromodel(start, target, free);
+        const workbench::ModelFit fit = workbench::fit_model(start, target, free);
         MESSAGE("E " << rock.modulus / 1e9 << " GPa, strength " << rock.strength / 1e6 << " MPa, b4 " << rock.b4 << ": RMS "
                      << fit.rms_pct_of_peak << " % of peak, " << fit.evaluations << " evaluations, " << fit.wall_time_s << " s; E "
                      << fit.values[0] / rock.modulus << ", strength " << fit.values[1] / rock.strength << " of the truth");

@@ -50,10 +50,11 @@ TEST_CASE("start_search: margin, searched positions and the first disk-wall cont
 }
 
 // Gap 0.3 < 4 margins (equal disks): one new untouched frictional contact, after the old; bonded 0–1 not again, 0.45 not yet.
-TEST_CASE("search adds each pair within reach once, as an untouched frictional contact") {
+// The start adds it already: a pair that closed before the first search was found deep in overlap.
+TEST_CASE("search adds each pair within reach once, as an untouched frictional contact, from the start on") {
     Assembly a = row_of_disks();
+    REQUIRE(a.state.contacts.size() == 1);
     SearchState s = start_search(a.model, a.state);
-    REQUIRE(search(s, a) == 1);
     REQUIRE(a.state.contacts.size() == 2);
     CHECK(a.state.contacts.i[1] == 1);
     CHECK(a.state.contacts.j[1] == 2);

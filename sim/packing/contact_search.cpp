@@ -17,10 +17,6 @@ bool in_contact(const Contacts& c, const Adjacency& adjacency, std::int32_t i, s
     return false;
 }
 
-}  // namespace
-
-namespace {
-
 void add_wall_contacts(SearchState& s, const Model& model, AssemblyState& state) {
     const std::size_t n = model.disks.size();
     for (std::size_t w = 0; w < model.walls.size(); ++w)
@@ -30,6 +26,20 @@ void add_wall_contacts(SearchState& s, const Model& model, AssemblyState& state)
                 s.wall_contact_of[w * n + k] = std::int32_t(state.wall_contacts.size());
                 state.wall_contacts.add(model.disks, state.disks, model.walls, state.wall_y, std::int32_t(k), std::int32_t(w));
             }
+}
+
+// Each disk moves at most one margin between searches, so pairs closer than two margins can
+// touch before the next one (twice that again covers R̄ below the mean radius).
+void add_pair_contacts(const SearchState& s, const Model& model, AssemblyState& state, const Adjacency& adjacency) {
+    const DiskMotion& d = state.disks;
+    Contacts& c = state.contacts;
+    double mean_radius = 0.0;
+    for (double r : model.disks.radius) mean_radius += r;
+    mean_radius /= double(d.size());
+    for (const auto& [i, j] : find_bond_pairs(model.disks, d, 4.0 * s.margin / mean_radius)) {
+        if (in_contact(c, adjacency, i, j)) continue;
+        c.add(model.disks, d, i, j, ContactMode::frictional);
+    }
 }
 
 }  // namespace
@@ -45,6 +55,15 @@ SearchState start_search(const Model& model, AssemblyState& state) {
     s.wall_contact_of.assign(model.walls.size() * n, -1);
     for (std::size_t c = 0; c < state.wall_contacts.size(); ++c)
         s.wall_contact_of[state.wall_contacts.wall[c] * n + state.wall_contacts.disk[c]] = std::int32_t(c);
+    // The pairs within reach from the start, as every search after adds them: a packing whose
+    // neighbours are not all bonded (a genesis packing's, bonded only where they touch) had its
+    // closing pairs found only at the first search, deep in overlap (the parallel bond's linear
+    // contacts then pushed at once: 454 found at 0.15 % strain in a Lac du Bonnet compression).
+    if (n > 0) {
+        Adjacency adjacency;
+        adjacency.build(n, state.contacts);
+        add_pair_contacts(s, model, state, adjacency);
+    }
     add_wall_contacts(s, model, state);
     if (state.wall_y.size() == 2) s.top_wall_searched = state.wall_y[1];
     return s;
@@ -65,17 +84,8 @@ double largest_move(const SearchState& s, const AssemblyState& state) {
 std::int32_t search_contacts(SearchState& s, const Model& model, AssemblyState& state, const Adjacency& adjacency) {
     const DiskMotion& d = state.disks;
     Contacts& c = state.contacts;
-    const std::size_t n = d.size();
-    double mean_radius = 0.0;
-    for (double r : model.disks.radius) mean_radius += r;
-    mean_radius /= double(n);
     const std::size_t before = c.size();
-    // Each disk moves at most one margin between searches, so pairs closer than two margins
-    // can touch before the next one (twice that again covers R̄ below the mean radius).
-    for (const auto& [i, j] : find_bond_pairs(model.disks, d, 4.0 * s.margin / mean_radius)) {
-        if (in_contact(c, adjacency, i, j)) continue;
-        c.add(model.disks, d, i, j, ContactMode::frictional);
-    }
+    add_pair_contacts(s, model, state, adjacency);
     add_wall_contacts(s, model, state);
     if (state.wall_y.size() == 2) s.top_wall_searched = state.wall_y[1];
     s.x_searched = d.x;

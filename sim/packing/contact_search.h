@@ -19,9 +19,9 @@ struct SearchState {
     double top_wall_searched = 0.0;
 };
 
-// Notes the pairs already in contact and adds the disk–wall contacts within reach: the search
-// state of a run that starts from `state`. Every pair closer than 2 × margin is a contact
-// element; a new search is due once some disk (or the top platen) has moved a margin since.
+// Adds the frictional contacts and disk–wall contacts within reach: the search state of a run
+// that starts from `state`. Every pair closer than 2 × margin is a contact element; a new
+// search is due once some disk (or the top platen) has moved a margin since.
 SearchState start_search(const Model& model, AssemblyState& state);
 
 double platen_moved(const SearchState& search, const AssemblyState& state);   // m, since the last search

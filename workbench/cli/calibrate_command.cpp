@@ -1,5 +1,6 @@
 // `rockdem calibrate`: the micromodel fitted to laboratory targets (step 1), upscaled to a
-// packing (step 2) and checked on it (step 3), with the evidence (issue 7).
+// packing (step 2) and checked on it (step 3), with the evidence (issue 7); the parallel bond,
+// which has no micromodel, fitted on its packing itself (issue 41).
 #include "workbench/studies/calibration.h"
 #include "workbench/output/report.h"
 #include "workbench/cli/commands.h"
@@ -37,21 +38,21 @@ SpecimenKind packing_named(const std::string& word) {
     return kind_named<SpecimenKind>(word);
 }
 
-// The calibrated micromodel run over the target's strains (or its preset's).
+// The calibrated model run over the target's strains (or its preset's).
 Scenario over_target(const Scenario& s, const std::vector<CurvePoint>& target, std::vector<Assignment> changes = {}) {
     if (!target.empty()) changes.push_back({"test.max_strain", 1.001 * target.back().strain, "the calibration's target curve"});
-    changes.push_back({"test.stop_fraction", 0, "the calibration"});
+    if (!fits_packing(s)) changes.push_back({"test.stop_fraction", 0, "the calibration"});  // a packing stops as its preset says (with_values)
     return assigned(s, changes);
 }
 
 // Sensitivity: per free parameter, the objective when its value moves 1 % from the optimum (the larger of ±).
-std::vector<double> sensitivities(const Scenario& calibrated, const std::vector<FreeParameter>& free, const MicroFit& fit,
+std::vector<double> sensitivities(const Scenario& calibrated, const std::vector<FreeParameter>& free, const ModelFit& fit,
                                   const std::vector<CurvePoint>& target, const std::vector<MetricTarget>& metrics) {
     std::vector<double> objective_at_1pct;
     for (std::size_t k = 0; k < free.size(); ++k) {
         double worst = 0.0;
         for (double f : {0.99, 1.01})
-            worst = std::max(worst, micro_misfit(over_target(calibrated, target, {{free[k].path, f * fit.values[k], "the sensitivity"}}),
+            worst = std::max(worst, model_misfit(over_target(calibrated, target, {{free[k].path, f * fit.values[k], "the sensitivity"}}),
                                                  target, nullptr, metrics));
         objective_at_1pct.push_back(worst);
     }
@@ -60,7 +61,7 @@ std::vector<double> sensitivities(const Scenario& calibrated, const std::vector<
 
 // What a calibration found, typed: written to result.json and report.html at the end.
 struct CalibrationResult {
-    MicroFit fit;
+    ModelFit fit;
     std::vector<FreeParameter> free;
     std::vector<MetricTarget> metrics;
     std::vector<double> objective_at_1pct;  // per free parameter
@@ -119,6 +120,9 @@ nlohmann::json calibration_json(const CalibrateOptions& options, const Calibrati
     return result;
 }
 
+// What the fit runs: "micromodel", or the packing of a law without one ("random packing").
+std::string model_name(const Scenario& base) { return fits_packing(base) ? kind_name(base.specimen.kind) + " packing" : "micromodel"; }
+
 // Five significant digits: the report is read, result.json keeps every digit.
 std::string brief(double v) { return format_number(v, "%.5g"); }
 
@@ -137,11 +141,11 @@ render::Series loading_series(const std::string& label, const std::vector<Row>& 
 
 // scatter.png: every configuration's curve on the packing, the micromodel's, the target's
 // (in the loading sense already).
-void write_scatter_plot(const fs::path& file, const std::string& title, const PackingStage& stage, const MicroRun& micro,
+void write_scatter_plot(const fs::path& file, const std::string& title, const PackingStage& stage, const ModelCurve& model,
                         const std::vector<CurvePoint>& target, double sign, int width, int height) {
     render::PlotSpec plot{title, "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
     if (!target.empty()) plot.series.push_back(loading_series("target curve", target, 1.0, 2, 6.0f));
-    plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
+    plot.series.push_back(loading_series("micromodel fit", model.rows, sign, 0, 2.0f));
     for (std::size_t k = 0; k < stage.run.configurations.size(); ++k)
         plot.series.push_back(loading_series(k == 0 ? "packing, each configuration" : "", stage.run.configurations[k].result.rows, sign, 1, 1.5f));
     write_plots(file, {plot}, width, height);
@@ -218,7 +222,7 @@ std::string other_sense_html(const CalibrationResult& r) {
 }
 // report.html: the fit, the micromodel's parameters and measures, the packing's upscaling.
 std::string report_html(const Scenario& base, const CalibrateOptions& options, std::size_t curve_points, const CalibrationResult& r) {
-    const MicroFit& fit = r.fit;
+    const ModelFit& fit = r.fit;
     std::string rows;
     for (std::size_t k = 0; k < r.free.size(); ++k)
         rows += "<tr><td>" + r.free[k].path + "</td>" + cell(r.free[k].start) + cell(fit.values[k]) + cell(r.objective_at_1pct[k]) + "</tr>\n";
@@ -230,12 +234,12 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
     return html_page_start(base.name + " calibration", base.material.rock + ": calibration of " + base.name) + "<p>Target: " +
            html_escape(curve_points == 0 ? std::string("metrics only") : options.target_curve) + " (" + std::to_string(curve_points) + " curve points, " +
            std::to_string(r.metrics.size()) + " metrics). Objective " + brief(fit.objective) + ", curve RMS " +
-           brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " micromodel runs, " +
+           brief(fit.rms_pct_of_peak) + " % of peak after " + std::to_string(fit.evaluations) + " runs of the " + model_name(base) + ", " +
            brief(fit.wall_time_s) + " s." +
            (r.packing_rms_pct ? " The " + options.packing + " packing with the converted parameters: RMS " + brief(*r.packing_rms_pct) +
                                     " % of peak over the whole curve, " + brief(*r.packing_pre_peak_rms_pct) + " % up to the target's peak."
                               : "") +
-           "</p>\n" + lines_html(r.widened, "Widened", "") + lines_html(r.warnings, "Warning", "bad") + "<img src=\"fit.png\" alt=\"fit\">\n<h2>Micromodel</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
+           "</p>\n" + lines_html(r.widened, "Widened", "") + lines_html(r.warnings, "Warning", "bad") + "<img src=\"fit.png\" alt=\"fit\">\n<h2>The " + model_name(base) + "</h2>\n<table><tr><th>parameter</th><th>start</th><th>fitted</th>"
            "<th>objective with it 1 % off (metric rows: error)</th></tr>\n" + rows + "</table>\n" +
            (r.packing ? packing_html(*r.packing) : std::string()) + other_sense_html(r) +
            "<p>Data: <a href=\"fit.csv\">fit.csv</a>, <a href=\"calibrated.json\">calibrated.json</a> "
@@ -244,8 +248,8 @@ std::string report_html(const Scenario& base, const CalibrateOptions& options, s
 
 // fit.csv: the target's points with the fit (and the packing's mean) there, or the calibrated
 // model's own curve when the target is metrics only.
-std::string fit_csv(const std::vector<CurvePoint>& target, const CalibrationResult& r, const MicroRun& micro, double sign) {
-    const MicroFit& fit = r.fit;
+std::string fit_csv(const std::vector<CurvePoint>& target, const CalibrationResult& r, const ModelCurve& model, double sign) {
+    const ModelFit& fit = r.fit;
     const std::vector<double>& packing_stress = r.packing_stress;
     std::string csv = std::string("strain,target_stress_pa,fitted_stress_pa") + (packing_stress.empty() ? "" : ",packing_stress_pa") + "\n";
     for (std::size_t k = 0; k < target.size(); ++k) {
@@ -254,14 +258,14 @@ std::string fit_csv(const std::vector<CurvePoint>& target, const CalibrationResu
         csv += "\n";
     }
     if (target.empty())  // metrics only: the calibrated model's own curve
-        for (const sim::MicroRow& row : micro.curves.front().rows) csv += format_number(row.strain) + ",," + format_number(row.stress) + "\n";
+        for (const CurvePoint& row : model.rows) csv += format_number(row.strain) + ",," + format_number(row.stress) + "\n";
     return csv;
 }
 
 // fit.png: the target, the fit and the packing's mean; beside them, with a target curve, the residuals.
 void write_fit_plot(const fs::path& file, const Scenario& base, const CalibrateOptions& options, const std::vector<CurvePoint>& target,
-                    const CalibrationResult& r, const MicroRun& micro, double sign) {
-    const MicroFit& fit = r.fit;
+                    const CalibrationResult& r, const ModelCurve& model, double sign) {
+    const ModelFit& fit = r.fit;
     const std::vector<double>& packing_stress = r.packing_stress;
     render::PlotSpec plot{base.name + ": calibration", "axial strain (‰)", stress_label(sign), false, false, {}, {}, {}};
     const auto at_target = [&](const std::string& label, const std::vector<double>& stress, std::size_t colour, float thickness) {
@@ -277,11 +281,11 @@ void write_fit_plot(const fs::path& file, const Scenario& base, const CalibrateO
     for (const CurvePoint& p : target) target_stress.push_back(p.stress);
     at_target("target curve", target_stress, 2, 6.0f);  // wide, so that an exact fit does not hide it
     if (target.empty()) {
-        plot.series.push_back(loading_series("micromodel fit", micro.curves.front().rows, sign, 0, 2.0f));
+        plot.series.push_back(loading_series(model_name(base) + " fit", model.rows, sign, 0, 2.0f));
         for (const MetricTarget& m : r.metrics)
             if (m.key == "peak_stress_pa") plot.levels.push_back({m.value / 1e6, "target peak", render::series_color(2)});
     }
-    at_target("micromodel fit", fit.fitted_stress, 0, 2.0f);
+    at_target(model_name(base) + " fit", fit.fitted_stress, 0, 2.0f);
     at_target(options.packing + " packing (mean of configurations)", packing_stress, 1, 2.0f);
     const int width = base.output.frame_width, height = base.output.frame_height;
     if (target.empty()) {
@@ -300,7 +304,7 @@ void write_fit_plot(const fs::path& file, const Scenario& base, const CalibrateO
             }
             residuals.series.push_back(series_of(label, x, y, colour));
         };
-        residual("micromodel fit", fit.fitted_stress, 0);
+        residual(model_name(base) + " fit", fit.fitted_stress, 0);
         residual(options.packing + " packing", packing_stress, 1);
         write_plots(file, {plot, residuals}, 2 * width, height);
     }
@@ -310,12 +314,20 @@ void write_fit_plot(const fs::path& file, const Scenario& base, const CalibrateO
 
 int calibrate_command(const CalibrateOptions& options) {
     const Scenario base = load_scenario(options.preset, parse_assignments(options.overrides, "--set"));
-    if (base.material.law != sim::LawKind::nardin)
-        throw PresetError(options.preset, "material.law", "expected \"nardin\": calibration fits the paper's law (the parallel bond's is not written yet)");
-    if (base.specimen.kind != SpecimenKind::micromodel || (base.test.kind != TestKind::traction && base.test.kind != TestKind::compression))
+    const bool monotonic = base.test.kind == TestKind::traction || base.test.kind == TestKind::compression;
+    if (fits_packing(base)) {
+        // The parallel bond has no micromodel: its packing is the model, fitted as it stands.
+        if (!base.specimen.is_assembly() || !monotonic)
+            throw PresetError(options.preset, "test.kind", "calibrate fits the parallel bond on its packing in traction or compression: expected a "
+                                                           "packing preset with test.kind traction or compression, found " + kind_name(base.specimen.kind) + " " +
+                                                           kind_name(base.test.kind));
+        if (!options.packing.empty())
+            throw PresetError("--packing " + options.packing, "", "expected no --packing with material.law \"parallel_bond\": the fit runs its packing itself");
+    } else if (base.specimen.kind != SpecimenKind::micromodel || !monotonic) {
         throw PresetError(options.preset, "specimen.kind", "calibrate fits the micromodel in traction or compression: expected a micromodel "
                                                            "preset with test.kind traction or compression, found " + kind_name(base.specimen.kind) + " " +
                                                            kind_name(base.test.kind));
+    }
     const double sign = loading_sign(base);
     if (options.target_curve.empty() && options.target_metrics.empty())
         throw PresetError("rockdem calibrate", "", "expected --target-curve CURVE.csv, --target-metrics M.json or both");
@@ -336,16 +348,20 @@ int calibrate_command(const CalibrateOptions& options) {
                                                                   " for the base preset's " + kind_name(base.test.kind) + " test, found " + format_number(sign * p.strain));
     CalibrationResult r;
     r.metrics = options.target_metrics.empty() ? std::vector<MetricTarget>{} : read_metric_targets(options.target_metrics);
-    for (MetricTarget& m : r.metrics)
+    for (MetricTarget& m : r.metrics) {
         if (m.test == kind_name(base.test.kind)) m.test.clear();  // a section of the base's own test
+        if (!m.test.empty() && fits_packing(base))
+            throw PresetError(options.target_metrics, m.test, "expected the base's own test alone: a joint calibration runs the micromodel in both senses");
+    }
     // The fit starts from the preset moved onto the data's modulus and peak.
     const Scenario start = scaled_to_data(base, start_from_data(target, r.metrics));
     r.free = free_parameters(start, options.free, r.metrics);
     const fs::path folder = output_folder(options.out, base.name + "-calibration", options.force);
 
-    // Step 1: the micromodel.
+    // Step 1: the micromodel (or the packing of a law without one).
     r.optimizer = optimizer_named(options.optimizer);
-    r.fit = fit_micromodel(start, target, r.free, r.metrics, 4000, r.optimizer);
+    const int max_runs = options.max_runs > 0 ? options.max_runs : fits_packing(base) ? 300 : 4000;
+    r.fit = fit_model(start, target, r.free, r.metrics, max_runs, r.optimizer);
     // Bounds the data chose can exclude a rock far from the base preset: where the fit ends on
     // one it is widened and the fit goes on from where it stopped, four times at most.
     for (int round = 0; round < 4; ++round) {
@@ -355,26 +371,26 @@ int calibrate_command(const CalibrateOptions& options) {
         r.widened.insert(r.widened.end(), widened.begin(), widened.end());
         std::vector<FreeParameter> from_fit = r.free;
         for (std::size_t k = 0; k < from_fit.size(); ++k) from_fit[k].start = r.fit.values[k];
-        const MicroFit before = r.fit;
-        r.fit = fit_micromodel(start, target, from_fit, r.metrics, 4000, r.optimizer);
+        const ModelFit before = r.fit;
+        r.fit = fit_model(start, target, from_fit, r.metrics, max_runs, r.optimizer);
         r.fit.evaluations += before.evaluations;
         r.fit.wall_time_s += before.wall_time_s;
     }
-    const MicroFit& fit = r.fit;
+    const ModelFit& fit = r.fit;
     r.warnings = bound_warnings(r.free, fit.values);
     for (const std::string& warning : r.warnings) std::cerr << "rockdem: warning: " << warning << "\n";
     std::vector<Assignment> fitted;
     for (std::size_t k = 0; k < r.free.size(); ++k) fitted.push_back({r.free[k].path, fit.values[k], "the fit"});
     const Scenario calibrated = assigned(start, fitted);
     r.objective_at_1pct = sensitivities(calibrated, r.free, fit, target, r.metrics);
-    const MicroRun micro = run_micro(over_target(calibrated, target));
+    const ModelCurve model = run_model(over_target(calibrated, target));
 
     // Steps 2 and 3: the packing.
     std::string calibrated_json = calibrated.document_text();
     std::optional<PackingCalibration>& packing = r.packing;
     std::vector<double>& packing_stress = r.packing_stress;
     if (to_packing) {
-        const sim::CurveMetrics& m = micro.curves.front().metrics;
+        const sim::CurveMetrics& m = model.metrics;
         if (!m.young_modulus) throw std::runtime_error("the calibrated micromodel has no modulus: nothing to upscale");
         packing = calibrate_packing(calibrated, packing_kind, packing_changes, *m.young_modulus, m.peak_stress);
         calibrated_json = packing->final_stage().preset.document_text();
@@ -419,11 +435,11 @@ int calibrate_command(const CalibrateOptions& options) {
             r.packing_other_sense = o;
         }
     }
-    write_fit_plot(folder / "fit.png", base, options, target, r, micro, sign);
+    write_fit_plot(folder / "fit.png", base, options, target, r, model, sign);
     const int width = base.output.frame_width, height = base.output.frame_height;
     if (packing) {
         write_scatter_plot(folder / "scatter.png", base.material.rock + " on the " + options.packing + " packing", packing->final_stage(),
-                           micro, target, sign, width, height);
+                           model, target, sign, width, height);
         if (packing->study) write_scaling_plot(folder / "scaling.png", *packing->study, 2 * width, height);
     }
 
@@ -434,7 +450,7 @@ int calibrate_command(const CalibrateOptions& options) {
         run_into(packing->final_stage().preset, folder / "packing", true);
     }
     write_file_atomically(folder / "calibrated.json", calibrated_json + "\n");
-    write_file_atomically(folder / "fit.csv", fit_csv(target, r, micro, sign));
+    write_file_atomically(folder / "fit.csv", fit_csv(target, r, model, sign));
     write_file_atomically(folder / "result.json", calibration_json(options, r).dump(2) + "\n");
     write_file_atomically(folder / "report.html", report_html(base, options, target.size(), r));
     std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";

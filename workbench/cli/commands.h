@@ -72,6 +72,7 @@ struct CalibrateOptions {
     std::string preset, target_curve, target_metrics, out, packing;
     std::vector<std::string> free;       // PATH or PATH=LOW:HIGH; default calibration.h's default_free_paths
     std::string optimizer = "all";       // optimizer_name() of one of calibration.h's Optimizer
+    int max_runs = 0;                    // of the model per search; 0: 4000 for a micromodel, 300 for a packing
     std::vector<std::string> overrides;  // applied to the base preset
     std::vector<std::string> packing_overrides;  // applied to the packing's preset
     bool force = false, quiet = false;

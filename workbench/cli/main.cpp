@@ -77,8 +77,8 @@ int main(int argc, char** argv) {
     resume_cmd->add_flag("--quiet", resume.quiet, "Print only the output folder");
 
     CalibrateOptions calibrate;
-    CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters to laboratory targets, and upscale them to a packing");
-    calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset (traction or compression)")->required();
+    CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Fit micromodel parameters (the parallel bond's on its packing) to laboratory targets, and upscale them to a packing");
+    calibrate_cmd->add_option("preset", calibrate.preset, "Base micromodel preset, or a parallel bond's packing preset (traction or compression)")->required();
     calibrate_cmd->add_option("--target-curve", calibrate.target_curve, "CSV strain,stress_pa (tension positive)");
     calibrate_cmd->add_option("--target-metrics", calibrate.target_metrics, "JSON of result.json keys and values, with optional \"weights\"");
     calibrate_cmd->add_option("--free", calibrate.free,
@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
                               "The local search: all (default: Nelder-Mead and NLopt's BOBYQA and Sbplx from the same start, the best kept), "
                               "nelder_mead, bobyqa or sbplx")
         ->check(CLI::IsMember({"all", "nelder_mead", "bobyqa", "sbplx"}));
+    calibrate_cmd->add_option("--max-runs", calibrate.max_runs,
+                              "Runs of the model per search (default 4000 of a micromodel, 300 of a parallel bond's packing)")
+        ->check(CLI::PositiveNumber);
     calibrate_cmd->add_option("--packing", calibrate.packing,
                               "square (exact conversion, model.md §7) | hexagonal | irregular | random (scaling study, "
                               "conversion, check and correction on Configuration O of that kind)");

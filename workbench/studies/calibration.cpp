@@ -1,5 +1,6 @@
 #include "workbench/studies/calibration.h"
 
+#include "workbench/run/assembly_run.h"
 #include "workbench/run/micro_run.h"
 #include "workbench/preset/preset_reader.h"
 #include "workbench/preset/law_scaling.h"
@@ -22,15 +23,38 @@ namespace rockdem::workbench {
 
 namespace {
 
+// A packing keeps its preset's stop rule: once broken it carries next to nothing, which the
+// curve's last row holds on over the target's strains left (stress_at_strains), and running on
+// cost the implicit solver thousands of load steps on the fragments (16 s of a 0.3 s run).
 Scenario with_values(const Scenario& base, const std::vector<FreeParameter>& free, const std::vector<double>& values,
                      double max_strain) {
     const std::string origin = "the calibration";
-    std::vector<Assignment> changes = {{"test.max_strain", max_strain, origin}, {"test.stop_fraction", 0, origin}};
+    std::vector<Assignment> changes = {{"test.max_strain", max_strain, origin}};
+    if (!fits_packing(base)) changes.push_back({"test.stop_fraction", 0, origin});
     for (std::size_t k = 0; k < free.size(); ++k) changes.push_back({free[k].path, values[k], origin});
     return assigned(base, changes);
 }
 
 }  // namespace
+
+bool fits_packing(const Scenario& s) { return s.material.law == sim::LawKind::parallel_bond; }
+
+ModelCurve run_model(const Scenario& s) {
+    ModelCurve out;
+    const auto rows_of = [&](const auto& rows) {
+        for (const auto& r : rows) out.rows.push_back({r.strain, r.stress});
+    };
+    if (fits_packing(s)) {
+        const AssemblyCurve c = run_assembly(s).configurations.front();
+        rows_of(c.result.rows);
+        out.metrics = c.metrics;
+    } else {
+        const MicroCurve c = run_micro(s).curves.front();
+        rows_of(c.rows);
+        out.metrics = c.metrics;
+    }
+    return out;
+}
 
 double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target) {
     double peak = 0.0, sum = 0.0;
@@ -99,6 +123,13 @@ DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vect
 }
 
 Scenario scaled_to_data(const Scenario& base, const DataStart& data) {
+    const std::string origin = "the calibration's start from the data";
+    if (fits_packing(base)) {
+        const ModelCurve own = run_model(base);
+        const double r = data.modulus && own.metrics.young_modulus ? *data.modulus / *own.metrics.young_modulus : 1.0;
+        const double s = data.peak && own.metrics.peak_stress > 0.0 ? *data.peak / own.metrics.peak_stress : 1.0;
+        return assigned(base, scaled_contact_law(base, {r, s, s / r}, origin));
+    }
     const sim::ContactParams& c = base.material.contact;
     const bool tension = loading_sign(base) > 0.0;
     const sim::PlasticFunction& h = tension ? c.tension : c.compression;
@@ -107,7 +138,6 @@ Scenario scaled_to_data(const Scenario& base, const DataStart& data) {
     const double own_peak = strength + sim::plastic_function(h, 0.0);
     const double s = data.peak && own_peak > 0.0 ? *data.peak / own_peak : 1.0;
     const std::string branch = tension ? "material.tension." : "material.compression.";
-    const std::string origin = "the calibration's start from the data";
     const auto in = [](const Parameter& p, const std::string& block) { return p.path.rfind(block, 0) == 0; };
     // The law moved onto the data's modulus and peak: the element's moduli and cut-offs and the
     // loaded branch (what the curve shows of it); cohesion and the other branches as they were.
@@ -137,6 +167,9 @@ Scenario in_test(const Scenario& base, const std::string& test, double max_strai
 }
 
 std::vector<std::string> default_free_paths(const Scenario& base, const std::vector<MetricTarget>& metrics) {
+    if (fits_packing(base))
+        return {"material.parallel_bond.contact_modulus", "material.parallel_bond.bond_modulus", "material.parallel_bond.tensile_strength.mean",
+                "material.parallel_bond.shear_strength.mean"};
     const bool tension = loading_sign(base) > 0.0;
     const bool joint = std::any_of(metrics.begin(), metrics.end(), [](const MetricTarget& m) { return !m.test.empty(); });
     std::vector<std::string> paths = {"material.normal_modulus"};
@@ -170,7 +203,8 @@ std::vector<FreeParameter> free_parameters(const Scenario& base, const std::vect
             // A decay exponent spans decades across rocks (the paper's b4 from 0 to −9000); the
             // moduli and strengths are already the data's.
             const bool exponent = p.scale == LawScale::decay;
-            const bool from_data = path == "material.normal_modulus" || path == "material.tension.strength" || path == "material.compression.strength";
+            const bool from_data = path == "material.normal_modulus" || path == "material.tension.strength" || path == "material.compression.strength" ||
+                                   (path.rfind("material.parallel_bond.", 0) == 0 && p.scale != LawScale::kept);
             const double factor = exponent ? 10.0 : from_data ? 3.0 : 2.0;
             free.push_back({path, v, std::max(p.range.min, std::min(v / factor, v * factor)), std::min(p.range.max, std::max(v / factor, v * factor))});
             continue;
@@ -189,10 +223,10 @@ std::vector<FreeParameter> free_parameters(const Scenario& base, const std::vect
     return free;
 }
 
-double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted,
+double model_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted,
                     const std::vector<MetricTarget>& metrics, std::vector<double>* metric_values, double* curve_rms) {
-    const MicroRun run = run_micro(scenario);
-    const std::vector<sim::MicroRow>& rows = run.curves.front().rows;
+    const ModelCurve run = run_model(scenario);
+    const std::vector<CurvePoint>& rows = run.rows;
     if (rows.size() < 2) return std::numeric_limits<double>::infinity();
     const std::vector<double> model = stress_at_strains(rows, target, loading_sign(scenario));
     const double rms = rms_pct_of_peak(model, target);
@@ -203,7 +237,7 @@ double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& tar
     for (const MetricTarget& m : metrics) {
         // A curve without the measure (no drop, say) misses it by 1000 %: worse than any curve
         // that has it, so the search does not settle where the measure vanishes.
-        const std::optional<double> v = curve_metric(run.curves.front().metrics, m.key);
+        const std::optional<double> v = curve_metric(run.metrics, m.key);
         if (metric_values) metric_values->push_back(v.value_or(std::numeric_limits<double>::quiet_NaN()));
         const double error = v ? 100.0 * (*v - m.value) / m.value : 1000.0;
         objective += m.weight * error * error;
@@ -384,14 +418,14 @@ std::vector<std::string> bound_warnings(const std::vector<FreeParameter>& free, 
     return warnings;
 }
 
-MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
+ModelFit fit_model(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
                         const std::vector<MetricTarget>& metrics, int max_evaluations, Optimizer optimizer) {
     const auto start = std::chrono::steady_clock::now();
     const std::size_t n = free.size();
     // Without a curve the model runs its preset's strain range.
     double max_strain = target.empty() ? base.test.protocol.max_strain / 1.001 : 0.0;
     for (const CurvePoint& p : target) max_strain = std::max(max_strain, std::abs(p.strain));
-    MicroFit fit;
+    ModelFit fit;
     const auto to_values = [&](const std::vector<double>& u) {
         std::vector<double> v(n);
         for (std::size_t k = 0; k < n; ++k) v[k] = free[k].lower + std::clamp(u[k], 0.0, 1.0) * (free[k].upper - free[k].lower);
@@ -408,11 +442,11 @@ MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& tar
         other_test = m.test;
         if (m.key == "peak_stress_pa") other_max_strain = 3.0 * std::abs(m.value) / base.material.contact.normal_modulus;
     }
-    const auto evaluate = [&](const std::vector<double>& values, MicroFit* out) {
+    const auto evaluate = [&](const std::vector<double>& values, ModelFit* out) {
         const Scenario s = with_values(base, free, values, 1.001 * max_strain);
         std::vector<double> own_values, other_values;
-        const double a = micro_misfit(s, target, out ? &out->fitted_stress : nullptr, own, &own_values, out ? &out->rms_pct_of_peak : nullptr);
-        const double b = other.empty() ? 0.0 : micro_misfit(in_test(s, other_test, other_max_strain), {}, nullptr, other, &other_values);
+        const double a = model_misfit(s, target, out ? &out->fitted_stress : nullptr, own, &own_values, out ? &out->rms_pct_of_peak : nullptr);
+        const double b = other.empty() ? 0.0 : model_misfit(in_test(s, other_test, other_max_strain), {}, nullptr, other, &other_values);
         if (out) {  // the metrics' values in their order in `metrics`
             out->metric_values.clear();
             std::size_t i = 0, j = 0;

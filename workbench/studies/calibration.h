@@ -1,6 +1,8 @@
 // Calibration, step 1 of issue 7: micromodel parameters fitted to a laboratory curve by least
 // squares. A derivative-free simplex search copes with the sudden drop, where the misfit jumps
 // as the drop passes the curve's points; the micromodel is cheap enough for thousands of runs.
+// A law without a micromodel (the parallel bond: its bonds join disks of a packing) is fitted
+// on its packing instead, a run per evaluation (issue 41).
 #pragma once
 
 #include "workbench/preset/curve_file.h"
@@ -31,6 +33,15 @@ struct MetricTarget {
 // calibration {"traction": {…}, "compression": {…}}, each section of that form; refused with the
 // file, the key and what was expected.
 std::vector<MetricTarget> read_metric_targets(const std::string& file);
+
+// The model a calibration fits: the preset's micromodel, or for a packing preset (the parallel
+// bond's) its first configuration's curve.
+struct ModelCurve {
+    std::vector<CurvePoint> rows;  // strain, stress: tension positive
+    sim::CurveMetrics metrics;     // in the loading sense
+};
+bool fits_packing(const Scenario& scenario);  // the model is the packing, not a micromodel
+ModelCurve run_model(const Scenario& scenario);
 
 // The base preset run as the micromodel `test` ("traction" or "compression") up to `max_strain`,
 // in as many strain increments as the base's test has.
@@ -63,21 +74,26 @@ DataStart start_from_data(const std::vector<CurvePoint>& target, const std::vect
 // the loaded branch, the moduli × r, the branch's σ, b1, b3 × s, b2 × r, b4 × r/s (its decay in
 // the plastic strain, which scales as s/r), the cut-offs × s/r; the other branch's σ, b1, b3 ×
 // its own s where the data give its peak (a joint calibration). What the data do not give stays.
+// A packing preset's law (the parallel bond) is moved by its own run: r and s the data's
+// modulus and peak over the packing's, every modulus × r and strength × s, which moves its curve
+// σ(ε) onto s σ(ε r/s), the data's modulus and peak.
 Scenario scaled_to_data(const Scenario& base, const DataStart& data);
 
 // The paths a fit moves by default: E_n and the loaded branch's strength; its b1 and b4 when it
 // has a hyperbolic part (b1 ≠ 0), its b2 when it has a linear one; the same of the other branch
-// when `metrics` target the other sense too.
+// when `metrics` target the other sense too. Under the parallel bond: both moduli and the means
+// of both strengths.
 std::vector<std::string> default_free_paths(const Scenario& base, const std::vector<MetricTarget>& metrics = {});
 
 // The free parameters of `entries` (PATH, or PATH=LOW:HIGH; empty: default_free_paths), started
-// at `start`'s values. Without bounds, E_n and the branch's strength may move a factor 3 either
-// side of the start, a b4 a factor 10, the others a factor 2 (within the registry's range).
+// at `start`'s values. Without bounds, E_n and the branch's strength (the parallel bond's moduli
+// and strengths) may move a factor 3 either side of the start, a b4 a factor 10, the others a
+// factor 2 (within the registry's range).
 // Refused with the entry that is wrong.
 std::vector<FreeParameter> free_parameters(const Scenario& start, const std::vector<std::string>& entries,
                                            const std::vector<MetricTarget>& metrics = {});
 
-struct MicroFit {
+struct ModelFit {
     std::vector<double> values;          // per free parameter
     double rms_pct_of_peak = 0.0;        // RMS of (model − target) over the target's points, % of its peak (0: no curve)
     double objective = 0.0;              // √(curve RMS² + Σ weight × (100 relative metric error)²)
@@ -116,11 +132,11 @@ inline std::vector<CurvePoint> signed_curve(std::vector<CurvePoint> curve, doubl
 // RMS of (model − target) in % of the target's peak magnitude.
 double rms_pct_of_peak(const std::vector<double>& model, const std::vector<CurvePoint>& target);
 
-// The misfit of `scenario` (a monotonic micromodel test, traction or compression): the RMS of
+// The misfit of `scenario` (its model's monotonic test, traction or compression): the RMS of
 // its curve against `target` (in the loading sense) in % of the target's peak, combined with the weighted relative errors (in %) of
 // `metrics`. The model's stress at the target's strains in `fitted`, its metrics in
 // `metric_values`, the curve part alone in `curve_rms`, if given.
-double micro_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr,
+double model_misfit(const Scenario& scenario, const std::vector<CurvePoint>& target, std::vector<double>* fitted = nullptr,
                     const std::vector<MetricTarget>& metrics = {}, std::vector<double>* metric_values = nullptr,
                     double* curve_rms = nullptr);
 
@@ -139,9 +155,10 @@ Optimizer optimizer_named(const std::string& name);  // one of the names optimiz
 std::vector<double> minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
                                          Optimizer optimizer, int max_evaluations, int& evaluations);
 
-// Minimizes micro_misfit over the free parameters (on [0, 1]-scaled values), starting from each
-// parameter's `start`. `target` or `metrics` may be empty (not both); the objective is the misfit above.
-MicroFit fit_micromodel(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
+// Minimizes model_misfit over the free parameters (on [0, 1]-scaled values), starting from each
+// parameter's `start`, with at most `max_evaluations` runs of the model per search. `target` or
+// `metrics` may be empty (not both); the objective is the misfit above.
+ModelFit fit_model(const Scenario& base, const std::vector<CurvePoint>& target, const std::vector<FreeParameter>& free,
                         const std::vector<MetricTarget>& metrics = {}, int max_evaluations = 4000, Optimizer optimizer = Optimizer::all);
 
 // Where a fitted value sits on its bound (within 1e-3 of the range): a warning naming the

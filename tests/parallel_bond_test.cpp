@@ -165,6 +165,13 @@ TEST_CASE("parallel bond: the linear contact carries no tension, slides at μ F_
     u = update_parallel_bond(granite(), s, u.state, {-1e-7, 0.0, 1e-6, 0.0});
     CHECK(u.shear_force == doctest::Approx(0.5 * -fn).epsilon(1e-12));
     CHECK(u.shear_tangent == 0.0);  // sliding
+    // …its force following the normal spring: dF_s/dg_n = −μ k_n for F_s > 0, as a difference quotient says.
+    const ParallelBondState before = u.state;
+    const double h = 1e-10;
+    const double closer = update_parallel_bond(granite(), s, before, {-1e-7 - h, -h, 1e-6, 0.0}).shear_force;
+    const double wider = update_parallel_bond(granite(), s, before, {-1e-7 + h, h, 1e-6, 0.0}).shear_force;
+    CHECK(u.shear_normal_tangent == -0.5 * s.normal_stiffness);
+    CHECK((wider - closer) / (2.0 * h) == doctest::Approx(u.shear_normal_tangent).epsilon(1e-6));
     CHECK(u.moment == 0.0);
     CHECK(u.state.history == event_broken_tension);
 }

@@ -45,6 +45,8 @@ LinearContact update_linear_contact(double normal_stiffness, double shear_stiffn
     if (sliding) c.shear_force = std::copysign(slide_limit, c.shear_force);
     c.normal_tangent = c.normal_force < 0.0 ? normal_stiffness : 0.0;
     c.shear_tangent = c.normal_force < 0.0 && !sliding ? shear_stiffness : 0.0;
+    // Sliding, F_s = ±μ (−k_n gap): the shear follows the normal spring.
+    if (sliding && c.normal_force < 0.0) c.shear_normal_tangent = -std::copysign(friction * normal_stiffness, c.shear_force);
     return c;
 }
 
@@ -58,6 +60,7 @@ ParallelBondUpdate update_parallel_bond(const ParallelBondParams& p, const BondS
     s.contact_shear = contact.shear_force;
     u.normal_tangent = contact.normal_tangent;
     u.shear_tangent = contact.shear_tangent;
+    u.shear_normal_tangent = contact.shear_normal_tangent;
     if (is_bonded(s.mode)) {
         s.bond_normal += section.bond_normal_stiffness * section.area * motion.normal_increment;
         s.bond_shear += section.bond_shear_stiffness * section.area * motion.shear_increment;

@@ -140,6 +140,7 @@ struct LinearContact {
     double normal_force = 0.0;  // ≤ 0, N (tension positive)
     double shear_force = 0.0;   // N
     double normal_tangent = 0.0, shear_tangent = 0.0;  // N/m; 0 while apart (and the shear's while sliding)
+    double shear_normal_tangent = 0.0;  // dF_s/dg_n while sliding (F_s = ±μ |F_n|), N/m; else 0
 };
 LinearContact update_linear_contact(double normal_stiffness, double shear_stiffness, double friction, double gap,
                                     double previous_shear_force, double shear_increment);
@@ -153,9 +154,10 @@ struct ParallelBondUpdate {
     double normal_force = 0.0;  // on disk i along n: the linear contact's and the bond's, N
     double shear_force = 0.0;   // along s, N
     double moment = 0.0;        // the bond's M̄ on disk i, N m
-    // d(normal_force, shear_force, moment)/d(g_n, g_t, θ_rel) at the step's end: diagonal
-    // (N/m, N/m, N m/rad); the linear contact's shear term is 0 while it slides.
+    // d(normal_force, shear_force, moment)/d(g_n, g_t, θ_rel) at the step's end (N/m, N/m, N m/rad):
+    // diagonal but for the sliding linear contact's dF_s/dg_n; its shear term is 0 while it slides.
     double normal_tangent = 0.0, shear_tangent = 0.0, rotation_tangent = 0.0;
+    double shear_normal_tangent = 0.0;
     std::uint32_t events = event_none;
 };
 
@@ -189,7 +191,7 @@ struct ParallelBondLaw {
         out.rotation_tangent = u.rotation_tangent;
         out.touching = is_bonded(state.mode) || m.gap < 0.0;
         out.outcome.events = u.events;
-        out.outcome.tangent = {u.normal_tangent / thickness, 0.0, 0.0, u.shear_tangent / thickness};  // over ℓ t, per strain g/ℓ
+        out.outcome.tangent = {u.normal_tangent / thickness, 0.0, u.shear_normal_tangent / thickness, u.shear_tangent / thickness};  // over ℓ t, per strain g/ℓ
         return out;
     }
     void show(std::size_t, const State& state, const LawForces& forces, double area, ContactState& shown) const {
@@ -210,7 +212,7 @@ struct ParallelBondLaw {
         state.normal_stress = linear.normal_force / area;
         state.tangential_stress = linear.shear_force / area;
         ContactOutcome out;
-        out.tangent = {linear.normal_tangent / thickness, 0.0, 0.0, linear.shear_tangent / thickness};
+        out.tangent = {linear.normal_tangent / thickness, 0.0, linear.shear_normal_tangent / thickness, linear.shear_tangent / thickness};
         return out;
     }
     // A contact apart (unbonded) is closed where its gap is below `touch` × ℓ.

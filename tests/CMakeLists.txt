@@ -316,6 +316,9 @@ resume_test(parallel_bond_2_threads parallel-bond-random-traction 28000 solver.t
 resume_test(genesis_2_threads lac-du-bonnet-pfc2d-compression 60000 solver.threads=2)
 resume_test(implicit_1_thread kimachi-sandstone-regular-traction 6 solver.kind=implicit)
 resume_test(implicit_2_threads kimachi-sandstone-regular-traction 5 solver.kind=implicit solver.threads=2)
+# The implicit solver on the parallel bond, stopped after its first break: the converged bond
+# states (checkpoint format 15) come from the checkpoint.
+resume_test(implicit_parallel_bond parallel-bond-random-traction 17 solver.kind=implicit)
 # The whole hexagonal lattice stopped at the peak its halved jump found: the next jump's
 # shorter travel comes from the checkpoint.
 resume_test(implicit_halved_jump kimachi-sandstone-hexagonal-traction 71 specimen.columns=25 specimen.rows=50 solver.kind=implicit)

@@ -143,6 +143,8 @@ void run_fields(Stream& s, S& state) {
     s(i.lambda, c.disks.x, c.disks.y, c.disks.theta, c.wall_y, c.contacts, c.walls, c.bonds, c.lambda, p.mode, p.step, p.after_relaxation, p.failed_tries, p.tries_skipped, p.failed_openings, p.openings_skipped, p.failed_polishes, p.polishes_skipped, p.homogeneous_softening, p.opening_step,
       p.controlled, p.last_increment, p.secant, p.secant_open, p.chord, p.earlier_chord, p.last_force, p.peak_force, p.limit_fraction, p.jump_fraction, i.factorizations, i.multigrid_builds, i.evaluations, i.softening_contacts);
     search_fields(s, i.search);
+    auto& f = i.factored;
+    s(f.rows, f.outer, f.inner, f.values, f.unknowns, f.contact, f.opening, f.multigrid, f.krylov_spent, f.tangents);
     auto& t = state.test;
     s(t.running, t.top_start, t.bottom_start, t.width_start, t.confining, t.below_since, t.path_length, t.still_since);
     result_fields(s, t.result);

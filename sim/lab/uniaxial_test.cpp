@@ -234,8 +234,12 @@ RunState UniaxialTest::checkpoint() const {
     s.model = model_fingerprint(model_);
     s.assembly = state_;
     s.implicit = implicit_ != nullptr;
-    if (implicit_) s.implicit_state = implicit_state_;
-    else s.explicit_state = explicit_state_;
+    if (implicit_) {
+        s.implicit_state = implicit_state_;
+        s.implicit_state.factored = implicit_->factored_jacobian();
+    } else {
+        s.explicit_state = explicit_state_;
+    }
     s.test = s_;
     return s;
 }

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* magic = "RDMCKPT";
-constexpr std::uint32_t format_version = 15;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks; 6: the implicit path's failed tries; 7: the frames hold no initial key state (written at the start) and the peak as a view state (no model); the search no pair list; 8: the implicit path's homogeneous softening; 9: its predictor's secant; 10: its anchors' chords and the next limit's softening; 11: its failed switches to opening control and polishes, the next limit's softening gone (only softening limits are landed on), the peak force; 12: the relaxation jumps' grip travel, the peak view's shown contact states only; 13: the parallel bond's states beside the contacts; 14: the genesis packings' figures; 15: the implicit solver's converged bond states
+constexpr std::uint32_t format_version = 16;  // 2: TestState::still_since; 3: the state without the model; 4: frames' broken_by_step; 5: biaxial tests, cracks; 6: the implicit path's failed tries; 7: the frames hold no initial key state (written at the start) and the peak as a view state (no model); the search no pair list; 8: the implicit path's homogeneous softening; 9: its predictor's secant; 10: its anchors' chords and the next limit's softening; 11: its failed switches to opening control and polishes, the next limit's softening gone (only softening limits are landed on), the peak force; 12: the relaxation jumps' grip travel, the peak view's shown contact states only; 13: the parallel bond's states beside the contacts; 14: the genesis packings' figures; 15: the implicit solver's converged bond states; 16: its factored Jacobian
 
 }  // namespace
 

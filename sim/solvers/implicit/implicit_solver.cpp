@@ -58,7 +58,10 @@ ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, Implici
     // equilibrium itself unchanged.
     regularization_ = 1e-9 * modulus_ * model_.thickness;
     rotational_regularization_ = regularization_ * mean_radius * mean_radius;
-    if (!starting) return;  // the assembly's state holds the forces of the converged state
+    if (!starting) {  // the assembly's state holds the forces of the converged state
+        restore_factorization();
+        return;
+    }
     run_.path.step = settings_.initial_step;
     save_converged();
     Control none;
@@ -66,6 +69,39 @@ ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, Implici
 }
 
 ImplicitSolver::~ImplicitSolver() = default;
+
+FactoredJacobian ImplicitSolver::factored_jacobian() const {
+    FactoredJacobian f;
+    const Linear& linear = *linear_;
+    if (linear.factored_unknowns < 0) return f;
+    const Eigen::SparseMatrix<double>& m = linear.factored;
+    f.rows = m.rows();
+    f.outer.assign(m.outerIndexPtr(), m.outerIndexPtr() + m.outerSize() + 1);
+    f.inner.assign(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
+    f.values.assign(m.valuePtr(), m.valuePtr() + m.nonZeros());
+    f.unknowns = linear.factored_unknowns;
+    f.contact = linear.factored_contact;
+    f.opening = linear.factored_opening;
+    f.multigrid = linear.multigrid;
+    f.krylov_spent = linear.krylov_spent;
+    for (const ContactTangent& t : factored_tangents_) f.tangents.insert(f.tangents.end(), {t.nn, t.nt, t.tn, t.tt});
+    return f;
+}
+
+void ImplicitSolver::restore_factorization() {
+    const FactoredJacobian& f = run_.factored;
+    if (f.unknowns < 0) return;
+    Linear& linear = *linear_;
+    linear.current = Eigen::Map<const Eigen::SparseMatrix<double>>(f.rows, f.rows, std::int64_t(f.values.size()), f.outer.data(), f.inner.data(),
+                                                                 f.values.data());
+    if (f.multigrid && !linear.layout) linear.layout = multigrid_layout();
+    if (!linear.factorize(f.unknowns, f.opening, f.contact, f.multigrid))
+        throw std::invalid_argument("the saved run state's Jacobian does not factor again");
+    linear.krylov_spent = f.krylov_spent;
+    factored_tangents_.clear();
+    for (std::size_t k = 0; k + 3 < f.tangents.size(); k += 4) factored_tangents_.push_back({f.tangents[k], f.tangents[k + 1], f.tangents[k + 2], f.tangents[k + 3]});
+    run_.factored = {};
+}
 
 void ImplicitSolver::make_sections() {
     if (law_.kind == LawKind::parallel_bond) make_bond_sections(law_, model_, state_.contacts, sections_, 0);

@@ -151,13 +151,28 @@ struct PathState {
     double jump_fraction = 1.0;    // of max_step: the grip's travel in the next relaxation jump
 };
 
+// The Jacobian whose factorization modified Newton goes on using (ImplicitSolver::Linear), in
+// compressed columns: a run resumed from a checkpoint factors it again and so goes on bit for bit
+// (without it the resumed run's first correction was a fresh factorization's, the uninterrupted
+// run's the stale one's: the parallel bond's curves parted at 1e-9 from there).
+struct FactoredJacobian {
+    std::int64_t rows = 0;
+    std::vector<std::int32_t> outer, inner;
+    std::vector<double> values;
+    std::int32_t unknowns = -1, contact = -1;  // −1 unknowns: none factored
+    bool opening = false, multigrid = false;
+    double krylov_spent = 0.0;               // GMRES iterations spent on it so far
+    std::vector<double> tangents;             // the contacts' tangents it was made with (nn, nt, tn, tt each)
+};
+
 // Everything an implicit run carries from one load step to the next besides the assembly's
 // state: the solver steps it in place, and with it (and the assembly's state) a run continues
-// bit for bit (a checkpoint holds both).
+// bit for bit (a checkpoint holds both, the factored Jacobian from factored_jacobian()).
 struct ImplicitState {
     double lambda = 0.0;  // m, the grip's displacement
     ConvergedState converged;
     PathState path;
+    FactoredJacobian factored;  // filled only for a checkpoint
     std::int64_t factorizations = 0, multigrid_builds = 0, evaluations = 0, softening_contacts = 0;
     SearchState search;
 
@@ -197,6 +212,9 @@ public:
     // Newton to equilibrium with the grip at `displacement` (m from its start), accepted as
     // the next converged state; on failure the last converged state is restored.
     NewtonOutcome solve_displacement(double displacement);
+
+    // The factored Jacobian as it stands, for a checkpoint.
+    FactoredJacobian factored_jacobian() const;
 
     double grip_displacement() const { return run_.lambda; }
     std::int64_t factorizations() const { return run_.factorizations; }  // sparse LU
@@ -245,6 +263,7 @@ private:
         return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, model_.thickness, f);
     }
     void make_sections();  // under the parallel bond, every contact's (and bond states where missing)
+    void restore_factorization();  // a resumed run's, from run_.factored
     double residual_norm(const Control& control);
     void assemble_jacobian(const Control& control);  // into Linear::current
     double constraint(const Control& control) const;

@@ -8,6 +8,8 @@
 // the stresses, the algorithmic tangent and the state events of the step.
 #pragma once
 
+#include "sim/law/law_number.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -49,6 +51,42 @@ struct ContactParams {
     ShearPressure shear_pressure = ShearPressure::compression_only;  // p(σ_n) of ñ(p)
     double normal_cutoff = 0.0;        // g_n,crit, m (traction cut-off)
     double tangential_cutoff = 0.0;    // g_t,crit, m (tangential critical displacement)
+};
+
+// The law's numbers (law_number.h): the element's at material.<key>, and those of each
+// branch's plastic function at material.<branch>.<key>, their help completed with the branch's
+// H(α) and help_after.
+inline constexpr LawNumberOf<ContactParams> paper_law_numbers[] = {
+    {"normal_modulus", "E_n", "Pa", 1e3, 1e14, false, false, LawNumberScale::modulus, "E_n, the contact element's normal modulus",
+     [](ContactParams& p) -> double& { return p.normal_modulus; }},
+    {"tangential_modulus", "E_t", "Pa", 1e3, 1e14, false, false, LawNumberScale::modulus, "E_t, the contact element's tangential modulus",
+     [](ContactParams& p) -> double& { return p.tangential_modulus; }},
+    {"tension.strength", "σ_T", "Pa", 0.0, 1e12, false, false, LawNumberScale::stress, "σ_T, the contact's tension strength",
+     [](ContactParams& p) -> double& { return p.tension_strength; }},
+    {"compression.strength", "σ_C", "Pa", 0.0, 1e12, false, false, LawNumberScale::stress, "σ_C, the contact's compression strength",
+     [](ContactParams& p) -> double& { return p.compression_strength; }},
+    {"cohesion", "c", "Pa", 0.0, 1e12, false, false, LawNumberScale::stress, "c in the shear limit ñ(p) = η (c + p)",
+     [](ContactParams& p) -> double& { return p.cohesion; }},
+    {"friction", "η", "", 0.0, 10.0, false, false, LawNumberScale::kept, "η in ñ(p) = η (c + p); the Coulomb coefficient once broken",
+     [](ContactParams& p) -> double& { return p.friction; }},
+    {"normal_cutoff", "g_n,crit", "m", 1e-15, 1.0, false, false, LawNumberScale::opening, "g_n,crit: the opening at which a bond breaks in tension",
+     [](ContactParams& p) -> double& { return p.normal_cutoff; }},
+    {"tangential_cutoff", "g_t,crit", "m", 1e-15, 1.0, false, false, LawNumberScale::opening, "g_t,crit: the slip at which a bond breaks in shear",
+     [](ContactParams& p) -> double& { return p.tangential_cutoff; }},
+};
+struct PlasticNumber {
+    LawNumberOf<PlasticFunction> number;
+    const char* help_after;
+};
+inline constexpr PlasticNumber plastic_function_numbers[] = {
+    {{"b1", "b1", "Pa", -1e12, 1e12, false, false, LawNumberScale::stress, "b1", [](PlasticFunction& h) -> double& { return h.b1; }}, ""},
+    {{"b2", "b2", "Pa", -1e16, 1e16, false, false, LawNumberScale::modulus, "b2", [](PlasticFunction& h) -> double& { return h.b2; }},
+     " (Pa per unit plastic strain)"},
+    {{"b3", "b3", "Pa", -1e12, 1e12, false, false, LawNumberScale::stress, "b3", [](PlasticFunction& h) -> double& { return h.b3; }}, ""},
+    {{"b4", "b4", "", -1e6, 1e6, false, false, LawNumberScale::decay, "exponent b4", [](PlasticFunction& h) -> double& { return h.b4; }},
+     "; b1 (α + b5)^b4 must be finite at α = 0 and 1"},
+    {{"b5", "b5", "", -1e3, 1e3, false, false, LawNumberScale::kept, "shift b5", [](PlasticFunction& h) -> double& { return h.b5; }},
+     "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1"},
 };
 
 // Yield strengths (model.md §3), floored at zero.

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "sim/law/contact_law.h"
+#include "sim/law/law_number.h"
 #include "sim/law/law_step.h"
 #include "sim/support/random.h"
 
@@ -46,21 +47,8 @@ struct ParallelBondParams {
     StrengthSpread shear_strength;     // τ̄_c, Pa
 };
 
-// The law's numbers, each declared once — its key in a preset's material.parallel_bond block,
-// its symbol, unit and range, how a change of the law's scale moves it, one line of help and
-// where it lives in ParallelBondParams: the workbench's registry, reader, reports, calibration
-// and live panel are made from this table.
-enum class LawNumberScale : std::uint8_t { kept, modulus, stress };
-struct LawNumber {
-    const char* key;  // "contact_modulus"; a strength's "tensile_strength.mean"
-    const char* symbol;
-    const char* unit;
-    double min, max;
-    bool min_open, max_open;
-    LawNumberScale scale;
-    const char* help;
-    double& (*field)(ParallelBondParams&);
-};
+// The law's numbers (law_number.h), at material.parallel_bond.<key>.
+using LawNumber = LawNumberOf<ParallelBondParams>;
 inline constexpr LawNumber parallel_bond_numbers[] = {
     {"contact_modulus", "E_c", "Pa", 1e3, 1e14, false, false, LawNumberScale::modulus,
      "the linear contact's modulus: k_n = E_c 2 min(R_A, R_B) t / (R_A + R_B)", [](ParallelBondParams& p) -> double& { return p.contact_modulus; }},

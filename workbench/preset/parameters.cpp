@@ -57,15 +57,6 @@ Parameter material_number(std::string path, std::string symbol, LawScale scale, 
     p.scale = scale;
     return p;
 }
-// A number of one contact law: it has a value only in a scenario of that law.
-template <auto field, sim::LawKind kind = sim::LawKind::nardin>
-Parameter law_number(std::string path, std::string symbol, LawScale scale, Range range, std::string help) {
-    Parameter p = material_number<field>(std::move(path), std::move(symbol), scale, range, std::move(help));
-    p.value = [](const Scenario& s) -> Value { return s.material.law == kind ? Value(field(s)) : std::nullopt; };
-    p.law = kind;
-    return p;
-}
-
 Parameter boolean(std::string path, std::string help, bool (*truth)(const Scenario&), Fallback fallback = nullptr) {
     Parameter p = declared(std::move(path), ParameterType::boolean, {}, std::move(help), std::move(fallback));
     p.truth = truth;
@@ -91,7 +82,6 @@ Range below(double lo, double hi, const char* unit) { return {lo, hi, false, tru
 // narrow enough that no product of them (forces σ ℓ t, masses ρ π R² t, stiffnesses E t, the
 // time step) overflows or underflows a double. A strength of 1e12 Pa stands for "never breaks".
 const Range stress_range = Range::between(0.0, 1e12, "Pa");
-const Range modulus_range = Range::between(1e3, 1e14, "Pa");
 const Range length_range = Range::between(1e-7, 10.0, "m");
 
 Value assembly_only(const Scenario& s, double v) { return s.specimen.is_assembly() ? Value(v) : std::nullopt; }
@@ -102,44 +92,53 @@ Value irregular_only(const Scenario& s, double v) { return for_kinds(s, {Specime
 Value seeded_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular, SpecimenKind::random, SpecimenKind::genesis}, v); }
 Value genesis_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::genesis}, v); }
 
-template <sim::PlasticFunction sim::ContactParams::*branch>
-void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name) {
-    const std::string of = " of " + name + "'s H(α) = b1 (α + b5)^b4 + b2 α + b3";
-    list.push_back(law_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b1; }>(block + ".b1", "b1", LawScale::stress,
-                                                                                                 Range::between(-1e12, 1e12, "Pa"), "b1" + of));
-    list.push_back(law_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b2; }>(
-        block + ".b2", "b2", LawScale::modulus, Range::between(-1e16, 1e16, "Pa"), "b2" + of + " (Pa per unit plastic strain)"));
-    list.push_back(law_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b3; }>(block + ".b3", "b3", LawScale::stress,
-                                                                                                 Range::between(-1e12, 1e12, "Pa"), "b3" + of));
-    list.push_back(law_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b4; }>(
-        block + ".b4", "b4", LawScale::decay, Range::between(-1e6, 1e6, ""), "exponent b4" + of + "; b1 (α + b5)^b4 must be finite at α = 0 and 1"));
-    list.push_back(law_number<[](auto& s) -> auto& { return (s.material.contact.*branch).b5; }>(
-        block + ".b5", "b5", LawScale::kept, Range::between(-1e3, 1e3, ""), "shift b5" + of + "; ≥ 0 when b1 ≠ 0, > 0 when also b4 < 1"));
-}
-
-// material.parallel_bond: Potyondy & Cundall (2004)'s linear parallel bond (sim/law/parallel_bond.h).
-// The parallel bond's numbers, from the law's own table (sim/law/parallel_bond.h): number k of
-// it as a parameter at material.parallel_bond.<key>, with a value in a scenario of that law.
-template <std::size_t k>
-Parameter bond_number() {
-    static constexpr const sim::LawNumber& n = sim::parallel_bond_numbers[k];
-    constexpr LawScale scales[] = {LawScale::kept, LawScale::modulus, LawScale::stress};
-    Parameter p = declared(std::string("material.parallel_bond.") + n.key, ParameterType::number, Range{n.min, n.max, n.min_open, n.max_open, n.unit},
-                           n.help);
+// A number of a law's table (law_number.h) at `path`: it has a value only in a scenario of
+// `kind`, and `params` finds where the table's fields live in a scenario.
+template <const auto& n, auto params, sim::LawKind kind>
+Parameter law_number(std::string path, std::string help) {
+    constexpr LawScale scales[] = {LawScale::kept, LawScale::modulus, LawScale::stress, LawScale::opening, LawScale::decay};
+    Parameter p = declared(std::move(path), ParameterType::number, Range{n.min, n.max, n.min_open, n.max_open, n.unit}, std::move(help));
     p.value = [](const Scenario& s) -> Value {
-        if (s.material.law != sim::LawKind::parallel_bond) return std::nullopt;
-        sim::ParallelBondParams params = s.material.parallel_bond;
-        return n.field(params);
+        if (s.material.law != kind) return std::nullopt;
+        auto fields = params(s);  // a copy: the table's fields are non-const references
+        return n.field(fields);
     };
-    p.assign = [](Scenario& s, double v) { n.field(s.material.parallel_bond) = v; };
+    p.assign = [](Scenario& s, double v) { n.field(params(s)) = v; };
     p.symbol = n.symbol;
     p.scale = scales[std::size_t(n.scale)];
-    p.law = sim::LawKind::parallel_bond;
+    p.law = kind;
     return p;
 }
+
+// The paper's law (sim/law/contact_law.h): the element's number k of its table, and a branch's
+// plastic function (b1 … b5, each help completed with the branch's H(α)).
+constexpr auto paper_law = [](auto& s) -> auto& { return s.material.contact; };
+template <std::size_t k>
+Parameter paper_number() {
+    static constexpr const auto& n = sim::paper_law_numbers[k];
+    return law_number<n, paper_law, sim::LawKind::nardin>(std::string("material.") + n.key, n.help);
+}
+template <sim::PlasticFunction sim::ContactParams::*branch, std::size_t... k>
+void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name, std::index_sequence<k...>) {
+    const std::string of = " of " + name + "'s H(α) = b1 (α + b5)^b4 + b2 α + b3";
+    constexpr auto branch_of = [](auto& s) -> auto& { return s.material.contact.*branch; };
+    (list.push_back(law_number<sim::plastic_function_numbers[k].number, branch_of, sim::LawKind::nardin>(
+         block + "." + sim::plastic_function_numbers[k].number.key,
+         sim::plastic_function_numbers[k].number.help + of + sim::plastic_function_numbers[k].help_after)),
+     ...);
+}
+template <sim::PlasticFunction sim::ContactParams::*branch>
+void add_plastic_function(std::vector<Parameter>& list, const std::string& block, const std::string& name) {
+    add_plastic_function<branch>(list, block, name, std::make_index_sequence<std::size(sim::plastic_function_numbers)>{});
+}
+
+// The parallel bond's numbers (sim/law/parallel_bond.h), at material.parallel_bond.<key>.
+constexpr auto bond_law = [](auto& s) -> auto& { return s.material.parallel_bond; };
 template <std::size_t... k>
 void add_parallel_bond(std::vector<Parameter>& p, std::index_sequence<k...>) {
-    (p.push_back(bond_number<k>()), ...);
+    (p.push_back(law_number<sim::parallel_bond_numbers[k], bond_law, sim::LawKind::parallel_bond>(
+         std::string("material.parallel_bond.") + sim::parallel_bond_numbers[k].key, sim::parallel_bond_numbers[k].help)),
+     ...);
 }
 void add_parallel_bond(std::vector<Parameter>& p) {
     add_parallel_bond(p, std::make_index_sequence<std::size(sim::parallel_bond_numbers)>{});
@@ -157,29 +156,23 @@ std::vector<Parameter> make_parameters() {
                       [](const Scenario& s) { return kind_name(s.material.law); }, kind_name(sim::LawKind::nardin)));
     p.push_back(material_number<[](auto& s) -> auto& { return s.material.density; }>("material.density", "ρ", LawScale::kept,
                                                                                  Range::between(100.0, 30000.0, "kg/m³"), "the disks' density"));
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.normal_modulus; }>(
-        "material.normal_modulus", "E_n", LawScale::modulus, modulus_range, "E_n, the contact element's normal modulus"));
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.tangential_modulus; }>(
-        "material.tangential_modulus", "E_t", LawScale::modulus, modulus_range, "E_t, the contact element's tangential modulus"));
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.tension_strength; }>(
-        "material.tension.strength", "σ_T", LawScale::stress, stress_range, "σ_T, the contact's tension strength"));
+    // The paper's law's table in the order of its preset block: E_n, E_t, each branch after its
+    // strength, the shear limit's c and η and its pressure's reading, the cut-offs.
+    p.push_back(paper_number<0>());
+    p.push_back(paper_number<1>());
+    p.push_back(paper_number<2>());
     add_plastic_function<&sim::ContactParams::tension>(p, "material.tension", "tension");
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.compression_strength; }>(
-        "material.compression.strength", "σ_C", LawScale::stress, stress_range, "σ_C, the contact's compression strength"));
+    p.push_back(paper_number<3>());
     add_plastic_function<&sim::ContactParams::compression>(p, "material.compression", "compression");
     add_plastic_function<&sim::ContactParams::shear>(p, "material.shear", "shear");
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.cohesion; }>("material.cohesion", "c", LawScale::stress, stress_range,
-                                                                                          "c in the shear limit ñ(p) = η (c + p)"));
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.friction; }>(
-        "material.friction", "η", LawScale::kept, Range::between(0.0, 10.0, ""), "η in ñ(p) = η (c + p); the Coulomb coefficient once broken"));
+    p.push_back(paper_number<4>());
+    p.push_back(paper_number<5>());
     p.push_back(choice("material.shear_pressure", shear_pressure_names(), "how ñ's pressure p is read from σ_n (model.md §3)",
                       [](const Scenario& s) { return shear_pressure_name(s.material.contact.shear_pressure); }, "compression_only"));
     p.back().symbol = "p read";
     p.back().law = sim::LawKind::nardin;
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.normal_cutoff; }>(
-        "material.normal_cutoff", "g_n,crit", LawScale::opening, Range::between(1e-15, 1.0, "m"), "g_n,crit: the opening at which a bond breaks in tension"));
-    p.push_back(law_number<[](auto& s) -> auto& { return s.material.contact.tangential_cutoff; }>(
-        "material.tangential_cutoff", "g_t,crit", LawScale::opening, Range::between(1e-15, 1.0, "m"), "g_t,crit: the slip at which a bond breaks in shear"));
+    p.push_back(paper_number<6>());
+    p.push_back(paper_number<7>());
     add_parallel_bond(p);
 
     p.push_back(choice("specimen.kind", kind_names<SpecimenKind>(), "the micromodel (one contact element) or a packing",

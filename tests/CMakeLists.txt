@@ -402,7 +402,8 @@ set_tests_properties(${cli_tests} PROPERTIES LABELS cli TIMEOUT 900)
 # paper): the sanitizer tier leaves the labels matching "slow" out (scripts/test.sh).
 set_tests_properties(cli_resume_explicit_2_threads_second_configuration cli_resume_implicit_2_threads
                      cli_interrupt_after_configurations cli_reproduce_quick cli_calibrate_hexagonal cli_calibrate_irregular
-                     cli_calibrate_metrics cli_study cli_calibrate_far_rock cli_calibrate_joint PROPERTIES LABELS "cli;cli_slow")
+                     cli_calibrate_metrics cli_study cli_calibrate_far_rock cli_calibrate_joint cli_calibrate_parallel_bond
+                     PROPERTIES LABELS "cli;cli_slow")
 if(mpi_tests)
   set_tests_properties(${mpi_tests} PROPERTIES LABELS "cli;mpi")
 endif()

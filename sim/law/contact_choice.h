@@ -53,4 +53,32 @@ decltype(auto) with_law_policy(LawKind kind, const ContactParams& paper, const P
     return f(NardinLaw{paper, thickness});
 }
 
+// What a solver holds of its contact law: the choice, the same law over the platens' friction
+// for the disk–platen contacts, and under the parallel bond each contact's section (the solver
+// makes them, make_bond_sections); with_law and with_platen_law hand each its policy. Both
+// solvers derive from it.
+class SolverLaw {
+protected:
+    SolverLaw(const ContactChoice& law, double platen_friction, double thickness)
+        : law_(law), params_(law.nardin), wall_params_(law.nardin), platen_bond_params_(law.parallel_bond), thickness_(thickness) {
+        wall_params_.friction = platen_friction;
+        platen_bond_params_.friction = platen_friction;
+    }
+    template <class F>
+    decltype(auto) with_law(F&& f) const {
+        return with_law_policy(law_.kind, params_, law_.parallel_bond, sections_, thickness_, f);
+    }
+    template <class F>
+    decltype(auto) with_platen_law(F&& f) const {
+        return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, thickness_, f);
+    }
+
+    const ContactChoice law_;
+    const ContactParams params_;  // the paper's law's (a copy: the contact loop reads it as before)
+    ContactParams wall_params_;
+    ParallelBondParams platen_bond_params_;
+    std::vector<BondSection> sections_;
+    double thickness_;
+};
+
 }  // namespace rockdem::sim

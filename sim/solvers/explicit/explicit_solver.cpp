@@ -21,7 +21,7 @@ double sign(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
 
 ExplicitSolver::ExplicitSolver(const Model& model, AssemblyState& state, ExplicitState& run, const ContactChoice& law,
                                const ExplicitSettings& settings)
-    : model_(model), state_(state), run_(run), law_(law), params_(law.nardin), settings_(settings) {
+    : SolverLaw(law, settings.wall_friction, model.thickness), model_(model), state_(state), run_(run), settings_(settings) {
     if (law_.kind == LawKind::parallel_bond && run_.started() && state_.contacts.bond_state.size() != state_.contacts.size())
         throw std::invalid_argument("a parallel-bond run goes on only from its own bond states: this state holds none");
     const bool starting = !run_.started();
@@ -60,10 +60,6 @@ ExplicitSolver::ExplicitSolver(const Model& model, AssemblyState& state, Explici
     if (starting) update_time_step();
 
     set_dashpots(0);
-    wall_params_ = params_;
-    wall_params_.friction = settings_.wall_friction;
-    platen_bond_params_ = law_.parallel_bond;
-    platen_bond_params_.friction = settings_.wall_friction;
 }
 
 // Disk–wall contacts, in contact order: few (one row per platen), so not worth threads.

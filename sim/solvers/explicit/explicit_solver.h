@@ -52,7 +52,7 @@ struct ExplicitState {
     bool started() const { return time_step > 0.0; }
 };
 
-class ExplicitSolver {
+class ExplicitSolver : SolverLaw {
 public:
     // Steps `state` of a specimen of `model`, carrying `run` (both outlive the solver). A run
     // not started (ExplicitState{}) gets the critical time step and the contact search from
@@ -89,16 +89,6 @@ public:
     double streamed_bytes_per_step() const;
 
 private:
-    // The contact law's policy (law_step.h), and the same over the platens' friction for the
-    // disk–platen contacts.
-    template <class F>
-    decltype(auto) with_law(F&& f) const {
-        return with_law_policy(law_.kind, params_, law_.parallel_bond, sections_, model_.thickness, f);
-    }
-    template <class F>
-    decltype(auto) with_platen_law(F&& f) const {
-        return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, model_.thickness, f);
-    }
     template <class Law>
     void law_forces(const Law& law, std::vector<typename Law::State>& states, StepReport& report);
     void integrate(double top_velocity, double bottom_velocity);
@@ -112,9 +102,6 @@ private:
     const Model& model_;
     AssemblyState& state_;
     ExplicitState& run_;
-    const ContactChoice law_;
-    const ContactParams params_;  // the paper's law's (a copy: the contact loop reads it as before)
-    std::vector<BondSection> sections_;  // per contact under the parallel bond: derived from the model and the seed
     const ExplicitSettings settings_;
     ThreadChoice thread_choice_{settings_.threads};
     int threads_ = 1;  // of this step's parallel loops
@@ -127,8 +114,6 @@ private:
     }
     double reference_bottom_ = 0.0, reference_span_ = 0.0;  // m
     std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m (none without viscous damping)
-    ContactParams wall_params_;        // the laws with the platens' friction
-    ParallelBondParams platen_bond_params_;
     double platen_normal_stiffness_ = 0.0;  // under the parallel bond, N/m
     const std::vector<double>* external_fx_ = nullptr;
 };

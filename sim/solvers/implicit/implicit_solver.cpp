@@ -21,16 +21,12 @@ const char* path_control_name(PathControl control) {
 
 ImplicitSolver::ImplicitSolver(const Model& model, AssemblyState& state, ImplicitState& run, const ContactChoice& law,
                                const ImplicitSettings& settings, double height, double loading_sign)
-    : model_(model), state_(state), run_(run), law_(law), params_(law.nardin), modulus_(stiffness_modulus(law)), settings_(settings),
-      height_(height), sign_(loading_sign), linear_(std::make_unique<Linear>()) {
+    : SolverLaw(law, settings.wall_friction, model.thickness), model_(model), state_(state), run_(run), modulus_(stiffness_modulus(law)),
+      settings_(settings), height_(height), sign_(loading_sign), linear_(std::make_unique<Linear>()) {
     const bool starting = !run_.started();
     if (law_.kind == LawKind::parallel_bond && !starting && run_.converged.bonds.size() != run_.converged.contacts.size())
         throw std::invalid_argument("a parallel-bond run goes on only from its own bond states: this state holds none");
     if (starting) run_.search = start_search(model_, state_);
-    wall_params_ = params_;
-    wall_params_.friction = settings_.wall_friction;
-    platen_bond_params_ = law_.parallel_bond;
-    platen_bond_params_.friction = settings_.wall_friction;
     make_sections();
     number_unknowns();
     // Each disk's share of the grip's motion in the affine field: its initial height over H.

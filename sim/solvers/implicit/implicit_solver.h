@@ -191,7 +191,7 @@ struct NewtonOutcome {
 
 struct MultigridLayout;  // implicit_solver_linear.h
 
-class ImplicitSolver {
+class ImplicitSolver : SolverLaw {
 public:
     // Steps `state` of a specimen of `model`, carrying `run` (both outlive the solver): a run
     // not started (ImplicitState{}) starts from the state as it is, in equilibrium; a started
@@ -253,15 +253,6 @@ private:
     StepReport evaluate_disk_contacts(const Law& law, bool tangent);
     template <class Law>
     void evaluate_wall_contacts(const Law& law, bool tangent, StepReport& report);
-    // The contact law's policy (law_step.h), and the same over the platens' friction.
-    template <class F>
-    decltype(auto) with_law(F&& f) const {
-        return with_law_policy(law_.kind, params_, law_.parallel_bond, sections_, model_.thickness, f);
-    }
-    template <class F>
-    decltype(auto) with_platen_law(F&& f) const {
-        return with_law_policy(law_.kind, wall_params_, platen_bond_params_, sections_, model_.thickness, f);
-    }
     void make_sections();  // under the parallel bond, every contact's (and bond states where missing)
     void restore_factorization();  // a resumed run's, from run_.factored
     double residual_norm(const Control& control);
@@ -301,11 +292,6 @@ private:
     const Model& model_;
     AssemblyState& state_;
     ImplicitState& run_;
-    const ContactChoice law_;
-    const ContactParams params_;  // the paper's law's
-    ContactParams wall_params_;   // the laws with the platens' friction
-    ParallelBondParams platen_bond_params_;
-    std::vector<BondSection> sections_;  // per contact under the parallel bond
     // Pa: the modulus that scales the contacts' stiffness (stiffness_modulus), for tolerances.
     const double modulus_;
     const ImplicitSettings settings_;

@@ -28,7 +28,7 @@
 //                                              its contacts soften along a branch that opening
 //                                              control can follow (else a bond breaks outright)
 //
-// The solvers hold each law once and pick it by LawKind in one place (ExplicitSolver::with_law).
+// The solvers hold each law once and pick it by LawKind in one place (contact_choice.h's with_law_policy).
 #pragma once
 
 #include "sim/law/contact_law.h"

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config git libeigen3-dev libbox2d-dev libimgui-dev libosmesa6-dev libstb-dev
           nlohmann-json3-dev doctest-dev libcli11-dev libgif-dev zlib1g-dev fonts-dejavu-core pybind11-dev python3-dev
-          python3-numpy libopenmpi-dev openmpi-bin libcpp-httplib-dev libjpeg-dev libnlopt-cxx-dev libsuitesparse-dev)
+          python3-numpy libopenmpi-dev openmpi-bin libmicrohttpd-dev libjpeg-dev libnlopt-cxx-dev libsuitesparse-dev)
 if [ "${1:-}" = "--tests" ]; then
   packages+=(python3-vtk9 python3-pytest python3-scipy python3-matplotlib chromium)
   # The browser test's Node.js: Debian's, unless a node and npm are already on PATH.

@@ -291,7 +291,7 @@ if(UNIX)
   add_output_test(cli_serve_refuses_port_in_use EXIT 1
                   COMMAND sh -c "'$<TARGET_FILE:rockdem>' serve --port 18091 --out '${test_out}/serve-first' > /dev/null & first=$!; sleep 2; \
 '$<TARGET_FILE:rockdem>' serve --port 18091 --out '${test_out}/serve-second'; status=$?; kill $first; wait $first; exit $status"
-                  MATCH "cannot listen on 127.0.0.1:18091 \\(in use\\? --port another\\)")
+                  MATCH "cannot listen on 127.0.0.1:18091: the port is in use \\(--port another\\)")
   set_tests_properties(cli_serve_refuses_port_in_use PROPERTIES TIMEOUT 30)
 endif()
 # The paper's §7 map made small: two rocks, two readings, two bond tolerances.
@@ -460,17 +460,18 @@ add_test(NAME fuzz_presets COMMAND rockdem_fuzz --cases 3000 --runs 20 --seed 1 
          --rockdem $<TARGET_FILE:rockdem>)
 set_tests_properties(fuzz_presets PROPERTIES LABELS fuzz TIMEOUT 600)
 
-# rockdem serve against what a hostile client sends (issue 42): a chunked body refused unread.
-# Its RSS bound (40 MiB of growth for a 100 MB body) is unmeasurable under the sanitizers: their
-# allocator's quarantine keeps freed memory resident.
+# rockdem serve under hostile clients (issue 42, docs/serve.md "Security"): every request answered
+# in bounded time, a normal client served within 1 s, the peak RSS under 250 MiB (about twice a
+# session's own), SIGTERM obeyed within 2 s. The RSS bound is unmeasurable under the sanitizers:
+# their allocator's quarantine keeps freed memory resident.
 if(ROCKDEM_SANITIZE)
   set(serve_rss_bound none)
 else()
-  set(serve_rss_bound 40960)
+  set(serve_rss_bound 250)
 endif()
-add_test(NAME fuzz_serve_limits COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve/check_serve_limits.py $<TARGET_FILE:rockdem> 18095
-                                        ${CMAKE_CURRENT_BINARY_DIR}/out/serve-limits ${serve_rss_bound})
-set_tests_properties(fuzz_serve_limits PROPERTIES LABELS fuzz TIMEOUT 60)
+add_test(NAME fuzz_serve_hostile COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve/check_serve_hostile.py $<TARGET_FILE:rockdem> 18095
+                                         ${CMAKE_CURRENT_BINARY_DIR}/out/serve-hostile ${serve_rss_bound})
+set_tests_properties(fuzz_serve_hostile PROPERTIES LABELS fuzz TIMEOUT 150)
 
 # The rooms' one-way rule and no include loop (docs/architecture.md, "Rooms").
 add_test(NAME include_layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})

@@ -33,10 +33,10 @@ rockdem_room(output SOURCES assembly_outputs.cpp figures.cpp micro_outputs.cpp r
              PUBLIC rockdem::run rockdem::render)
 rockdem_room(studies SOURCES calibration.cpp envelope.cpp law_comparison.cpp reproduce.cpp reproduce_report.cpp study.cpp sweep.cpp upscaling.cpp
              PUBLIC rockdem::output PRIVATE Eigen3::Eigen PkgConfig::NLOPT)
-rockdem_room(live SOURCES live.cpp session.cpp PUBLIC rockdem::studies)
+rockdem_room(live SOURCES http_server.cpp live.cpp session.cpp PUBLIC rockdem::studies PRIVATE PkgConfig::MICROHTTPD)
 rockdem_room(cli SOURCES bench_command.cpp calibrate_command.cpp presets_command.cpp reproduce_command.cpp run_command.cpp
                          serve_command.cpp sweep_command.cpp validate_command.cpp workbench_command.cpp
-             PUBLIC rockdem::live PRIVATE PkgConfig::HTTPLIB)
+             PUBLIC rockdem::live)
 # The whole workbench, for the tests (which call the commands too).
 add_library(rockdem_workbench INTERFACE)
 add_library(rockdem::workbench ALIAS rockdem_workbench)

@@ -1,17 +1,20 @@
-// rockdem serve: the live workbench over HTTP (cpp-httplib), for one browser page at a time
+// rockdem serve: the live workbench over HTTP (libmicrohttpd), for one browser page at a time
 // (docs/serve.md). Frames go out by long-poll: the page asks for the frame after the one it
 // shows and gets it as soon as it exists, so it never receives more than it can show and a slow
 // page just gets a newer frame. Input comes back as small JSON posts.
 #include "workbench/cli/commands.h"
 
+#include "workbench/live/http_server.h"
 #include "workbench/live/live.h"
 #include "workbench/system/output_files.h"
 #include "workbench/preset/preset_reader.h"
 
-#include <httplib.h>
+#include <pthread.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <random>
@@ -21,13 +24,8 @@ namespace rockdem::workbench {
 
 namespace {
 
-constexpr std::size_t max_post_bytes = 64 * 1024;
-constexpr auto claim_lapse = std::chrono::seconds(5);  // a page not heard from this long lets another take over
-// httplib serves each connection on a worker of its pool (8 by default): eight clients
-// trickling their headers held them all and every other request waited. Workers enough for many
-// such clients beside the page, and a client silent this long loses its worker.
-constexpr std::size_t connection_workers = 128;
-constexpr int silent_client_seconds = 2;
+constexpr auto claim_lapse = std::chrono::seconds(5);     // a page not heard from this long lets another take over
+constexpr auto frame_patience = std::chrono::seconds(2);  // a long-poll with no new frame by then: 204, ask again
 
 // The page: the frame, and every pointer, wheel and key event sent back. Self-contained.
 std::string page(const std::string& token, int width, int height) {
@@ -141,9 +139,70 @@ private:
     std::chrono::steady_clock::time_point seen_;
 };
 
-void reply_error(httplib::Response& res, int status, const std::string& why) {
-    res.status = status;
-    res.set_content(nlohmann::json{{"error", why}}.dump() + "\n", "application/json");
+
+HttpReply frame_reply(const LiveFrame& frame) {
+    return {200, "image/jpeg", frame.jpeg,
+            {{"X-Frame-Id", std::to_string(frame.id)}, {"X-Events-Seen", std::to_string(frame.events_seen)}, {"Cache-Control", "no-store"}}};
+}
+
+// SIGINT and SIGTERM, taken by the thread that waits for them: blocked before any other thread
+// starts, so none of them is interrupted in the middle of a frame or a step.
+class StopSignals {
+public:
+    StopSignals() {
+        sigemptyset(&signals_);
+        sigaddset(&signals_, SIGINT);
+        sigaddset(&signals_, SIGTERM);
+        pthread_sigmask(SIG_BLOCK, &signals_, &previous_);
+    }
+    ~StopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+    int wait() const {
+        int signal = 0;
+        sigwait(&signals_, &signal);
+        return signal;
+    }
+
+private:
+    sigset_t signals_{}, previous_{};
+};
+
+void serve_routes(HttpServer& server, LiveWorkbench& workbench, Claim& claim) {
+    using Answer = std::optional<HttpReply>;
+    server.route("GET", "/", [&](const HttpRequest&, bool) -> Answer {
+        const std::string token = claim.take();
+        if (token.empty()) return HttpReply{409, "text/html; charset=utf-8", busy_page, {}};
+        return HttpReply{200, "text/html; charset=utf-8", page(token, workbench.width(), workbench.height()), {}};
+    });
+    // The frame after the page's, when it exists: the route waits (the connection suspended, no
+    // thread held) until the workbench draws one or its patience runs out.
+    server.route("GET", "/frame", [&](const HttpRequest& req, bool last_chance) -> Answer {
+        if (!claim.holds(req.query_value("token"))) return error_reply(409, "another page drives this workbench");
+        std::uint64_t after = 0;
+        try {
+            after = std::stoull(req.query_value("after"));
+        } catch (const std::exception&) {
+            return error_reply(400, "expected after=N, the id of the frame shown");
+        }
+        const std::shared_ptr<const LiveFrame> frame = workbench.frame_after(after, std::chrono::milliseconds(0));
+        if (frame && frame->id > after) return frame_reply(*frame);
+        if (last_chance) return HttpReply{204, "text/plain", "", {}};  // nothing new: ask again
+        return std::nullopt;
+    }, frame_patience);
+    server.route("POST", "/events", [&](const HttpRequest& req, bool) -> Answer {
+        if (!claim.holds(req.query_value("token"))) return error_reply(409, "another page drives this workbench");
+        try {
+            const std::optional<std::uint64_t> first = workbench.post(parse_input_events(req.body, workbench.width(), workbench.height()));
+            if (!first)
+                return error_reply(429, std::to_string(LiveWorkbench::max_waiting_events) + " events already wait to be drawn: send again after the next frame");
+            return HttpReply{200, "application/json", nlohmann::json{{"first_event", *first}}.dump(), {}};
+        } catch (const std::invalid_argument& e) {
+            return error_reply(400, e.what());
+        }
+    });
+    // What the panels show, read-only for anyone (scripts, the browser test).
+    server.route("GET", "/state", [&](const HttpRequest&, bool) -> Answer {
+        return HttpReply{200, "application/json", workbench.state().dump() + "\n", {{"Cache-Control", "no-store"}}};
+    });
 }
 
 }  // namespace
@@ -153,74 +212,24 @@ int serve_command(const ServeOptions& options) {
     if (options.bind != "127.0.0.1" && options.bind != "localhost" && options.bind != "::1")
         std::cerr << "rockdem: warning: serving on " << options.bind << ": anyone who can reach this port drives the workbench and "
                   << "its outputs folder; loopback and an SSH tunnel are safer (docs/serve.md)\n";
-    LiveWorkbench workbench(preset, options.out);
-    Claim claim;
-    httplib::Server server;
-    server.set_payload_max_length(max_post_bytes);  // larger posts: 413, before any parsing
-    server.new_task_queue = [] { return new httplib::ThreadPool(connection_workers); };
-    server.set_read_timeout(silent_client_seconds, 0);
-    server.set_keep_alive_timeout(silent_client_seconds);
-    // httplib 0.11 reads a chunked body whole, past that limit (300 MB took the server from 121 to
-    // 684 MB): the page posts with a Content-Length, so a chunked body is refused before it is read.
-    server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
-        const std::string encoding = req.get_header_value("Transfer-Encoding");
-        if (encoding.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        reply_error(res, 411, "expected a body with a Content-Length of at most " + std::to_string(max_post_bytes) + " bytes, found Transfer-Encoding: " + encoding);
-        res.set_header("Connection", "close");
-        return httplib::Server::HandlerResponse::Handled;
-    });
-    server.Get("/", [&](const httplib::Request&, httplib::Response& res) {
-        const std::string token = claim.take();
-        if (token.empty()) {
-            res.status = 409;
-            res.set_content(busy_page, "text/html; charset=utf-8");
-            return;
-        }
-        res.set_content(page(token, workbench.width(), workbench.height()), "text/html; charset=utf-8");
-    });
-    server.Get("/frame", [&](const httplib::Request& req, httplib::Response& res) {
-        if (!claim.holds(req.get_param_value("token"))) return reply_error(res, 409, "another page drives this workbench");
-        std::uint64_t after = 0;
-        try {
-            after = std::stoull(req.get_param_value("after"));
-        } catch (const std::exception&) {
-            return reply_error(res, 400, "expected after=N, the id of the frame shown");
-        }
-        const std::shared_ptr<const LiveFrame> frame = workbench.frame_after(after, std::chrono::milliseconds(2000));
-        if (!frame || frame->id <= after) {
-            res.status = 204;  // nothing new: ask again
-            return;
-        }
-        res.set_header("X-Frame-Id", std::to_string(frame->id));
-        res.set_header("X-Events-Seen", std::to_string(frame->events_seen));
-        res.set_header("Cache-Control", "no-store");
-        res.set_content(frame->jpeg, "image/jpeg");
-    });
-    server.Post("/events", [&](const httplib::Request& req, httplib::Response& res) {
-        if (!claim.holds(req.get_param_value("token"))) return reply_error(res, 409, "another page drives this workbench");
-        try {
-            const std::uint64_t first = workbench.post(parse_input_events(req.body, workbench.width(), workbench.height()));
-            res.set_content(nlohmann::json{{"first_event", first}}.dump(), "application/json");
-        } catch (const std::invalid_argument& e) {
-            reply_error(res, 400, e.what());
-        }
-    });
-    // What the panels show, read-only for anyone (scripts, the browser test).
-    server.Get("/state", [&](const httplib::Request&, httplib::Response& res) {
-        res.set_header("Cache-Control", "no-store");
-        res.set_content(workbench.state().dump() + "\n", "application/json");
-    });
-    // SO_REUSEADDR alone (rebinding a port in TIME_WAIT): httplib's default also sets SO_REUSEPORT,
-    // with which a second server bound the same port beside the first and both served.
-    server.set_socket_options([](socket_t sock) {
-        const int yes = 1;
-        setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
-    });
-    if (!server.bind_to_port(options.bind.c_str(), options.port))
-        throw std::runtime_error("cannot listen on " + options.bind + ":" + std::to_string(options.port) + " (in use? --port another)");
-    std::cout << "rockdem workbench: http://" << (options.bind == "::1" ? "[::1]" : options.bind) << ":" << options.port
-              << "/ (one page at a time; outputs in " << options.out << "; Ctrl-C ends it)" << std::endl;
-    server.listen_after_bind();
+    const StopSignals stop_signals;
+    HttpServer server(options.bind, options.port, HttpLimits{});  // a port in use is refused before the workbench starts
+    int signal = 0;
+    std::chrono::steady_clock::time_point stopping;
+    {
+        LiveWorkbench workbench(preset, options.out);
+        Claim claim;
+        serve_routes(server, workbench, claim);
+        workbench.on_new_frame([&server] { server.wake(); });
+        server.start();
+        std::cout << "rockdem workbench: http://" << (options.bind == "::1" ? "[::1]" : options.bind) << ":" << options.port
+                  << "/ (one page at a time; outputs in " << options.out << "; Ctrl-C ends it)" << std::endl;
+        signal = stop_signals.wait();
+        stopping = std::chrono::steady_clock::now();
+        server.stop();  // before the workbench its routes read goes
+    }
+    std::cerr << "rockdem: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": the workbench stopped in "
+              << std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - stopping).count() << " ms\n";
     return 0;
 }
 

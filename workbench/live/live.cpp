@@ -258,10 +258,11 @@ void LiveWorkbench::simulate() {
     }
 }
 
-std::uint64_t LiveWorkbench::post(std::vector<InputEvent> events) {
+std::optional<std::uint64_t> LiveWorkbench::post(std::vector<InputEvent> events) {
     std::uint64_t first = 0;
     {
         const std::lock_guard<std::mutex> lock(mutex_);
+        if (events_.size() + events.size() > max_waiting_events) return std::nullopt;
         first = events_posted_ + 1;
         events_posted_ += events.size();
         const auto now = std::chrono::steady_clock::now();
@@ -272,6 +273,11 @@ std::uint64_t LiveWorkbench::post(std::vector<InputEvent> events) {
     }
     ui_wake_.notify_all();
     return first;
+}
+
+void LiveWorkbench::on_new_frame(std::function<void()> notify) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    notify_new_frame_ = std::move(notify);
 }
 
 std::shared_ptr<const LiveFrame> LiveWorkbench::frame_after(std::uint64_t after, std::chrono::milliseconds wait) {
@@ -315,6 +321,7 @@ void LiveWorkbench::draw() {
         }
         if (!view) continue;
         drawn_version_ = view->version;
+        std::function<void()> notify;
         auto frame = std::make_shared<LiveFrame>();
         {
             const std::lock_guard<std::mutex> lock(mutex_);
@@ -339,8 +346,10 @@ void LiveWorkbench::draw() {
             frame_ = std::move(frame);
             rects_ = drawn_rects_;
             drawn_view_ = run_view_;
+            notify = notify_new_frame_;
         }
         frame_ready_.notify_all();
+        if (notify) notify();
     }
 }
 

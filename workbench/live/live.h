@@ -18,9 +18,11 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,8 +66,13 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
     // Queues input for the next frames; the number of its first event (events are numbered
-    // from 1 in the order they come; a frame says up to which it has seen).
-    std::uint64_t post(std::vector<InputEvent> events);
+    // from 1 in the order they come; a frame says up to which it has seen). Nothing when
+    // `max_waiting_events` already wait: a press takes a frame of its own, so a client posting
+    // faster than frames are drawn would otherwise grow the queue without end.
+    static constexpr std::size_t max_waiting_events = 2048;
+    std::optional<std::uint64_t> post(std::vector<InputEvent> events);
+    // Called (on the drawing thread) after each new frame, for a server to answer its long-polls.
+    void on_new_frame(std::function<void()> notify);
     // The newest frame once it is newer than `after`, or the newest at the end of `wait`.
     std::shared_ptr<const LiveFrame> frame_after(std::uint64_t after, std::chrono::milliseconds wait);
     // What the panels show, and where the named widgets are (for scripts and the browser test).
@@ -116,6 +123,7 @@ private:
     std::deque<double> draw_ms_;   // the last frames' drawing and encoding times, for state()
     std::deque<double> input_ms_;  // the last inputs' times from arrival to their frame's being ready
     std::shared_ptr<const LiveFrame> frame_;
+    std::function<void()> notify_new_frame_;
     std::uint64_t taken_ = 0;  // the newest frame a page has taken
     bool stopping_ = false;
     std::map<std::string, std::array<float, 4>> rects_;

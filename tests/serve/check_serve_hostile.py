@@ -5,8 +5,12 @@ connections, 200 concurrent clients and random event streams from the page's own
 request must be answered or closed within ANSWER_BOUND s, the normal client served within 1 s
 throughout, the server's peak RSS under RSS_BOUND_MIB, and SIGTERM must end it within 2 s with
 clients still connected. Prints the figures, the last line as JSON.
-Usage: python3 check_serve_hostile.py ROCKDEM PORT OUT RSS_BOUND_MIB ("none" under the
-sanitizers, whose allocator keeps freed memory resident in its quarantine)"""
+Last, a working session through the console (load a preset, run it to failure, snapshot,
+reset), its presets gone through twice or more: the second pass's peak RSS must stay within
+SESSION_GROWTH_MIB of the first's, so a long session's memory is bounded.
+Usage: python3 check_serve_hostile.py ROCKDEM PORT OUT RSS_BOUND_MIB [PASSES [PRESET ...]]
+(RSS_BOUND_MIB "none" under the sanitizers, whose allocator keeps freed memory resident in its
+quarantine; PASSES 2 and three small presets unless given: more make the long-session figure)"""
 import http.client
 import json
 import random
@@ -19,6 +23,9 @@ import time
 
 rockdem, port, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 rss_bound_mib = None if sys.argv[4] == "none" else float(sys.argv[4])
+session_passes = int(sys.argv[5]) if len(sys.argv) > 5 else 2
+session_presets = sys.argv[6:] or ["kimachi-sandstone-regular-traction", "akiyoshi-marble-regular-compression", "kimachi-sandstone-random-traction"]
+SESSION_GROWTH_MIB = 25.0
 ANSWER_BOUND = 5.0     # s: the server's idle timeout is 2 s, a long-poll's patience 2 s
 NORMAL_BOUND = 1.0     # s: the normal client's worst allowed wait
 rng = random.Random(42)
@@ -212,6 +219,9 @@ def phase_concurrent():
     return f"concurrent: 200 clients × 5 requests, the slowest answered in {worst:.3f} s, {len(errors)} failed"
 
 
+KEYS = ["Enter", "Tab", "Backspace", "a", "z", "Escape", "ArrowLeft", "Delete"]
+
+
 def random_event():
     """A page's event, now and then one the server must refuse (outside the frame, unknown, too long)."""
     if rng.random() < 0.01:
@@ -226,7 +236,7 @@ def random_event():
     elif kind == "wheel":
         e["delta"] = rng.choice([1, -1])
     elif kind in ("key_down", "key_up"):
-        e.update(key=rng.choice(["Enter", "Tab", "Backspace", "a", "z", "Escape", "ArrowLeft", "Delete"]), ctrl=rng.random() < 0.2, shift=rng.random() < 0.3)
+        e.update(key=rng.choice(KEYS), ctrl=rng.random() < 0.2, shift=rng.random() < 0.3)
     elif kind == "text":
         e["text"] = rng.choice(["a", "1", "é", "\u2603", "0.5", "-"])
     return e
@@ -282,6 +292,76 @@ def phase_event_streams(token):
     return f"event streams: {sum(statuses.values())} posts for 8 s, statuses {dict(sorted(statuses.items()))}, the slowest in {worst:.3f} s"
 
 
+def post_events(token, events):
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=ANSWER_BOUND)
+    for _ in range(100):
+        c.request("POST", f"/events?token={token}", body=json.dumps({"events": events}), headers={"Content-Type": "application/json"})
+        r = c.getresponse()
+        r.read()
+        count()
+        if r.status != 429:
+            break
+        time.sleep(0.05)  # the backlog of the event streams is still being drawn
+    if r.status != 200:
+        failures.append(f"an event post of the session: HTTP {r.status}")
+
+
+def state():
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=ANSWER_BOUND)
+    c.request("GET", "/state")
+    count()
+    return json.loads(c.getresponse().read())
+
+
+def type_into_console(token, line):
+    """Clicks the console, types the line and Enter, as the page would; the console's reply."""
+    x0, y0, x1, y1 = state()["widgets"]["console"]
+    at = {"x": (x0 + x1) / 2, "y": (y0 + y1) / 2}
+    keys = lambda key, ctrl: [{"type": kind, "key": key, "ctrl": ctrl, "shift": False} for kind in ("key_down", "key_up")]
+    post_events(token, [{"type": "down", "button": 0, **at}, {"type": "up", "button": 0, **at}] + keys("a", True) + keys("Backspace", False)
+                + [{"type": "text", "text": line[k:k + 32]} for k in range(0, len(line), 32)]
+                + keys("Enter", False))
+    ended = time.monotonic() + ANSWER_BOUND
+    while time.monotonic() < ended:
+        reply = state()["console"]
+        if reply and reply != type_into_console.last:
+            type_into_console.last = reply
+            return reply
+        time.sleep(0.05)
+    failures.append(f"the console did not answer {line!r}")
+    return ""
+
+
+type_into_console.last = None
+
+
+def phase_session(token):
+    ended = time.monotonic() + 30
+    while state().get("events_waiting", 0) > 0 and time.monotonic() < ended:
+        time.sleep(0.1)  # the event streams' backlog drawn first
+    # Their keys and buttons pressed and never let go (an Escape held ends every edit) let go.
+    post_events(token, [{"type": "key_up", "key": key, "ctrl": False, "shift": False} for key in KEYS]
+                + [{"type": "up", "button": b, "x": 1, "y": 1} for b in (0, 1, 2)])
+    passes = []
+    for k in range(session_passes):
+        peak_of_pass = 0.0
+        for preset in session_presets:
+            for line in [f"load {preset}", "run failure"]:
+                type_into_console(token, line)
+            ended = time.monotonic() + 4
+            while time.monotonic() < ended and not state().get("stopped"):
+                time.sleep(0.1)
+            for line in [f"snapshot session-{k}.png", "reset"]:
+                type_into_console(token, line)
+            peak_of_pass = max(peak_of_pass, rss_mib(server.pid))
+        passes.append(peak_of_pass)
+    growth = passes[-1] - passes[0]
+    if rss_bound_mib is not None and growth > SESSION_GROWTH_MIB:
+        failures.append(f"a session's RSS grew by {growth:.1f} MiB from its first pass over {len(session_presets)} presets to its last")
+    return (f"session: {session_passes} passes of load, run to failure, snapshot, reset over {len(session_presets)} presets; "
+            f"each pass's peak RSS {', '.join(f'{p:.0f}' for p in passes)} MiB (growth {growth:+.1f} MiB)")
+
+
 server = subprocess.Popen([rockdem, "serve", "--port", str(port), "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 peak = {"rss": 0.0}
 sampling = threading.Event()
@@ -317,6 +397,7 @@ try:
     for phase in (phase_malformed, phase_bodies, phase_header_floods, phase_slow_and_half_open, phase_concurrent):
         print(phase(), flush=True)
     print(phase_event_streams(token), flush=True)
+    print(phase_session(token), flush=True)
     # SIGTERM with clients connected: silent ones, and the page's long-poll waiting for a frame.
     connected = [socket.create_connection(("127.0.0.1", port)) for _ in range(50)]
     waiting = socket.create_connection(("127.0.0.1", port))

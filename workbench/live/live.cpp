@@ -689,6 +689,7 @@ json LiveWorkbench::state() {
         for (const auto& [name, r] : rects_) widgets[name] = {r[0], r[1], r[2], r[3]};
         out["widgets"] = widgets;
         out["console"] = console_reply_;
+        out["events_waiting"] = events_.size();
         out["view"] = {{"view", drawn_view_.view}, {"zoom", drawn_view_.zoom}, {"pan_m", {drawn_view_.pan_x, drawn_view_.pan_y}},
                        {"field", render::field_keys()[std::size_t(drawn_view_.style.field)]}, {"magnification", drawn_view_.style.magnification}};
         out["outputs"] = outputs_status_;

@@ -67,9 +67,9 @@ public:
     int height() const { return height_; }
     // Queues input for the next frames; the number of its first event (events are numbered
     // from 1 in the order they come; a frame says up to which it has seen). Nothing when
-    // `max_waiting_events` already wait: a press takes a frame of its own, so a client posting
-    // faster than frames are drawn would otherwise grow the queue without end.
-    static constexpr std::size_t max_waiting_events = 2048;
+    // `max_waiting_events` already wait: a press takes a frame of its own (about 30 ms), so a
+    // client posting faster than frames are drawn would otherwise grow the queue without end.
+    static constexpr std::size_t max_waiting_events = 512;
     std::optional<std::uint64_t> post(std::vector<InputEvent> events);
     // Called (on the drawing thread) after each new frame, for a server to answer its long-polls.
     void on_new_frame(std::function<void()> notify);

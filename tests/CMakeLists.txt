@@ -205,6 +205,10 @@ add_output_test(cli_refuses_rate_that_cannot_end EXIT 1
                 COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json --set test.strain_rate=1e-12
                         --out ${test_out}/rate-refused --force
                 MATCH "test.strain_rate: 1e-12 /s at a time step of [0-9.e-]+ s needs about [0-9.e+]+ steps to reach test.max_strain 0.003, more than test.max_steps 20000000: expected a rate of [0-9.e-]+ /s at least")
+add_output_test(cli_refuses_load_steps_that_cannot_end EXIT 1
+                COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-regular-traction.json --set solver.kind=implicit
+                        --set test.max_steps=50 --out ${test_out}/load-steps-refused --force
+                MATCH "solver.max_step: load steps of at most 3e-05 need at least 100 of them to reach test.max_strain 0.003, more than test.max_steps 50: expected a solver.max_step of 6e-05 at least")
 add_test(NAME cli_refuses_missing_file
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=run;no-such.json;--out;${test_out}/missing"
                  "-DEXPECT=rockdem: no-such.json: cannot open the preset file" -DOUT=${test_out}/missing

@@ -5,7 +5,10 @@
 //     truncated, deep nesting). The reader must accept it or refuse it with a PresetError that
 //     names the file and, unless the text is not JSON at all, the field.
 //  2. runs: accepted JSON-level mutants, shrunk to a small strain and size, run by the rockdem
-//     program in a child process under a time limit: exit 0, or 1 with a one-line reason.
+//     program in a child process under a time limit: exit 0, or 1 with a one-line reason. A run
+//     that exits 0 without a warning must not be degenerate: a finite, non-zero peak stress,
+//     not stopped by test.max_steps, and (explicit, not biaxial) within the steps its rate,
+//     time step and max_strain allow: the estimate a run is refused on when it exceeds max_steps.
 // Every case is written to OUT/current.json before it is tried, so a crash leaves it there;
 // each failure is kept in OUT/failures/. Exit status 1 if any case failed.
 #include "workbench/preset/parameters.h"
@@ -239,6 +242,24 @@ int run_child(const std::vector<std::string>& argv, const fs::path& err, int tim
     return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
+// Why a run that exited 0 is degenerate, or "" (see the header).
+std::string degenerate(const fs::path& folder, const workbench::Scenario& scenario) {
+    const json r = json::parse(read(folder / "result.json"));
+    if (r.contains("warnings") && !r["warnings"].empty()) return "";  // said
+    if (r.contains("peak_stress_pa")) {  // (a biaxial run's result is its envelope's)
+        const json& peak = r["peak_stress_pa"];
+        if (!peak.is_number() || !std::isfinite(peak.get<double>()) || peak.get<double>() == 0.0) return "peak stress " + peak.dump() + " without a warning";
+    }
+    if (r.value("stopped_because", "") == "max_steps") return "stopped on test.max_steps without a warning";
+    const sim::UniaxialProtocol& p = scenario.test.uniaxial;
+    if (scenario.specimen.is_assembly() && scenario.solver.kind == workbench::SolverKind::explicit_dem && scenario.test.kind != workbench::TestKind::biaxial) {
+        const double estimate = p.max_strain / (p.strain_rate * r.value("time_step_s", 0.0)) + double(p.ramp_steps + p.stop_hold_steps + p.record_every);
+        if (double(r.value("steps", 0)) > estimate)
+            return std::to_string(r.value("steps", 0)) + " steps, past the estimate of " + std::to_string(std::llround(estimate));
+    }
+    return "";
+}
+
 Options parse(int argc, char** argv) {
     Options o;
     for (int k = 1; k + 1 < argc; k += 2) {
@@ -306,28 +327,45 @@ int main(int argc, char** argv) {
                 validate_s, double(options.cases) / validate_s, accepted, refused, failures);
 
     if (options.runs > 0 && options.rockdem.empty()) throw std::invalid_argument("--runs needs --rockdem PATH");
-    long ran = 0, run_refused = 0;
+    long ran = 0, run_refused = 0, failed_cleanly = 0, crashed = 0, hung = 0, degenerate_runs = 0;
     const auto run_start = std::chrono::steady_clock::now();
     for (long k = 0; k < options.runs && !runnable.empty(); ++k) {
         const json d = shrunk(runnable[std::size_t(k) * runnable.size() / std::size_t(options.runs)], options.presets);
         const fs::path file = options.out / ("run-" + std::to_string(k) + ".json");
+        const std::string name = "run-" + std::to_string(k);
         write(file, d.dump(2));
         write(options.out / "current.json", d.dump(2));
-        const fs::path err = options.out / "stderr.txt";
-        const int status = run_child({options.rockdem.string(), "run", file.string(), "--out", (options.out / "run").string(), "--force", "--quiet"},
+        const fs::path err = options.out / "stderr.txt", folder = options.out / "run";
+        fs::remove_all(folder);
+        const int status = run_child({options.rockdem.string(), "run", file.string(), "--out", folder.string(), "--force", "--quiet"},
                                      err, options.run_timeout_s);
         std::string message = read(err);
         const std::size_t last = message.find_last_not_of('\n');
         message = last == std::string::npos ? "" : message.substr(0, last + 1);
         const std::string last_line = message.substr(message.rfind('\n') == std::string::npos ? 0 : message.rfind('\n') + 1);
-        if (status == 0) ++ran;
-        else if (status == 1 && last_line.rfind("rockdem: ", 0) == 0) ++run_refused;
-        else if (status == 1000) fail(d.dump(2), "hang: no end within " + std::to_string(options.run_timeout_s) + " s", "run-" + std::to_string(k));
-        else fail(d.dump(2), "exit " + std::to_string(status) + (status < 0 ? " (a signal)" : "") + ": " + message, "run-" + std::to_string(k));
+        if (status == 0) {
+            ++ran;
+            const std::string why = degenerate(folder, workbench::parse_scenario(file.string(), d.dump()));
+            if (!why.empty()) {
+                ++degenerate_runs;
+                fail(d.dump(2), "degenerate: " + why, name);
+            }
+        } else if (status == 1 && last_line.rfind("rockdem: " + file.string() + ": ", 0) == 0) {
+            ++run_refused;  // the preset's file and field named, before or during the run
+        } else if (status == 1 && last_line.rfind("rockdem: ", 0) == 0) {
+            ++failed_cleanly;
+        } else if (status == 1000) {
+            ++hung;
+            fail(d.dump(2), "hang: no end within " + std::to_string(options.run_timeout_s) + " s", name);
+        } else {
+            ++crashed;
+            fail(d.dump(2), "exit " + std::to_string(status) + (status < 0 ? " (a signal)" : "") + ": " + message, name);
+        }
     }
     const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
-    std::printf("run: %ld mutated presets in %.2f s: %ld ran, %ld stopped with a one-line reason, %ld failures in all\n", options.runs, run_s, ran,
-                run_refused, failures);
+    std::printf("run: %ld mutated presets in %.2f s: %ld ran (%ld of them degenerate), %ld refused naming the file and field, "
+                "%ld failed cleanly with a one-line reason, %ld crashed, %ld hung; %ld failures in all\n",
+                options.runs, run_s, ran, degenerate_runs, run_refused, failed_cleanly, crashed, hung, failures);
     if (failures == 0) fs::remove(options.out / "current.json");
     return failures == 0 ? 0 : 1;
 }

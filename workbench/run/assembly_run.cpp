@@ -7,6 +7,7 @@
 #include "workbench/system/version.h"
 #include "workbench/preset/scenario_reader.h"
 
+#include <cmath>
 #include <chrono>
 #include <stdexcept>
 
@@ -69,19 +70,38 @@ private:
     bool interrupted_ = false;
 };
 
-// A rate at which the explicit solver's time steps cannot reach test.max_strain within
-// test.max_steps is refused before the first step (at test.strain_rate = 1e-12 a run stepped
-// 26 minutes at strain 0 and stopped on max_steps without a word, issue 42).
+constexpr double min_steps_to_the_end = 100;
+
+// A test that cannot reach test.max_strain within test.max_steps is refused before the first
+// step, and one that reaches it in a few steps too: at test.strain_rate = 1e-12 an explicit run stepped 26 minutes at strain 0 and stopped on
+// max_steps without a word (issue 42). The explicit solver needs max_strain / (rate × time step)
+// steps; the implicit one at least max_strain / solver.max_step load steps.
 void check_steps_reach_the_end(const Scenario& scenario, double time_step) {
     const sim::UniaxialProtocol& p = scenario.test.uniaxial;
-    if (time_step <= 0.0) return;  // the implicit solver: load steps, sized by its own control
-    const double needed = p.max_strain / (p.strain_rate * time_step) + double(p.ramp_steps);
+    const std::string reach = " to reach test.max_strain " + format_number(p.max_strain, "%.6g") + ", more than test.max_steps " + std::to_string(p.max_steps);
+    if (time_step <= 0.0) {  // the implicit solver
+        const double largest = scenario.solver.implicit_settings.max_step;
+        const double needed = std::ceil(p.max_strain / largest);
+        if (needed <= double(p.max_steps)) return;
+        throw PresetError(scenario.file, "solver.max_step",
+                          "load steps of at most " + format_number(largest, "%.3g") + " need at least " + format_number(needed, "%.3g") + " of them" +
+                              reach + ": expected a solver.max_step of " + format_number(p.max_strain / double(p.max_steps), "%.3g") +
+                              " at least, or a larger test.max_steps");
+    }
+    const double to_the_end = p.max_strain / (p.strain_rate * time_step);
+    if (to_the_end < min_steps_to_the_end)  // a density scaling of 3e8 once ran a whole traction test in one step, without a word
+        throw PresetError(scenario.file, "test.strain_rate",
+                          format_number(p.strain_rate, "%.6g") + " /s at a time step of " + format_number(time_step, "%.3g") + " s reaches test.max_strain " +
+                              format_number(p.max_strain, "%.6g") + " in " + format_number(to_the_end, "%.3g") + " steps, fewer than " +
+                              format_number(min_steps_to_the_end, "%g") + ": no quasi-static test; expected a rate of " +
+                              format_number(p.max_strain / (min_steps_to_the_end * time_step), "%.3g") +
+                              " /s at most (a smaller solver.density_scaling shortens the time step)");
+    const double needed = to_the_end + double(p.ramp_steps);
     if (needed <= double(p.max_steps)) return;
     const double slowest = p.max_strain / (double(p.max_steps - p.ramp_steps) * time_step);
     throw PresetError(scenario.file, "test.strain_rate",
                       format_number(p.strain_rate, "%.6g") + " /s at a time step of " + format_number(time_step, "%.3g") + " s needs about " +
-                          format_number(needed, "%.3g") + " steps to reach test.max_strain " + format_number(p.max_strain, "%.6g") +
-                          ", more than test.max_steps " + std::to_string(p.max_steps) + ": expected a rate of " + format_number(slowest, "%.3g") +
+                          format_number(needed, "%.3g") + " steps" + reach + ": expected a rate of " + format_number(slowest, "%.3g") +
                           " /s at least, or a larger test.max_steps");
 }
 

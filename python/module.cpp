@@ -142,18 +142,24 @@ public:
     bool step(long long n) {
         if (n < 0) throw std::invalid_argument("step(n): expected n ≥ 0 steps, found " + std::to_string(n));
         for (long long k = 0; k < n; ++k)
-            if (!test_->step()) return false;
+            if (!step_heeding_ctrl_c(k)) return false;
         return !test_->stopped();
     }
     bool run_to_strain(double strain) {
         if (!std::isfinite(strain) || strain < 0.0)
             throw std::invalid_argument("run_to_strain(strain): expected a finite strain magnitude ≥ 0, found " + format_number(strain));
-        while (std::abs(test_->current().strain) < strain)
-            if (!test_->step()) return false;
+        // Held or unloading grips never take |strain| up to it: it would step to test.max_steps.
+        if (grip_factor_ <= 0.0 && std::abs(test_->current().strain) < strain)
+            throw std::invalid_argument("run_to_strain(" + format_number(strain) + "): the grips move at " + format_number(grip_factor_) +
+                                        " × the strain rate (set_grip_speed), so |strain| does not grow to it; step(n) steps them as they are");
+        for (long long k = 0; std::abs(test_->current().strain) < strain; ++k)
+            if (!step_heeding_ctrl_c(k)) return false;
         return !test_->stopped();
     }
-    void set_grip_speed(double factor) { test_->set_grip_speed_factor(factor); }
-    py::dict now() const {
+    void set_grip_speed(double factor) {
+        test_->set_grip_speed_factor(factor);
+        grip_factor_ = factor;
+    }    py::dict now() const {
         const rockdem::sim::MacroRow& r = test_->current();
         py::dict d;
         d["step"] = r.step, d["time_s"] = r.time, d["strain"] = r.strain, d["stress_pa"] = r.stress;
@@ -183,10 +189,20 @@ public:
     }
 
 private:
+    // One step; every 1024 a look for Ctrl-C (the GIL taken for it), which raises KeyboardInterrupt.
+    bool step_heeding_ctrl_c(long long k) {
+        if (k % 1024 == 1023) {
+            const py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        }
+        return test_->step();
+    }
+
     Scenario scenario_;
     std::unique_ptr<BuiltSpecimen> built_;
     std::unique_ptr<rockdem::sim::UniaxialTest> test_;
     std::vector<rockdem::sim::MacroRow> rows_;
+    double grip_factor_ = 1.0;  // set_grip_speed's
 };
 
 // A view of one of the simulation's arrays (no copy), kept alive by the simulation.

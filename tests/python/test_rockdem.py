@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import threading
+import _thread
 from pathlib import Path
 
 import numpy
@@ -117,7 +118,20 @@ def test_simulation_refuses_steps_and_strains_it_cannot_take():
             simulation.run_to_strain(strain)
     with pytest.raises(ValueError, match="expected n ≥ 0 steps, found -5"):
         simulation.step(-5)
+    for held in (0.0, -1.0):  # |strain| would never grow to it: it stepped to test.max_steps
+        simulation.set_grip_speed(held)
+        with pytest.raises(ValueError, match="so .strain. does not grow to it"):
+            simulation.run_to_strain(1e-4)
     assert simulation.now["step"] == 0
+
+
+def test_ctrl_c_stops_a_long_step():
+    # 0.5 of strain takes about 1.3 million steps: Ctrl-C must not wait for them.
+    simulation = rockdem.Simulation(rockdem.load(LATTICE, set=dict(SMALL, **{"test.stop_fraction": 0, "test.max_strain": 0.5})))
+    threading.Timer(0.5, _thread.interrupt_main).start()
+    with pytest.raises(KeyboardInterrupt):
+        simulation.step(10**9)
+    assert 0 < simulation.now["step"] < 10**6
 
 
 def test_two_threads_give_the_results_of_one_after_the_other():

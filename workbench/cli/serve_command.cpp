@@ -6,11 +6,9 @@
 
 #include "workbench/live/http_server.h"
 #include "workbench/live/live.h"
+#include "workbench/system/interrupt.h"
 #include "workbench/system/output_files.h"
 #include "workbench/preset/preset_reader.h"
-
-#include <pthread.h>
-#include <signal.h>
 
 #include <chrono>
 #include <cstdio>
@@ -19,6 +17,7 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace rockdem::workbench {
 
@@ -42,7 +41,8 @@ let shown = 0, pending = [], sending = false, waiting = null, lastSeen = {event:
 window.latencies = [];  // ms from an input to the first frame that shows it, as displayed
 function nextFrame() {
   fetch("/frame?after=" + shown + "&token=" + token).then(r => {
-    if (r.status !== 200) { setTimeout(nextFrame, r.status === 409 ? 2000 : 100); return; }
+    if (r.status === 409) { document.getElementById("latency").textContent = "another page drives this workbench now: reload to take it back"; return; }
+    if (r.status !== 200) { setTimeout(nextFrame, 100); return; }
     const id = Number(r.headers.get("X-Frame-Id")), seen = Number(r.headers.get("X-Events-Seen"));
     return r.blob().then(b => {
       const url = URL.createObjectURL(b);
@@ -65,18 +65,23 @@ function send(e) { e.t0 = performance.now(); pending.push(e); flush(); }
 function flush() {
   if (sending || pending.length === 0) return;
   sending = true;
-  const batch = pending; pending = [];
+  const batch = pending.splice(0, 512);  // the most a post may carry
   const first = batch.findIndex(e => e.type !== "move");
   const events = batch.map(({t0, ...e}) => e);
+  let again = 0;  // ms: a busy server (429) or no network: the batch is sent again, first
   fetch("/events?token=" + token, {method: "POST", headers: {"Content-Type": "application/json"}, body: JSON.stringify({events})})
-    .then(r => r.ok ? r.json() : null)
+    .then(r => {
+      if (r.status === 429) { pending = batch.concat(pending); again = 100; }
+      return r.ok ? r.json() : null;
+    })
     .then(j => {
       if (!j || first < 0 || waiting) return;
       const event = j.first_event + first, t0 = batch[first].t0;
       if (lastSeen.event >= event) window.latencies.push(lastSeen.at - t0);  // shown before this reply came
       else waiting = {event, t0};
     })
-    .finally(() => { sending = false; flush(); });
+    .catch(() => { pending = batch.concat(pending); again = 500; })
+    .finally(() => { sending = false; again ? setTimeout(flush, again) : flush(); });
 }
 function at(e) {
   const r = img.getBoundingClientRect();
@@ -145,27 +150,6 @@ HttpReply frame_reply(const LiveFrame& frame) {
             {{"X-Frame-Id", std::to_string(frame.id)}, {"X-Events-Seen", std::to_string(frame.events_seen)}, {"Cache-Control", "no-store"}}};
 }
 
-// SIGINT and SIGTERM, taken by the thread that waits for them: blocked before any other thread
-// starts, so none of them is interrupted in the middle of a frame or a step.
-class StopSignals {
-public:
-    StopSignals() {
-        sigemptyset(&signals_);
-        sigaddset(&signals_, SIGINT);
-        sigaddset(&signals_, SIGTERM);
-        pthread_sigmask(SIG_BLOCK, &signals_, &previous_);
-    }
-    ~StopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-    int wait() const {
-        int signal = 0;
-        sigwait(&signals_, &signal);
-        return signal;
-    }
-
-private:
-    sigset_t signals_{}, previous_{};
-};
-
 void serve_routes(HttpServer& server, LiveWorkbench& workbench, Claim& claim) {
     using Answer = std::optional<HttpReply>;
     server.route("GET", "/", [&](const HttpRequest&, bool) -> Answer {
@@ -212,9 +196,10 @@ int serve_command(const ServeOptions& options) {
     if (options.bind != "127.0.0.1" && options.bind != "localhost" && options.bind != "::1")
         std::cerr << "rockdem: warning: serving on " << options.bind << ": anyone who can reach this port drives the workbench and "
                   << "its outputs folder; loopback and an SSH tunnel are safer (docs/serve.md)\n";
-    const StopSignals stop_signals;
+    // The first SIGINT or SIGTERM stops the server and a run writing outputs at its next step;
+    // a second one exits at once (docs/architecture.md, "Interrupts").
+    const InterruptHandlers interrupts;
     HttpServer server(options.bind, options.port, HttpLimits{});  // a port in use is refused before the workbench starts
-    int signal = 0;
     std::chrono::steady_clock::time_point stopping;
     {
         LiveWorkbench workbench(preset, options.out);
@@ -224,11 +209,11 @@ int serve_command(const ServeOptions& options) {
         server.start();
         std::cout << "rockdem workbench: http://" << (options.bind == "::1" ? "[::1]" : options.bind) << ":" << options.port
                   << "/ (one page at a time; outputs in " << options.out << "; Ctrl-C ends it)" << std::endl;
-        signal = stop_signals.wait();
+        while (!interrupt_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
         stopping = std::chrono::steady_clock::now();
         server.stop();  // before the workbench its routes read goes
     }
-    std::cerr << "rockdem: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": the workbench stopped in "
+    std::cerr << "rockdem: interrupted: the workbench stopped in "
               << std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - stopping).count() << " ms\n";
     return 0;
 }

@@ -233,7 +233,7 @@ void LiveWorkbench::simulate() {
             changed = true;
         }
         const auto now = std::chrono::steady_clock::now();
-        if (!changed || (now - last_publish < publish_every && mode != Mode::paused && !test->stopped())) continue;
+        if (!changed || (now - last_publish < publish_every && mode != Mode::paused && test && !test->stopped())) continue;
         last_publish = now;
         auto view = std::make_shared<View>();
         view->scenario = scenario;
@@ -455,9 +455,14 @@ void LiveWorkbench::widgets(const View& view) {
         if (const std::shared_ptr<const LiveFrame> frame = latest_frame()) {
             char name[40];
             std::snprintf(name, sizeof name, "snapshot_%05llu.png", static_cast<unsigned long long>(frame->id));
-            write_file_atomically(out_ / name, render::encode_png(frame->image));
+            std::string said = "saved " + (out_ / name).string();
+            try {
+                write_file_atomically(out_ / name, render::encode_png(frame->image));
+            } catch (const std::exception& e) {  // a full disk: said on the panel, the session goes on
+                said = std::string("save snapshot failed: ") + e.what();
+            }
             const std::lock_guard<std::mutex> lock(mutex_);
-            outputs_status_ = "saved " + (out_ / name).string();
+            outputs_status_ = said;
         }
     }
     remember("Save snapshot");
@@ -595,7 +600,15 @@ void LiveWorkbench::write_outputs(const View& view) {
     writing_ = true;
     // The current settings run as `rockdem run` runs them, into a folder of its own.
     const Scenario scenario = *view.scenario;
-    const fs::path folder = output_folder((out_ / scenario.name).string(), scenario.name, false);
+    fs::path folder;
+    try {
+        folder = output_folder((out_ / scenario.name).string(), scenario.name, false);
+    } catch (const std::exception& e) {  // every folder name taken, a full disk: said on the panel, the session goes on
+        const std::lock_guard<std::mutex> lock(mutex_);
+        outputs_status_ = std::string("write outputs failed: ") + e.what();
+        writing_ = false;
+        return;
+    }
     {
         const std::lock_guard<std::mutex> lock(mutex_);
         outputs_status_ = "writing outputs into " + folder.string() + " …";

@@ -51,6 +51,8 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
         outcome.summary = write_micro_outputs(scenario, run, folder);
         for (const sim::MicroRow& r : run.curves.front().rows) add_point(outcome.curve, r.strain, r.stress);
     }
+    for (std::size_t k = scenario.warnings.size(); k < outcome.summary.warnings.size(); ++k)  // the run's own, after the preset's
+        std::cerr << "rockdem: warning: " << scenario.file << ": " << outcome.summary.warnings[k] << "\n";
     // The report last: it shows the pictures that are there.
     std::vector<std::string> images;
     for (const char* name : {"curve.png", "post_peak.png", "cracks.png", "key_initial.png", "key_peak.png", "key_final.png", "animation.gif"})

@@ -69,6 +69,10 @@ void check_targets_and_provenance(RunSummary& summary, const Scenario& scenario,
         summary.targets[key] = t;
     }
     summary.warnings = scenario.warnings;
+    // A test whose contacts gave way at once ends "normally" at its max_strain: say so.
+    if (const std::optional<double> peak = summary.measures.value("peak_stress_pa"); peak && *peak == 0.0)
+        summary.warnings.push_back("the specimen carried no stress (peak 0 Pa) to the end of the test: its contacts gave way before "
+                                   "the first recorded row (the strengths, against the stiffness?)");
     char host[256] = "unknown";
     gethostname(host, sizeof host - 1);
     summary.provenance = {ROCKDEM_VERSION, ROCKDEM_GIT_COMMIT, scenario.file, preset_hash(scenario.document_text()), host, threads};

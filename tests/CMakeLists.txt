@@ -91,6 +91,12 @@ add_test(NAME cli_calibrate
                  -DPACKING=square -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.cmake)
 # A rock 3.5 × stiffer and 4 × stronger than the base preset, with another b4, from the default
 # free parameters: the start from the data finds it, on no bound.
+# A search its budget stops is said to have stopped so (issue 42: every give-up has a message).
+add_output_test(cli_calibrate_says_its_budget_ran_out
+                COMMAND $<TARGET_FILE:rockdem> calibrate ${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json
+                        --target-curve ${PROJECT_SOURCE_DIR}/tests/data/kimachi-micro-synthetic-curve.csv --optimizer nelder_mead --max-runs 5
+                        --out ${test_out}/calibrate-budget --quiet --force
+                MATCH "warning: the search stopped on its budget of 5 model runs before it converged")
 add_test(NAME cli_calibrate_far_rock
          COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/calibrate-far-rock -DTRUE_MODULUS=17000000000 -DNO_WARNINGS=1
                  "-DARGS=calibrate;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-micro-traction.json;--target-curve;${PROJECT_SOURCE_DIR}/tests/data/far-rock-synthetic-curve.csv;--quiet;--force"

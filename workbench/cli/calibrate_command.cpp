@@ -71,7 +71,7 @@ struct CalibrationResult {
     std::optional<double> packing_rms_pct, packing_pre_peak_rms_pct;
     std::vector<double> packing_stress;  // at the target's strains, loading sense
     Optimizer optimizer = Optimizer::nelder_mead;
-    std::vector<std::string> warnings;   // parameters that ended on a bound
+    std::vector<std::string> warnings;   // parameters that ended on a bound, a budget spent
     std::vector<std::string> widened;    // bounds the data chose, widened where a fit ended on them
     // A joint calibration upscaled: the final packing in the other sense, its mean peak against
     // the other sense's peak_stress_pa target.
@@ -363,7 +363,7 @@ int calibrate_command(const CalibrateOptions& options) {
     r.free = std::move(widening.free);
     r.widened = std::move(widening.widened);
     const ModelFit& fit = r.fit;
-    r.warnings = bound_warnings(r.free, fit.values);
+    r.warnings = fit_warnings(r.free, fit, max_runs);
     for (const std::string& warning : r.warnings) std::cerr << "rockdem: warning: " << warning << "\n";
     std::vector<Assignment> fitted;
     for (std::size_t k = 0; k < r.free.size(); ++k) fitted.push_back({r.free[k].path, fit.values[k], "the fit"});

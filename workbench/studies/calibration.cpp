@@ -367,7 +367,7 @@ std::pair<std::vector<double>, double> nlopt_search(const std::function<double(c
     std::vector<double> x = best;
     try {
         opt.optimize(x, value);
-    } catch (const std::exception&) {  // a roundoff stop or the evaluation limit: keep the best seen
+    } catch (const nlopt::roundoff_limited&) {  // a normal end: keep the best seen (a model run's error goes on up, as under Nelder–Mead)
         value = f(x);
     }
     return value < best_value ? std::pair{x, value} : std::pair{best, best_value};
@@ -375,17 +375,17 @@ std::pair<std::vector<double>, double> nlopt_search(const std::function<double(c
 
 }  // namespace
 
-std::vector<double> minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
-                                         Optimizer optimizer, int max_evaluations, int& evaluations) {
+UnitBoxMinimum minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
+                                    Optimizer optimizer, int max_evaluations, int& evaluations) {
     if (optimizer == Optimizer::all) {
-        std::vector<double> best;
+        UnitBoxMinimum best;
         double best_value = std::numeric_limits<double>::infinity();
         for (Optimizer o : {Optimizer::nelder_mead, Optimizer::bobyqa, Optimizer::sbplx}) {
             int used = 0;
-            std::vector<double> found = minimize_in_unit_box(objective, start, o, max_evaluations, used);
+            UnitBoxMinimum found = minimize_in_unit_box(objective, start, o, max_evaluations, used);
             evaluations += used + 1;
-            if (const double value = objective(found); value < best_value) {
-                best = std::move(found);
+            if (const double value = objective(found.point); value < best_value) {
+                best = std::move(found);  // the winner's budget: another search may have run out beside it
                 best_value = value;
             }
         }
@@ -395,17 +395,19 @@ std::vector<double> minimize_in_unit_box(const std::function<double(const std::v
         ++evaluations;
         return objective(u);
     };
-    std::vector<double> best = std::move(start);
-    double best_value = f(best);
-    for (double size = 0.2; size > 1e-4 && evaluations < max_evaluations; size *= 0.5) {
+    UnitBoxMinimum best{std::move(start), false};
+    double best_value = f(best.point);
+    double size = 0.2;
+    for (; size > 1e-4 && evaluations < max_evaluations; size *= 0.5) {
         auto [point, value] = optimizer == Optimizer::nelder_mead
-                                  ? nelder_mead(f, best, best_value, size, [&] { return evaluations >= max_evaluations; })
-                                  : nlopt_search(f, best, best_value, size, optimizer, max_evaluations - evaluations);
+                                  ? nelder_mead(f, best.point, best_value, size, [&] { return evaluations >= max_evaluations; })
+                                  : nlopt_search(f, best.point, best_value, size, optimizer, max_evaluations - evaluations);
         if (value < best_value) {
-            best = std::move(point);
+            best.point = std::move(point);
             best_value = value;
         }
     }
+    best.budget_spent = size > 1e-4;
     return best;
 }
 
@@ -439,6 +441,14 @@ std::vector<std::string> bound_warnings(const std::vector<FreeParameter>& free, 
                            " (bounds " + format_number(p.lower, "%.6g") + ":" + format_number(p.upper, "%.6g") +
                            "): the best fit may lie beyond it; widen it with --free " + p.path + "=LOW:HIGH");
     }
+    return warnings;
+}
+
+std::vector<std::string> fit_warnings(const std::vector<FreeParameter>& free, const ModelFit& fit, int max_runs) {
+    std::vector<std::string> warnings = bound_warnings(free, fit.values);
+    if (fit.budget_spent)
+        warnings.push_back("the search stopped on its budget of " + std::to_string(max_runs) + " model runs before it converged (" +
+                           std::to_string(fit.evaluations) + " runs in all): a larger budget may fit closer");
     return warnings;
 }
 
@@ -488,8 +498,9 @@ ModelFit fit_model(const Scenario& base, const std::vector<CurvePoint>& target, 
     };
     std::vector<double> start_point(n);
     for (std::size_t k = 0; k < n; ++k) start_point[k] = (free[k].start - free[k].lower) / (free[k].upper - free[k].lower);
-    const std::vector<double> best = minimize_in_unit_box(misfit, start_point, optimizer, max_evaluations, fit.evaluations);
-    fit.values = to_values(best);
+    const UnitBoxMinimum best = minimize_in_unit_box(misfit, start_point, optimizer, max_evaluations, fit.evaluations);
+    fit.budget_spent = best.budget_spent;
+    fit.values = to_values(best.point);
     fit.objective = evaluate(fit.values, &fit);
     fit.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return fit;

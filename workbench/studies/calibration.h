@@ -109,6 +109,7 @@ struct ModelFit {
     std::vector<double> metric_values;   // the model's, per metric target
     std::vector<double> fitted_stress;   // the model at the target's strains, Pa, loading sense
     int evaluations = 0;
+    bool budget_spent = false;           // the search ended on max_evaluations, not converged
     double wall_time_s = 0.0;
 };
 
@@ -161,8 +162,12 @@ Optimizer optimizer_named(const std::string& name);  // one of the names optimiz
 // Minimizes `objective` over [0, 1]ⁿ from `start`, restarted from the best point with a search
 // half the size each time (0.2 of the box, down to 1e-4); returns the best point. `all` gives
 // each of its searches `max_evaluations`.
-std::vector<double> minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
-                                         Optimizer optimizer, int max_evaluations, int& evaluations);
+struct UnitBoxMinimum {
+    std::vector<double> point;
+    bool budget_spent = false;  // a search stopped on max_evaluations before its smallest size
+};
+UnitBoxMinimum minimize_in_unit_box(const std::function<double(const std::vector<double>&)>& objective, std::vector<double> start,
+                                    Optimizer optimizer, int max_evaluations, int& evaluations);
 
 // Minimizes model_misfit over the free parameters (on [0, 1]-scaled values), starting from each
 // parameter's `start`, with at most `max_evaluations` runs of the model per search. `target` or
@@ -186,5 +191,7 @@ WideningFit fit_widening(const Scenario& start, const std::vector<CurvePoint>& t
 // Where a fitted value sits on its bound (within 1e-3 of the range): a warning naming the
 // parameter and the bound, else empty.
 std::vector<std::string> bound_warnings(const std::vector<FreeParameter>& free, const std::vector<double>& values);
+// A fit's warnings: its bounds (above), and a search stopped by its budget of `max_runs`.
+std::vector<std::string> fit_warnings(const std::vector<FreeParameter>& free, const ModelFit& fit, int max_runs);
 
 }  // namespace rockdem::workbench

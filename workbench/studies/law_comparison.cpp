@@ -196,7 +196,7 @@ std::vector<LawOnRock> run_law_comparison(const LawComparison& study, const fs::
             row.law = law.label;
             row.objective = w.fit.objective;
             row.evaluations = w.fit.evaluations;
-            row.warnings = bound_warnings(w.free, w.fit.values);
+            row.warnings = fit_warnings(w.free, w.fit, study.max_runs);
             fit["warnings"] = row.warnings;
             row.target_modulus = target_of(metrics, "", "young_modulus_pa");
             row.target_compressive = target_of(metrics, "", "peak_stress_pa");

@@ -172,7 +172,8 @@ int MpiCluster::serve() {
         fs::remove_all(scratch);
         TaskOutcome outcome = run_task(t, scratch);
         // A message that names the folder names the one its files go to, as on one process.
-        for (std::size_t at; !destination.empty() && (at = outcome.error.find(scratch.string())) != std::string::npos;)
+        // (on past each replacement: a destination holding the scratch path would loop for ever)
+        for (std::size_t at = 0; !destination.empty() && (at = outcome.error.find(scratch.string(), at)) != std::string::npos; at += destination.size())
             outcome.error.replace(at, scratch.string().size(), destination);
         const auto result_of = [&](const TaskOutcome& o, bool with_files) {
             sim::ByteWriter out;

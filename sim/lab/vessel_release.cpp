@@ -15,8 +15,7 @@ VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, 
     {
         ExplicitState run;
         ExplicitSolver solver(assembly.model, assembly.state, run, law, settings);
-        constexpr std::int64_t most = 200'000;
-        for (; release.steps < most; ++release.steps) {
+        for (; release.steps < vessel_release_max_steps; ++release.steps) {
             solver.step(0.0, 0.0);
             if (release.steps % 100 == 99) {
                 release.unbalanced_ratio = unbalanced_force_ratio(assembly.model, assembly.state);

@@ -12,6 +12,8 @@
 
 namespace rockdem::sim {
 
+constexpr std::int64_t vessel_release_max_steps = 200'000;
+
 struct VesselRelease {
     std::int64_t steps = 0;
     // The mean stress (σ_xx + σ_yy)/2 the linear contacts and the bonds carry once released,

@@ -1,6 +1,7 @@
 #include "workbench/run/assembly_summary.h"
 
 #include "workbench/run/post_peak.h"
+#include "workbench/system/formatting.h"
 
 namespace rockdem::workbench {
 
@@ -86,6 +87,10 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
     s.interrupted = run.interrupted;
     if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
     check_targets_and_provenance(s, scenario, scenario.solver.threads());
+    if (first.genesis && first.genesis->release.steps >= sim::vessel_release_max_steps)
+        s.warnings.push_back("the release from the genesis vessel stopped at its limit of " + std::to_string(sim::vessel_release_max_steps) +
+                             " steps with an unbalanced-force ratio of " + format_number(first.genesis->release.unbalanced_ratio, "%.3g") +
+                             " (settled: under 0.01): the packing was tested unsettled");
     return s;
 }
 

@@ -30,7 +30,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -328,6 +330,7 @@ int main(int argc, char** argv) {
 
     if (options.runs > 0 && options.rockdem.empty()) throw std::invalid_argument("--runs needs --rockdem PATH");
     long ran = 0, run_refused = 0, failed_cleanly = 0, crashed = 0, hung = 0, degenerate_runs = 0;
+    std::map<std::string, long> clean_reasons;  // the clean failures' messages, numbers left out
     const auto run_start = std::chrono::steady_clock::now();
     for (long k = 0; k < options.runs && !runnable.empty(); ++k) {
         const json d = shrunk(runnable[std::size_t(k) * runnable.size() / std::size_t(options.runs)], options.presets);
@@ -354,6 +357,7 @@ int main(int argc, char** argv) {
             ++run_refused;  // the preset's file and field named, before or during the run
         } else if (status == 1 && last_line.rfind("rockdem: ", 0) == 0) {
             ++failed_cleanly;
+            ++clean_reasons[std::regex_replace(last_line.substr(0, 90), std::regex("[0-9][0-9.e+-]*"), "N")];
         } else if (status == 1000) {
             ++hung;
             fail(d.dump(2), "hang: no end within " + std::to_string(options.run_timeout_s) + " s", name);
@@ -366,6 +370,10 @@ int main(int argc, char** argv) {
     std::printf("run: %ld mutated presets in %.2f s: %ld ran (%ld of them degenerate), %ld refused naming the file and field, "
                 "%ld failed cleanly with a one-line reason, %ld crashed, %ld hung; %ld failures in all\n",
                 options.runs, run_s, ran, degenerate_runs, run_refused, failed_cleanly, crashed, hung, failures);
+    std::vector<std::pair<long, std::string>> reasons;
+    for (const auto& [reason, n] : clean_reasons) reasons.push_back({n, reason});
+    std::sort(reasons.rbegin(), reasons.rend());
+    for (std::size_t k = 0; k < std::min<std::size_t>(8, reasons.size()); ++k) std::printf("  failed cleanly %ld times: %s…\n", reasons[k].first, reasons[k].second.c_str());
     if (failures == 0) fs::remove(options.out / "current.json");
     return failures == 0 ? 0 : 1;
 }

@@ -2,6 +2,7 @@
 // micromodel, the explicit solver, and its multigrid against its LU (the sim-only cases are
 // implicit_solver_test.cpp).
 #include "workbench/run/assembly_run.h"
+#include "workbench/run/assembly_summary.h"
 #include "workbench/run/post_peak.h"
 
 #include "paper_sets.h"
@@ -180,6 +181,23 @@ TEST_CASE("implicit post-peak: where several contacts soften at once the explici
     CHECK(jumps_before_break >= 1);
     CHECK(jumps_before_break <= 8);
     CHECK(std::abs(run.metrics.peak_stress / (s.material.contact.tension_strength / 2) - 1.0) < 1e-6);
+}
+
+// A jump the relaxation's step limit stops is counted and warned of (it was silent, issue 42).
+TEST_CASE("implicit post-peak: relaxation jumps stopped by their step limit are counted – and warned of") {
+    const std::vector<std::string> small = {"specimen.columns=10", "specimen.rows=20", "solver.kind=implicit", "output.frames=0"};
+    const workbench::Scenario s = preset("kimachi-sandstone-regular-traction", small);
+    const workbench::AssemblyRun settled = workbench::run_assembly(s);
+    CHECK(settled.configurations.front().result.capped_relaxations == 0);
+    // Its jumps settle in 150 to 200 steps.
+    const workbench::Scenario cut = preset("kimachi-sandstone-regular-traction", with(small, {"solver.relaxation_max_steps=20"}));
+    const workbench::AssemblyRun capped = workbench::run_assembly(cut);
+    CHECK(capped.configurations.front().result.capped_relaxations > 0);
+    const auto said = [](const workbench::RunSummary& r) {
+        return std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("stopped at their step limit") != std::string::npos; });
+    };
+    CHECK(!said(workbench::summarize(s, settled)));
+    CHECK(said(workbench::summarize(cut, capped)));
 }
 
 // Past the peak a relaxation jump settles to solver.post_peak_relaxation_tolerance, before it to

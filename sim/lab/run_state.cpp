@@ -112,7 +112,8 @@ template <class Stream, class R>
 void result_fields(Stream& s, R& r) {
     auto& c = r.first_crack;
     s(r.rows, r.peak, c.step, c.contact, c.x, c.y, c.strain, c.tension, r.steps, r.time_step, r.newton_iterations,
-      r.factorizations, r.multigrid_builds, r.evaluations, r.relaxation_steps, r.stopped_because, r.non_finite_disk);
+      r.factorizations, r.multigrid_builds, r.evaluations, r.relaxation_steps, r.capped_relaxations, r.stopped_because,
+      r.non_finite_disk);
     auto& f = r.confinement;
     s(f.steps, f.axial_strain, f.lateral_strain, f.axial_stress, f.unbalanced_ratio, f.settled, r.cracks);
 }

@@ -327,6 +327,7 @@ bool UniaxialTest::step() {
         s_.running.iterations = load.iterations;
         s_.result.newton_iterations += load.iterations;
         s_.result.relaxation_steps += load.relaxation_steps;
+        s_.result.capped_relaxations += load.capped_relaxations;
         s_.result.factorizations = implicit_->factorizations();
         s_.result.multigrid_builds = implicit_->multigrid_builds();
         s_.result.evaluations = implicit_->evaluations();

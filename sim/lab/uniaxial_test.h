@@ -87,6 +87,7 @@ struct UniaxialResult {
     std::int64_t steps = 0;
     double time_step = 0.0;          // s (explicit)
     std::int64_t newton_iterations = 0, factorizations = 0, evaluations = 0, relaxation_steps = 0;  // implicit
+    std::int64_t capped_relaxations = 0;  // implicit: relaxation jumps stopped by their step limit, not balanced
     std::int64_t multigrid_builds = 0;  // implicit: Jacobians given a multigrid hierarchy instead of an LU
     std::string stopped_because;     // "max_strain", "post-peak stress below stop_fraction", no_progress, …
     std::int32_t non_finite_disk = -1;

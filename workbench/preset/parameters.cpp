@@ -291,6 +291,9 @@ std::vector<Parameter> make_parameters() {
     p.push_back(number("solver.min_jump_fraction", above(0.0, 1.0, "of max_step"),
                        "implicit: a relaxation jump from the peak that drops the force is redone with half the grip travel while it drops, down to this (1: never)",
                        [](const Scenario& s) { return assembly_only(s, s.solver.implicit_settings.min_jump_fraction); }, sim::ImplicitSettings{}.min_jump_fraction));
+    p.push_back(integer("solver.relaxation_max_steps", 1, 1e9,
+                        "implicit: a relaxation jump ends after this many explicit steps, balanced or not (the run warns of those it cut)",
+                        [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.relaxation_max_steps)); }, sim::ImplicitSettings{}.relaxation_max_steps));
     p.push_back(integer("solver.multigrid_unknowns", 1, 1e12,
                         "implicit: from this many unknowns (3 per disk) on, hardening displacement steps solve by multigrid and GMRES, not sparse LU",
                         [](const Scenario& s) { return assembly_only(s, double(s.solver.implicit_settings.multigrid_unknowns)); }, sim::ImplicitSettings{}.multigrid_unknowns));

@@ -240,6 +240,7 @@ Solver read_solver(const ObjectReader& r, double max_strain) {
     i.relaxation_tolerance = number_or(r, "relaxation_tolerance");
     i.post_peak_relaxation_tolerance = number_or(r, "post_peak_relaxation_tolerance");
     i.min_jump_fraction = number_or(r, "min_jump_fraction");
+    i.relaxation_max_steps = integer_or(r, "relaxation_max_steps");
     i.relaxation = e;
     s.compare = boolean_or(r, "compare");
     r.finish();

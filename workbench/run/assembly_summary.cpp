@@ -87,6 +87,11 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
     s.interrupted = run.interrupted;
     if (run.interrupted) s.resume_with = "rockdem resume " + run.folder;
     check_targets_and_provenance(s, scenario, scenario.solver.threads());
+    std::int64_t capped = 0;
+    for (const AssemblyCurve& c : run.configurations) capped += c.result.capped_relaxations;
+    if (capped > 0)
+        s.warnings.push_back(std::to_string(capped) + " dynamic-relaxation jumps of the implicit solver stopped at their step limit, "
+                             "not balanced: the curve goes on from unsettled states there (rows of control \"relaxation\")");
     if (first.genesis && first.genesis->release.steps >= sim::vessel_release_max_steps)
         s.warnings.push_back("the release from the genesis vessel stopped at its limit of " + std::to_string(sim::vessel_release_max_steps) +
                              " steps with an unbalanced-force ratio of " + format_number(first.genesis->release.unbalanced_ratio, "%.3g") +

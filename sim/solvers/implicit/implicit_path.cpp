@@ -483,6 +483,7 @@ std::int64_t ImplicitSolver::relax(LoadStep& step, double grip_step, double tole
         while (jump.steps < settings_.relaxation_max_steps && jump.step(step)) {
         }
         steps = jump.steps;
+        if (steps >= settings_.relaxation_max_steps) ++step.capped_relaxations;
     }
     state_.disks.stop();  // the statics go on from rest
     // The explicit solver may have added contacts: start the bookkeeping afresh from here.

@@ -92,6 +92,7 @@ struct LoadStep {
     std::int32_t attempts = 0;    // solves tried (step cuts and control switches included)
     std::int32_t controlled_contact = -1;
     std::int64_t relaxation_steps = 0;
+    std::int32_t capped_relaxations = 0;  // jumps that ended on relaxation_max_steps, unbalanced
     double residual_ratio = 0.0;  // ‖r‖ / ‖contact forces‖ at the accepted state
 };
 

@@ -195,6 +195,11 @@ add_output_test(cli_run_lac_du_bonnet_biaxial_small
                 COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/lac-du-bonnet-pfc2d-biaxial.json --out ${test_out}/ldb-biaxial --force
                         --set specimen.columns=12 --set specimen.rows=24 --set "test.confining=[1e5,2e7]"
                 MATCH "σ3 = 20 MPa: peak σ1 .*Mohr–Coulomb: cohesion .*report: ")
+# A genesis release its step limit stops unsettled is warned of (it was silent, issue 42).
+add_output_test(cli_run_genesis_warns_of_an_unsettled_release
+                COMMAND $<TARGET_FILE:rockdem> run ${PROJECT_SOURCE_DIR}/presets/lac-du-bonnet-pfc2d-compression.json --out ${test_out}/ldb-unsettled --force
+                        --set specimen.columns=12 --set specimen.rows=24 --set specimen.release_max_steps=10 --set test.max_strain=2e-4 --set output.frames=0 --quiet
+                MATCH "warning: .*: the release from the genesis vessel stopped at its limit of 10 steps with an unbalanced-force ratio of [0-9.e+-]+ \\(settled: under 0.01\\)")
 # A folder that cannot be made stops the command at once with the reason (it looped on the
 # next name forever, issue 42); the sweep takes its folder the same way.
 set(sweep_grid "--vary;material.tension.b2=0,1")

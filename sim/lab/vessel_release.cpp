@@ -5,7 +5,7 @@
 
 namespace rockdem::sim {
 
-VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, ExplicitSettings settings, double area) {
+VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, ExplicitSettings settings, double area, std::int64_t max_steps) {
     VesselRelease release;
     if (law.kind != LawKind::parallel_bond) return release;
     if (!assembly.model.walls.empty()) throw std::invalid_argument("a packing is released from its vessel before its platens are placed");
@@ -15,7 +15,7 @@ VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, 
     {
         ExplicitState run;
         ExplicitSolver solver(assembly.model, assembly.state, run, law, settings);
-        for (; release.steps < vessel_release_max_steps; ++release.steps) {
+        for (; release.steps < max_steps; ++release.steps) {
             solver.step(0.0, 0.0);
             if (release.steps % 100 == 99) {
                 release.unbalanced_ratio = unbalanced_force_ratio(assembly.model, assembly.state);

@@ -23,9 +23,10 @@ struct VesselRelease {
 };
 
 // Steps the packing, every disk free and no wall, until its mean unbalanced force is under 1 %
-// of its mean contact force (at most 200 000 steps); then stops the disks and takes their
+// of its mean contact force (at most `max_steps`); then stops the disks and takes their
 // places as the model's initial ones. Under the paper's law the contacts are made at rest and
 // nothing is locked in: no step is run.
-VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, ExplicitSettings settings, double area);
+VesselRelease release_from_vessel(Assembly& assembly, const ContactChoice& law, ExplicitSettings settings, double area,
+                                  std::int64_t max_steps = vessel_release_max_steps);
 
 }  // namespace rockdem::sim

@@ -211,6 +211,9 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) { return genesis_only(s, s.specimen.isotropic_stress); }, Specimen{}.isotropic_stress));
     p.push_back(integer("specimen.floater_contacts", 0, 6, "genesis: n_f, floaters (disks with fewer contacts) are grown to touch this many",
                         [](const Scenario& s) { return genesis_only(s, double(s.specimen.floater_contacts)); }, Specimen{}.floater_contacts));
+    p.push_back(integer("specimen.release_max_steps", 1, 1e9,
+                        "genesis, parallel bond: the release from the vessel ends after this many explicit steps, settled or not (the run warns of an unsettled one)",
+                        [](const Scenario& s) { return genesis_only(s, double(s.specimen.release_max_steps)); }, Specimen{}.release_max_steps));
 
     p.push_back(choice("test.kind", kind_names<TestKind>(), "the laboratory test (packings: traction, compression, biaxial or brazilian)",
                       [](const Scenario& s) { return kind_name(s.test.kind); }));

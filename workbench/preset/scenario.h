@@ -11,6 +11,7 @@
 #include "sim/lab/micromodel.h"
 #include "sim/packing/packing.h"
 #include "sim/lab/uniaxial_test.h"
+#include "sim/lab/vessel_release.h"
 
 #include <nlohmann/json.hpp>
 
@@ -81,6 +82,7 @@ struct Specimen {
     double initial_porosity = 0.08;   // n_0, the vessel filled at full size
     double isotropic_stress = 0.1e6;  // σ_0 installed, Pa
     int floater_contacts = 3;         // n_f
+    std::int64_t release_max_steps = sim::vessel_release_max_steps;  // the parallel bond's release from the vessel
 
     bool is_assembly() const { return kind != SpecimenKind::micromodel; }
 };

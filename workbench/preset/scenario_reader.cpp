@@ -201,6 +201,7 @@ Specimen read_specimen(const ObjectReader& r) {
             s.initial_porosity = number_or(r, "initial_porosity");
             s.isotropic_stress = number_or(r, "isotropic_stress");
             s.floater_contacts = int(integer_or(r, "floater_contacts"));
+            s.release_max_steps = integer_or(r, "release_max_steps");
             // The vessel, columns × 2R by rows × 2R, holds more than two of its largest disks across.
             const double fewest = 2.0 * (1.0 + s.radius_spread);
             for (const auto& [key, count] : {std::pair{"columns", s.columns}, std::pair{"rows", s.rows}})

@@ -92,8 +92,8 @@ RunSummary summarize(const Scenario& scenario, const AssemblyRun& run) {
     if (capped > 0)
         s.warnings.push_back(std::to_string(capped) + " dynamic-relaxation jumps of the implicit solver stopped at their step limit, "
                              "not balanced: the curve goes on from unsettled states there (rows of control \"relaxation\")");
-    if (first.genesis && first.genesis->release.steps >= sim::vessel_release_max_steps)
-        s.warnings.push_back("the release from the genesis vessel stopped at its limit of " + std::to_string(sim::vessel_release_max_steps) +
+    if (first.genesis && first.genesis->release.steps >= scenario.specimen.release_max_steps)
+        s.warnings.push_back("the release from the genesis vessel stopped at its limit of " + std::to_string(scenario.specimen.release_max_steps) +
                              " steps with an unbalanced-force ratio of " + format_number(first.genesis->release.unbalanced_ratio, "%.3g") +
                              " (settled: under 0.01): the packing was tested unsettled");
     return s;

@@ -144,7 +144,7 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     for (const auto& [i, j] : bonds) built.assembly.add_bond(i, j);
     if (spec.kind == SpecimenKind::genesis) {
         const sim::VesselRelease release =
-            sim::release_from_vessel(built.assembly, contact_choice(scenario, index), scenario.solver.explicit_settings, packing_area);
+            sim::release_from_vessel(built.assembly, contact_choice(scenario, index), scenario.solver.explicit_settings, packing_area, spec.release_max_steps);
         built.genesis = GenesisSummary{vessel, release};
     }
     if (platens) {

@@ -159,7 +159,8 @@ public:
     void set_grip_speed(double factor) {
         test_->set_grip_speed_factor(factor);
         grip_factor_ = factor;
-    }    py::dict now() const {
+    }
+    py::dict now() const {
         const rockdem::sim::MacroRow& r = test_->current();
         py::dict d;
         d["step"] = r.step, d["time_s"] = r.time, d["strain"] = r.strain, d["stress_pa"] = r.stress;

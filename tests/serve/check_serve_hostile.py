@@ -342,6 +342,7 @@ def phase_session(token):
     # Their keys and buttons pressed and never let go (an Escape held ends every edit) let go.
     post_events(token, [{"type": "key_up", "key": key, "ctrl": False, "shift": False} for key in KEYS]
                 + [{"type": "up", "button": b, "x": 1, "y": 1} for b in (0, 1, 2)])
+    type_into_console(token, "zoom 1")  # the whole packing again, after their wheels and drags
     passes = []
     for k in range(session_passes):
         peak_of_pass = 0.0

@@ -12,7 +12,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <mutex>
 #include <random>

@@ -73,9 +73,10 @@ private:
 constexpr double min_steps_to_the_end = 100;
 
 // A test that cannot reach test.max_strain within test.max_steps is refused before the first
-// step, and one that reaches it in a few steps too: at test.strain_rate = 1e-12 an explicit run stepped 26 minutes at strain 0 and stopped on
-// max_steps without a word (issue 42). The explicit solver needs max_strain / (rate × time step)
-// steps; the implicit one at least max_strain / solver.max_step load steps.
+// step, and one that would reach it in a few steps too. At test.strain_rate = 1e-12 an explicit
+// run stepped 26 minutes at strain 0 and stopped on max_steps without a word (issue 42). The
+// explicit solver needs max_strain / (rate × time step) steps; the implicit one at least
+// max_strain / solver.max_step load steps.
 void check_steps_reach_the_end(const Scenario& scenario, double time_step) {
     const sim::UniaxialProtocol& p = scenario.test.uniaxial;
     const std::string reach = " to reach test.max_strain " + format_number(p.max_strain, "%.6g") + ", more than test.max_steps " + std::to_string(p.max_steps);

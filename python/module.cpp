@@ -1,8 +1,11 @@
-// The Python module `rockdem` (pybind11): presets loaded and changed, runs with the same outputs
-// as `rockdem run`, the micromodel's curve for optimisers, sweeps. Errors are Python exceptions
-// with the command line's messages; runs release the GIL.
+// The Python module's compiled half, `rockdem._rockdem` (pybind11): presets loaded and changed,
+// runs with the same outputs as `rockdem run`, the micromodel's curve for optimisers, sweeps,
+// and the study, calibration and reproduction commands into their folders (python/rockdem/
+// reads those back). Errors are Python exceptions with the command line's messages; runs
+// release the GIL.
 #include "render/png.h"
 #include "sim/model/assembly_fields.h"
+#include "workbench/cli/commands.h"
 #include "workbench/output/figures.h"
 #include "workbench/run/micro_run.h"
 #include "workbench/system/output_files.h"
@@ -21,6 +24,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -66,9 +70,17 @@ std::vector<Assignment> assignments_of(const py::dict& changes) {
     return a;
 }
 
+// {path: value} as the command line's PATH=VALUE overrides (values as JSON).
+std::vector<std::string> overrides_of(const py::dict& changes) {
+    std::vector<std::string> overrides;
+    for (const Assignment& a : assignments_of(changes)) overrides.push_back(a.path + "=" + a.value.dump());
+    return overrides;
+}
+
 // One run's outputs in a folder of its own (what `rockdem run` writes), its summary and curve.
 struct Result {
     Scenario scenario;
+    std::vector<std::pair<std::string, nlohmann::json>> varied;  // a sweep member's values of its axes
     RunSummary summary;
     fs::path folder;  // a temporary folder the run wrote into; write() copies it
     std::shared_ptr<void> remove_folder;  // the last copy of the Result removes it
@@ -119,14 +131,49 @@ fs::path temporary_run_folder() {
     return fs::temp_directory_path() / ("rockdem-python-" + std::to_string(::getpid()) + "-" + std::to_string(runs++));
 }
 
-Result run(const Scenario& scenario) {
-    Result r{scenario, {}, prepare_output_folder(temporary_run_folder(), true), nullptr};
+Result run(const Scenario& scenario, const RunControl& control = {}) {
+    Result r{scenario, {}, {}, prepare_output_folder(temporary_run_folder(), true), nullptr};
     r.remove_folder = std::shared_ptr<void>(nullptr, [folder = r.folder](void*) {
         std::error_code ignored;
         fs::remove_all(folder, ignored);
     });
-    r.summary = run_into(scenario, r.folder, true).summary;
+    r.summary = run_into(scenario, r.folder, true, control).summary;
     return r;
+}
+
+// A run with `progress` (a callable or None) called with each recorded row of configuration 0
+// as a dict. An exception the callable raises is raised once the run has ended (the run is not
+// cut short), and the callable is not called again.
+Result run_reporting(const Scenario& scenario, const py::object& progress) {
+    RunControl control;
+    std::exception_ptr failure;
+    if (!progress.is_none())
+        control.on_row = [&](const rockdem::sim::MacroRow& row) {
+            const py::gil_scoped_acquire gil;
+            if (failure) return;
+            try {
+                py::dict d;
+                d["step"] = row.step, d["time_s"] = row.time, d["strain"] = row.strain, d["stress_pa"] = row.stress;
+                d["broken"] = row.broken_tension + row.broken_shear;
+                progress(d);
+            } catch (...) {
+                failure = std::current_exception();
+            }
+        };
+    Result r;
+    {
+        const py::gil_scoped_release release;
+        r = run(scenario, control);
+    }
+    if (failure) std::rethrow_exception(failure);
+    return r;
+}
+
+// A command run with the GIL released: its exit status (0, or what its folder explains: a
+// sweep's failed members, a reproduction's unexpected verdicts); bad input throws.
+int command_status(const std::function<int()>& command) {
+    const py::gil_scoped_release release;
+    return command();
 }
 
 // A packing test driven from Python step by step (configuration 0), its state as arrays.
@@ -213,8 +260,8 @@ py::array_t<double> view(const std::vector<double>& values, const py::object& ow
 
 }  // namespace
 
-PYBIND11_MODULE(rockdem, m) {
-    m.doc() = "rockdem: rock as bonded disks (Nardin, Schrefler et al.): presets, runs, the micromodel, sweeps";
+PYBIND11_MODULE(_rockdem, m) {
+    m.doc() = "rockdem's compiled half (the package rockdem is what to import)";
     static py::exception<PresetError> preset_error(m, "PresetError", PyExc_ValueError);
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -230,15 +277,19 @@ PYBIND11_MODULE(rockdem, m) {
         .def_property_readonly("document", [](const Scenario& s) { return to_python(s.document); }, "the preset as a dict")
         .def("set", [](const Scenario& s, const py::dict& changes) { return assigned(s, assignments_of(changes)); },
              py::arg("changes"), "a copy with preset fields changed: {\"material.tension.b2\": -3e8}")
-        .def("run", [](const Scenario& s) {
-                 py::gil_scoped_release release;
-                 return run(s);
-             }, "runs the preset (the GIL released) into a Result");
+        .def("run", &run_reporting, py::arg("progress") = py::none(),
+             "runs the preset (the GIL released) into a Result; progress(row) hears each recorded row of a packing test");
 
     py::class_<Result>(m, "Result", "A run: its curve, its measures and its outputs")
         .def_property_readonly("curve", &Result::curve, "curve.csv's columns (numpy arrays; control as str)")
         .def_property_readonly("metrics", &Result::metrics, "result.json as a dict")
         .def_property_readonly("folder", [](const Result& r) { return r.folder.string(); }, "where the run wrote its outputs")
+        .def_property_readonly("scenario", [](const Result& r) { return r.scenario; }, "the preset that ran")
+        .def_property_readonly("varied", [](const Result& r) {
+                 py::dict d;
+                 for (const auto& [path, value] : r.varied) d[py::str(path)] = to_python(value);
+                 return d;
+             }, "a sweep member's values of the sweep's paths ({} for a single run)")
         .def("write", &Result::write, py::arg("folder"), "the same outputs as `rockdem run --out FOLDER` (an existing folder is written over)");
 
     py::class_<Simulation>(m, "Simulation", "A packing test step by step: Simulation(scenario)")
@@ -311,7 +362,39 @@ PYBIND11_MODULE(rockdem, m) {
               }
               std::vector<Result> results;
               py::gil_scoped_release release;
-              for (const Scenario& s : members) results.push_back(run(s));
+              for (std::size_t k = 0; k < members.size(); ++k) {
+                  results.push_back(run(members[k]));
+                  // Member k's index along each axis, the last axis fastest.
+                  std::size_t rest = k;
+                  std::vector<std::pair<std::string, nlohmann::json>> varied(axes.size());
+                  for (std::size_t a = axes.size(); a-- > 0;) {
+                      varied[a] = {axes[a].first, axes[a].second[rest % axes[a].second.size()]};
+                      rest /= axes[a].second.size();
+                  }
+                  results.back().varied = std::move(varied);
+              }
               return results;
           }, py::arg("scenario"), py::arg("vary"), "runs the grid over vary={path: [values]} (the last path fastest): a list of Results");
+
+    m.def("bundled_preset_dir", &bundled_preset_dir, "the folder of the bundled presets (ROCKDEM_PRESET_DIR where set)");
+    // The commands that write a folder of their own; the package reads it back.
+    m.def("study_command", [](const std::string& file, const std::string& out, const py::dict& set, bool force) {
+              const StudyOptions options{file, out, overrides_of(set), force, true};
+              return command_status([&] { return study_command(options); });
+          }, py::arg("file"), py::arg("out"), py::arg("set"), py::arg("force"));
+    m.def("calibrate_command", [](const std::string& preset, const std::string& out, const std::string& target_curve,
+                                  const std::string& target_metrics, const std::vector<std::string>& free, const std::string& optimizer,
+                                  int max_runs, const py::dict& set, const std::string& packing, const py::dict& packing_set, bool force) {
+              CalibrateOptions options;
+              options.preset = preset, options.out = out, options.target_curve = target_curve, options.target_metrics = target_metrics;
+              options.free = free, options.optimizer = optimizer, options.max_runs = max_runs, options.overrides = overrides_of(set);
+              options.packing = packing, options.packing_overrides = overrides_of(packing_set), options.force = force, options.quiet = true;
+              return command_status([&] { return calibrate_command(options); });
+          }, py::arg("preset"), py::arg("out"), py::arg("target_curve"), py::arg("target_metrics"), py::arg("free"), py::arg("optimizer"),
+          py::arg("max_runs"), py::arg("set"), py::arg("packing"), py::arg("packing_set"), py::arg("force"));
+    m.def("reproduce_command", [](const std::string& out, bool quick, int threads, bool force) {
+              ReproduceOptions options;
+              options.out = out, options.quick = quick, options.threads = threads, options.force = force, options.quiet = true;
+              return command_status([&] { return reproduce_command(options); });
+          }, py::arg("out"), py::arg("quick"), py::arg("threads"), py::arg("force"));
 }

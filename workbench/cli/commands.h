@@ -37,7 +37,7 @@ struct ValidateOptions {
 };
 
 struct PresetsOptions {
-    std::string dir = ROCKDEM_PRESET_DIR;
+    std::string dir = bundled_preset_dir();
 };
 
 struct ParametersOptions {
@@ -53,7 +53,7 @@ struct BenchOptions {
     std::vector<std::string> only;  // --case (repeatable): only the cases whose name contains one of these
     bool list = false;   // --list: the case names, and nothing run
     std::string compare; // --compare OLD.json: each case's rate against an earlier `bench --json` file
-    std::string dir = ROCKDEM_PRESET_DIR;
+    std::string dir = bundled_preset_dir();
 };
 
 struct WorkbenchOptions {

@@ -191,7 +191,7 @@ void serve_routes(HttpServer& server, LiveWorkbench& workbench, Claim& claim) {
 }  // namespace
 
 int serve_command(const ServeOptions& options) {
-    const std::string preset = options.preset.empty() ? std::string(ROCKDEM_PRESET_DIR) + "/kimachi-sandstone-regular-traction.json" : options.preset;
+    const std::string preset = options.preset.empty() ? bundled_preset_dir() + "/kimachi-sandstone-regular-traction.json" : options.preset;
     if (options.bind != "127.0.0.1" && options.bind != "localhost" && options.bind != "::1")
         std::cerr << "rockdem: warning: serving on " << options.bind << ": anyone who can reach this port drives the workbench and "
                   << "its outputs folder; loopback and an SSH tunnel are safer (docs/serve.md)\n";

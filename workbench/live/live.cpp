@@ -118,7 +118,7 @@ std::vector<InputEvent> parse_input_events(const std::string& body, int width, i
 
 LiveWorkbench::LiveWorkbench(const std::string& preset, fs::path out, int width, int height)
     : width_(width), height_(height), out_(std::move(out)), canvas_(width, height) {
-    for (const fs::path& file : preset_files(ROCKDEM_PRESET_DIR))
+    for (const fs::path& file : preset_files(bundled_preset_dir()))
         if (load_scenario(file.string()).specimen.is_assembly()) presets_.push_back(file.string());
     const Scenario first = load_scenario(preset);  // a bad preset is refused before any thread starts
     if (!first.specimen.is_assembly())

@@ -30,6 +30,7 @@ RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet
         observer.record = [&](const sim::MacroRow& row, const sim::Assembly& assembly) {
             frames.record(row, assembly);
             progress.update(row.step, row.strain, row.stress, row.broken_tension + row.broken_shear);
+            if (control.on_row) control.on_row(row);
         };
         observer.finish = [&](const sim::Assembly& assembly) {
             progress.finish();

@@ -1,10 +1,16 @@
 #include "workbench/preset/preset_files.h"
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace rockdem::workbench {
 
 namespace fs = std::filesystem;
+
+std::string bundled_preset_dir() {
+    const char* dir = std::getenv("ROCKDEM_PRESET_DIR");
+    return dir && *dir ? dir : ROCKDEM_PRESET_DIR;
+}
 
 std::vector<fs::path> preset_files(const std::string& dir) {
     std::vector<fs::path> files;

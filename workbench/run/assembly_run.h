@@ -28,12 +28,13 @@ struct RunObserver {
 struct AssemblyCheckpoint;
 
 // Checkpoints and interrupts of a run (rockdem run --checkpoint-every, --stop-after-steps,
-// Ctrl-C; rockdem resume).
+// Ctrl-C; rockdem resume), and who else hears of its rows.
 struct RunControl {
     std::filesystem::path folder;       // the run's folder, for checkpoint.rdck (empty: neither checkpoints nor interrupts)
     std::int64_t checkpoint_every = 0;  // steps of a configuration's test (0: only when interrupted)
     std::int64_t stop_after_steps = 0;  // stop as if interrupted after this many steps of all configurations (0: never)
     const AssemblyCheckpoint* resume = nullptr;
+    std::function<void(const sim::MacroRow&)> on_row;  // configuration 0's recorded rows as they come (Python's progress)
 };
 
 // Every configuration of `scenario`, then the runs that follow them (solver.compare,

@@ -488,7 +488,7 @@ Reproduction reproduce(const ReproduceOptions& options) {
     for (const Experiment& x : reproduction_experiments()) {
         std::vector<Assignment> changes = x.changes;
         if (options.quick) changes.insert(changes.end(), x.quick.begin(), x.quick.end());
-        const Scenario scenario = load_scenario(std::string(ROCKDEM_PRESET_DIR) + "/" + x.preset + ".json", changes);
+        const Scenario scenario = load_scenario(bundled_preset_dir() + "/" + x.preset + ".json", changes);
         const Scenario threaded = scenario.specimen.is_assembly() ? assigned(scenario, {set("solver.threads", threads)}) : scenario;
         const auto run_start = std::chrono::steady_clock::now();
         fs::create_directories(folder / "runs" / x.id);

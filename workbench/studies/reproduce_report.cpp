@@ -4,6 +4,7 @@
 // the docs pages the verdicts cite are copied into it.
 #include "workbench/studies/reproduce.h"
 
+#include "workbench/preset/preset_files.h"
 #include "workbench/output/figures.h"
 #include "workbench/system/output_files.h"
 #include "workbench/output/report.h"
@@ -127,7 +128,7 @@ std::vector<Figure> section_figures(const fs::path& folder, const std::string& s
 
 // The docs pages the verdicts cite, and the figures they show, copied beside the report.
 void copy_docs(const fs::path& folder) {
-    const fs::path docs = fs::path(ROCKDEM_PRESET_DIR).parent_path() / "docs";
+    const fs::path docs = fs::path(bundled_preset_dir()).parent_path() / "docs";
     fs::create_directories(folder / "docs" / "figures");
     for (const char* page : {"reproduction.md", "packing-results.md", "model.md"})
         fs::copy_file(docs / page, folder / "docs" / page, fs::copy_options::overwrite_existing);

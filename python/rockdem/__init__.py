@@ -1,0 +1,168 @@
+"""rockdem: rock as rigid disks bonded by elasto-plastic contact elements (Nardin, Schrefler et al.).
+
+Presets are loaded and changed (`load`), run (`Scenario.run`, `sweep`, `micromodel`), stepped by
+hand (`Simulation`), and the command line's studies, calibrations and the paper's reproduction
+are run into folders and read back (`study`, `calibrate`, `reproduce`). Results give
+pandas-friendly records (`Result.to_dict`, `records`) and show themselves in a notebook.
+docs/python.md is the guide.
+"""
+import base64
+import csv
+import html
+import json
+import os
+import tempfile
+
+# An installed package carries the bundled presets (and the docs the reproduction cites) in
+# data/; the compiled half reads ROCKDEM_PRESET_DIR at each use. From a build tree the build's
+# own folder (the source tree's presets/) is used.
+_data = os.path.join(os.path.dirname(__file__), "data", "presets")
+if os.path.isdir(_data):
+    os.environ.setdefault("ROCKDEM_PRESET_DIR", _data)
+
+from ._rockdem import PresetError, Result, Scenario, Simulation, load, micromodel, sweep  # noqa: E402
+from . import _rockdem  # noqa: E402
+
+__all__ = ["PresetError", "Result", "Scenario", "Simulation", "load", "micromodel", "sweep", "records", "preset_dir",
+           "bundled", "study", "calibrate", "reproduce", "Outputs"]
+
+
+def preset_dir():
+    """The folder of the bundled presets."""
+    return _rockdem.bundled_preset_dir()
+
+
+def bundled(name):
+    """The path of a bundled preset by name: bundled("kimachi-sandstone-micro-traction")."""
+    path = os.path.join(preset_dir(), name if name.endswith(".json") else name + ".json")
+    if not os.path.isfile(path):
+        names = sorted(f[:-5] for f in os.listdir(preset_dir()) if f.endswith(".json"))
+        raise PresetError(f"{path}: no bundled preset {name!r}; the bundled ones: {', '.join(names)}")
+    return path
+
+
+def _flat(value, prefix, into):
+    # result.json's scalars as dotted keys; lists (per-band counts and the like) left out.
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _flat(item, prefix + key + ".", into)
+    elif not isinstance(value, list):
+        into[prefix[:-1]] = value
+    return into
+
+
+def _result_to_dict(result):
+    """result.json's scalars as one flat record (dotted keys), a sweep member's values of its
+    paths first; the preset's own fields are left out (result.scenario.document has them)."""
+    metrics = result.metrics
+    metrics.pop("preset", None)
+    warnings = metrics.pop("warnings", [])
+    record = {"name": metrics.get("name", result.scenario.name)}
+    record.update(result.varied)
+    _flat(metrics, "", record)
+    record["warnings"] = "; ".join(warnings)
+    return record
+
+
+def records(results):
+    """A list of results (sweep's) as a list of flat dicts: pandas.DataFrame(records(results))."""
+    return [r.to_dict() for r in results]
+
+
+def _png_tag(path, width):
+    with open(path, "rb") as f:
+        data = base64.b64encode(f.read()).decode("ascii")
+    return f'<img src="data:image/png;base64,{data}" style="width:{width}px;margin:2px">'
+
+
+def _table_html(rows):
+    cells = "".join(f"<tr><th style='text-align:left'>{html.escape(str(k))}</th><td>{html.escape(_shown(v))}</td></tr>"
+                    for k, v in rows)
+    return f"<table>{cells}</table>"
+
+
+def _shown(value):
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def _result_html(result):
+    """The curve, the final key frame and the main measures, inline in a notebook."""
+    m = result.metrics
+    pictures = [name for name in ("curve.png", "key_final.png", "family.png") if os.path.isfile(os.path.join(result.folder, name))]
+    shown = [(k, m[k]) for k in ("name", "specimen", "test", "solver", "peak_stress_pa", "young_modulus_pa", "strain_at_peak",
+                                 "post_peak_drop_fraction", "broken_tension", "broken_shear", "steps", "stopped_because") if k in m]
+    shown += [("warning", w) for w in m.get("warnings", [])]
+    return "<div>" + "".join(_png_tag(os.path.join(result.folder, p), 420) for p in pictures) + _table_html(shown) + "</div>"
+
+
+Result.to_dict = _result_to_dict
+Result._repr_html_ = _result_html
+
+
+def _number(text):
+    try:
+        return int(text)
+    except ValueError:
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+
+def _read_csv(path):
+    with open(path, newline="") as f:
+        return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+class Outputs:
+    """A command's output folder read back: `records` (its table's rows, numbers as numbers),
+    `summary` (its result.json), `status` (the command's exit status: 0, or what the folder
+    explains) and `pictures` (its PNGs, shown inline in a notebook)."""
+
+    def __init__(self, folder, table, status):
+        self.folder = folder
+        self.status = status
+        self.records = _read_csv(os.path.join(folder, table)) if table and os.path.isfile(os.path.join(folder, table)) else []
+        summary = os.path.join(folder, "result.json")
+        self.summary = json.load(open(summary)) if os.path.isfile(summary) else {}
+        self.pictures = sorted(f for f in os.listdir(folder) if f.endswith(".png"))
+
+    def picture(self, name):
+        """The path of one of the folder's pictures (IPython.display.Image(outputs.picture(...)))."""
+        path = os.path.join(self.folder, name)
+        if not os.path.isfile(path):
+            raise FileNotFoundError(f"{path}: not written; the folder's pictures: {', '.join(self.pictures)}")
+        return path
+
+    def _repr_html_(self):
+        head = f"<p><code>{html.escape(self.folder)}</code>: {len(self.records)} rows, status {self.status}</p>"
+        return "<div>" + head + "".join(_png_tag(os.path.join(self.folder, p), 360) for p in self.pictures) + "</div>"
+
+
+def _folder(out, what):
+    return out if out is not None else tempfile.mkdtemp(prefix=f"rockdem-{what}-")
+
+
+def study(file, out=None, set=None, force=False):
+    """`rockdem study FILE --out OUT`: its study.csv as records, its result.json as summary."""
+    out = _folder(out, "study")
+    status = _rockdem.study_command(file, out, set or {}, force)
+    return Outputs(out, "study.csv", status)
+
+
+def calibrate(preset, target_curve="", target_metrics="", free=(), optimizer="all", max_runs=0, set=None, packing="",
+              packing_set=None, out=None, force=False):
+    """`rockdem calibrate` (docs/calibration.md): fit.csv as records, result.json as summary;
+    the calibrated preset is `load(os.path.join(outputs.folder, "calibrated.json"))`."""
+    out = _folder(out, "calibration")
+    status = _rockdem.calibrate_command(preset, out, target_curve, target_metrics, list(free), optimizer, max_runs, set or {},
+                                        packing, packing_set or {}, force)
+    return Outputs(out, "fit.csv", status)
+
+
+def reproduce(out=None, quick=False, threads=0, force=False):
+    """`rockdem reproduce`: the paper's 50 statements judged (reproduction.csv as records; status
+    3 where a verdict is not this version's known one), its figures in the folder."""
+    out = _folder(out, "reproduce")
+    status = _rockdem.reproduce_command(out, quick, threads, force)
+    return Outputs(out, "reproduction.csv", status)

@@ -12,6 +12,7 @@ import base64
 import hashlib
 import os
 import re
+import stat
 import subprocess
 import sys
 import sysconfig
@@ -146,7 +147,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         def add(path, data, executable=False):
             nonlocal record
             info = zipfile.ZipInfo(path, date_time=(2026, 1, 1, 0, 0, 0))
-            info.external_attr = (0o755 if executable else 0o644) << 16
+            info.external_attr = (stat.S_IFREG | (0o755 if executable else 0o644)) << 16  # pip keeps the x bit of a regular file
             info.compress_type = zipfile.ZIP_DEFLATED
             wheel.writestr(info, data)
             record += _record_line(path, data)

@@ -114,6 +114,14 @@ def _read_csv(path):
         return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def _pictures(folder):
+    # The folder's own PNGs and its figures/ (a reproduction's); the runs' below are by path.
+    found = [f for f in os.listdir(folder) if f.endswith(".png")]
+    if os.path.isdir(os.path.join(folder, "figures")):
+        found += [f"figures/{f}" for f in os.listdir(os.path.join(folder, "figures")) if f.endswith(".png")]
+    return sorted(found)
+
+
 class Outputs:
     """A command's output folder read back: `records` (its table's rows, numbers as numbers),
     `summary` (its result.json), `status` (the command's exit status: 0, or what the folder
@@ -125,13 +133,14 @@ class Outputs:
         self.records = _read_csv(os.path.join(folder, table)) if table and os.path.isfile(os.path.join(folder, table)) else []
         summary = os.path.join(folder, "result.json")
         self.summary = json.load(open(summary)) if os.path.isfile(summary) else {}
-        self.pictures = sorted(f for f in os.listdir(folder) if f.endswith(".png"))
+        self.pictures = _pictures(folder)
 
     def picture(self, name):
-        """The path of one of the folder's pictures (IPython.display.Image(outputs.picture(...)))."""
+        """The path of a picture in the folder, `name` relative to it ("figures/fig15.png",
+        "runs/s3-sensitivity/family_b4.png"): IPython.display.Image(outputs.picture(name))."""
         path = os.path.join(self.folder, name)
         if not os.path.isfile(path):
-            raise FileNotFoundError(f"{path}: not written; the folder's pictures: {', '.join(self.pictures)}")
+            raise FileNotFoundError(f"{path}: not written; the folder's own pictures: {', '.join(self.pictures)}")
         return path
 
     def _repr_html_(self):

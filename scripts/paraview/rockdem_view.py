@@ -5,14 +5,18 @@ rockdem's own frames); contacts are lines coloured by state, the crack (broken a
 contacts) drawn thick; displacements are magnified; a title gives the step, strain and stress
 of the shown frame (its field data), a scale bar the size.
 
-Headless (pvbatch needs an X display: Debian's ParaView has no EGL or OSMesa):
+Headless (pvbatch needs an X display: Debian's ParaView has no EGL or OSMesa, and aborts with
+--force-offscreen-rendering):
   xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch scripts/paraview/rockdem_view.py \\
       RUN/vtk/run.pvd OUT.png [--field axial_stress_pa] [--time last|first|INDEX] \\
       [--magnification M] [--size 1200 900] [--every-frame FOLDER]
-pvpython takes the same arguments. In the GUI's Python shell (View › Python Shell):
+(concurrent `xvfb-run -a` can pick the same display, and one then aborts with "bad X server
+connection": give each its own start, `xvfb-run -n N -a`). pvpython takes the same arguments.
+In the GUI's Python shell (View › Python Shell):
   import sys; sys.path.append("SOURCE/scripts/paraview"); import rockdem_view
-  rockdem_view.standard_view("RUN/vtk/run.pvd")
-builds the pipeline in the active view; the time slider then steps through the frames.
+  shown = rockdem_view.standard_view("RUN/vtk/run.pvd")
+builds the pipeline in the active view at the last frame; the time slider then steps through
+the frames (the colour range stays; shown.show_time(t) rescales it to frame t's).
 
 --magnification defaults to the run's preset.json output.magnification (1 without one), so
 the picture shows the deformation as rockdem's PNG frames do.
@@ -25,13 +29,14 @@ import os
 import paraview.simple as pv
 
 # Point fields: title, unit, factor from SI, whether signed (a diverging map about zero).
+# ASCII and Latin-1 only: ParaView's own fonts have no Greek letters.
 FIELDS = {
     "axial_stress_pa": ("axial stress", "MPa", 1e-6, True),
     "displacement_m": ("displacement", "µm", 1e6, False),
     "velocity_m_per_s": ("speed", "mm/s", 1e3, False),
     "rotation_rad": ("rotation", "mrad", 1e3, True),
     "angular_velocity_rad_per_s": ("angular velocity", "rad/s", 1.0, True),
-    "damage": ("damage", "mean α", 1.0, False),
+    "damage": ("damage", "", 1.0, False),
     "radius_m": ("radius", "mm", 1e3, False),
 }
 VECTOR_FIELDS = {"displacement_m", "velocity_m_per_s"}
@@ -53,35 +58,41 @@ INK = (0.12, 0.12, 0.12)
 # Layout in pixels: the packing is fitted into the image less these margins (title above,
 # scale bar below), beside a column for the colour bar and the contact legend; the two are
 # centred together.
-MARGIN_TOP, MARGIN_BOTTOM, MARGIN_SIDE, LEGEND_WIDTH = 60, 70, 30, 260
+MARGIN_TOP, MARGIN_BOTTOM, MARGIN_SIDE, LEGEND_GAP, LEGEND_WIDTH = 60, 70, 30, 70, 250
 
 
 def open_run(pvd):
-    """The PVD reader, with the animation scene on its time steps (the GUI's time slider)."""
-    reader = pv.PVDReader(FileName=os.path.abspath(pvd))
-    scene = pv.GetAnimationScene()
-    scene.UpdateAnimationUsingDataTimeSteps()
-    return reader
+    """The PVD reader of a run."""
+    return pv.PVDReader(FileName=os.path.abspath(pvd))
+
+
+def time_steps(reader):
+    """The run's time steps (s); one, 0, for a file without time."""
+    return list(reader.TimestepValues) or [0.0]
+
+
+def run_folder(pvd):
+    """RUN of RUN/vtk/run.pvd."""
+    return os.path.dirname(os.path.dirname(os.path.abspath(pvd)))
+
+
+def preset(pvd):
+    """The run's preset.json, {} without one."""
+    try:
+        with open(os.path.join(run_folder(pvd), "preset.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
 
 
 def preset_magnification(pvd):
-    """output.magnification of the run's preset.json (beside vtk/), 1 without one."""
-    path = os.path.join(os.path.dirname(os.path.abspath(pvd)), os.pardir, "preset.json")
-    try:
-        with open(path) as f:
-            return float(json.load(f).get("output", {}).get("magnification", 1.0))
-    except (OSError, ValueError):
-        return 1.0
+    """output.magnification of the run's preset, 1 without one."""
+    return float(preset(pvd).get("output", {}).get("magnification", 1.0))
 
 
 def run_name(pvd):
-    """The preset's name from preset.json, else the run folder's name."""
-    run = os.path.dirname(os.path.dirname(os.path.abspath(pvd)))
-    try:
-        with open(os.path.join(run, "preset.json")) as f:
-            return json.load(f)["name"]
-    except (OSError, ValueError, KeyError):
-        return os.path.basename(run)
+    """The preset's name, else the run folder's."""
+    return preset(pvd).get("name") or os.path.basename(run_folder(pvd))
 
 
 def warped(source, magnification):
@@ -141,7 +152,7 @@ def field_colours(field):
     _, _, _, signed = FIELDS[field]
     lut = pv.GetColorTransferFunction("shown")
     lut.ApplyPreset("Cool to Warm" if signed else "Viridis (matplotlib)", True)
-    lut.AutomaticRescaleRangeMode = "Never"  # rescale_field_colours sets it for each frame
+    lut.AutomaticRescaleRangeMode = "Never"  # StandardView.show_time sets it for each frame
     return lut
 
 
@@ -158,7 +169,7 @@ def show_lines(source, view, width, depth):
 
 
 def style_bar(bar, title, length):
-    """A vertical scalar bar in ink on white (frame() places it)."""
+    """A vertical scalar bar in ink on white (StandardView.fit places it)."""
     bar.Title = title
     bar.ComponentTitle = ""
     bar.WindowLocation = "Any Location"
@@ -169,11 +180,13 @@ def style_bar(bar, title, length):
     bar.LabelFontSize = 16
     bar.TitleBold = bar.LabelBold = 0
     bar.HorizontalTitle = 1
+    bar.TitleJustification = "Left"
     bar.RangeLabelFormat = "%-#.3g"
     bar.Visibility = 1
 
 
 def show_text(source, view, location, size):
+    """A text source's display in ink."""
     display = pv.Show(source, view)
     display.WindowLocation = location
     display.FontSize = size
@@ -184,7 +197,7 @@ def show_text(source, view, location, size):
 
 def title_expression(name):
     """A Python Annotation expression: name, step, strain and stress of the frame, crack counts."""
-    return (f"'{name}  ·  step %d  ·  strain %.3f ‰  ·  stress %.3f MPa\\n"
+    return (f"{name!r} + '  ·  step %d  ·  strain %.3f ‰  ·  stress %.3f MPa\\n"
             "contacts broken in tension %d, in shear %d, re-closed %d' % "
             "(step[0], 1e3 * strain[0], 1e-6 * stress_pa[0], (input.CellData['state'] == 3).sum(), "
             "(input.CellData['state'] == 4).sum(), (input.CellData['state'] == 5).sum())")
@@ -193,14 +206,17 @@ def title_expression(name):
 class StandardView:
     """The pipeline of the standard view in a render view, and what a frame needs."""
 
-    def __init__(self, pvd, field, magnification, view):
+    def __init__(self, reader, field, magnification, view):
         self.view = view
         self.field = field
-        self.reader = open_run(pvd)
-        moved = warped(self.reader, magnification)
+        self.magnification = magnification
+        self.reader = reader
+        pv.GetAnimationScene().UpdateAnimationUsingDataTimeSteps()  # the GUI's time slider on the frames
+        moved = warped(reader, magnification)
         self.disks = circles(shown_values(moved, field), filled=True)
         self.free = disks_of_role(self.disks, 0, 0)
-        depth = 1e-3 * self.packing_size()  # layers in front of the disks (the camera looks along −z)
+        x0, x1, y0, y1 = self.packing_bounds(time_steps(reader)[0])
+        depth = 1e-3 * max(x1 - x0, y1 - y0)  # layers in front of the disks (the camera looks along −z)
 
         free = pv.Show(self.free, view)
         free.ColorArrayName = ["POINTS", "shown"]
@@ -208,7 +224,7 @@ class StandardView:
         free.Ambient, free.Diffuse = 1.0, 0.0  # the map's own colours, unshaded
         title, unit, _, _ = FIELDS[field]
         self.colour_bar = pv.GetScalarBar(free.LookupTable, view)
-        style_bar(self.colour_bar, f"{title} ({unit})", 0.36)
+        style_bar(self.colour_bar, f"{title} ({unit})" if unit else title, 0.36)
         grips = pv.Show(disks_of_role(self.disks, 1, 2), view)
         pv.ColorBy(grips, None)
         grips.AmbientColor = grips.DiffuseColor = list(GRIP_COLOUR)
@@ -224,8 +240,8 @@ class StandardView:
         style_bar(self.legend, "contacts", 0.30)
         self.legend.TextPosition = "Ticks left/bottom, annotations right/top"  # names right of the swatches
 
-        show_text(pv.PythonAnnotation(Input=self.reader, ArrayAssociation="Field Data",
-                                      Expression=title_expression(run_name(pvd))), view, "Upper Left Corner", 18)
+        show_text(pv.PythonAnnotation(Input=reader, ArrayAssociation="Field Data",
+                                      Expression=title_expression(run_name(reader.FileName))), view, "Upper Left Corner", 18)
         self.scale_bar = pv.Line()
         bar = pv.Show(self.scale_bar, view)
         bar.AmbientColor = bar.DiffuseColor = list(INK)
@@ -234,7 +250,6 @@ class StandardView:
         label = show_text(self.scale_label, view, "Any Location", 16)
         label.TextPropMode = "Billboard 3D Text"  # anchored to the bar's end in world coordinates
         self.scale_label_display = label
-        self.magnification = magnification
 
         view.InteractionMode = "2D"
         view.CameraParallelProjection = 1
@@ -243,20 +258,13 @@ class StandardView:
         view.Background = [1.0, 1.0, 1.0]
         view.UseFXAA = 1  # smooth circle edges and lines
 
-    def times(self):
-        return list(self.reader.TimestepValues) or [0.0]
-
     def packing_bounds(self, time):
         """(x0, x1, y0, y1) of the drawn disks at a time."""
         self.disks.UpdatePipeline(time)
         x0, x1, y0, y1, _, _ = self.disks.GetDataInformation().GetBounds()
         return x0, x1, y0, y1
 
-    def packing_size(self):
-        x0, x1, y0, y1 = self.packing_bounds(self.times()[0])
-        return max(x1 - x0, y1 - y0)
-
-    def frame(self, times):
+    def fit(self, times):
         """Camera and scale bar for frames at these times: all of them fit, at one scale."""
         boxes = [self.packing_bounds(t) for t in times]
         x0, x1 = min(b[0] for b in boxes), max(b[1] for b in boxes)
@@ -272,7 +280,7 @@ class StandardView:
         self.view.CameraViewUp = [0.0, 1.0, 0.0]
         self.view.CameraParallelScale = 0.5 * height * per_px
         self.place_scale_bar(x0, x1, y0 - 0.5 * MARGIN_BOTTOM * per_px)
-        legend_x = (width - left - LEGEND_WIDTH + MARGIN_SIDE) / width
+        legend_x = (width - left - LEGEND_WIDTH + LEGEND_GAP) / width
         self.colour_bar.Position = [legend_x, 0.52]
         self.legend.Position = [legend_x, 0.10]
 
@@ -287,20 +295,18 @@ class StandardView:
         self.scale_label.Text = f"{bar_mm:g} mm{note}"
         self.scale_label_display.BillboardPosition = [x0 + bar_mm * 1e-3 * 1.1, y, 0.0]
 
-    def show(self, time):
+    def show_time(self, time):
         """The frame at a time, its colour map rescaled to its values (symmetric if signed)."""
         pv.GetAnimationScene().AnimationTime = time
         self.free.UpdatePipeline(time)
-        low, high = self.free.PointData["shown"].GetRange()
-        if not (math.isfinite(low) and math.isfinite(high)):
-            low, high = 0.0, 1.0  # no free disks
+        values = self.free.PointData["shown"]
+        low, high = values.GetRange() if values else (0.0, 0.0)  # None: no free disks
         if FIELDS[self.field][3]:
             high = max(abs(low), abs(high)) or 1.0
             low = -high
         elif high <= low:
             high = low + 1.0
         pv.GetColorTransferFunction("shown").RescaleTransferFunction(low, high)
-        self.view.StillRender()  # not pv.Render: its first call resets the camera that frame() set
 
 
 def standard_view(pvd, field="axial_stress_pa", magnification=None, view=None):
@@ -308,9 +314,12 @@ def standard_view(pvd, field="axial_stress_pa", magnification=None, view=None):
     view = view or pv.GetActiveViewOrCreate("RenderView")
     if magnification is None:
         magnification = preset_magnification(pvd)
-    shown = StandardView(pvd, field, magnification, view)
-    shown.frame([shown.times()[-1]])
-    shown.show(shown.times()[-1])
+    reader = open_run(pvd)
+    last = time_steps(reader)[-1]
+    shown = StandardView(reader, field, magnification, view)
+    pv.Render(view)  # the first pv.Render of a session resets the camera: before fit(), not after
+    shown.fit([last])
+    shown.show_time(last)
     return shown
 
 
@@ -325,6 +334,7 @@ def chosen_time(times, choice):
 
 
 def save(view, path, size):
+    """The view as a PNG of this size."""
     pv.SaveScreenshot(path, view, ImageResolution=list(size), TransparentBackground=0)
     print(f"wrote {path}")
 
@@ -342,18 +352,19 @@ def main():
 
     view = pv.CreateView("RenderView")
     view.ViewSize = args.size
+    reader = open_run(args.pvd)
+    times = time_steps(reader)
+    time = chosen_time(times, args.time)  # before StandardView: pvbatch crashes leaving by SystemExit after it
     magnification = preset_magnification(args.pvd) if args.magnification is None else args.magnification
-    shown = StandardView(args.pvd, args.field, magnification, view)
-    times = shown.times()
-    time = chosen_time(times, args.time)
-    shown.frame([time])
-    shown.show(time)
+    shown = StandardView(reader, args.field, magnification, view)
+    shown.fit([time])
+    shown.show_time(time)
     save(view, args.png, args.size)
     if args.every_frame:
         os.makedirs(args.every_frame, exist_ok=True)
-        shown.frame(times)  # one scale for the whole sequence
+        shown.fit(times)  # one scale for the whole sequence
         for index, t in enumerate(times):
-            shown.show(t)
+            shown.show_time(t)
             save(view, os.path.join(args.every_frame, f"frame_{index:05d}.png"), args.size)
 
 

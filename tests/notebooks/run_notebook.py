@@ -7,8 +7,12 @@ cells run and the time taken.
 """
 import argparse
 import os
+import re
 import sys
 import time
+
+# The kernel inherits this: no debugger warnings about frozen modules in every run's output.
+os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
 
 import nbformat
 from nbclient import NotebookClient
@@ -16,12 +20,15 @@ from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernel
 
 
 def failed_cell(notebook):
-    """The first code cell with an error output: (its number among the code cells, source, error)."""
+    """The first code cell with an error output: (its number among the code cells, source, the
+    line that raised as IPython marks it, the error)."""
     code_cells = [c for c in notebook.cells if c.cell_type == "code"]
     for number, cell in enumerate(code_cells, start=1):
         for output in cell.get("outputs", []):
             if output.get("output_type") == "error":
-                return number, cell.source, f"{output['ename']}: {output['evalue']}"
+                plain = [re.sub(r"\x1b\[[0-9;]*m", "", frame) for frame in output.get("traceback", [])]
+                marked = [line.strip() for frame in plain for line in frame.splitlines() if line.lstrip().startswith("---->")]
+                return number, cell.source, marked[-1] if marked else "", f"{output['ename']}: {output['evalue']}"
     return None
 
 
@@ -39,15 +46,16 @@ def main():
     try:
         client.execute()
     except CellExecutionError:
-        number, source, error = failed_cell(notebook) or (0, "", "unknown")
+        number, source, line, error = failed_cell(notebook) or (0, "", "", "unknown")
         head = "\n".join("    " + line for line in source.splitlines()[:8])
-        sys.exit(f"{args.notebook}: code cell {number} failed:\n{head}\n  {error}")
+        sys.exit(f"{args.notebook}: code cell {number} failed:\n{head}\n  at {line}\n  {error}")
     except (CellTimeoutError, DeadKernelError) as e:
         sys.exit(f"{args.notebook}: stopped after {time.monotonic() - start:.0f} s: {type(e).__name__}: {str(e).splitlines()[0]}")
+    finally:
+        if args.save:  # what ran, outputs and errors included
+            nbformat.write(notebook, args.save)
     elapsed = time.monotonic() - start
     cells = sum(1 for c in notebook.cells if c.cell_type == "code")
-    if args.save:
-        nbformat.write(notebook, args.save)
     if elapsed > args.bound_s:
         sys.exit(f"{args.notebook}: {cells} code cells ran in {elapsed:.1f} s, over its bound of {args.bound_s:.0f} s")
     print(f"{args.notebook}: {cells} code cells ran in {elapsed:.1f} s (bound {args.bound_s:.0f} s)")

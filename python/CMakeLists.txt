@@ -7,9 +7,8 @@
 if(ROCKDEM_SANITIZE)
   return()
 endif()
-if(NOT DEFINED Python_EXECUTABLE)
-  set(Python_EXECUTABLE /usr/bin/python3)  # pip's build passes the Python it installs into
-endif()
+# Cached: pip's build (python/packaging/rockdem_build.py) reuses a build for the Python it installs into.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the package is built for")
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG QUIET)
 rockdem_require(pybind11_FOUND "pybind11-dev python3-dev")

@@ -408,12 +408,12 @@ add_output_test(cli_warns_degenerate_branch
                         --force --quiet --set material.compression.b3=-1e9
                 MATCH "warning: [^\n]*material.compression: the yield strength σ_C \\+ H_C\\(0\\) = -9.33e\\+08 Pa from the start")
 
-# VTK frames as VTK's own reader reads them (Debian python3-vtk9, for Debian's /usr/bin/python3).
+# VTK frames as VTK's own reader reads them (its Python modules come with Debian's python3-paraview).
 execute_process(COMMAND /usr/bin/python3 -c "import vtk" RESULT_VARIABLE vtk_missing OUTPUT_QUIET ERROR_QUIET)
 # Without it the program still builds (the default job needs no test package) and this test
 # fails, saying what to install.
 if(vtk_missing)
-  set(vtk_needed "rockdem's test cli_vtk_frames needs the Debian package 'python3-vtk9': apt-get install -y python3-vtk9")
+  set(vtk_needed "rockdem's test cli_vtk_frames needs the Debian package 'python3-paraview' (VTK's Python modules): apt-get install -y python3-paraview")
   message(WARNING "${vtk_needed}")
   add_test(NAME cli_vtk_frames COMMAND sh -c "echo \"${vtk_needed}\" >&2; exit 1")
 else()
@@ -491,3 +491,31 @@ set_tests_properties(fuzz_serve_hostile PROPERTIES LABELS fuzz TIMEOUT 150)
 # The rooms' one-way rule and no include loop (docs/architecture.md, "Rooms").
 add_test(NAME include_layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_layers PROPERTIES LABELS unit)
+
+# Where researchers work (issue 44, docs/python.md, docs/paraview.md), in the release tier only:
+# the Python package is not in the sanitizer build.
+if(TARGET rockdem_python)
+  # The notebook gallery, each run top to bottom in a fresh kernel within its bound (seconds;
+  # measured alone on 2 cores: 49, 8, 99, 2.4 s); a failure names the cell, its line and the error.
+  set(notebook_bounds 01-the-paper-reproduced=400 02-calibrate-a-new-rock=180 03-a-parameter-study=400 04-a-live-simulation=120)
+  foreach(entry ${notebook_bounds})
+    string(REPLACE "=" ";" entry ${entry})
+    list(GET entry 0 notebook)
+    list(GET entry 1 bound)
+    add_test(NAME notebook_${notebook} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/run_notebook.py
+                                              ${PROJECT_SOURCE_DIR}/examples/notebooks/${notebook}.ipynb ${bound})
+    set_tests_properties(notebook_${notebook} PROPERTIES LABELS notebook TIMEOUT 900 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  endforeach()
+  add_output_test(notebook_failure_names_its_cell
+                  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/run_notebook.py ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/failing.ipynb 60
+                  MATCH "failing.ipynb: code cell 2 failed:\n    ratio = measured / expected\n.*at ----> 2 assert abs\\(ratio - 1\\) < 0.01, f\"ratio \\{ratio\\}\"\n  AssertionError: ratio 1.5"
+                  EXIT 1)
+  set_tests_properties(notebook_failure_names_its_cell PROPERTIES LABELS notebook)
+  # pip install . into a venv and into the user's site, and its refusal without a Debian package.
+  add_test(NAME python_pip_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/check_pip_install.sh ${PROJECT_SOURCE_DIR} ${test_out}/pip)
+  set_tests_properties(python_pip_install PROPERTIES LABELS python TIMEOUT 900)
+endif()
+# ParaView's own rendering of cli_vtk_frames' run: the standard view (scripts/paraview/).
+add_test(NAME paraview_standard_view COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py ${test_out}/vtk ${test_out}/paraview)
+set_tests_properties(paraview_standard_view PROPERTIES LABELS paraview TIMEOUT 600 FIXTURES_REQUIRED vtk_run)
+set_tests_properties(cli_vtk_frames PROPERTIES FIXTURES_SETUP vtk_run)

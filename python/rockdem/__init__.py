@@ -86,13 +86,14 @@ def _shown(value):
 
 
 def _result_html(result):
-    """The curve, the final key frame and the main measures, inline in a notebook."""
+    """The final key frame (the packing beside its curve) or the curve, and the main measures,
+    inline in a notebook."""
     m = result.metrics
-    pictures = [name for name in ("curve.png", "key_final.png", "family.png") if os.path.isfile(os.path.join(result.folder, name))]
+    pictures = [name for name in ("key_final.png", "curve.png") if os.path.isfile(os.path.join(result.folder, name))][:1]
     shown = [(k, m[k]) for k in ("name", "specimen", "test", "solver", "peak_stress_pa", "young_modulus_pa", "strain_at_peak",
                                  "post_peak_drop_fraction", "broken_tension", "broken_shear", "steps", "stopped_because") if k in m]
     shown += [("warning", w) for w in m.get("warnings", [])]
-    return "<div>" + "".join(_png_tag(os.path.join(result.folder, p), 420) for p in pictures) + _table_html(shown) + "</div>"
+    return "<div>" + "".join(_png_tag(os.path.join(result.folder, p), 640) for p in pictures) + _table_html(shown) + "</div>"
 
 
 Result.to_dict = _result_to_dict

@@ -175,3 +175,65 @@ def test_simulation_steps_unloads_and_shows_its_state(tmp_path):
     implicit = rockdem.Simulation(rockdem.load(LATTICE, set=dict(SMALL, **{"solver.kind": "implicit"})))
     with pytest.raises(ValueError, match="explicit solver"):
         implicit.set_grip_speed(-1.0)
+
+
+def test_records_are_flat_and_carry_the_sweeps_values():
+    results = rockdem.sweep(rockdem.load(KIMACHI), vary={"material.tension.b4": [-5000, -2000], "material.tension.b2": [0, -1e8]})
+    records = rockdem.records(results)
+    assert [(r["material.tension.b4"], r["material.tension.b2"]) for r in records] == [(-5000, 0), (-5000, -1e8), (-2000, 0), (-2000, -1e8)]
+    for result, record in zip(results, records):
+        assert record["peak_stress_pa"] == result.metrics["peak_stress_pa"]
+        assert all(not isinstance(v, (dict, list)) for v in record.values())
+        assert not any(k.startswith("preset.") for k in record) and record["provenance.preset_hash"]
+    lattice = rockdem.load(LATTICE, set=SMALL).run().to_dict()
+    assert lattice["targets.peak_stress_pa.target"] == 3.5e6 and lattice["warnings"] == ""
+    assert rockdem.load(KIMACHI).run().varied == {}
+
+
+def test_progress_hears_every_recorded_row_and_its_error_is_raised_after_the_run():
+    heard = []
+    result = rockdem.load(LATTICE, set=SMALL).run(progress=heard.append)
+    # Each row as the run records it (every output.record_every steps); curve.csv adds a few
+    # rows of events (the last one, a row where a contact first yields) that progress does not hear.
+    steps = list(result.curve["step"])
+    heard_steps = [row["step"] for row in heard]
+    assert heard_steps == sorted(heard_steps) and set(heard_steps) <= set(steps) and len(heard) >= len(steps) - 5
+    by_step = dict(zip(steps, result.curve["stress_pa"]))
+    assert [row["stress_pa"] for row in heard] == pytest.approx([by_step[row["step"]] for row in heard], rel=1e-9, abs=1e-3)  # curve.csv's digits
+
+    def failing(row):
+        failing.calls += 1
+        raise RuntimeError("stop here")
+    failing.calls = 0
+    with pytest.raises(RuntimeError, match="stop here"):
+        rockdem.load(LATTICE, set=SMALL).run(progress=failing)
+    assert failing.calls == 1
+
+
+def test_a_result_shows_its_frame_and_measures_inline():
+    page = rockdem.load(LATTICE, set=SMALL).run()._repr_html_()
+    assert page.count("<img src=\"data:image/png;base64,") == 1 and "peak_stress_pa" in page
+
+
+def test_study_calibrate_and_reproduce_read_their_folders_back(tmp_path):
+    study = rockdem.study(str(PRESETS.parent / "tests" / "data" / "small-packing-study.json"), out=str(tmp_path / "study"))
+    csv_rows = (tmp_path / "study" / "study.csv").read_text().splitlines()
+    assert study.status == 0 and len(study.records) == len(csv_rows) - 1 == 8
+    assert isinstance(study.records[0]["peak_stress_pa"], float) and study.summary
+    fit = rockdem.calibrate(KIMACHI, target_curve=str(PRESETS.parent / "tests" / "data" / "kimachi-micro-synthetic-curve.csv"),
+                            out=str(tmp_path / "fit"), max_runs=200)
+    assert fit.records and {"strain", "target_stress_pa", "fitted_stress_pa"} <= set(fit.records[0]) and "fit.png" in fit.pictures
+    assert fit.summary["evaluations"] > 0
+    with pytest.raises(FileNotFoundError, match="not written"):
+        fit.picture("nothing.png")
+    with pytest.raises(rockdem.PresetError, match="cannot open"):
+        rockdem.study(str(tmp_path / "missing.json"), out=str(tmp_path / "none"))
+
+
+def test_bundled_presets_and_the_program_through_python():
+    assert rockdem.bundled("kimachi-sandstone-micro-traction") == str(Path(rockdem.preset_dir()) / "kimachi-sandstone-micro-traction.json")
+    with pytest.raises(rockdem.PresetError, match="no bundled preset 'granite'; the bundled ones: akiyoshi"):
+        rockdem.bundled("granite")
+    version = subprocess.run([os.environ.get("PYTHON", "/usr/bin/python3"), "-m", "rockdem", "--version"], check=True,
+                             capture_output=True, text=True).stdout
+    assert version == subprocess.run([ROCKDEM, "--version"], check=True, capture_output=True, text=True).stdout

@@ -16,7 +16,7 @@ set(package ${PROJECT_BINARY_DIR}/python/rockdem)
 # NO_EXTRAS: no link-time optimisation (its serial LTRANS note would be the build's one warning).
 pybind11_add_module(rockdem_python NO_EXTRAS module.cpp)
 set_target_properties(rockdem_python PROPERTIES OUTPUT_NAME _rockdem LIBRARY_OUTPUT_DIRECTORY ${package})
-target_link_libraries(rockdem_python PRIVATE rockdem::cli rockdem_options)
+target_link_libraries(rockdem_python PRIVATE rockdem::studies rockdem_options)
 file(MAKE_DIRECTORY ${package}/bin)
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rockdem/*.py)
 foreach(source ${package_sources})

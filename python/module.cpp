@@ -1,15 +1,14 @@
-// The Python module's compiled half, `rockdem._rockdem` (pybind11): presets loaded and changed,
-// runs with the same outputs as `rockdem run`, the micromodel's curve for optimisers, sweeps,
-// and the study, calibration and reproduction commands into their folders (python/rockdem/
-// reads those back). Errors are Python exceptions with the command line's messages; runs
-// release the GIL.
+// The Python package's compiled half, `rockdem._rockdem` (pybind11): presets loaded and changed,
+// runs with the same outputs as `rockdem run`, the micromodel's curve for optimisers, sweeps.
+// Errors are Python exceptions with the command line's messages; runs release the GIL. (The
+// package runs the program itself for its study, calibration and reproduction: python/rockdem/.)
 #include "render/png.h"
 #include "sim/model/assembly_fields.h"
-#include "workbench/cli/commands.h"
 #include "workbench/output/figures.h"
 #include "workbench/run/micro_run.h"
 #include "workbench/system/output_files.h"
 #include "workbench/preset/parameters.h"
+#include "workbench/preset/preset_files.h"
 #include "workbench/preset/preset_reader.h"
 #include "workbench/preset/scenario.h"
 #include "workbench/preset/scenario_reader.h"
@@ -68,13 +67,6 @@ std::vector<Assignment> assignments_of(const py::dict& changes) {
         a.push_back({p, v, "set " + p + "=" + v.dump()});
     }
     return a;
-}
-
-// {path: value} as the command line's PATH=VALUE overrides (values as JSON).
-std::vector<std::string> overrides_of(const py::dict& changes) {
-    std::vector<std::string> overrides;
-    for (const Assignment& a : assignments_of(changes)) overrides.push_back(a.path + "=" + a.value.dump());
-    return overrides;
 }
 
 // One run's outputs in a folder of its own (what `rockdem run` writes), its summary and curve.
@@ -167,13 +159,6 @@ Result run_reporting(const Scenario& scenario, const py::object& progress) {
     }
     if (failure) std::rethrow_exception(failure);
     return r;
-}
-
-// A command run with the GIL released: its exit status (0, or what its folder explains: a
-// sweep's failed members, a reproduction's unexpected verdicts); bad input throws.
-int command_status(const std::function<int()>& command) {
-    const py::gil_scoped_release release;
-    return command();
 }
 
 // A packing test driven from Python step by step (configuration 0), its state as arrays.
@@ -377,24 +362,4 @@ PYBIND11_MODULE(_rockdem, m) {
           }, py::arg("scenario"), py::arg("vary"), "runs the grid over vary={path: [values]} (the last path fastest): a list of Results");
 
     m.def("bundled_preset_dir", &bundled_preset_dir, "the folder of the bundled presets (ROCKDEM_PRESET_DIR where set)");
-    // The commands that write a folder of their own; the package reads it back.
-    m.def("study_command", [](const std::string& file, const std::string& out, const py::dict& set, bool force) {
-              const StudyOptions options{file, out, overrides_of(set), force, true};
-              return command_status([&] { return study_command(options); });
-          }, py::arg("file"), py::arg("out"), py::arg("set"), py::arg("force"));
-    m.def("calibrate_command", [](const std::string& preset, const std::string& out, const std::string& target_curve,
-                                  const std::string& target_metrics, const std::vector<std::string>& free, const std::string& optimizer,
-                                  int max_runs, const py::dict& set, const std::string& packing, const py::dict& packing_set, bool force) {
-              CalibrateOptions options;
-              options.preset = preset, options.out = out, options.target_curve = target_curve, options.target_metrics = target_metrics;
-              options.free = free, options.optimizer = optimizer, options.max_runs = max_runs, options.overrides = overrides_of(set);
-              options.packing = packing, options.packing_overrides = overrides_of(packing_set), options.force = force, options.quiet = true;
-              return command_status([&] { return calibrate_command(options); });
-          }, py::arg("preset"), py::arg("out"), py::arg("target_curve"), py::arg("target_metrics"), py::arg("free"), py::arg("optimizer"),
-          py::arg("max_runs"), py::arg("set"), py::arg("packing"), py::arg("packing_set"), py::arg("force"));
-    m.def("reproduce_command", [](const std::string& out, bool quick, int threads, bool force) {
-              ReproduceOptions options;
-              options.out = out, options.quick = quick, options.threads = threads, options.force = force, options.quiet = true;
-              return command_status([&] { return reproduce_command(options); });
-          }, py::arg("out"), py::arg("quick"), py::arg("threads"), py::arg("force"));
 }

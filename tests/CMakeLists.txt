@@ -515,7 +515,10 @@ if(TARGET rockdem_python)
   add_test(NAME python_pip_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/check_pip_install.sh ${PROJECT_SOURCE_DIR} ${test_out}/pip)
   set_tests_properties(python_pip_install PROPERTIES LABELS python TIMEOUT 900)
 endif()
-# ParaView's own rendering of cli_vtk_frames' run: the standard view (scripts/paraview/).
-add_test(NAME paraview_standard_view COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py ${test_out}/vtk ${test_out}/paraview)
-set_tests_properties(paraview_standard_view PROPERTIES LABELS paraview TIMEOUT 600 FIXTURES_REQUIRED vtk_run)
-set_tests_properties(cli_vtk_frames PROPERTIES FIXTURES_SETUP vtk_run)
+# ParaView's own rendering of cli_vtk_frames' run: the standard view (scripts/paraview/). Release
+# tier only: it tests ParaView reading our files, which the sanitizers add nothing to.
+if(NOT ROCKDEM_SANITIZE)
+  add_test(NAME paraview_standard_view COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py ${test_out}/vtk ${test_out}/paraview)
+  set_tests_properties(paraview_standard_view PROPERTIES LABELS paraview TIMEOUT 600 FIXTURES_REQUIRED vtk_run)
+  set_tests_properties(cli_vtk_frames PROPERTIES FIXTURES_SETUP vtk_run)
+endif()

@@ -11,6 +11,8 @@ import csv
 import html
 import json
 import os
+import subprocess
+import sys
 import tempfile
 
 # An installed package carries the bundled presets (and the docs the reproduction cites) in
@@ -149,30 +151,50 @@ class Outputs:
         return "<div>" + head + "".join(_png_tag(os.path.join(self.folder, p), 360) for p in self.pictures) + "</div>"
 
 
-def _folder(out, what):
-    return out if out is not None else tempfile.mkdtemp(prefix=f"rockdem-{what}-")
+def _program():
+    return os.path.join(os.path.dirname(__file__), "bin", "rockdem")
+
+
+def _overrides(flag, changes):
+    return [a for path, value in (changes or {}).items() for a in (flag, f"{path}={json.dumps(value, allow_nan=False)}")]
+
+
+def _command(what, arguments, out, force, table, partial_statuses):
+    """The program's command `what` into `out` (a new temporary folder if None), read back. An
+    exit status outside 0 and `partial_statuses` (what the folder explains) raises PresetError
+    with the program's message; the command's progress and warnings go to stderr as it runs."""
+    out = out if out is not None else tempfile.mkdtemp(prefix=f"rockdem-{what}-")
+    command = [_program(), what] + arguments + ["--out", out, "--quiet"] + (["--force"] if force else [])
+    done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if done.stderr:
+        sys.stderr.write(done.stderr)
+    if done.returncode != 0 and done.returncode not in partial_statuses:
+        lines = [line for line in done.stderr.splitlines() if line.strip()]
+        raise PresetError(lines[-1].removeprefix("rockdem: ") if lines else f"rockdem {what} exited {done.returncode}")
+    return Outputs(out, table, done.returncode)
 
 
 def study(file, out=None, set=None, force=False):
-    """`rockdem study FILE --out OUT`: its study.csv as records, its result.json as summary."""
-    out = _folder(out, "study")
-    status = _rockdem.study_command(file, out, set or {}, force)
-    return Outputs(out, "study.csv", status)
+    """`rockdem study FILE`: its study.csv as records, its result.json as summary; status 4 where
+    some members failed (the folder says which)."""
+    return _command("study", [file] + _overrides("--set", set), out, force, "study.csv", (4,))
 
 
-def calibrate(preset, target_curve="", target_metrics="", free=(), optimizer="all", max_runs=0, set=None, packing="",
+def calibrate(preset, target_curve=None, target_metrics=None, free=(), optimizer="all", max_runs=0, set=None, packing=None,
               packing_set=None, out=None, force=False):
     """`rockdem calibrate` (docs/calibration.md): fit.csv as records, result.json as summary;
     the calibrated preset is `load(os.path.join(outputs.folder, "calibrated.json"))`."""
-    out = _folder(out, "calibration")
-    status = _rockdem.calibrate_command(preset, out, target_curve, target_metrics, list(free), optimizer, max_runs, set or {},
-                                        packing, packing_set or {}, force)
-    return Outputs(out, "fit.csv", status)
+    arguments = [preset, "--optimizer", optimizer] + [a for path in free for a in ("--free", path)]
+    arguments += ["--target-curve", target_curve] if target_curve else []
+    arguments += ["--target-metrics", target_metrics] if target_metrics else []
+    arguments += ["--max-runs", str(max_runs)] if max_runs else []
+    arguments += ["--packing", packing] if packing else []
+    arguments += _overrides("--set", set) + _overrides("--packing-set", packing_set)
+    return _command("calibrate", arguments, out, force, "fit.csv", ())
 
 
 def reproduce(out=None, quick=False, threads=0, force=False):
     """`rockdem reproduce`: the paper's 50 statements judged (reproduction.csv as records; status
     3 where a verdict is not this version's known one), its figures in the folder."""
-    out = _folder(out, "reproduce")
-    status = _rockdem.reproduce_command(out, quick, threads, force)
-    return Outputs(out, "reproduction.csv", status)
+    arguments = (["--quick"] if quick else []) + (["--threads", str(threads)] if threads else [])
+    return _command("reproduce", arguments, out, force, "reproduction.csv", (3,))

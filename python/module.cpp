@@ -70,9 +70,11 @@ std::vector<Assignment> assignments_of(const py::dict& changes) {
 }
 
 // One run's outputs in a folder of its own (what `rockdem run` writes), its summary and curve.
+using Varied = std::vector<std::pair<std::string, nlohmann::json>>;  // a sweep member's values of its axes, in order
+
 struct Result {
     Scenario scenario;
-    std::vector<std::pair<std::string, nlohmann::json>> varied;  // a sweep member's values of its axes
+    Varied varied;
     RunSummary summary;
     fs::path folder;  // a temporary folder the run wrote into; write() copies it
     std::shared_ptr<void> remove_folder;  // the last copy of the Result removes it
@@ -337,26 +339,23 @@ PYBIND11_MODULE(_rockdem, m) {
                   for (const py::handle& value : values) v.push_back(to_json(value, "vary", py::str(path)));
                   axes.emplace_back(py::str(path), std::move(v));
               }
-              // Every member first (a bad value refused before any run), the last axis fastest.
-              std::vector<Scenario> members{base};
+              // Every member first (a bad value refused before any run), the last axis fastest,
+              // each with its values of the axes.
+              std::vector<std::pair<Scenario, Varied>> members{{base, {}}};
               for (const auto& [path, values] : axes) {
-                  std::vector<Scenario> next;
-                  for (const Scenario& s : members)
-                      for (const nlohmann::json& value : values) next.push_back(assigned(s, {{path, value, "vary " + path + "=" + value.dump()}}));
+                  std::vector<std::pair<Scenario, Varied>> next;
+                  for (const auto& [s, varied] : members)
+                      for (const nlohmann::json& value : values) {
+                          next.emplace_back(assigned(s, {{path, value, "vary " + path + "=" + value.dump()}}), varied);
+                          next.back().second.emplace_back(path, value);
+                      }
                   members = std::move(next);
               }
               std::vector<Result> results;
               py::gil_scoped_release release;
-              for (std::size_t k = 0; k < members.size(); ++k) {
-                  results.push_back(run(members[k]));
-                  // Member k's index along each axis, the last axis fastest.
-                  std::size_t rest = k;
-                  std::vector<std::pair<std::string, nlohmann::json>> varied(axes.size());
-                  for (std::size_t a = axes.size(); a-- > 0;) {
-                      varied[a] = {axes[a].first, axes[a].second[rest % axes[a].second.size()]};
-                      rest /= axes[a].second.size();
-                  }
-                  results.back().varied = std::move(varied);
+              for (const auto& [s, varied] : members) {
+                  results.push_back(run(s));
+                  results.back().varied = varied;
               }
               return results;
           }, py::arg("scenario"), py::arg("vary"), "runs the grid over vary={path: [values]} (the last path fastest): a list of Results");

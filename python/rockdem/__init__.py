@@ -133,9 +133,12 @@ class Outputs:
     def __init__(self, folder, table, status):
         self.folder = folder
         self.status = status
-        self.records = _read_csv(os.path.join(folder, table)) if table and os.path.isfile(os.path.join(folder, table)) else []
+        self.records = _read_csv(os.path.join(folder, table)) if os.path.isfile(os.path.join(folder, table)) else []
         summary = os.path.join(folder, "result.json")
-        self.summary = json.load(open(summary)) if os.path.isfile(summary) else {}
+        self.summary = {}
+        if os.path.isfile(summary):
+            with open(summary) as f:
+                self.summary = json.load(f)
         self.pictures = _pictures(folder)
 
     def picture(self, name):

@@ -496,8 +496,8 @@ set_tests_properties(include_layers PROPERTIES LABELS unit)
 # the Python package is not in the sanitizer build.
 if(TARGET rockdem_python)
   # The notebook gallery, each run top to bottom in a fresh kernel within its bound (seconds;
-  # measured alone on 2 cores: 49, 8, 99, 2.4 s); a failure names the cell, its line and the error.
-  set(notebook_bounds 01-the-paper-reproduced=400 02-calibrate-a-new-rock=180 03-a-parameter-study=400 04-a-live-simulation=120)
+  # measured on 2 cores: 49–84, 8–10, 6–8, 2–3 s); a failure names the cell, its line and the error.
+  set(notebook_bounds 01-the-paper-reproduced=400 02-calibrate-a-new-rock=180 03-a-parameter-study=180 04-a-live-simulation=120)
   foreach(entry ${notebook_bounds})
     string(REPLACE "=" ";" entry ${entry})
     list(GET entry 0 notebook)

@@ -21,6 +21,7 @@ import zipfile
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SUMMARY = "Rock as rigid disks bonded by elasto-plastic contact elements: lab tests, calibration, pictures"
 DOCS = ("reproduction.md", "packing-results.md", "model.md")
+WHEEL_DATE = (2026, 1, 1, 0, 0, 0)  # every entry's: the same sources give the same wheel
 
 
 def _version():
@@ -146,7 +147,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     with zipfile.ZipFile(os.path.join(wheel_directory, name), "w", zipfile.ZIP_DEFLATED) as wheel:
         def add(path, data, executable=False):
             nonlocal record
-            info = zipfile.ZipInfo(path, date_time=(2026, 1, 1, 0, 0, 0))
+            info = zipfile.ZipInfo(path, date_time=WHEEL_DATE)
             info.external_attr = (stat.S_IFREG | (0o755 if executable else 0o644)) << 16  # pip keeps the x bit of a regular file
             info.compress_type = zipfile.ZIP_DEFLATED
             wheel.writestr(info, data)
@@ -158,6 +159,6 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         for file_name, text in _dist_info_files().items():
             add(f"{_dist_info()}/{file_name}", text.encode())
         record_path = f"{_dist_info()}/RECORD"
-        wheel.writestr(zipfile.ZipInfo(record_path, date_time=(2026, 1, 1, 0, 0, 0)), record + f"{record_path},,\n")
+        wheel.writestr(zipfile.ZipInfo(record_path, date_time=WHEEL_DATE), record + f"{record_path},,\n")
     return name
 

@@ -91,6 +91,17 @@ std::string encode_jpeg(const Image& image, int quality) {
     return bytes;
 }
 
+PngFacts png_facts(const std::string& bytes) {
+    PngFacts f;
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+    int channels = 0;
+    if (bytes.size() < 8 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) return f;
+    if (!stbi_info_from_memory(data, int(bytes.size()), &f.width, &f.height, &channels)) return f;
+    f.png = true;
+    f.bits = stbi_is_16_bit_from_memory(data, int(bytes.size())) ? 16 : 8;
+    return f;
+}
+
 Image decode_png(const std::string& bytes) {
     int w = 0, h = 0, channels = 0;
     unsigned char* pixels = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), int(bytes.size()), &w,

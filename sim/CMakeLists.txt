@@ -14,6 +14,7 @@ add_library(rockdem_sim
   packing/deposition.cpp
   packing/genesis.cpp
   packing/packing.cpp
+  packing/region.cpp
   solvers/explicit/explicit_solver.cpp
   solvers/implicit/implicit_evaluation.cpp
   solvers/implicit/implicit_newton.cpp
@@ -21,7 +22,9 @@ add_library(rockdem_sim
   solvers/implicit/implicit_solver.cpp
   solvers/implicit/multigrid.cpp
   lab/curve_metrics.cpp
+  lab/excavation.cpp
   lab/micromodel.cpp
+  lab/opening_stress.cpp
   lab/run_state.cpp
   lab/uniaxial_test.cpp
   lab/vessel_release.cpp

@@ -11,6 +11,7 @@ add_executable(rockdem_sim_tests
   contact_search_test.cpp
   curve_metrics_test.cpp
   deposition_test.cpp
+  excavation_test.cpp
   explicit_solver_test.cpp
   implicit_solver_test.cpp
   model_check_test.cpp
@@ -19,6 +20,7 @@ add_executable(rockdem_sim_tests
   parallel_bond_test.cpp
   genesis_test.cpp
   parallel_test.cpp
+  region_test.cpp
   run_state_test.cpp
   serialize_test.cpp
   uniaxial_test_test.cpp
@@ -522,3 +524,22 @@ if(NOT ROCKDEM_SANITIZE)
   set_tests_properties(paraview_standard_view PROPERTIES LABELS paraview TIMEOUT 600 FIXTURES_REQUIRED vtk_run)
   set_tests_properties(cli_vtk_frames PROPERTIES FIXTURES_SETUP vtk_run)
 endif()
+
+# Boundary-value problems (issue 45): the elastic opening against Kirsch, and bad shapes refused
+# before a file is written.
+add_test(NAME cli_run_kirsch
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> -DOUT=${test_out}/kirsch
+                 -DPRESET=${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-hexagonal-kirsch.json -P ${CMAKE_CURRENT_SOURCE_DIR}/check_kirsch.cmake)
+foreach(bad IN ITEMS "self-intersecting|edges 0 and 2 cross" "hole-outside|hole 0 does not lie wholly inside the outline"
+                     "removes-every-disk|removes every one of the")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 expect)
+  add_test(NAME cli_refuses_shape_${name}
+           COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem> "-DARGS=run;${CMAKE_CURRENT_SOURCE_DIR}/data/shapes/${name}.json;--out;${test_out}/shape-${name}"
+                   "-DEXPECT=${expect}" -DOUT=${test_out}/shape-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
+endforeach()
+add_test(NAME cli_refuses_non_finite_in_situ_stress
+         COMMAND ${CMAKE_COMMAND} -DROCKDEM=$<TARGET_FILE:rockdem>
+                 "-DARGS=run;${PROJECT_SOURCE_DIR}/presets/kimachi-sandstone-hexagonal-kirsch.json;--set;test.in_situ_stress.xx=1e400;--out;${test_out}/shape-nan"
+                 "-DEXPECT=test.in_situ_stress.xx" -DOUT=${test_out}/shape-nan -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)

@@ -50,9 +50,10 @@ TEST_CASE("every bundled preset validates") {
 
 namespace {
 
-// Every leaf of a preset document as PATH -> value (test.families as one leaf).
+// Every leaf of a preset document as PATH -> value (test.families and the shapes as one leaf each).
 void leaves(const nlohmann::json& node, const std::string& path, std::map<std::string, nlohmann::json>& out) {
-    if (node.is_object() && path != "test.families") {
+    const workbench::Parameter* declared = workbench::find_parameter(path);
+    if (node.is_object() && path != "test.families" && !(declared && declared->type == workbench::ParameterType::shape)) {
         for (const auto& [key, value] : node.items()) leaves(value, path.empty() ? key : path + "." + key, out);
         return;
     }
@@ -127,7 +128,7 @@ TEST_CASE("the parameter registry: each declared default is what a preset that l
     const std::vector<std::string> kinds = {"kimachi-sandstone-micro-traction", "kimachi-sandstone-regular-traction",
                                             "tako-sandstone-irregular-traction", "kimachi-sandstone-random-traction",
                                             "kimachi-sandstone-hexagonal-biaxial", "kimachi-sandstone-regular-brazilian",
-                                            "lac-du-bonnet-pfc2d-compression"};
+                                            "lac-du-bonnet-pfc2d-compression", "kimachi-sandstone-hexagonal-kirsch"};
     int declared = 0, checked = 0;
     for (const workbench::Parameter& p : workbench::parameters()) {
         if (p.fallback.is_null() || p.type == workbench::ParameterType::text) continue;
@@ -166,7 +167,7 @@ TEST_CASE("the parameter registry: each parameter is taken by the reader – and
                                             "tako-sandstone-irregular-traction", "akiyoshi-marble-irregular-compression",
                                             "kimachi-sandstone-random-traction", "kimachi-sandstone-hexagonal-biaxial",
                                             "kimachi-sandstone-regular-brazilian", "parallel-bond-random-traction",
-                                            "lac-du-bonnet-pfc2d-compression"};
+                                            "lac-du-bonnet-pfc2d-compression", "kimachi-sandstone-hexagonal-kirsch"};
     std::vector<workbench::Scenario> presets;
     for (const std::string& name : kinds) presets.push_back(test::preset(name));
     int numbers = 0, taken = 0, refused = 0;
@@ -263,7 +264,7 @@ TEST_CASE("bad presets are refused with the file – the JSON path – what was 
         {{"material.tension.strenght=3e6"}, "--set material.tension.strenght=3e6: material.tension.strenght: unknown parameter (did you mean \"material.tension.strength\"?); `rockdem parameters` lists them"},
         {{"specimen.kind=sqare"}, "specimen.kind: expected one of \"micromodel\", \"square\", \"hexagonal\", \"irregular\", \"random\", \"genesis\", found \"sqare\" (did you mean \"square\"?)"},
         {{"specimen.kind=square"}, "test.strain_increment: unknown field"},
-        {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", \"biaxial\", \"brazilian\", found \"tracton\" (did you mean \"traction\"?)"},
+        {{"test.kind=tracton"}, "test.kind: expected one of \"traction\", \"compression\", \"cyclic_traction\", \"shear\", \"biaxial\", \"brazilian\", \"excavation\", found \"tracton\" (did you mean \"traction\"?)"},
         {{"test.kind=brazilian"}, "test.kind: a Brazilian disc is cut from a packing; the micromodel is one contact element"},
         {{"test.kind=biaxial"}, "test.kind: a biaxial test confines the sides of a packing; the micromodel is one contact element"},
         {{"test.strain_increment=0"}, "test.strain_increment: expected a number in (0, 0.01], found 0"},
@@ -303,7 +304,7 @@ TEST_CASE("bad assembly presets are refused the same way") {
         {{"material.shear_pressure=tension"}, "material.shear_pressure: expected one of \"signed\", \"compression_only\", \"paper_sign\", \"magnitude\", found \"tension\""},
         {{"test.post_peak=homogeneous"}, "test.post_peak: \"homogeneous\" needs solver.kind \"implicit\""},
         {{"output.post_peak_branches=true", "specimen.kind=hexagonal"}, "output.post_peak_branches: expected false unless the specimen is a square packing"},
-        {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", \"biaxial\", \"brazilian\", found \"shear\""},
+        {{"test.kind=shear"}, "test.kind: expected one of \"traction\", \"compression\", \"biaxial\", \"brazilian\", \"excavation\", found \"shear\""},
         {{"test.kind=biaxial"}, "test.confining: expected the confining stress σ3 (Pa), or a list of them for the envelope"},
         {{"test.kind=biaxial", "test.confining=4e7"},
          "test.confining: expected a number in [0, 3.2e+07) Pa (σ3, below half the contacts' compression strength σ_C + H_C(0), which the side "

@@ -22,14 +22,14 @@ endfunction()
 rockdem_room(system SOURCES distribute.cpp formatting.cpp interrupt.cpp output_files.cpp progress.cpp
              PUBLIC rockdem::sim nlohmann_json::nlohmann_json)
 target_include_directories(rockdem_system PUBLIC ${PROJECT_BINARY_DIR}/include-roots/generated)
-rockdem_room(preset SOURCES curve_file.cpp law_scaling.cpp parameters.cpp preset_files.cpp preset_reader.cpp scenario.cpp
+rockdem_room(preset SOURCES curve_file.cpp law_scaling.cpp parameters.cpp preset_files.cpp preset_reader.cpp region_reader.cpp scenario.cpp
                             scenario_reader.cpp
              PUBLIC rockdem::system PRIVATE rockdem::render)
 target_compile_definitions(rockdem_preset PUBLIC ROCKDEM_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
-rockdem_room(run SOURCES assembly_curve.cpp assembly_run.cpp assembly_summary.cpp checkpoint.cpp micro_run.cpp post_peak.cpp
+rockdem_room(run SOURCES assembly_curve.cpp assembly_run.cpp assembly_summary.cpp checkpoint.cpp excavation_run.cpp micro_run.cpp post_peak.cpp
                          run_summary.cpp specimen.cpp
              PUBLIC rockdem::preset)
-rockdem_room(output SOURCES assembly_outputs.cpp figures.cpp micro_outputs.cpp report.cpp run_folder.cpp vtk_output.cpp
+rockdem_room(output SOURCES assembly_outputs.cpp excavation_outputs.cpp figures.cpp micro_outputs.cpp report.cpp run_folder.cpp vtk_output.cpp
              PUBLIC rockdem::run rockdem::render)
 rockdem_room(studies SOURCES calibration.cpp envelope.cpp law_comparison.cpp reproduce.cpp reproduce_report.cpp study.cpp sweep.cpp upscaling.cpp
              PUBLIC rockdem::output PRIVATE Eigen3::Eigen PkgConfig::NLOPT)

@@ -211,14 +211,15 @@ double strain_energy(const Model& m, const AssemblyState& a, const ContactParams
     return e;
 }
 
-double unbalanced_force_ratio(const Model& m, const AssemblyState& a, const std::vector<double>* external_fx) {
+double unbalanced_force_ratio(const Model& m, const AssemblyState& a, const std::vector<double>* external_fx,
+                              const std::vector<double>* external_fy) {
     const DiskMotion& d = a.disks;
     const Contacts& c = a.contacts;
     double unbalanced = 0.0, contact = 0.0;
     std::size_t free_disks = 0, loaded = 0;
     for (std::size_t k = 0; k < d.size(); ++k) {
         if (m.disks.role[k] != DiskRole::free) continue;
-        unbalanced += std::hypot(external_fx ? d.fx[k] + (*external_fx)[k] : d.fx[k], d.fy[k]);
+        unbalanced += std::hypot(external_fx ? d.fx[k] + (*external_fx)[k] : d.fx[k], external_fy ? d.fy[k] + (*external_fy)[k] : d.fy[k]);
         ++free_disks;
     }
     for (std::size_t k = 0; k < c.size(); ++k) {

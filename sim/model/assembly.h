@@ -241,7 +241,8 @@ double strain_energy(const Model& m, const AssemblyState& s, const ContactParams
 std::int32_t first_non_finite_disk(const DiskMotion& d);
 
 // Mean |unbalanced force| over free disks / mean |contact force| over loaded contacts; with
-// `external_fx`, per disk, the x forces applied besides the contacts' count as unbalanced too.
-double unbalanced_force_ratio(const Model& m, const AssemblyState& s, const std::vector<double>* external_fx = nullptr);
+// `external_fx` and `external_fy`, per disk, the forces applied besides the contacts' count as unbalanced too.
+double unbalanced_force_ratio(const Model& m, const AssemblyState& s, const std::vector<double>* external_fx = nullptr,
+                              const std::vector<double>* external_fy = nullptr);
 
 }  // namespace rockdem::sim

@@ -11,6 +11,9 @@
 #include "workbench/preset/scenario_reader.h"
 #include "workbench/studies/sweep.h"
 #include "workbench/output/run_folder.h"
+#include "workbench/output/excavation_outputs.h"
+#include "workbench/run/excavation_run.h"
+#include "workbench/run/specimen.h"
 
 #include <cstdio>
 #include <iostream>
@@ -87,12 +90,37 @@ int envelope_command(const RunOptions& options, const Scenario& scenario, const 
     return e.failed > 0 ? some_runs_failed : 0;
 }
 
+// A boundary-value problem: the in-situ stress, the excavation, the opening's measures.
+int excavation_command(const RunOptions& options, const Scenario& scenario) {
+    if (options.checkpoint_every > 0 || options.stop_after_steps > 0)
+        throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps are for the laboratory tests; an excavation runs its stages whole");
+    check_packings(scenario);  // a shape that holds no disk, an excavation that takes them all: refused before a file is written
+    const fs::path folder = output_folder(options.out, scenario.name, options.force);
+    if (!options.quiet) std::cout << "running " << scenario.name << " (" << scenario.material.rock << ", excavation)\n";
+    ExcavationPictures pictures(scenario, folder);
+    const ExcavationRun run = run_excavation_test(scenario, [&](const sim::Assembly& a, const std::string& name) { pictures.draw(a, name); });
+    write_excavation_outputs(scenario, run, folder);
+    if (!options.quiet) {
+        const sim::StressSamples& m = run.installed;
+        std::printf("  in-situ stress installed: σxx %s, σyy %s, σxy %s (mean of %zu circles; compression positive)\n", mpa(-m.mean.xx).c_str(),
+                    mpa(-m.mean.yy).c_str(), mpa(-m.mean.xy).c_str(), m.samples);
+        if (run.kirsch)
+            std::printf("  hoop stress at the wall across σ1: %s; Kirsch %s over the same rings, 3σ1 − σ3 = %s\n", mpa(-run.kirsch->wall_hoop).c_str(),
+                        mpa(-run.kirsch->band_kirsch).c_str(), mpa(-run.kirsch->wall_kirsch).c_str());
+        std::printf("  %zu disks, %zu excavated, %lld steps, %.3g s; %s\n", run.disks_built, run.result.removed, static_cast<long long>(run.result.steps),
+                    run.seconds, run.result.stopped_because.c_str());
+    }
+    std::cout << (options.quiet ? "" : "report: ") << (options.quiet ? folder : folder / "report.html").string() << "\n";
+    return run.result.stopped_because == "done" ? 0 : some_runs_failed;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
     const std::vector<Assignment> changes = parse_assignments(options.overrides, "--set");
     const Scenario scenario = load_scenario(options.preset, changes);
     if (scenario.test.confining_stresses.size() > 1) return envelope_command(options, scenario, changes);
+    if (scenario.test.kind == TestKind::excavation) return excavation_command(options, scenario);
     if (!scenario.specimen.is_assembly() && (options.checkpoint_every > 0 || options.stop_after_steps > 0))
         throw std::runtime_error(options.preset + ": --checkpoint-every and --stop-after-steps are for packing runs; a micromodel "
                                  "(specimen.kind micromodel) runs in milliseconds");

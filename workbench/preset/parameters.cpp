@@ -89,6 +89,7 @@ Value for_kinds(const Scenario& s, std::initializer_list<SpecimenKind> kinds, do
     return std::find(kinds.begin(), kinds.end(), s.specimen.kind) != kinds.end() ? Value(v) : std::nullopt;
 }
 Value irregular_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular}, v); }
+Value excavation_only(const Scenario& s, double v) { return s.test.kind == TestKind::excavation ? Value(v) : std::nullopt; }
 Value seeded_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::irregular, SpecimenKind::random, SpecimenKind::genesis}, v); }
 Value genesis_only(const Scenario& s, double v) { return for_kinds(s, {SpecimenKind::genesis}, v); }
 
@@ -211,6 +212,10 @@ std::vector<Parameter> make_parameters() {
                        [](const Scenario& s) { return genesis_only(s, s.specimen.isotropic_stress); }, Specimen{}.isotropic_stress));
     p.push_back(integer("specimen.floater_contacts", 0, 6, "genesis: n_f, floaters (disks with fewer contacts) are grown to touch this many",
                         [](const Scenario& s) { return genesis_only(s, double(s.specimen.floater_contacts)); }, Specimen{}.floater_contacts));
+    p.push_back(declared("specimen.region", ParameterType::shape, {},
+                         "packings: any shape (polygon with holes, circle, rectangle, SVG path, PNG mask): the packing cut to the disks it holds wholly"));
+    p.push_back(declared("specimen.cracks", ParameterType::polylines, {}, "packings: notches and pre-existing cracks, polylines no bond crosses"));
+    p.push_back(declared("specimen.groups", ParameterType::shape, {}, "packings: named groups of disks, {NAME: a polygon, circle or rectangle their centres lie in}"));
     p.push_back(integer("specimen.release_max_steps", 1, 1e9,
                         "genesis, parallel bond: the release from the vessel ends after this many explicit steps, settled or not (the run warns of an unsettled one)",
                         [](const Scenario& s) { return genesis_only(s, double(s.specimen.release_max_steps)); }, Specimen{}.release_max_steps));
@@ -256,6 +261,20 @@ std::vector<Parameter> make_parameters() {
     p.push_back(numbers("test.unload_at_strains", {0.0, 1.0, true, true, ""}, "cyclic_traction: increasing strains at which to unload, below max_strain"));
     p.push_back(numbers("test.normal_stresses", stress_range, "shear: the normal stresses p of the family, below the compression strength"));
 
+    p.push_back(number("test.in_situ_stress.xx", Range::any("Pa"), "excavation: the in-situ stress σxx installed (compression positive)",
+                       [](const Scenario& s) -> Value { return excavation_only(s, -s.test.excavation.in_situ.xx); }));
+    p.push_back(number("test.in_situ_stress.yy", Range::any("Pa"), "excavation: the in-situ stress σyy installed (compression positive)",
+                       [](const Scenario& s) -> Value { return excavation_only(s, -s.test.excavation.in_situ.yy); }));
+    p.push_back(number("test.in_situ_stress.xy", Range::any("Pa"), "excavation: the in-situ shear stress σxy installed (compression positive)",
+                       [](const Scenario& s) -> Value { return excavation_only(s, -s.test.excavation.in_situ.xy); }, 0.0));
+    p.push_back(integer("test.installation_stages", 1, 1e6, "excavation: equal steps in which the in-situ stress is raised, each to equilibrium",
+                        [](const Scenario& s) { return excavation_only(s, double(s.test.excavation.installation_stages)); },
+                        sim::ExcavationProtocol{}.installation_stages));
+    p.push_back(declared("test.excavation", ParameterType::shape, {}, "excavation: the disks whose centres lie in this polygon, circle or rectangle are removed"));
+    p.push_back(integer("test.stages", 1, 1e6, "excavation: stages in which the removed disks' support is relaxed, each to equilibrium",
+                        [](const Scenario& s) { return excavation_only(s, double(s.test.excavation.stages)); }, sim::ExcavationProtocol{}.stages));
+    p.push_back(number("test.tolerance", Range::between(1e-12, 1.0, ""), "excavation: a stage ends once the unbalanced-force ratio is below this (explicit solver)",
+                       [](const Scenario& s) { return excavation_only(s, s.test.excavation.tolerance); }, sim::ExcavationProtocol{}.tolerance));
     p.push_back(declared("test.families", ParameterType::families, {}, "sensitivity families (micromodel, paper §3): members that set material or specimen numbers"));
 
     p.push_back(choice("solver.kind", kind_names<SolverKind>(), "packings: explicit DEM or the implicit quasi-static solver",
@@ -344,6 +363,8 @@ std::string Parameter::expected() const {
     case ParameterType::text: return "a string";
     case ParameterType::numbers: return "an array of " + range.describe();
     case ParameterType::families: return "an array of {\"name\": …, \"members\": [{\"label\": …, \"set\": {PATH: number}}]}";
+    case ParameterType::shape: return "an object naming one shape: polygon (with holes), circle, rectangle, svg or mask";
+    case ParameterType::polylines: return "an array of polylines [[[x, y], …], …]";
     }
     return "";
 }
@@ -449,7 +470,11 @@ void check_assignment(const Assignment& a) {
             if (!x.is_number() || !std::isfinite(x.get<double>()) || !p.range.contains(x.get<double>())) refuse(v.dump());
         return;
     case ParameterType::families:
+    case ParameterType::polylines:
         if (!v.is_array()) refuse(describe_json(v));
+        return;
+    case ParameterType::shape:
+        if (!v.is_object()) refuse(describe_json(v));
         return;
     }
 }

@@ -20,7 +20,8 @@ namespace rockdem::workbench {
 struct Scenario;
 
 // families: test.families, an array of {name, members: [{label, set: {PATH: number}}]} the reader checks.
-enum class ParameterType : std::uint8_t { number, integer, boolean, choice, text, numbers, families };
+// shape: a region object (region_reader.h), polylines: an array of them; both set in the file only.
+enum class ParameterType : std::uint8_t { number, integer, boolean, choice, text, numbers, families, shape, polylines };
 
 // How a homogeneous change of the contact law's scale (law_scaling.h) moves one of its numbers:
 // with the moduli, with the stresses, with the contact openings (the cut-offs), as a decay

@@ -60,6 +60,7 @@ public:
     const nlohmann::json& raw(const std::string& key) const;  // for fields read elsewhere
     const nlohmann::json& raw_object() const { return object_; }
     std::string path_of(const std::string& key) const;
+    const std::string& file() const { return file_; }
     [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
     void finish() const;

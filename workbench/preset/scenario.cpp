@@ -18,7 +18,7 @@ template <> const std::vector<std::string>& kind_names<SpecimenKind>() {
     return names;
 }
 template <> const std::vector<std::string>& kind_names<TestKind>() {
-    static const std::vector<std::string> names = {"traction", "compression", "cyclic_traction", "shear", "biaxial", "brazilian"};
+    static const std::vector<std::string> names = {"traction", "compression", "cyclic_traction", "shear", "biaxial", "brazilian", "excavation"};
     return names;
 }
 template <> const std::vector<std::string>& kind_names<SolverKind>() {

@@ -12,6 +12,8 @@
 #include "sim/packing/packing.h"
 #include "sim/lab/uniaxial_test.h"
 #include "sim/lab/vessel_release.h"
+#include "sim/lab/excavation.h"
+#include "sim/packing/region.h"
 
 #include <nlohmann/json.hpp>
 
@@ -26,7 +28,7 @@ namespace rockdem::workbench {
 
 // The kinds a preset names, typed; kind_name() gives the preset's word (result.json, reports).
 enum class SpecimenKind : std::uint8_t { micromodel, square, hexagonal, irregular, random, genesis };
-enum class TestKind : std::uint8_t { traction, compression, cyclic_traction, shear, biaxial, brazilian };
+enum class TestKind : std::uint8_t { traction, compression, cyclic_traction, shear, biaxial, brazilian, excavation };
 enum class SolverKind : std::uint8_t { explicit_dem, implicit };
 enum class Loading : std::uint8_t { grips, platens };      // gripped end rows | rigid frictional walls
 enum class Lateral : std::uint8_t { free, fixed };         // grips free to move sideways (lubricated) or not
@@ -83,6 +85,11 @@ struct Specimen {
     double isotropic_stress = 0.1e6;  // σ_0 installed, Pa
     int floater_contacts = 3;         // n_f
     std::int64_t release_max_steps = sim::vessel_release_max_steps;  // the parallel bond's release from the vessel
+    // Any shape (specimen.region): the packing, as large as the region's box, cut to the disks
+    // it holds wholly (columns and rows then follow from the box); none: the packing's rectangle.
+    std::optional<sim::Region> region;
+    std::vector<sim::Polyline> cracks;  // notches and pre-existing cracks: no bond across them
+    std::map<std::string, sim::Polygon> groups;  // named groups of disks, by the polygon their centres lie in
 
     bool is_assembly() const { return kind != SpecimenKind::micromodel; }
 };
@@ -119,6 +126,12 @@ struct Test {
     double platen_friction = 0.7;            // Coulomb coefficient disk–platen (default: material.friction)
     std::vector<double> confining_stresses;  // biaxial: σ3 of each run, Pa (several: the family and its envelope)
     double diameter = 0.0;                   // brazilian: D, m (0: the largest disc the packing's footprint holds)
+    // excavation: the in-situ stress installed by tractions on the region's outline, then the
+    // excavation (the protocol's in_situ tension positive; the preset's compression positive).
+    sim::ExcavationProtocol excavation;
+    std::vector<std::string> fixed_groups;   // specimen.groups held where they are
+    std::optional<sim::Point> opening_centre;  // a circular excavation's centre and radius, for Kirsch's solution
+    double opening_radius = 0.0;
 };
 
 struct Output {

@@ -1,6 +1,7 @@
 #include "workbench/preset/scenario_reader.h"
 
 #include "workbench/preset/preset_reader.h"
+#include "workbench/preset/region_reader.h"
 #include "workbench/system/formatting.h"
 #include "render/packing_view.h"
 
@@ -175,6 +176,38 @@ void read_material(const ObjectReader& r, Scenario& s) {
     r.finish();
 }
 
+// specimen.region (the packing then covers its box: columns and rows follow), cracks and groups.
+void read_shapes(const ObjectReader& r, Specimen& s) {
+    if (r.has("region")) {
+        for (const char* key : {"columns", "rows"})
+            if (r.raw_object().contains(key)) r.fail(key, "the region sets the packing's size: leave columns and rows out");
+        const ObjectReader region = r.object("region");
+        s.region = read_region(region, r.file(), s.radius);
+        region.finish();
+        if (s.kind == SpecimenKind::irregular) r.fail("kind", "a region is cut from a square, hexagonal, random or genesis packing, not an irregular one");
+        const sim::Extent box = sim::region_box(*s.region);
+        const double pitch = s.lattice == sim::Lattice::hexagonal && s.kind == SpecimenKind::hexagonal ? std::sqrt(3.0) * s.radius : 2.0 * s.radius;
+        const double columns = std::ceil((box.right - box.left) / (2.0 * s.radius)) + 1.0, rows = std::ceil((box.top - box.bottom) / pitch) + 1.0;
+        if (columns * rows > 5e7 || columns < 4 || rows < 4)
+            r.fail("region", "expected a region between 4 and some 7,000 disks across, found " + format_number(columns, "%.0f") + " × " +
+                                 format_number(rows, "%.0f") + " disks of radius " + format_number(s.radius, "%.6g") + " m in its box");
+        s.columns = int(columns);
+        s.rows = int(rows);
+    }
+    if (r.has("cracks")) s.cracks = read_polylines(r, "cracks");
+    if (r.has("groups")) {
+        const ObjectReader groups = r.object("groups");
+        for (const auto& [name, shape] : groups.raw_object().items()) {
+            groups.has(name);
+            if (!shape.is_object()) groups.fail(name, "expected a polygon, circle or rectangle, found " + describe_json(shape));
+            const ObjectReader group = groups.object(name);
+            s.groups[name] = read_region(group, r.file(), s.radius, true).outline;
+            group.finish();
+        }
+        groups.finish();
+    }
+}
+
 Specimen read_specimen(const ObjectReader& r) {
     Specimen s;
     s.kind = read_kind<SpecimenKind>(r, "kind");
@@ -212,6 +245,7 @@ Specimen read_specimen(const ObjectReader& r) {
     } else {
         s.lattice = s.kind == SpecimenKind::hexagonal ? sim::Lattice::hexagonal : sim::Lattice::square;
     }
+    if (s.is_assembly()) read_shapes(r, s);
     r.finish();
     return s;
 }
@@ -280,10 +314,46 @@ std::vector<Family> read_families(const ObjectReader& test) {
     return families;
 }
 
+// A boundary-value problem: the in-situ stress on the region's outline, then the excavation.
+Test read_excavation(const ObjectReader& r, const Specimen& specimen) {
+    Test t;
+    t.kind = TestKind::excavation;
+    if (!specimen.region)
+        r.fail("kind", "an excavation loads a region's outline with the in-situ stress: expected specimen.region (a polygon, circle, rectangle, svg or mask)");
+    if (specimen.region->mask)
+        r.fail("kind", "an excavation loads the outline of a polygon region (polygon, circle, rectangle or svg); a mask has none to load");
+    sim::ExcavationProtocol& p = t.excavation;
+    const ObjectReader stress = r.object("in_situ_stress");
+    // The preset's compression positive (as rock mechanics states in-situ stresses), the protocol's tension positive.
+    p.in_situ = {-number(stress, "xx"), -number(stress, "yy"), -number_or(stress, "xy")};
+    stress.finish();
+    p.installation_stages = int(integer_or(r, "installation_stages"));
+    p.stages = int(integer_or(r, "stages"));
+    p.tolerance = number_or(r, "tolerance");
+    t.uniaxial.ramp_steps = integer_or(r, "ramp_steps");
+    t.uniaxial.max_steps = integer_or(r, "max_steps");
+    p.ramp_steps = t.uniaxial.ramp_steps;
+    p.max_stage_steps = t.uniaxial.max_steps;
+    t.uniaxial.max_strain = 0.01;  // the implicit solver's step sizes are strains; none is taken here
+    if (r.has("excavation")) {
+        const ObjectReader shape = r.object("excavation");
+        p.excavation = read_region(shape, r.file(), specimen.radius, true).outline;
+        if (shape.has("circle")) {
+            const json& c = shape.raw("circle");
+            t.opening_centre = sim::Point{c[0].get<double>(), c[1].get<double>()};
+            t.opening_radius = c[2].get<double>();
+        }
+        shape.finish();
+    }
+    r.finish();
+    return t;
+}
+
 Test read_test(const ObjectReader& r, const Material& material, const Specimen& specimen) {
     Test t;
     if (specimen.is_assembly()) {
-        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression", "biaxial", "brazilian"}));
+        t.kind = kind_named<TestKind>(r.choice("kind", {"traction", "compression", "biaxial", "brazilian", "excavation"}));
+        if (t.kind == TestKind::excavation) return read_excavation(r, specimen);
         sim::UniaxialProtocol& u = t.uniaxial;
         u.tension = t.kind == TestKind::traction;
         u.strain_rate = number(r, "strain_rate");

@@ -5,6 +5,7 @@
 #include "sim/packing/deposition.h"
 #include "sim/packing/genesis.h"
 #include "sim/packing/packing.h"
+#include "sim/packing/region.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,12 @@ void check_overlaps(const Scenario& scenario, int index, const sim::Disks& disks
                               " R into each other (amplitude " + format_number(scenario.specimen.perturbation.amplitude) +
                               ", radius_scatter " + format_number(scenario.specimen.perturbation.radius_scatter) + "): lower them");
     }
+}
+
+double solid_area(const sim::Disks& disks) {
+    double solid = 0.0;
+    for (double r : disks.radius) solid += std::numbers::pi * r * r;
+    return solid;
 }
 
 // PFC's genesis takes minutes at a laboratory specimen's size, and a biaxial envelope's
@@ -93,6 +100,15 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     } else {
         specimen = sim::lattice_specimen(lattice);
     }
+    if (spec.region) {
+        sim::cut_to_region(specimen, *spec.region);
+        if (specimen.disks.size() < 2)
+            throw PresetError(scenario.file, "specimen.region", "expected a region that holds disks of radius " + format_number(spec.radius, "%.6g") +
+                                                                    " m wholly, found " + std::to_string(specimen.disks.size()));
+        const sim::Extent box = sim::region_box(*spec.region);
+        specimen.width = box.right - box.left;
+        specimen.height = specimen.box_height = box.top - box.bottom;
+    }
     double disc = 0.0;
     if (scenario.test.kind == TestKind::brazilian) {
         const double room = std::min(specimen.width, specimen.box_height);
@@ -114,20 +130,19 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
         check_overlaps(scenario, index, specimen.disks);
     }
     BuiltSpecimen built;
-    built.porosity = sim::porosity(specimen);
+    built.porosity = spec.region ? 1.0 - solid_area(specimen.disks) / sim::region_area(*spec.region) : sim::porosity(specimen);
     built.frame = {specimen.width, specimen.height};
     built.disc_diameter = disc;
     const bool platens = scenario.test.loading == Loading::platens;
     if (platens) std::fill(specimen.disks.role.begin(), specimen.disks.role.end(), sim::DiskRole::free);  // every row
     if (disc > 0.0) {
-        double solid = 0.0;
-        for (double r : specimen.disks.radius) solid += std::numbers::pi * r * r;
-        built.porosity = 1.0 - solid / (0.25 * std::numbers::pi * disc * disc);
+        built.porosity = 1.0 - solid_area(specimen.disks) / (0.25 * std::numbers::pi * disc * disc);
         // σ = F/(L t) with L = π D/2 is the Brazilian tensile stress 2F/(π D t) at the disc's centre.
         built.frame.width = 0.5 * std::numbers::pi * disc;
     }
     built.row = specimen.row;
     Pairs bonds = sim::find_bond_pairs(specimen.disks, spec.bond_tolerance);
+    if (!spec.cracks.empty()) bonds = sim::pairs_not_crossing(bonds, specimen.disks, spec.cracks);
     if (spec.kind == SpecimenKind::irregular) {
         Pairs kept, gained, all;
         std::set_intersection(lattice_bonds.begin(), lattice_bonds.end(), bonds.begin(), bonds.end(), std::back_inserter(kept));
@@ -163,6 +178,17 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
 }
 
 void check_packings(const Scenario& scenario) {
+    if (scenario.test.kind == TestKind::excavation) {
+        const BuiltSpecimen built = build_specimen(scenario, 0);
+        const std::size_t inside = scenario.test.excavation.excavation.empty()
+                                       ? 0 : sim::disks_inside(built.assembly.model.disks, scenario.test.excavation.excavation).size();
+        if (inside == built.assembly.size())
+            throw PresetError(scenario.file, "test.excavation", "expected an excavation that leaves rock around it, and it removes every one of the " +
+                                                                     std::to_string(inside) + " disks");
+        if (inside == 0 && !scenario.test.excavation.excavation.empty())
+            throw PresetError(scenario.file, "test.excavation", "expected an excavation that removes disks, and no disk's centre lies inside it");
+        return;
+    }
     // A genesis packing's disc is checked when it is built: its vessel's dimensions bound it already.
     if (scenario.specimen.kind == SpecimenKind::genesis) return;
     if (scenario.specimen.kind != SpecimenKind::irregular && scenario.test.kind != TestKind::brazilian) return;

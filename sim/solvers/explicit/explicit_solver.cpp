@@ -261,6 +261,8 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
     const bool lateral_fixed = settings_.lateral_grips_fixed;
     const std::vector<double>&x_searched = run_.search.x_searched, &y_searched = run_.search.y_searched;
     const double* external_fx = external_fx_ ? external_fx_->data() : nullptr;
+    const double* external_fy = external_fy_ ? external_fy_->data() : nullptr;
+    const double* external_moment = external_moment_ ? external_moment_->data() : nullptr;
     const auto advance = [&](std::int64_t first, std::int64_t last) {
         double moved = 0.0;
         for (std::int64_t k = first; k < last; ++k) {
@@ -268,9 +270,11 @@ void ExplicitSolver::integrate(double top_velocity, double bottom_velocity) {
             // relative to the grips' affine field.
             const double reference_vy = bottom_velocity + (top_velocity - bottom_velocity) * reference_height(k);
             const double unbalanced_x = external_fx ? d.fx[k] + external_fx[k] : d.fx[k];
+            const double unbalanced_y = external_fy ? d.fy[k] + external_fy[k] : d.fy[k];
+            const double unbalanced_moment = external_moment ? d.moment[k] + external_moment[k] : d.moment[k];
             const double fx = unbalanced_x - damping * std::abs(unbalanced_x) * sign(d.vx[k]);
-            const double fy = d.fy[k] - damping * std::abs(d.fy[k]) * sign(d.vy[k] - reference_vy);
-            const double m = d.moment[k] - damping * std::abs(d.moment[k]) * sign(d.omega[k]);
+            const double fy = unbalanced_y - damping * std::abs(unbalanced_y) * sign(d.vy[k] - reference_vy);
+            const double m = unbalanced_moment - damping * std::abs(unbalanced_moment) * sign(d.omega[k]);
             const DiskRole role = md.role[k];
             if (role == DiskRole::free) {
                 d.vy[k] += fy * inverse_mass_[k] * dt;

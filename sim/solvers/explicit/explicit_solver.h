@@ -70,9 +70,15 @@ public:
     // One step with the grips' prescribed vertical velocities (m/s).
     StepReport step(double top_velocity, double bottom_velocity);
 
-    // Forces applied to the disks besides their contacts' (x components, N, per disk; a
-    // biaxial test's confinement), read at every step from `fx`, which outlives the solver; null: none.
-    void set_external_forces(const std::vector<double>* fx) { external_fx_ = fx; }
+    // Loads applied to the disks besides their contacts' (N and N m, per disk: a biaxial test's
+    // confinement in x, a boundary-value problem's tractions and excavation support), read at
+    // every step from the vectors, which outlive the solver; null: none.
+    void set_external_forces(const std::vector<double>* fx, const std::vector<double>* fy = nullptr,
+                             const std::vector<double>* moment = nullptr) {
+        external_fx_ = fx;
+        external_fy_ = fy;
+        external_moment_ = moment;
+    }
 
     // Σ ½ m |v − v_ref|² + ½ I ω² (J): the kinetic energy of the departure from the grips'
     // affine velocity field (the imposed quasi-static motion), and the elastic energy stored
@@ -116,6 +122,8 @@ private:
     std::vector<double> normal_dashpot_, tangential_dashpot_;  // per contact, N s/m (none without viscous damping)
     double platen_normal_stiffness_ = 0.0;  // under the parallel bond, N/m
     const std::vector<double>* external_fx_ = nullptr;
+    const std::vector<double>* external_fy_ = nullptr;
+    const std::vector<double>* external_moment_ = nullptr;
 };
 
 }  // namespace rockdem::sim

@@ -184,7 +184,9 @@ double ImplicitSolver::residual_norm(const Control& control) {
     for (std::size_t k = 0; k < n; ++k)
         for (int q = 0; q < disk_dofs; ++q) {
             const std::int32_t u = unknown_[disk_dofs * k + q];
-            if (u >= 0 && u != lambda) residual_[u] -= (*force[q])[k];
+            if (u < 0 || u == lambda) continue;
+            residual_[u] -= (*force[q])[k];
+            if (external_[q]) residual_[u] -= (*external_[q])[k];
         }
     double norm = 0.0;
     for (std::int32_t u = 0; u < lambda; ++u) norm += residual_[u] * residual_[u];

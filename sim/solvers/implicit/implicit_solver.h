@@ -214,6 +214,16 @@ public:
     // the next converged state; on failure the last converged state is restored.
     NewtonOutcome solve_displacement(double displacement);
 
+    // Loads on the disks besides their contacts' (N and N m, per disk: a boundary-value
+    // problem's tractions and excavation support), in every residual from the next solve on;
+    // the vectors outlive the solver; null: none. Under them solve_displacement(0) is the
+    // equilibrium of a specimen without grips.
+    void set_external_forces(const std::vector<double>* fx, const std::vector<double>* fy, const std::vector<double>* moment) {
+        external_[0] = fx;
+        external_[1] = fy;
+        external_[2] = moment;
+    }
+
     // The factored Jacobian as it stands, for a checkpoint.
     FactoredJacobian factored_jacobian() const;
 
@@ -331,6 +341,7 @@ private:
     double failed_start_residual_ = 0.0;
     double failed_best_merit_ = 0.0, failed_opening_merit_ = 0.0;
     std::vector<double> affine_;  // per disk: (y0 − y0 of the bottom grip) / H
+    const std::vector<double>* external_[3] = {nullptr, nullptr, nullptr};  // fx, fy, moment
 };
 
 }  // namespace rockdem::sim

@@ -168,6 +168,7 @@ class Simulation {
 public:
     explicit Simulation(const Scenario& s) : scenario_(s) {
         if (!s.specimen.is_assembly()) throw PresetError(s.file, "specimen.kind", "expected a packing for a Simulation, found \"micromodel\"");
+        require_laboratory_test(s, "a Simulation");
         built_ = std::make_unique<BuiltSpecimen>(build_specimen(s, 0));
         test_ = std::make_unique<rockdem::sim::UniaxialTest>(built_->assembly, contact_choice(s, 0), solver_choice(s), s.test.uniaxial,
                                                             built_->frame, [this](const rockdem::sim::MacroRow& row, const rockdem::sim::Assembly&) { rows_.push_back(row); });

@@ -167,6 +167,7 @@ void LiveWorkbench::simulate() {
     const auto rebuild = [&](const std::string& preset, const std::vector<std::string>& with) {
         auto s = std::make_shared<const Scenario>(load_scenario(preset, parse_assignments(with, "set")));
         if (!s->specimen.is_assembly()) throw std::runtime_error(preset + ": the live workbench runs packings");
+        require_laboratory_test(*s, "the live workbench");
         auto b = std::make_unique<BuiltSpecimen>(build_specimen(*s, 0));
         test.reset();
         built = std::move(b);

@@ -95,6 +95,7 @@ void Session::load(const std::string& file) {
 void Session::reset() {
     if (!scenario_) throw std::runtime_error("no scenario loaded: load PRESET.json");
     test_.reset();
+    require_laboratory_test(*scenario_, "the interactive session");
     built_ = std::make_unique<BuiltSpecimen>(build_specimen(*scenario_, 0));
     test_ = std::make_unique<sim::UniaxialTest>(built_->assembly, contact_choice(*scenario_, 0), solver_choice(*scenario_),
                                                 scenario_->test.uniaxial, built_->frame);

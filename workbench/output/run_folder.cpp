@@ -5,6 +5,7 @@
 #include "workbench/output/micro_outputs.h"
 #include "workbench/output/report.h"
 #include "workbench/run/checkpoint.h"
+#include "workbench/run/specimen.h"
 #include "workbench/run/micro_run.h"
 #include "workbench/system/output_files.h"
 #include "workbench/system/progress.h"
@@ -16,6 +17,7 @@ namespace rockdem::workbench {
 namespace fs = std::filesystem;
 
 RunOutcome run_into(const Scenario& scenario, const fs::path& folder, bool quiet, const RunControl& control) {
+    require_laboratory_test(scenario, "a sweep, a study or the Python module's run");
     RunOutcome outcome;
     for (const std::string& warning : scenario.warnings) std::cerr << "rockdem: warning: " << scenario.file << ": " << warning << "\n";
     const double sign = loading_sign(scenario);

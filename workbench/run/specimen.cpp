@@ -177,6 +177,11 @@ BuiltSpecimen build_specimen(const Scenario& scenario, int index) {
     return built;
 }
 
+void require_laboratory_test(const Scenario& scenario, const std::string& where) {
+    if (scenario.test.kind == TestKind::excavation)
+        throw PresetError(scenario.file, "test.kind", "an excavation runs with rockdem run, not in " + where + " (yet): expected a laboratory test");
+}
+
 void check_packings(const Scenario& scenario) {
     if (scenario.test.kind == TestKind::excavation) {
         const BuiltSpecimen built = build_specimen(scenario, 0);

@@ -41,6 +41,9 @@ struct BuiltSpecimen {
 // packing whose perturbation makes two disks overlap by more than the mean radius is refused
 // (PresetError on specimen.amplitude).
 BuiltSpecimen build_specimen(const Scenario& scenario, int index);
+// Refuses (PresetError on test.kind) an excavation where a laboratory test between grips or
+// platens is run (`where`: "the live workbench", …): `rockdem run` runs it.
+void require_laboratory_test(const Scenario& scenario, const std::string& where);
 // Builds every configuration's packing, so that one that cannot be built is refused before any run.
 void check_packings(const Scenario& scenario);
 

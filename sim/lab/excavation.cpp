@@ -24,6 +24,20 @@ DiskLoads traction_loads(const PerimeterShares& shares, const StressTensor& s, c
     return loads;
 }
 
+namespace {
+
+// Keeps v's entries at `kept` (ascending), in their order; a vector not of `size` entries
+// (a state the law does not keep) is left as it is.
+template <class T>
+void keep_entries(std::vector<T>& v, const std::vector<std::int32_t>& kept, std::size_t size) {
+    if (v.size() != size) return;
+    std::size_t to = 0;
+    for (std::int32_t k : kept) v[to++] = v[std::size_t(k)];
+    v.resize(to);
+}
+
+}  // namespace
+
 std::vector<std::int32_t> remove_disks(Assembly& a, const std::vector<std::uint8_t>& removed, std::vector<double>& support_fx,
                                        std::vector<double>& support_fy, std::vector<double>& support_moment) {
     const std::size_t n = a.size();
@@ -36,64 +50,44 @@ std::vector<std::int32_t> remove_disks(Assembly& a, const std::vector<std::uint8
     support_fx.assign(kept.size(), 0.0);
     support_fy.assign(kept.size(), 0.0);
     support_moment.assign(kept.size(), 0.0);
-    // The disks: each per-disk vector of the model and the motion keeps the kept entries.
-    const auto keep = [&](auto& v) {
-        if (v.size() != n) return;
-        std::size_t to = 0;
-        for (std::int32_t k : kept) v[to++] = v[std::size_t(k)];
-        v.resize(to);
-    };
     DiskModel& md = a.model.disks;
-    keep(md.radius);
-    keep(md.mass);
-    keep(md.inertia);
-    keep(md.x0);
-    keep(md.y0);
-    keep(md.role);
-    for_each_motion_field(keep, a.state.disks);
-    // The contacts: those between two kept disks stay, renumbered; those with one removed end
-    // become the support of the other.
+    for (auto* v : {&md.radius, &md.mass, &md.inertia, &md.x0, &md.y0}) keep_entries(*v, kept, n);
+    keep_entries(md.role, kept, n);
+    for_each_motion_field([&](auto& v) { keep_entries(v, kept, n); }, a.state.disks);
+    // The contacts between two kept disks stay, renumbered; one with a removed end becomes the
+    // support of the other.
     Contacts& c = a.state.contacts;
-    Contacts left;
-    const bool bonds = !c.bond_state.empty();
+    std::vector<std::int32_t> kept_contacts;
     for (std::size_t k = 0; k < c.size(); ++k) {
         const std::int32_t i = new_index[std::size_t(c.i[k])], j = new_index[std::size_t(c.j[k])];
-        if (i < 0 && j < 0) continue;
-        if (i < 0 || j < 0) {
+        if (i >= 0 && j >= 0) {
+            kept_contacts.push_back(std::int32_t(k));
+            c.i[k] = i;
+            c.j[k] = j;
+        } else if (i >= 0 || j >= 0) {
             const std::size_t d = std::size_t(i >= 0 ? i : j);
             const double side = i >= 0 ? 1.0 : -1.0;
             support_fx[d] += side * c.fx[k];
             support_fy[d] += side * c.fy[k];
             support_moment[d] += i >= 0 ? c.moment_i[k] : c.moment_j[k];
-            continue;
         }
-        left.i.push_back(i);
-        left.j.push_back(j);
-        left.length.push_back(c.length[k]);
-        left.rest_distance.push_back(c.rest_distance[k]);
-        left.state.push_back(c.state[k]);
-        left.fx.push_back(c.fx[k]);
-        left.fy.push_back(c.fy[k]);
-        left.moment_i.push_back(c.moment_i[k]);
-        left.moment_j.push_back(c.moment_j[k]);
-        if (bonds) left.bond_state.push_back(c.bond_state[k]);
     }
-    c = std::move(left);
+    const std::size_t contacts = c.size();
+    for (auto* v : {&c.i, &c.j}) keep_entries(*v, kept_contacts, contacts);
+    for (auto* v : {&c.length, &c.rest_distance, &c.fx, &c.fy, &c.moment_i, &c.moment_j}) keep_entries(*v, kept_contacts, contacts);
+    keep_entries(c.state, kept_contacts, contacts);
+    keep_entries(c.bond_state, kept_contacts, contacts);
     WallContacts& w = a.state.wall_contacts;
-    WallContacts walls;
-    for (std::size_t k = 0; k < w.size(); ++k) {
-        const std::int32_t d = new_index[std::size_t(w.disk[k])];
-        if (d < 0) continue;
-        walls.disk.push_back(d);
-        walls.wall.push_back(w.wall[k]);
-        walls.length.push_back(w.length[k]);
-        walls.rest_gap.push_back(w.rest_gap[k]);
-        walls.state.push_back(w.state[k]);
-        walls.fx.push_back(w.fx[k]);
-        walls.fy.push_back(w.fy[k]);
-        walls.moment.push_back(w.moment[k]);
-    }
-    w = std::move(walls);
+    std::vector<std::int32_t> kept_walls;
+    for (std::size_t k = 0; k < w.size(); ++k)
+        if (const std::int32_t d = new_index[std::size_t(w.disk[k])]; d >= 0) {
+            kept_walls.push_back(std::int32_t(k));
+            w.disk[k] = d;
+        }
+    const std::size_t walls = w.size();
+    for (auto* v : {&w.disk, &w.wall}) keep_entries(*v, kept_walls, walls);
+    for (auto* v : {&w.length, &w.rest_gap, &w.fx, &w.fy, &w.moment}) keep_entries(*v, kept_walls, walls);
+    keep_entries(w.state, kept_walls, walls);
     return kept;
 }
 
@@ -221,15 +215,7 @@ private:
 ExcavationResult run_excavation(Assembly& a, const ContactChoice& law, const SolverChoice& solver, const ExcavationProtocol& p,
                                 const PerimeterShares& outline, const std::function<void(const Assembly&)>& on_installed) {
     ExcavationResult result;
-    SolverChoice held = solver;
-    if (!p.fixed.empty()) {
-        // Fixed disks are grips that never move: held in y by the grips' zero velocity, in x by
-        // the setting.
-        for (std::int32_t d : p.fixed) a.model.disks.role[std::size_t(d)] = DiskRole::bottom_grip;
-        held.explicit_settings.lateral_grips_fixed = true;
-        held.implicit_settings.lateral_grips_fixed = true;
-    }
-    Stepper stepper(a, law, held, p);
+    Stepper stepper(a, law, solver, p);
     const auto stop_if_broken = [&](const ExcavationStage& s) {
         result.stages.push_back(s);
         if ((result.non_finite_disk = first_non_finite_disk(a.state.disks)) >= 0) {

@@ -35,7 +35,6 @@ struct ExcavationProtocol {
     double tolerance = 1e-4;             // unbalanced-force ratio of an equilibrium
     std::int64_t ramp_steps = 1000;      // explicit: a stage's change of load spread over these steps
     std::int64_t max_stage_steps = 2'000'000;  // explicit: a stage that has not settled by then ends unsettled
-    std::vector<std::int32_t> fixed;     // disks held where they are (a boundary group), ascending
 };
 
 // One stage brought to equilibrium.

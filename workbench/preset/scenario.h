@@ -129,7 +129,6 @@ struct Test {
     // excavation: the in-situ stress installed by tractions on the region's outline, then the
     // excavation (the protocol's in_situ tension positive; the preset's compression positive).
     sim::ExcavationProtocol excavation;
-    std::vector<std::string> fixed_groups;   // specimen.groups held where they are
     std::optional<sim::Point> opening_centre;  // a circular excavation's centre and radius, for Kirsch's solution
     double opening_radius = 0.0;
 };
